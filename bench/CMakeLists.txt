@@ -1,0 +1,3 @@
+# Google Benchmark programs; their recorded figures live in docs/benchmarks.md.
+add_executable(bench_grid bench_grid.cpp)
+target_link_libraries(bench_grid PRIVATE nbv::core benchmark::benchmark benchmark::benchmark_main)

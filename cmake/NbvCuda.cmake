@@ -1,0 +1,27 @@
+# CUDA is optional. NBV_CUDA=AUTO builds the CUDA backend when nvcc is found,
+# ON requires it, OFF never builds it. Sets NBV_HAVE_CUDA.
+set(NBV_CUDA AUTO CACHE STRING "Build the CUDA backend: AUTO, ON or OFF")
+set_property(CACHE NBV_CUDA PROPERTY STRINGS AUTO ON OFF)
+set(NBV_HAVE_CUDA OFF)
+
+if(NOT NBV_CUDA STREQUAL "OFF")
+  if(NOT CMAKE_CUDA_COMPILER AND NOT DEFINED ENV{CUDACXX} AND EXISTS /usr/local/cuda/bin/nvcc)
+    set(CMAKE_CUDA_COMPILER /usr/local/cuda/bin/nvcc)
+  endif()
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+      set(CMAKE_CUDA_ARCHITECTURES 90)   # H100 / H200; override with -DCMAKE_CUDA_ARCHITECTURES=...
+    endif()
+    set(CMAKE_CUDA_STANDARD 17)
+    set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+    set(CMAKE_CUDA_RUNTIME_LIBRARY Static)
+    enable_language(CUDA)
+    find_package(CUDAToolkit REQUIRED)
+    set(NBV_HAVE_CUDA ON)
+  elseif(NBV_CUDA STREQUAL "ON")
+    message(FATAL_ERROR "NBV_CUDA=ON but no CUDA compiler (nvcc) was found; set CMAKE_CUDA_COMPILER or use NBV_CUDA=AUTO")
+  endif()
+endif()
+message(STATUS "nbv: CUDA backend ${NBV_HAVE_CUDA} (NBV_CUDA=${NBV_CUDA}, architectures ${CMAKE_CUDA_ARCHITECTURES})")

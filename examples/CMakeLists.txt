@@ -1,0 +1,11 @@
+# The `nbv` command-line program: one source file per subcommand.
+add_executable(nbv
+  nbv/main.cpp
+  nbv/explore_command.cpp
+  nbv/plan_command.cpp
+  nbv/bench_command.cpp
+  nbv/worlds_command.cpp)
+target_compile_definitions(nbv PRIVATE NBV_VERSION="${PROJECT_VERSION}")
+target_link_libraries(nbv PRIVATE nbv::core nbv::sim_world nbv::mapping nbv::planning nbv::mission
+                                  CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+nbv_target_warnings(nbv)

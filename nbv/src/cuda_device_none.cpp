@@ -1,0 +1,7 @@
+// Built when the CUDA backend is not: no device can answer.
+#include "nbv/cuda_device.hpp"
+
+namespace nbv {
+bool cudaBackendBuilt() { return false; }
+std::optional<CudaDeviceInfo> queryCudaDevice() { return std::nullopt; }
+}  // namespace nbv

@@ -1,0 +1,6 @@
+# nbv::planning — OMPL paths checked against the map, NBV order for minimal flight time.
+add_library(nbv_planning src/flight_limits.cpp)
+add_library(nbv::planning ALIAS nbv_planning)
+target_include_directories(nbv_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(nbv_planning PUBLIC nbv::core nbv::mapping Eigen3::Eigen PRIVATE nbv::ompl)
+nbv_target_warnings(nbv_planning)

@@ -1,0 +1,32 @@
+include(GoogleTest)
+
+# One GoogleTest program per module: nbv_add_test(NAME SOURCES... LIBS ...)
+function(nbv_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  nbv_target_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${name})
+endfunction()
+
+nbv_add_test(test_nbv SOURCES nbv/test_grid.cpp nbv/test_cuda_device.cpp LIBS nbv::core)
+if(NBV_HAVE_CUDA)
+  target_sources(test_nbv PRIVATE nbv/grid_kernel_probe.cu)
+  target_compile_definitions(test_nbv PRIVATE NBV_TEST_CUDA=1)
+endif()
+nbv_add_test(test_sim_world SOURCES sim_world/test_catalog.cpp LIBS nbv::sim_world)
+nbv_add_test(test_mapping SOURCES mapping/test_occupancy_map.cpp LIBS nbv::mapping nbv::octomap)
+nbv_add_test(test_planning SOURCES planning/test_flight_limits.cpp LIBS nbv::planning)
+nbv_add_test(test_mission SOURCES mission/test_atomic_file.cpp LIBS nbv::mission)
+
+# The command-line contract, run against the real program.
+add_test(NAME cli.help COMMAND nbv --help)
+set_tests_properties(cli.help PROPERTIES
+  PASS_REGULAR_EXPRESSION "explore.*plan.*bench.*worlds")
+add_test(NAME cli.version COMMAND nbv --version)
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "nbv ${PROJECT_VERSION}")
+add_test(NAME cli.worlds COMMAND nbv worlds)
+set_tests_properties(cli.worlds PROPERTIES PASS_REGULAR_EXPRESSION "^urban ")
+add_test(NAME cli.unknown_subcommand COMMAND nbv fly)
+set_tests_properties(cli.unknown_subcommand PROPERTIES WILL_FAIL TRUE)
