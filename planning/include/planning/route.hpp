@@ -1,0 +1,23 @@
+#pragma once
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+namespace planning {
+
+/// A timed waypoint of a route (DESIGN.md, `route.json`).
+struct Waypoint {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< ENU, m
+  double yaw = 0.0;                                    ///< heading, rad
+  double t = 0.0;                                      ///< arrival time from route start, s
+  std::optional<int> nbv_rank;                         ///< rank of the NBV seen from here, if any
+};
+
+/// The path vertices in flying order, the vehicle's position first.
+struct Route {
+  std::vector<Waypoint> waypoints;
+  double flight_time_s = 0.0;
+  double length_m = 0.0;
+};
+
+}  // namespace planning
