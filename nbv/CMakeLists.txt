@@ -1,12 +1,12 @@
 # nbv::core — the particle NBV generator. Depends on Eigen and (optionally) CUDA only.
-add_library(nbv_core)
+add_library(nbv_core src/common.cpp src/cpu_backend.cpp)
 add_library(nbv::core ALIAS nbv_core)
 target_include_directories(nbv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nbv_core PUBLIC Eigen3::Eigen Threads::Threads)
 nbv_target_warnings(nbv_core)
 
 if(NBV_HAVE_CUDA)
-  target_sources(nbv_core PRIVATE src/cuda/cuda_device.cu)
+  target_sources(nbv_core PRIVATE src/cuda/cuda_device.cu src/cuda/cuda_backend.cu)
   target_compile_definitions(nbv_core PUBLIC NBV_HAVE_CUDA=1)
   target_link_libraries(nbv_core PUBLIC CUDA::cudart_static)
   target_compile_options(nbv_core PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)

@@ -1,0 +1,77 @@
+#pragma once
+// Parameters of the particle NBV simulation (Adler et al., sections IV-V): one plain struct of
+// numbers and enums, SI units, defaults at the paper's scale (box 64^3 m, r = 0.25 m, 16k
+// particles). The mission YAML loads it field by field.
+#include <Eigen/Core>
+#include <cstdint>
+
+namespace nbv {
+
+/// Where the simulation runs. Auto picks CUDA when a device answers, else the CPU.
+enum class Backend { Auto, Cpu, Cuda };
+
+/// Order of the spatial-hash cells: linear (x fastest) or Morton (Z-order, the paper's
+/// outlook). Both are measured in docs/benchmarks.md; Linear is the default.
+enum class CellOrder { Linear, Morton };
+
+/// Axis-aligned bounding box b: holds the vehicle and the region to map, m.
+struct Box {
+  Eigen::Vector3f min = Eigen::Vector3f::Zero();
+  Eigen::Vector3f max = Eigen::Vector3f::Zero();
+};
+
+struct SimulationParams {
+  // --- particles --------------------------------------------------------------------------
+  float particle_radius = 0.25f;       ///< r, m
+  std::uint32_t particle_count = 16384;  ///< N_P
+  float spawn_speed = 0.5f;            ///< speed of the random velocity given at (re)spawn, m/s
+  // --- colliders --------------------------------------------------------------------------
+  float collider_radius = 0.1f;        ///< radius given to each collider point, m
+  /// Downsampling distance d: a point closer than d to a kept collider is dropped. Must be
+  /// < 2r; 0 means "auto": 2r - 2*max_displacement (the safety margin against tunnelling).
+  float collider_min_distance = 0.0f;
+  // --- DEM contact (accelerations per unit mass, so forces scale with the timestep) --------
+  float spring = 2000.0f;              ///< normal stiffness, 1/s^2 (per m of overlap)
+  float particle_damping = 3.0f;       ///< relative-velocity damping against particles, 1/s
+  float collider_damping = 10.0f;      ///< relative-velocity damping against colliders, 1/s
+  float shear = 0.0f;                  ///< tangential damping, 1/s
+  float attraction = 0.0f;             ///< attraction along the contact, 1/s^2
+  // --- integration ------------------------------------------------------------------------
+  float timestep = 0.01f;              ///< dt, s
+  float gravity = 9.81f;               ///< magnitude along -z, m/s^2
+  float global_damping = 1.0f;         ///< velocity decay rate, 1/s (v *= exp(-rate*dt))
+  float wall_restitution = 0.5f;       ///< fraction of velocity kept (reversed) at box walls
+  /// Largest displacement per step as a fraction of r: no particle tunnels through colliders.
+  float max_displacement_fraction = 0.25f;
+  // --- grids ------------------------------------------------------------------------------
+  float hash_cell_size = 0.0f;         ///< spatial-hash cell edge, m; >= 2r; 0 = 2r
+  CellOrder cell_order = CellOrder::Linear;
+  float gain_cell_horizontal = 0.5f;   ///< information-gain cell edge in x and y, m
+  float gain_cell_vertical = 1.0f;     ///< information-gain cell edge in z, m
+  // --- termination (paper Fig. 7: the normalised ranking is stable between 700 and 1000) ---
+  std::uint32_t max_steps = 2000;      ///< step budget per run()
+  double max_time_ms = 0.0;            ///< wall-time budget per run(), ms; 0 = none
+  std::uint32_t check_interval = 100;  ///< steps between convergence checks (GPU syncs here)
+  std::uint32_t min_gain_events = 100; ///< floor hits (with a contact) before it may converge
+  float convergence_tolerance = 0.1f;  ///< largest change of a normalised gain between checks
+  std::uint32_t stable_checks = 2;     ///< consecutive stable checks that mean "converged"
+  // --- NBV extraction ---------------------------------------------------------------------
+  std::uint32_t max_viewpoints = 15;   ///< NBVs returned after merging
+  std::uint32_t candidate_cells = 200; ///< top-k gain cells considered before merging
+  float merge_radius = 7.5f;           ///< NBVs closer than this merge, m
+  float view_lift = 4.0f;              ///< first height tried above the gap, m
+  float view_lift_max = 15.0f;         ///< highest height tried above the gap, m
+  float view_standoff = 2.0f;          ///< horizontal set-back toward the vehicle, m
+  float view_clearance = 1.5f;         ///< free radius around the view position, m
+  // --- runtime ----------------------------------------------------------------------------
+  std::uint64_t seed = 1;
+  std::uint32_t cpu_threads = 0;       ///< CPU backend threads; 0 = hardware concurrency
+};
+
+/// Throws std::invalid_argument naming the first bad field (or the box) and its value.
+void validate(const SimulationParams& params, const Box& box);
+
+/// d actually used for downsampling (resolves the "auto" 0).
+float colliderMinDistance(const SimulationParams& params);
+
+}  // namespace nbv

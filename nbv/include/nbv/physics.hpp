@@ -1,0 +1,238 @@
+#pragma once
+// The per-particle physics of one simulation step, written once for both backends (the CPU
+// threads and the CUDA kernels call these same functions). Plain float structs only.
+#include <cmath>
+#include <cstdint>
+
+#include "nbv/grid.hpp"
+#include "nbv/hd.hpp"
+
+namespace nbv {
+
+/// 16-byte aligned xyzw, the layout of CUDA's float4 (Table I: P_pos, P_vel, P_col, C_pos).
+/// P_pos.w carries the particle id, P_vel.w its respawn count, P_col.w 1 when a contact is
+/// stored (xyz = the contact point).
+struct alignas(16) Float4 {
+  float x, y, z, w;
+};
+
+struct Float3 {
+  float x, y, z;
+};
+
+NBV_HD Float3 operator+(Float3 a, Float3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+NBV_HD Float3 operator-(Float3 a, Float3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+NBV_HD Float3 operator*(float s, Float3 a) { return {s * a.x, s * a.y, s * a.z}; }
+NBV_HD float dot(Float3 a, Float3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+NBV_HD Float3 xyz(const Float4& v) { return {v.x, v.y, v.z}; }
+
+/// Everything a step needs, derived once from SimulationParams and the box.
+struct StepConstants {
+  float dt;
+  float gravity_dv;        ///< g * dt, m/s
+  float damping_factor;    ///< exp(-global_damping * dt)
+  float r;                 ///< particle radius
+  float particle_contact;  ///< 2r
+  float collider_contact;  ///< r + collider radius
+  float spring, particle_damping, collider_damping, shear, attraction;
+  float restitution;
+  float max_displacement;  ///< m per step
+  float spawn_speed;
+  float lo[3], hi[3];      ///< box b
+  std::uint32_t seed_lo, seed_hi;
+};
+
+// ---- counter-based randomness: the same numbers on every backend and thread count ----------
+
+NBV_HD std::uint32_t mix32(std::uint32_t h) {
+  h ^= h >> 16;
+  h *= 0x7feb352dU;
+  h ^= h >> 15;
+  h *= 0x846ca68bU;
+  h ^= h >> 16;
+  return h;
+}
+
+/// Uniform in [0, 1) from (seed, particle id, respawn count, draw index).
+NBV_HD float uniform01(const StepConstants& c, std::uint32_t id, std::uint32_t spawn,
+                       std::uint32_t draw) {
+  std::uint32_t h = mix32(c.seed_lo ^ 0x9e3779b9U);
+  h = mix32(h ^ c.seed_hi);
+  h = mix32(h ^ id);
+  h = mix32(h ^ (spawn * 0x85ebca6bU));
+  h = mix32(h ^ (draw + 0x632be5abU));
+  return static_cast<float>(h >> 8) * (1.0f / 16777216.0f);
+}
+
+NBV_HD std::uint32_t particleId(const Float4& pos) { return static_cast<std::uint32_t>(pos.w); }
+NBV_HD std::uint32_t spawnCount(const Float4& vel) { return static_cast<std::uint32_t>(vel.w); }
+
+/// A fresh position in the top layer of b (a layer 2r thick) and a fresh random velocity;
+/// the stored contact is cleared. `spawn` numbers the respawn (0 = initial placement).
+NBV_HD void spawnParticle(const StepConstants& c, std::uint32_t id, std::uint32_t spawn,
+                          Float4& pos, Float4& vel, Float4& col) {
+  const float r = c.r;
+  const float u0 = uniform01(c, id, spawn, 0), u1 = uniform01(c, id, spawn, 1);
+  const float u2 = uniform01(c, id, spawn, 2);
+  pos.x = c.lo[0] + r + u0 * (c.hi[0] - c.lo[0] - 2.f * r);
+  pos.y = c.lo[1] + r + u1 * (c.hi[1] - c.lo[1] - 2.f * r);
+  pos.z = c.hi[2] - r - u2 * 2.f * r;
+  pos.w = static_cast<float>(id);
+  const float v0 = uniform01(c, id, spawn, 3) * 2.f - 1.f;
+  const float v1 = uniform01(c, id, spawn, 4) * 2.f - 1.f;
+  const float v2 = uniform01(c, id, spawn, 5);
+  vel.x = c.spawn_speed * v0;
+  vel.y = c.spawn_speed * v1;
+  vel.z = -c.spawn_speed * v2;
+  vel.w = static_cast<float>(spawn);
+  col = Float4{0.f, 0.f, 0.f, 0.f};
+}
+
+// ---- DEM contact ---------------------------------------------------------------------------
+
+/// Acceleration on a body at `self` from one contact with `other` (relVel = v_other - v_self),
+/// zero beyond the contact distance. Spring, damping, shear and attraction are per unit
+/// mass, so the caller scales by dt. Equal and opposite for the two bodies of a contact.
+NBV_HD Float3 demAcceleration(Float3 relPos, Float3 relVel, float contact, float spring,
+                              float damping, float shear, float attraction) {
+  const float d2 = dot(relPos, relPos);
+  if (d2 >= contact * contact || d2 <= 1e-12f) return {0.f, 0.f, 0.f};
+  const float dist = sqrtf(d2);
+  const Float3 n = (1.f / dist) * relPos;
+  const float vn = dot(relVel, n);
+  const Float3 tangential = relVel - vn * n;
+  return (spring * (dist - contact)) * n + damping * relVel + shear * tangential +
+         attraction * relPos;
+}
+
+/// The deepest collider contact of this step (its contact point goes to P_col).
+struct ContactTracker {
+  float best = 1e30f;
+  Float3 point{0.f, 0.f, 0.f};
+  NBV_HD void offer(Float3 self, Float3 relPos, float contact, float r) {
+    const float d2 = dot(relPos, relPos);
+    if (d2 >= contact * contact || d2 >= best) return;
+    best = d2;
+    const float dist = sqrtf(d2);
+    const float reach = dist < r ? dist : r;  // the particle's surface toward the collider
+    point = self + (dist > 0.f ? reach / dist : 0.f) * relPos;
+  }
+};
+
+/// Read-only views of the sorted tables (Table I) for the collide stage. Collider positions
+/// are C_pos sorted by cell; CellStart holds kEmpty for an empty cell, CellStop is one past.
+struct Tables {
+  static constexpr std::uint32_t kEmpty = 0xffffffffu;
+  HashGrid grid;
+  const Float4* pos;    ///< sorted particle positions
+  const Float4* vel;    ///< sorted particle velocities
+  const std::uint32_t* p_start;
+  const std::uint32_t* p_stop;
+  const Float4* colliders;
+  const std::uint32_t* c_start;
+  const std::uint32_t* c_stop;
+};
+
+/// Velocity change of sorted particle i from all contacts in its 27 cells; records the
+/// deepest collider contact in `contact`.
+NBV_HD Float3 collide(const Tables& t, std::uint32_t i, const StepConstants& c,
+                      ContactTracker& contact) {
+  const Float4 p4 = t.pos[i];
+  const Float4 v4 = t.vel[i];
+  const Float3 p = xyz(p4), v = xyz(v4);
+  const Cell cell = t.grid.geom.cellOf(p.x, p.y, p.z);
+  Float3 acc{0.f, 0.f, 0.f};
+  for (int dz = -1; dz <= 1; ++dz) {
+    const int z = cell.z + dz;
+    if (z < 0 || z >= t.grid.geom.dims[2]) continue;
+    const std::uint32_t kz = t.grid.axisKey(2, z);
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int y = cell.y + dy;
+      if (y < 0 || y >= t.grid.geom.dims[1]) continue;
+      const std::uint32_t kyz = kz + t.grid.axisKey(1, y);
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = cell.x + dx;
+        if (x < 0 || x >= t.grid.geom.dims[0]) continue;
+        const std::uint32_t key = kyz + t.grid.axisKey(0, x);
+        const std::uint32_t cs = t.c_start[key];
+        if (cs != Tables::kEmpty) {
+          for (std::uint32_t j = cs, e = t.c_stop[key]; j < e; ++j) {
+            const Float3 rel = xyz(t.colliders[j]) - p;
+            acc = acc + demAcceleration(rel, Float3{-v.x, -v.y, -v.z}, c.collider_contact,
+                                        c.spring, c.collider_damping, c.shear, c.attraction);
+            contact.offer(p, rel, c.collider_contact, c.r);
+          }
+        }
+        const std::uint32_t ps = t.p_start[key];
+        if (ps == Tables::kEmpty) continue;
+        for (std::uint32_t j = ps, e = t.p_stop[key]; j < e; ++j) {
+          if (j == i) continue;
+          acc = acc + demAcceleration(xyz(t.pos[j]) - p, xyz(t.vel[j]) - v, c.particle_contact,
+                                      c.spring, c.particle_damping, c.shear, c.attraction);
+        }
+      }
+    }
+  }
+  return c.dt * acc;
+}
+
+/// Gravity, global damping, the displacement cap, box walls (sides and top) with
+/// restitution; returns true when the particle reached b's floor.
+NBV_HD bool integrate(const StepConstants& c, Float3 dv, Float4& pos, Float4& vel) {
+  Float3 v = xyz(vel) + dv;
+  v.z -= c.gravity_dv;
+  v = c.damping_factor * v;
+  const float step2 = dot(v, v) * c.dt * c.dt;
+  if (step2 > c.max_displacement * c.max_displacement) {
+    v = (c.max_displacement / (sqrtf(step2))) * v;  // no tunnelling through the colliders
+  }
+  float p[3] = {pos.x + v.x * c.dt, pos.y + v.y * c.dt, pos.z + v.z * c.dt};
+  float vv[3] = {v.x, v.y, v.z};
+  for (int a = 0; a < 3; ++a) {
+    if (a < 2 && p[a] < c.lo[a] + c.r) {
+      p[a] = c.lo[a] + c.r;
+      if (vv[a] < 0.f) vv[a] = -c.restitution * vv[a];
+    }
+    if (p[a] > c.hi[a] - c.r) {
+      p[a] = c.hi[a] - c.r;
+      if (vv[a] > 0.f) vv[a] = -c.restitution * vv[a];
+    }
+  }
+  pos.x = p[0];
+  pos.y = p[1];
+  pos.z = p[2];
+  vel.x = vv[0];
+  vel.y = vv[1];
+  vel.z = vv[2];
+  return p[2] < c.lo[2] + c.r;
+}
+
+/// What a floor hit contributes to G_IG: the cell of the last contact point and the point.
+struct FloorHit {
+  bool counted = false;  ///< false: the particle fell without touching a collider
+  Float3 point{0.f, 0.f, 0.f};
+};
+
+/// One whole step of sorted particle i: collide, integrate, floor test, respawn. Writes the
+/// new state to (pos_out, vel_out, col_out) and returns the gain event, which the backend
+/// adds to G_IG (atomically on the GPU).
+NBV_HD FloorHit stepParticle(const Tables& t, const Float4* col_in, std::uint32_t i,
+                             const StepConstants& c, Float4& pos_out, Float4& vel_out,
+                             Float4& col_out) {
+  ContactTracker contact;
+  const Float3 dv = collide(t, i, c, contact);
+  Float4 pos = t.pos[i], vel = t.vel[i], col = col_in[i];
+  if (contact.best < 1e30f) col = Float4{contact.point.x, contact.point.y, contact.point.z, 1.f};
+  FloorHit hit;
+  if (integrate(c, dv, pos, vel)) {
+    hit.counted = col.w > 0.f;
+    hit.point = xyz(col);
+    spawnParticle(c, particleId(pos), spawnCount(vel) + 1, pos, vel, col);
+  }
+  pos_out = pos;
+  vel_out = vel;
+  col_out = col;
+  return hit;
+}
+
+}  // namespace nbv

@@ -1,0 +1,107 @@
+#pragma once
+// What both backends share: the geometry derived from the parameters, the host-side collider
+// set (downsampling and clearance queries through the collider hash), NBV extraction from the
+// gain grid, convergence of the ranking, and the run() loop around a backend's steps.
+#include <functional>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "nbv/generator.hpp"
+#include "nbv/physics.hpp"
+
+namespace nbv::detail {
+
+struct Geometry {
+  HashGrid hash;      ///< G_SHT, shared by particles and colliders
+  GridGeometry gain;  ///< G_IG
+  StepConstants step;
+};
+
+Geometry makeGeometry(const SimulationParams& params, const Box& box);
+
+/// The spatial hash of a point set: `keys` sorted as (cell key << 32 | index) (ties broken by
+/// index, so deterministic), CellStart/CellStop filled for the occupied keys, which are listed
+/// in `occupied` (the next call resets only those, not the whole table). Keys of points
+/// outside the grid are kOutside and sort last, with no range.
+void sortByCell(const HashGrid& grid, const Float4* points, std::uint32_t n, std::uint32_t threads,
+                std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& start,
+                std::vector<std::uint32_t>& stop, std::vector<std::uint32_t>& occupied);
+
+/// One cell of G_IG with gain: count and the sum of the contact points that raised it.
+struct CellGain {
+  std::uint32_t cell;
+  std::uint32_t count;
+  float sx, sy, sz;
+};
+
+/// The colliders kept after downsampling, with a sparse host hash over G_SHT's cells.
+class ColliderSet {
+ public:
+  ColliderSet(const HashGrid& grid, float min_distance) : grid_(grid), min_distance_(min_distance) {}
+  /// Keeps each point that lies in the grid and has no kept collider closer than d;
+  /// returns the newly kept points (what a backend uploads).
+  std::vector<Float4> add(const std::vector<Eigen::Vector3f>& points);
+  /// True when no collider lies within `radius` of p.
+  bool isFree(const Float3& p, float radius) const;
+  std::size_t size() const { return points_.size(); }
+  const std::vector<Float4>& points() const { return points_; }
+
+ private:
+  bool anyWithin(const Float3& p, float radius) const;
+  HashGrid grid_;
+  float min_distance_;
+  std::vector<Float4> points_;
+  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> cells_;  // linear cell -> points
+};
+
+/// Ranked, merged viewpoints from the gain cells (top-k without sorting the whole grid).
+std::vector<Viewpoint> extractViewpoints(std::vector<CellGain> cells, const SimulationParams& params,
+                                         const Box& box, const ColliderSet& colliders,
+                                         const Eigen::Vector3f& vehicle);
+
+/// The paper's Fig. 7 rule: the normalised ranking stops changing.
+class ConvergenceTracker {
+ public:
+  explicit ConvergenceTracker(const SimulationParams& params) : params_(params) {}
+  /// Feeds the ranking of one check; true once it was stable for stable_checks checks.
+  bool update(const std::vector<Viewpoint>& ranking, std::uint64_t gain_events);
+
+ private:
+  const SimulationParams& params_;
+  std::vector<Viewpoint> previous_;
+  std::uint32_t stable_ = 0;
+};
+
+/// The run() loop, collider bookkeeping and read-back shared by both backends. A backend
+/// implements the steps, the gain read-back and the collider upload.
+class GeneratorBase : public NbvGenerator {
+ public:
+  GeneratorBase(const SimulationParams& params, const Box& box);
+  void addColliders(const std::vector<Eigen::Vector3f>& points) final;
+  NbvResult run(const Eigen::Vector3f& vehicle_position) final;
+  std::size_t colliderCount() const final { return colliders_.size(); }
+  std::vector<GainCell> gainCells() const final;
+
+ protected:
+  virtual void uploadColliders(const std::vector<Float4>& added) = 0;
+  virtual void resetGain() = 0;
+  virtual void simulate(std::uint32_t steps) = 0;
+  virtual std::vector<CellGain> readGain() const = 0;
+
+  SimulationParams params_;
+  Box box_;
+  Geometry geo_;
+  ColliderSet colliders_;
+};
+
+/// Splits [0, n) over `threads` std::threads (the calling thread takes the first chunk).
+void parallelFor(std::uint32_t n, std::uint32_t threads,
+                 const std::function<void(std::uint32_t, std::uint32_t)>& body);
+
+std::unique_ptr<NbvGenerator> makeCpuGenerator(const SimulationParams& params, const Box& box);
+#ifdef NBV_HAVE_CUDA
+std::unique_ptr<NbvGenerator> makeCudaGenerator(const SimulationParams& params, const Box& box);
+#endif
+
+}  // namespace nbv::detail

@@ -1,0 +1,419 @@
+// The CUDA backend: one thread per particle running physics.hpp's step; CUB radix sort over
+// only the key bits the cell count needs; the steps between two convergence checks run as
+// CUDA-graph replays with no host synchronisation; G_IG is compacted on the device so that
+// only the cells with gain travel back.
+#include <cub/device/device_radix_sort.cuh>
+
+#include <algorithm>
+#include <sstream>
+
+#include "../common.hpp"
+#include "cuda_check.cuh"
+#include "nbv/cuda_device.hpp"
+
+namespace nbv::detail {
+namespace {
+
+constexpr int kBlock = 256;
+constexpr std::uint32_t kCompactCap = 1u << 16;  ///< gain cells read back without a full copy
+constexpr std::uint32_t kBatch = 16;             ///< steps in one captured graph
+
+unsigned blocks(std::uint32_t n) { return (n + kBlock - 1) / kBlock; }
+
+/// A device allocation that counts its bytes and frees itself.
+template <class T>
+class DeviceArray {
+ public:
+  DeviceArray() = default;
+  DeviceArray(const DeviceArray&) = delete;
+  DeviceArray& operator=(const DeviceArray&) = delete;
+  ~DeviceArray() { release(); }
+  void allocate(std::size_t n, std::size_t& counter) {
+    release();
+    if (n == 0) n = 1;
+    NBV_CUDA_CHECK(cudaMalloc(&ptr_, n * sizeof(T)));
+    size_ = n;
+    counter += n * sizeof(T);
+    counter_ = &counter;
+  }
+  void release() {
+    if (ptr_) {
+      cudaFree(ptr_);  // never fails for a valid pointer; a destructor must not throw
+      *counter_ -= size_ * sizeof(T);
+    }
+    ptr_ = nullptr;
+    size_ = 0;
+  }
+  void swap(DeviceArray& o) {
+    std::swap(ptr_, o.ptr_);
+    std::swap(size_, o.size_);
+    std::swap(counter_, o.counter_);
+  }
+  T* get() const { return ptr_; }
+  std::size_t size() const { return size_; }
+  std::size_t bytes() const { return size_ * sizeof(T); }
+
+ private:
+  T* ptr_ = nullptr;
+  std::size_t size_ = 0;
+  std::size_t* counter_ = nullptr;
+};
+
+__global__ void spawnKernel(StepConstants c, Float4* pos, Float4* vel, Float4* col,
+                            std::uint32_t* keys, std::uint32_t* vals, HashGrid grid,
+                            std::uint32_t sentinel, std::uint32_t n) {
+  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  Float4 p, v, k;
+  spawnParticle(c, i, 0, p, v, k);
+  pos[i] = p;
+  vel[i] = v;
+  col[i] = k;
+  const std::uint32_t key = grid.keyOf(p.x, p.y, p.z);
+  keys[i] = key == GridGeometry::kOutside ? sentinel : key;
+  vals[i] = i;
+}
+
+/// Empties the CellStart entries the previous step filled (cheaper than clearing the table).
+__global__ void clearRangesKernel(const std::uint32_t* sorted_keys, std::uint32_t* start,
+                                  std::uint32_t sentinel, std::uint32_t n) {
+  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  const std::uint32_t key = sorted_keys[i];
+  if (key < sentinel && (i == 0 || sorted_keys[i - 1] != key)) start[key] = Tables::kEmpty;
+}
+
+/// Gathers the state into cell order and fills CellStart/CellStop (Algorithm 1, l. 9-19).
+__global__ void reorderKernel(const std::uint32_t* keys, const std::uint32_t* vals,
+                              const Float4* pos, const Float4* vel, const Float4* col,
+                              Float4* spos, Float4* svel, Float4* scol, std::uint32_t* start,
+                              std::uint32_t* stop, std::uint32_t sentinel, std::uint32_t n) {
+  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  const std::uint32_t src = vals[i];
+  spos[i] = pos[src];
+  if (svel) svel[i] = vel[src];  // colliders have no velocity or contact
+  if (scol) scol[i] = col[src];
+  const std::uint32_t key = keys[i];
+  if (key >= sentinel) return;
+  if (i == 0 || keys[i - 1] != key) start[key] = i;
+  if (i + 1 == n || keys[i + 1] != key) stop[key] = i + 1;
+}
+
+/// Collide, integrate, floor test (atomic gain of the contact cell), respawn, and the hash of
+/// the new position for the next step's sort.
+__global__ void stepKernel(Tables t, const Float4* scol, StepConstants c, GridGeometry gain_grid,
+                           Float4* pos, Float4* vel, Float4* col, std::uint32_t* gain,
+                           float* sums, std::uint32_t* keys, std::uint32_t* vals,
+                           std::uint32_t sentinel, std::uint32_t n) {
+  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  Float4 p, v, k;
+  const FloorHit hit = stepParticle(t, scol, i, c, p, v, k);
+  pos[i] = p;
+  vel[i] = v;
+  col[i] = k;
+  if (hit.counted) {
+    const std::uint32_t cell = gain_grid.linearIndex(gain_grid.cellOf(hit.point.x, hit.point.y, hit.point.z));
+    if (cell != GridGeometry::kOutside) {
+      atomicAdd(&gain[cell], 1u);
+      atomicAdd(&sums[3 * cell], hit.point.x);
+      atomicAdd(&sums[3 * cell + 1], hit.point.y);
+      atomicAdd(&sums[3 * cell + 2], hit.point.z);
+    }
+  }
+  const std::uint32_t key = t.grid.keyOf(p.x, p.y, p.z);
+  keys[i] = key == GridGeometry::kOutside ? sentinel : key;
+  vals[i] = i;
+}
+
+__global__ void colliderKeysKernel(const Float4* c, std::uint32_t* keys, std::uint32_t* vals,
+                                   HashGrid grid, std::uint32_t sentinel, std::uint32_t n) {
+  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  const std::uint32_t key = grid.keyOf(c[i].x, c[i].y, c[i].z);
+  keys[i] = key == GridGeometry::kOutside ? sentinel : key;
+  vals[i] = i;
+}
+
+__global__ void compactGainKernel(const std::uint32_t* gain, const float* sums, CellGain* out,
+                                  std::uint32_t* count, std::uint32_t cap, std::uint32_t cells) {
+  const std::uint32_t c = blockIdx.x * blockDim.x + threadIdx.x;
+  if (c >= cells || gain[c] == 0) return;
+  const std::uint32_t slot = atomicAdd(count, 1u);
+  if (slot < cap) out[slot] = CellGain{c, gain[c], sums[3 * c], sums[3 * c + 1], sums[3 * c + 2]};
+}
+
+class CudaGenerator final : public GeneratorBase {
+ public:
+  CudaGenerator(const SimulationParams& params, const Box& box) : GeneratorBase(params, box) {
+    const auto dev = queryCudaDevice();
+    if (!dev) throw std::runtime_error("nbv cuda: no CUDA device answers");
+    name_ = "cuda (" + dev->name + ")";
+    const std::uint32_t n = params.particle_count;
+    sentinel_ = geo_.hash.keyCount();
+    sort_bits_ = bitsFor(sentinel_);
+    requireMemory(estimateMemory(params, box, kInitialColliders).total(), "the simulation tables");
+    NBV_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
+    for (auto* a : {&pos_, &vel_, &col_, &spos_, &svel_, &scol_}) a->allocate(n, bytes_);
+    for (auto* a : {&keys_in_, &vals_in_, &keys_out_, &vals_out_}) a->allocate(n, bytes_);
+    p_start_.allocate(sentinel_, bytes_);
+    p_stop_.allocate(sentinel_, bytes_);
+    c_start_.allocate(sentinel_, bytes_);
+    c_stop_.allocate(sentinel_, bytes_);
+    gain_.allocate(geo_.gain.cellCount(), bytes_);
+    sums_.allocate(std::size_t(geo_.gain.cellCount()) * 3, bytes_);
+    compact_.allocate(kCompactCap, bytes_);
+    compact_count_.allocate(1, bytes_);
+    std::size_t temp = 0;
+    NBV_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(nullptr, temp, keys_in_.get(), keys_out_.get(),
+                                                   vals_in_.get(), vals_out_.get(), n, 0, sort_bits_, stream_));
+    sort_temp_.allocate(temp, bytes_);
+    NBV_CUDA_CHECK(cudaMemsetAsync(p_start_.get(), 0xff, p_start_.bytes(), stream_));
+    NBV_CUDA_CHECK(cudaMemsetAsync(c_start_.get(), 0xff, c_start_.bytes(), stream_));
+    NBV_CUDA_CHECK(cudaMemsetAsync(keys_out_.get(), 0xff, keys_out_.bytes(), stream_));
+    growColliders(kInitialColliders);
+    spawnKernel<<<blocks(n), kBlock, 0, stream_>>>(geo_.step, pos_.get(), vel_.get(), col_.get(),
+                                                    keys_in_.get(), vals_in_.get(), geo_.hash, sentinel_, n);
+    NBV_CUDA_CHECK(cudaGetLastError());
+    NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
+  }
+
+  ~CudaGenerator() override {
+    dropGraphs();
+    if (stream_) cudaStreamDestroy(stream_);
+  }
+
+  std::string backendName() const override { return name_; }
+  std::size_t deviceBytes() const override { return bytes_; }
+
+  std::vector<std::pair<std::string, double>> runSteps(int steps) override {
+    cudaEvent_t a, b;
+    NBV_CUDA_CHECK(cudaEventCreate(&a));
+    NBV_CUDA_CHECK(cudaEventCreate(&b));
+    simulate(kBatch);  // warm-up: graph instantiation stays out of the numbers
+    NBV_CUDA_CHECK(cudaEventRecord(a, stream_));
+    simulate(static_cast<std::uint32_t>(steps));
+    NBV_CUDA_CHECK(cudaEventRecord(b, stream_));
+    NBV_CUDA_CHECK(cudaEventSynchronize(b));
+    float total = 0;
+    NBV_CUDA_CHECK(cudaEventElapsedTime(&total, a, b));
+    // Stage breakdown: the same launches one by one with events between them (this adds the
+    // launch gaps the graph removes, so the stages sum to more than "total").
+    const int staged = std::min(steps, 20);
+    std::vector<cudaEvent_t> ev(kStages + 1);
+    for (auto& e : ev) NBV_CUDA_CHECK(cudaEventCreate(&e));
+    double stage_ms[kStages] = {};
+    for (int s = 0; s < staged; ++s) {
+      NBV_CUDA_CHECK(cudaEventRecord(ev[0], stream_));
+      for (int k = 0; k < kStages; ++k) {
+        launchStage(k);
+        NBV_CUDA_CHECK(cudaEventRecord(ev[k + 1], stream_));
+      }
+      NBV_CUDA_CHECK(cudaEventSynchronize(ev[kStages]));
+      for (int k = 0; k < kStages; ++k) {
+        float ms = 0;
+        NBV_CUDA_CHECK(cudaEventElapsedTime(&ms, ev[k], ev[k + 1]));
+        stage_ms[k] += ms;
+      }
+    }
+    std::vector<std::pair<std::string, double>> out;
+    for (int k = 0; k < kStages; ++k) out.emplace_back(kStageNames[k], stage_ms[k] / staged);
+    out.emplace_back("total", total / steps);
+    for (auto& e : ev) cudaEventDestroy(e);
+    cudaEventDestroy(a);
+    cudaEventDestroy(b);
+    return out;
+  }
+
+  std::vector<Eigen::Vector3f> particleSample(std::size_t max_count) const override {
+    std::vector<Float4> host(pos_.size());
+    NBV_CUDA_CHECK(cudaMemcpyAsync(host.data(), pos_.get(), pos_.bytes(), cudaMemcpyDeviceToHost, stream_));
+    NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    std::vector<Eigen::Vector3f> out;
+    const std::size_t stride = std::max<std::size_t>(1, host.size() / std::max<std::size_t>(1, max_count));
+    for (std::size_t i = 0; i < host.size() && out.size() < max_count; i += stride) {
+      out.emplace_back(host[i].x, host[i].y, host[i].z);
+    }
+    return out;
+  }
+
+ protected:
+  void uploadColliders(const std::vector<Float4>& added) override {
+    const std::size_t total = colliders_.size();
+    if (total > coll_raw_.size()) growColliders(std::max(total, 2 * coll_raw_.size()));
+    // Only the new points travel; the old ones are already on the device.
+    NBV_CUDA_CHECK(cudaMemcpyAsync(coll_raw_.get() + (total - added.size()), added.data(),
+                                   added.size() * sizeof(Float4), cudaMemcpyHostToDevice, stream_));
+    held_colliders_ = total;
+    rebuildColliderHash(static_cast<std::uint32_t>(total));
+  }
+
+  void resetGain() override {
+    NBV_CUDA_CHECK(cudaMemsetAsync(gain_.get(), 0, gain_.bytes(), stream_));
+    NBV_CUDA_CHECK(cudaMemsetAsync(sums_.get(), 0, sums_.bytes(), stream_));
+  }
+
+  void simulate(std::uint32_t steps) override {
+    if (!batch_graph_) {
+      batch_graph_ = capture(kBatch);
+      single_graph_ = capture(1);
+    }
+    for (std::uint32_t s = 0; s + kBatch <= steps; s += kBatch) NBV_CUDA_CHECK(cudaGraphLaunch(batch_graph_, stream_));
+    for (std::uint32_t s = 0; s < steps % kBatch; ++s) NBV_CUDA_CHECK(cudaGraphLaunch(single_graph_, stream_));
+  }
+
+  std::vector<CellGain> readGain() const override {
+    const std::uint32_t cells = geo_.gain.cellCount();
+    NBV_CUDA_CHECK(cudaMemsetAsync(compact_count_.get(), 0, sizeof(std::uint32_t), stream_));
+    compactGainKernel<<<blocks(cells), kBlock, 0, stream_>>>(gain_.get(), sums_.get(), compact_.get(),
+                                                            compact_count_.get(), kCompactCap, cells);
+    NBV_CUDA_CHECK(cudaGetLastError());
+    std::uint32_t count = 0;
+    NBV_CUDA_CHECK(cudaMemcpyAsync(&count, compact_count_.get(), sizeof(count), cudaMemcpyDeviceToHost, stream_));
+    NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    std::vector<CellGain> out;
+    if (count <= kCompactCap) {
+      out.resize(count);
+      NBV_CUDA_CHECK(cudaMemcpyAsync(out.data(), compact_.get(), count * sizeof(CellGain), cudaMemcpyDeviceToHost, stream_));
+      NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
+      return out;
+    }
+    // More cells with gain than the compact buffer holds: read the whole grid.
+    std::vector<std::uint32_t> gain(cells);
+    std::vector<float> sums(std::size_t(cells) * 3);
+    NBV_CUDA_CHECK(cudaMemcpyAsync(gain.data(), gain_.get(), gain_.bytes(), cudaMemcpyDeviceToHost, stream_));
+    NBV_CUDA_CHECK(cudaMemcpyAsync(sums.data(), sums_.get(), sums_.bytes(), cudaMemcpyDeviceToHost, stream_));
+    NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    for (std::uint32_t c = 0; c < cells; ++c) {
+      if (gain[c]) out.push_back(CellGain{c, gain[c], sums[3 * c], sums[3 * c + 1], sums[3 * c + 2]});
+    }
+    return out;
+  }
+
+ private:
+  static constexpr std::size_t kInitialColliders = 1 << 16;
+  static constexpr int kStages = 4;
+  static constexpr const char* kStageNames[kStages] = {"clear", "sort", "reorder", "collide_integrate"};
+
+  void requireMemory(std::size_t need, const char* what) const {
+    std::size_t free = 0, total = 0;
+    NBV_CUDA_CHECK(cudaMemGetInfo(&free, &total));
+    if (need > free) {
+      std::ostringstream msg;
+      msg << "nbv cuda: " << what << " need " << need << " bytes (" << need / 1048576.0
+          << " MiB) but the device has " << free << " bytes (" << free / 1048576.0 << " MiB) free of "
+          << total;
+      throw std::runtime_error(msg.str());
+    }
+  }
+
+  /// Collider buffers for `capacity` points; the held points are copied device to device.
+  void growColliders(std::size_t capacity) {
+    requireMemory(capacity * (2 * sizeof(Float4) + 4 * sizeof(std::uint32_t)), "the collider buffers");
+    DeviceArray<Float4> raw;
+    raw.allocate(capacity, bytes_);
+    if (coll_raw_.get() && colliders_.size() > 0) {
+      // colliders_ already counts the points being added; only the held ones are on the device
+      NBV_CUDA_CHECK(cudaMemcpyAsync(raw.get(), coll_raw_.get(), held_colliders_ * sizeof(Float4),
+                                     cudaMemcpyDeviceToDevice, stream_));
+      NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    }
+    raw.swap(coll_raw_);
+    coll_sorted_.allocate(capacity, bytes_);
+    for (auto* a : {&ckeys_in_, &cvals_in_, &ckeys_out_, &cvals_out_}) a->allocate(capacity, bytes_);
+    dropGraphs();  // the graphs hold the old pointers
+  }
+
+  void rebuildColliderHash(std::uint32_t count) {
+    colliderKeysKernel<<<blocks(count), kBlock, 0, stream_>>>(coll_raw_.get(), ckeys_in_.get(), cvals_in_.get(),
+                                                             geo_.hash, sentinel_, count);
+    NBV_CUDA_CHECK(cudaGetLastError());
+    std::size_t temp = 0;
+    NBV_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(nullptr, temp, ckeys_in_.get(), ckeys_out_.get(), cvals_in_.get(),
+                                                   cvals_out_.get(), count, 0, sort_bits_, stream_));
+    DeviceArray<unsigned char> scratch;
+    scratch.allocate(temp, bytes_);
+    NBV_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(scratch.get(), temp, ckeys_in_.get(), ckeys_out_.get(),
+                                                   cvals_in_.get(), cvals_out_.get(), count, 0, sort_bits_, stream_));
+    NBV_CUDA_CHECK(cudaMemsetAsync(c_start_.get(), 0xff, c_start_.bytes(), stream_));
+    reorderKernel<<<blocks(count), kBlock, 0, stream_>>>(ckeys_out_.get(), cvals_out_.get(), coll_raw_.get(),
+                                                        nullptr, nullptr, coll_sorted_.get(), nullptr, nullptr,
+                                                        c_start_.get(), c_stop_.get(), sentinel_, count);
+    NBV_CUDA_CHECK(cudaGetLastError());
+    NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));  // scratch is freed on return
+  }
+
+  void launchStage(int stage) {
+    const std::uint32_t n = params_.particle_count;
+    switch (stage) {
+      case 0:
+        clearRangesKernel<<<blocks(n), kBlock, 0, stream_>>>(keys_out_.get(), p_start_.get(), sentinel_, n);
+        break;
+      case 1: {
+        std::size_t temp = sort_temp_.size();
+        NBV_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(sort_temp_.get(), temp, keys_in_.get(), keys_out_.get(),
+                                                       vals_in_.get(), vals_out_.get(), n, 0, sort_bits_, stream_));
+        break;
+      }
+      case 2:
+        reorderKernel<<<blocks(n), kBlock, 0, stream_>>>(keys_out_.get(), vals_out_.get(), pos_.get(), vel_.get(),
+                                                        col_.get(), spos_.get(), svel_.get(), scol_.get(),
+                                                        p_start_.get(), p_stop_.get(), sentinel_, n);
+        break;
+      default: {
+        const Tables t{geo_.hash, spos_.get(), svel_.get(), p_start_.get(), p_stop_.get(),
+                       coll_sorted_.get(), c_start_.get(), c_stop_.get()};
+        stepKernel<<<blocks(n), kBlock, 0, stream_>>>(t, scol_.get(), geo_.step, geo_.gain, pos_.get(), vel_.get(),
+                                                     col_.get(), gain_.get(), sums_.get(), keys_in_.get(),
+                                                     vals_in_.get(), sentinel_, n);
+      }
+    }
+    NBV_CUDA_CHECK(cudaGetLastError());
+  }
+
+  cudaGraphExec_t capture(std::uint32_t steps) {
+    cudaGraph_t graph;
+    NBV_CUDA_CHECK(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
+    for (std::uint32_t s = 0; s < steps; ++s) {
+      for (int k = 0; k < kStages; ++k) launchStage(k);
+    }
+    NBV_CUDA_CHECK(cudaStreamEndCapture(stream_, &graph));
+    cudaGraphExec_t exec;
+    NBV_CUDA_CHECK(cudaGraphInstantiate(&exec, graph, 0));
+    NBV_CUDA_CHECK(cudaGraphDestroy(graph));
+    return exec;
+  }
+
+  void dropGraphs() {
+    if (batch_graph_) cudaGraphExecDestroy(batch_graph_);
+    if (single_graph_) cudaGraphExecDestroy(single_graph_);
+    batch_graph_ = single_graph_ = nullptr;
+  }
+
+  std::string name_;
+  cudaStream_t stream_ = nullptr;
+  std::size_t bytes_ = 0;
+  std::uint32_t sentinel_ = 0;
+  std::size_t held_colliders_ = 0;
+  int sort_bits_ = 0;
+  DeviceArray<Float4> pos_, vel_, col_, spos_, svel_, scol_;
+  DeviceArray<std::uint32_t> keys_in_, vals_in_, keys_out_, vals_out_;
+  DeviceArray<std::uint32_t> p_start_, p_stop_, c_start_, c_stop_;
+  DeviceArray<Float4> coll_raw_, coll_sorted_;
+  DeviceArray<std::uint32_t> ckeys_in_, cvals_in_, ckeys_out_, cvals_out_;
+  DeviceArray<std::uint32_t> gain_;
+  DeviceArray<float> sums_;
+  DeviceArray<CellGain> compact_;
+  DeviceArray<std::uint32_t> compact_count_;
+  DeviceArray<unsigned char> sort_temp_;
+  cudaGraphExec_t batch_graph_ = nullptr, single_graph_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<NbvGenerator> makeCudaGenerator(const SimulationParams& params, const Box& box) {
+  return std::make_unique<CudaGenerator>(params, box);
+}
+
+}  // namespace nbv::detail

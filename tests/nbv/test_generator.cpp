@@ -1,0 +1,363 @@
+// The particle NBV generator on both backends (GPU cases skip where no device answers).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+#include <stdexcept>
+
+#include "../../nbv/src/common.hpp"
+#include "nbv/cuda_device.hpp"
+#include "nbv/generator.hpp"
+#include "nbv/physics.hpp"
+
+namespace {
+
+using nbv::Backend;
+using Points = std::vector<Eigen::Vector3f>;
+
+struct Hole {
+  float cx, cy, half;  ///< square hole of side 2*half
+};
+
+/// A ground plane at height z on a square lattice of `spacing`, with square holes.
+Points ground(const nbv::Box& box, float z, float spacing, const std::vector<Hole>& holes = {}) {
+  Points pts;
+  for (float y = box.min.y() + spacing / 2; y < box.max.y(); y += spacing) {
+    for (float x = box.min.x() + spacing / 2; x < box.max.x(); x += spacing) {
+      const bool inHole = std::any_of(holes.begin(), holes.end(), [&](const Hole& h) {
+        return std::abs(x - h.cx) < h.half && std::abs(y - h.cy) < h.half;
+      });
+      if (!inHole) pts.emplace_back(x, y, z);
+    }
+  }
+  return pts;
+}
+
+nbv::Box box(float sx, float sy, float sz) {
+  return nbv::Box{Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(sx, sy, sz)};
+}
+
+nbv::SimulationParams smallParams(std::uint32_t particles) {
+  nbv::SimulationParams p;
+  p.particle_count = particles;
+  p.view_lift = 1.5f;
+  p.view_lift_max = 4.f;
+  p.view_clearance = 0.5f;
+  p.view_standoff = 0.5f;
+  p.merge_radius = 1.0f;
+  p.min_gain_events = 5;
+  p.check_interval = 50;
+  return p;
+}
+
+float lowestParticle(const nbv::NbvGenerator& g) {
+  float low = 1e9f;
+  for (const auto& q : g.particleSample(1u << 20)) low = std::min(low, q.z());
+  return low;
+}
+
+std::uint64_t totalGain(const nbv::NbvGenerator& g) {
+  std::uint64_t n = 0;
+  for (const auto& c : g.gainCells()) n += c.count;
+  return n;
+}
+
+// ---- pure functions ------------------------------------------------------------------------
+
+TEST(HashGrid, LinearAndMortonKeysAreABijectionOntoTheirRange) {
+  for (bool morton : {false, true}) {
+    nbv::HashGrid g;
+    g.geom = nbv::GridGeometry{{0, 0, 0}, {1, 1, 1}, {13, 7, 5}};
+    g.morton = morton;
+    for (int a = 0; a < 3; ++a) g.bits[a] = nbv::bitsFor(std::uint32_t(g.geom.dims[a] - 1));
+    std::vector<bool> seen(g.keyCount(), false);
+    for (int z = 0; z < 5; ++z)
+      for (int y = 0; y < 7; ++y)
+        for (int x = 0; x < 13; ++x) {
+          const std::uint32_t k = g.key(nbv::Cell{x, y, z});
+          ASSERT_LT(k, g.keyCount()) << "morton " << morton;
+          EXPECT_FALSE(seen[k]);
+          seen[k] = true;
+        }
+    EXPECT_EQ(g.key(nbv::Cell{13, 0, 0}), nbv::GridGeometry::kOutside);
+    EXPECT_EQ(g.key(nbv::Cell{0, -1, 0}), nbv::GridGeometry::kOutside);
+  }
+  nbv::HashGrid m;
+  m.geom = nbv::GridGeometry{{0, 0, 0}, {1, 1, 1}, {4, 4, 4}};
+  m.morton = true;
+  m.bits[0] = m.bits[1] = m.bits[2] = 2;
+  EXPECT_EQ(m.key(nbv::Cell{1, 0, 0}), 1u);
+  EXPECT_EQ(m.key(nbv::Cell{0, 1, 0}), 2u);
+  EXPECT_EQ(m.key(nbv::Cell{0, 0, 1}), 4u);
+  EXPECT_EQ(m.key(nbv::Cell{2, 0, 0}), 8u);
+}
+
+TEST(SpatialHash, CellRangesEqualBruteForceGrouping) {
+  for (bool morton : {false, true}) {
+    nbv::HashGrid g;
+    g.geom = nbv::GridGeometry{{-4, -4, 0}, {0.5f, 0.5f, 0.5f}, {16, 16, 8}};
+    g.morton = morton;
+    for (int a = 0; a < 3; ++a) g.bits[a] = nbv::bitsFor(std::uint32_t(g.geom.dims[a] - 1));
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-4.5f, 4.5f);
+    std::vector<nbv::Float4> pts(5000);
+    for (auto& p : pts) p = nbv::Float4{u(rng), u(rng), u(rng) + 2.f, 0.f};
+    std::vector<std::uint64_t> keys;
+    std::vector<std::uint32_t> start(g.keyCount(), nbv::Tables::kEmpty), stop(g.keyCount(), 0), occupied;
+    for (int round = 0; round < 2; ++round) {  // the second round resets the first's ranges
+      if (round == 1) std::shuffle(pts.begin(), pts.end(), rng), pts.resize(3000);
+      nbv::detail::sortByCell(g, pts.data(), std::uint32_t(pts.size()), 2, keys, start, stop, occupied);
+      std::map<std::uint32_t, std::multiset<std::uint32_t>> brute;
+      for (std::uint32_t i = 0; i < pts.size(); ++i) {
+        const std::uint32_t k = g.keyOf(pts[i].x, pts[i].y, pts[i].z);
+        if (k != nbv::GridGeometry::kOutside) brute[k].insert(i);
+      }
+      for (std::uint32_t k = 0; k < g.keyCount(); ++k) {
+        const auto it = brute.find(k);
+        if (it == brute.end()) {
+          EXPECT_EQ(start[k], nbv::Tables::kEmpty) << "key " << k;
+          continue;
+        }
+        std::multiset<std::uint32_t> got;
+        for (std::uint32_t j = start[k]; j < stop[k]; ++j) got.insert(std::uint32_t(keys[j] & 0xffffffffu));
+        EXPECT_EQ(got, it->second) << "key " << k;
+      }
+    }
+  }
+}
+
+TEST(Dem, ForcesAreSymmetricAndVanishBeyondContact) {
+  const nbv::Float3 a{0.1f, 0.2f, 0.3f}, b{0.4f, 0.1f, 0.5f};
+  const nbv::Float3 va{1.f, 0.f, -2.f}, vb{-0.5f, 0.3f, 0.f};
+  const auto fab = nbv::demAcceleration(b - a, vb - va, 0.5f, 2000.f, 3.f, 1.f, 0.5f);
+  const auto fba = nbv::demAcceleration(a - b, va - vb, 0.5f, 2000.f, 3.f, 1.f, 0.5f);
+  EXPECT_NEAR(fab.x, -fba.x, 1e-3f);
+  EXPECT_NEAR(fab.y, -fba.y, 1e-3f);
+  EXPECT_NEAR(fab.z, -fba.z, 1e-3f);
+  EXPECT_GT(std::abs(fab.x) + std::abs(fab.y) + std::abs(fab.z), 1.f);
+  // Repulsive along the line of centres when at rest.
+  const auto rest = nbv::demAcceleration(nbv::Float3{0.4f, 0, 0}, nbv::Float3{0, 0, 0}, 0.5f, 2000.f, 3.f, 0, 0);
+  EXPECT_LT(rest.x, 0.f);
+  const auto apart = nbv::demAcceleration(nbv::Float3{0.5001f, 0, 0}, va, 0.5f, 2000.f, 3.f, 1.f, 0.5f);
+  EXPECT_EQ(apart.x, 0.f);
+  EXPECT_EQ(apart.y, 0.f);
+  EXPECT_EQ(apart.z, 0.f);
+}
+
+TEST(Params, BadFieldsAreNamed) {
+  const nbv::Box b = box(8, 8, 6);
+  const auto expectNamed = [&](nbv::SimulationParams p, const std::string& field, nbv::Box bx) {
+    try {
+      nbv::validate(p, bx);
+      ADD_FAILURE() << field << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  nbv::SimulationParams p;
+  p.hash_cell_size = 0.3f;  // < 2r
+  expectNamed(p, "hash_cell_size", b);
+  p = {};
+  p.particle_radius = -1.f;
+  expectNamed(p, "particle_radius", b);
+  p = {};
+  p.collider_min_distance = 0.6f;  // >= 2r
+  expectNamed(p, "collider_min_distance", b);
+  p = {};
+  p.timestep = 0.1f;  // spring too stiff for it
+  expectNamed(p, "spring", b);
+  p = {};
+  expectNamed(p, "Box", nbv::Box{Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(1, -1, 1)});
+  EXPECT_THROW(nbv::NbvGenerator::create(Backend::Cpu, p, nbv::Box{}), std::invalid_argument);
+}
+
+TEST(Memory, PaperExampleIsEstimated) {
+  // 64k colliders, 128k particles, hash grid 128x64x128, gain grid 256x32x256 (Table I).
+  nbv::SimulationParams p;
+  p.particle_count = 131072;
+  p.particle_radius = 0.25f;
+  p.gain_cell_horizontal = 0.25f;
+  p.gain_cell_vertical = 1.f;
+  const nbv::Box b = box(64, 64, 32);
+  const auto m = nbv::estimateMemory(p, b, 65536);
+  const std::size_t hashCells = 128u * 128u * 64u;
+  EXPECT_EQ(m.hash_tables, hashCells * 16);
+  EXPECT_EQ(m.gain_grid, std::size_t(256) * 256 * 32 * 16);
+  EXPECT_GT(m.total(), m.hash_tables + m.gain_grid);
+}
+
+// ---- both backends ---------------------------------------------------------------------------
+
+class Generator : public ::testing::TestWithParam<Backend> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == Backend::Cuda && !nbv::queryCudaDevice()) GTEST_SKIP() << "no CUDA device answers";
+  }
+  std::unique_ptr<nbv::NbvGenerator> make(const nbv::SimulationParams& p, const nbv::Box& b) {
+    return nbv::NbvGenerator::create(GetParam(), p, b);
+  }
+};
+
+TEST_P(Generator, CollidersAreDownsampledAndAddedIncrementally) {
+  const nbv::Box b = box(8, 8, 6);
+  auto g = make(smallParams(64), b);
+  const float d = nbv::colliderMinDistance(smallParams(64));
+  const Points dense = ground(b, 1.f, d / 3);
+  g->addColliders(dense);
+  const std::size_t kept = g->colliderCount();
+  EXPECT_LT(kept, dense.size() / 4);
+  EXPECT_GT(kept, dense.size() / 30);
+  g->addColliders(dense);  // nothing new
+  EXPECT_EQ(g->colliderCount(), kept);
+  g->addColliders({Eigen::Vector3f(4, 4, 3), Eigen::Vector3f(4, 4, 3.01f), Eigen::Vector3f(50, 0, 1)});
+  EXPECT_EQ(g->colliderCount(), kept + 1);  // one kept, one too close, one outside b
+}
+
+TEST_P(Generator, ParticleRestsOnADensePlaneFor10kSteps) {
+  const nbv::Box b = box(3, 3, 4);
+  nbv::SimulationParams p = smallParams(8);
+  auto g = make(p, b);
+  g->addColliders(ground(b, 1.f, nbv::colliderMinDistance(p)));  // spacing d
+  g->runSteps(10000);
+  EXPECT_GT(lowestParticle(*g), 1.f);
+  for (const auto& q : g->particleSample(8)) EXPECT_LT(q.z(), 1.f + 0.35f + 0.5f);  // resting on it
+  EXPECT_EQ(totalGain(*g), 0u);
+}
+
+nbv::SimulationParams holeParams() {
+  nbv::SimulationParams p = smallParams(12);
+  p.collider_min_distance = 0.1f;  // a fine plane, so the hole's width is what matters
+  return p;
+}
+
+TEST_P(Generator, HoleWiderThanTheParticleLetsItThrough) {
+  const nbv::Box b = box(2, 2, 4);
+  auto g = make(holeParams(), b);
+  g->addColliders(ground(b, 1.f, 0.12f, {Hole{1.f, 1.f, 2.f * 0.25f}}));  // 1.0 m = 4r
+  g->runSteps(3000);
+  EXPECT_GT(totalGain(*g), 0u);
+}
+
+TEST_P(Generator, HoleNarrowerThanTheParticleHoldsIt) {
+  const nbv::Box b = box(2, 2, 4);
+  auto g = make(holeParams(), b);
+  g->addColliders(ground(b, 1.f, 0.12f, {Hole{1.f, 1.f, 0.9f * 0.25f}}));  // 0.45 m < 2r
+  g->runSteps(3000);
+  EXPECT_EQ(totalGain(*g), 0u);
+  EXPECT_GT(lowestParticle(*g), 1.f);
+}
+
+TEST_P(Generator, WatertightCloudGivesNoGain) {
+  const nbv::Box b = box(6, 6, 5);
+  nbv::SimulationParams p = smallParams(300);
+  p.max_steps = 1200;
+  auto g = make(p, b);
+  g->addColliders(ground(b, 1.f, nbv::colliderMinDistance(p)));
+  const nbv::NbvResult r = g->run(Eigen::Vector3f(3, 3, 4));
+  EXPECT_EQ(r.gain_events, 0u);
+  EXPECT_TRUE(r.viewpoints.empty());
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.steps, 1200);
+}
+
+TEST_P(Generator, GroundWithOneHoleRanksTheHoleFirst) {
+  const nbv::Box b = box(6, 6, 5);
+  nbv::SimulationParams p = smallParams(400);
+  p.max_steps = 1500;
+  auto g = make(p, b);
+  g->addColliders(ground(b, 1.f, nbv::colliderMinDistance(p), {Hole{4.f, 2.f, 0.75f}}));
+  const Eigen::Vector3f vehicle(1, 5, 4);
+  const nbv::NbvResult r = g->run(vehicle);
+  ASSERT_FALSE(r.viewpoints.empty());
+  const nbv::Viewpoint& top = r.viewpoints.front();
+  EXPECT_EQ(top.rank, 1);
+  EXPECT_DOUBLE_EQ(top.normalized_gain, 1.0);
+  EXPECT_LT((top.gap.head<2>() - Eigen::Vector2f(4, 2)).norm(), 1.0f);
+  EXPECT_NEAR(top.gap.z(), 1.f, 0.5f);
+  // The view is above the gap, clear of the ground, and looks at the gap.
+  EXPECT_GT(top.view_position.z(), top.gap.z() + 1.f);
+  const Eigen::Vector2f look = (top.gap - top.view_position).head<2>();
+  EXPECT_NEAR(std::atan2(look.y(), look.x()), top.yaw, 1e-3f);
+  EXPECT_GT(r.steps, 0);
+  EXPECT_GT(r.device_bytes, 0u);
+}
+
+TEST_P(Generator, OfTwoHolesTheWiderGainsMore) {
+  const nbv::Box b = box(8, 6, 5);
+  nbv::SimulationParams p = smallParams(600);
+  p.max_steps = 1500;
+  p.min_gain_events = 1000000;  // run the whole budget
+  p.merge_radius = 2.5f;        // a hole's rim is one NBV (the wide rim spreads over many cells)
+  auto g = make(p, b);
+  g->addColliders(ground(b, 1.f, nbv::colliderMinDistance(p), {Hole{2.f, 3.f, 0.5f}, Hole{6.f, 3.f, 1.0f}}));
+  const nbv::NbvResult r = g->run(Eigen::Vector3f(4, 3, 4));
+  ASSERT_GE(r.viewpoints.size(), 2u);
+  EXPECT_LT((r.viewpoints[0].gap.head<2>() - Eigen::Vector2f(6, 3)).norm(), 1.2f);
+  EXPECT_LT((r.viewpoints[1].gap.head<2>() - Eigen::Vector2f(2, 3)).norm(), 1.2f);
+  EXPECT_GT(r.viewpoints[0].gain, r.viewpoints[1].gain);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Generator, ::testing::Values(Backend::Cpu, Backend::Cuda),
+                         [](const auto& info) { return info.param == Backend::Cpu ? "cpu" : "cuda"; });
+
+// ---- CPU specifics and agreement ---------------------------------------------------------------
+
+TEST(CpuBackend, DeterministicForASeedAtAnyThreadCount) {
+  const nbv::Box b = box(6, 6, 5);
+  std::vector<std::vector<Eigen::Vector3f>> samples;
+  for (std::uint32_t threads : {1u, 2u, 3u}) {
+    nbv::SimulationParams p = smallParams(3000);
+    p.cpu_threads = threads;
+    p.seed = 42;
+    auto g = nbv::NbvGenerator::create(Backend::Cpu, p, b);
+    g->addColliders(ground(b, 1.f, nbv::colliderMinDistance(p), {Hole{3.f, 3.f, 0.75f}}));
+    g->runSteps(150);
+    samples.push_back(g->particleSample(3000));
+  }
+  ASSERT_EQ(samples[0].size(), 3000u);
+  EXPECT_EQ(samples[0], samples[1]);
+  EXPECT_EQ(samples[0], samples[2]);
+  nbv::SimulationParams other = smallParams(3000);
+  other.seed = 43;
+  auto g = nbv::NbvGenerator::create(Backend::Cpu, other, b);
+  EXPECT_NE(g->particleSample(3000), samples[0]);
+}
+
+TEST(Backends, AutoChoosesCudaOnlyWhereADeviceAnswers) {
+  auto g = nbv::NbvGenerator::create(Backend::Auto, smallParams(16), box(4, 4, 4));
+  if (nbv::queryCudaDevice()) {
+    EXPECT_EQ(g->backendName().rfind("cuda", 0), 0u) << g->backendName();
+  } else {
+    EXPECT_EQ(g->backendName(), "cpu");
+    EXPECT_THROW(nbv::NbvGenerator::create(Backend::Cuda, smallParams(16), box(4, 4, 4)), std::runtime_error);
+  }
+}
+
+TEST(Backends, CpuAndGpuTopTenOverlapAtLeast80Percent) {
+  if (!nbv::queryCudaDevice()) GTEST_SKIP() << "no CUDA device answers";
+  const nbv::Box b = box(24, 24, 6);
+  std::vector<Hole> holes;
+  for (int k = 0; k < 12; ++k) holes.push_back(Hole{3.f + 6.f * (k % 4), 4.f + 8.f * (k / 4), 0.4f + 0.1f * k});
+  nbv::SimulationParams p = smallParams(6000);
+  p.max_steps = 1500;
+  p.min_gain_events = 1000000;
+  p.max_viewpoints = 10;
+  p.merge_radius = 2.f;
+  std::vector<std::vector<nbv::Viewpoint>> top;
+  for (Backend be : {Backend::Cpu, Backend::Cuda}) {
+    auto g = nbv::NbvGenerator::create(be, p, b);
+    g->addColliders(ground(b, 1.f, nbv::colliderMinDistance(p), holes));
+    top.push_back(g->run(Eigen::Vector3f(12, 12, 5)).viewpoints);
+  }
+  ASSERT_EQ(top[0].size(), 10u);
+  int common = 0;
+  for (const auto& c : top[0]) {
+    common += std::any_of(top[1].begin(), top[1].end(),
+                          [&](const nbv::Viewpoint& v) { return (v.gap - c.gap).norm() < 1.5f; });
+  }
+  EXPECT_GE(common, 8);
+}
+
+}  // namespace
