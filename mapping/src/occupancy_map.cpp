@@ -1,33 +1,399 @@
 #include "mapping/occupancy_map.hpp"
 
 #include <octomap/OcTree.h>
+#include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
+
+#include "key_set.hpp"
+#include "octree_file.hpp"
 
 namespace mapping {
 
-OccupancyMap::OccupancyMap(double resolution) {
-  if (!(resolution > 0.0)) {
-    throw std::invalid_argument("map resolution must be > 0 m, got " + std::to_string(resolution));
+using detail::FlatCodeSet;
+using detail::mortonOf;
+
+/// OcTree with access to the root, so a batch can be applied in one depth-first pass.
+class OccupancyMap::Tree : public octomap::OcTree {
+ public:
+  explicit Tree(double resolution) : octomap::OcTree(resolution) {}
+  /// The root, created (and counted) when the tree is empty; `created` tells which.
+  octomap::OcTreeNode* rootForUpdate(bool& created) {
+    created = root == nullptr;
+    if (created) {
+      root = new octomap::OcTreeNode();
+      ++tree_size;
+    }
+    return root;
   }
-  tree_ = std::make_unique<octomap::OcTree>(resolution);
+};
+
+/// One cell's update of a batch: its Morton code and its log-odds increment.
+struct OccupancyMap::Update {
+  std::uint64_t morton;
+  float log_odds;
+};
+
+namespace {
+
+constexpr unsigned kTreeDepth = 16;
+
+std::string str(const Eigen::Vector3d& p) {
+  std::ostringstream s;
+  s << '(' << p.x() << ", " << p.y() << ", " << p.z() << ')';
+  return s.str();
 }
+
+octomap::point3d toPoint(const Eigen::Vector3d& p) {
+  return octomap::point3d(float(p.x()), float(p.y()), float(p.z()));
+}
+
+/// Cell-key bounds of MapParams' box (inclusive), clipped to the key range.
+struct KeyBox {
+  octomap::OcTreeKey lo{0, 0, 0};
+  octomap::OcTreeKey hi{0xffff, 0xffff, 0xffff};
+  bool contains(const octomap::OcTreeKey& k) const {
+    for (int i = 0; i < 3; ++i)
+      if (k[i] < lo[i] || k[i] > hi[i]) return false;
+    return true;
+  }
+};
+
+KeyBox keyBoxOf(const octomap::OcTree& tree, const MapParams& p) {
+  KeyBox box;
+  const double limit = 32768.0 * tree.getResolution();
+  for (int i = 0; i < 3; ++i) {
+    if (p.box_min[i] > -limit) box.lo[i] = tree.coordToKey(std::min(p.box_min[i], limit * 0.999999));
+    if (p.box_max[i] < limit) box.hi[i] = tree.coordToKey(std::max(p.box_max[i], -limit * 0.999999));
+  }
+  return box;
+}
+
+/// A beam to ray-cast: free from origin to end; the end cell occupied when `hit`.
+struct Beam {
+  octomap::point3d origin;
+  octomap::point3d end;
+  bool hit;
+};
+
+/// Beam from o towards p, cut at `range` as OctoMap's computeUpdate cuts at maxrange
+/// (same float arithmetic, so the same cells).
+Beam makeBeam(const octomap::point3d& o, const octomap::point3d& p, double range, bool hit) {
+  if (range > 0.0 && (p - o).norm() > range) {
+    const octomap::point3d direction = (p - o).normalized();
+    return {o, o + direction * float(range), false};
+  }
+  return {o, p, hit};
+}
+
+Occupancy classify(const octomap::OcTreeNode* node, float occupied_above) {
+  return node->getLogOdds() > occupied_above ? Occupancy::Occupied : Occupancy::Free;
+}
+
+/// Cells touched by one worker's beams.
+struct CellSets {
+  FlatCodeSet free;
+  std::vector<std::uint64_t> occupied;
+};
+
+void castBeams(const octomap::OcTree& tree, const KeyBox& box, const Beam* begin, const Beam* end,
+               CellSets& out) {
+  octomap::KeyRay ray;
+  for (const Beam* b = begin; b != end; ++b) {
+    tree.computeRayKeys(b->origin, b->end, ray);  // in range: checked by the caller
+    for (const octomap::OcTreeKey& k : ray)
+      if (box.contains(k)) out.free.insert(mortonOf(k));
+    if (b->hit) {
+      const octomap::OcTreeKey k = tree.coordToKey(b->end);
+      if (box.contains(k)) out.occupied.push_back(mortonOf(k));
+    }
+  }
+}
+
+/// The depth-first pass applying a batch sorted by Morton code: each touched inner node is
+/// visited once, then pruned or given its children's maximum, as OctoMap's updateNode does
+/// on every call (lazy_eval = false).
+class BatchUpdater {
+ public:
+  BatchUpdater(octomap::OcTree& tree, std::vector<LeafChange>& changes)
+      : tree_(tree),
+        changes_(changes),
+        min_(tree.getClampingThresMinLog()),
+        max_(tree.getClampingThresMaxLog()),
+        occupied_above_(tree.getOccupancyThresLog()) {}
+
+  template <class U>
+  void run(octomap::OcTreeNode* node, bool just_created, const U* begin, const U* end,
+           unsigned depth) {
+    if (depth == kTreeDepth) return updateLeaf(node, just_created, begin);
+    // An existing childless inner node is a pruned leaf: updates it is saturated against
+    // change nothing (OctoMap's early abort), so leave it unexpanded when all are such.
+    if (!just_created && !tree_.nodeHasChildren(node) && allSaturated(node, begin, end)) return;
+    const unsigned shift = 3 * (kTreeDepth - 1 - depth);
+    for (const U* group = begin; group != end;) {
+      const unsigned pos = unsigned(group->morton >> shift) & 7u;
+      const U* group_end = group;
+      while (group_end != end && (unsigned(group_end->morton >> shift) & 7u) == pos) ++group_end;
+      bool created = false;
+      if (!tree_.nodeChildExists(node, pos)) {
+        if (!tree_.nodeHasChildren(node) && !just_created) {
+          tree_.expandNode(node);
+        } else {
+          tree_.createNodeChild(node, pos);
+          created = true;
+        }
+      }
+      run(tree_.getNodeChild(node, pos), created, group, group_end, depth + 1);
+      group = group_end;
+    }
+    if (!tree_.pruneNode(node)) node->updateOccupancyChildren();
+  }
+
+  std::size_t valueChanges() const { return value_changes_; }
+
+ private:
+  template <class U>
+  bool allSaturated(const octomap::OcTreeNode* node, const U* begin, const U* end) const {
+    const float v = node->getLogOdds();
+    return std::all_of(begin, end, [&](const U& u) {
+      return (u.log_odds >= 0 && v >= max_) || (u.log_odds <= 0 && v <= min_);
+    });
+  }
+
+  template <class U>
+  void updateLeaf(octomap::OcTreeNode* leaf, bool just_created, const U* u) {
+    const float before = leaf->getLogOdds();
+    const Occupancy class_before = just_created ? Occupancy::Unknown : classify(leaf, occupied_above_);
+    // OccupancyOcTreeBase::updateNodeLogOdds: add, then clamp.
+    leaf->addValue(u->log_odds);
+    if (leaf->getLogOdds() < min_) leaf->setLogOdds(min_);
+    if (leaf->getLogOdds() > max_) leaf->setLogOdds(max_);
+    if (!just_created && leaf->getLogOdds() == before) return;
+    ++value_changes_;
+    const Occupancy class_after = classify(leaf, occupied_above_);
+    if (class_after != class_before)
+      changes_.push_back({detail::keyOfMorton(u->morton), class_before, class_after});
+  }
+
+  octomap::OcTree& tree_;
+  std::vector<LeafChange>& changes_;
+  float min_, max_, occupied_above_;
+  std::size_t value_changes_ = 0;
+};
+
+void checkProbability(double p, const char* field, double lo, double hi) {
+  if (!(p > lo && p < hi)) {
+    throw std::invalid_argument(std::string("MapParams.") + field + " must be in (" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "), got " +
+                                std::to_string(p));
+  }
+}
+
+}  // namespace
+
+void MapParams::validate() const {
+  if (!(resolution > 0.0) || !std::isfinite(resolution))
+    throw std::invalid_argument("MapParams.resolution must be > 0 m, got " + std::to_string(resolution));
+  if (std::isnan(max_range))
+    throw std::invalid_argument("MapParams.max_range must be a number (<= 0: unlimited)");
+  if (!(no_return_clear_range >= 0.0) || !std::isfinite(no_return_clear_range))
+    throw std::invalid_argument("MapParams.no_return_clear_range must be >= 0 m, got " +
+                                std::to_string(no_return_clear_range));
+  checkProbability(prob_hit, "prob_hit", 0.5, 1.0);
+  checkProbability(prob_miss, "prob_miss", 0.0, 0.5);
+  checkProbability(occupancy_threshold, "occupancy_threshold", 0.0, 1.0);
+  checkProbability(clamp_min, "clamp_min", 0.0, occupancy_threshold);
+  checkProbability(clamp_max, "clamp_max", occupancy_threshold, 1.0);
+  for (int i = 0; i < 3; ++i) {
+    if (std::isnan(box_min[i]) || std::isnan(box_max[i]) || !(box_min[i] <= box_max[i]))
+      throw std::invalid_argument("MapParams.box_min must be <= box_max on every axis, got " +
+                                  str(box_min) + " and " + str(box_max));
+  }
+  if (threads < 0) throw std::invalid_argument("MapParams.threads must be >= 0, got " + std::to_string(threads));
+  if (!(fused_voxel > 0.0)) throw std::invalid_argument("MapParams.fused_voxel must be > 0 m, got " + std::to_string(fused_voxel));
+  if (!(collider_voxel > 0.0))
+    throw std::invalid_argument("MapParams.collider_voxel must be > 0 m, got " + std::to_string(collider_voxel));
+}
+
+OccupancyMap::OccupancyMap(const MapParams& params) : params_(params) {
+  params_.validate();
+  tree_ = std::make_shared<Tree>(params_.resolution);
+  tree_->setProbHit(params_.prob_hit);
+  tree_->setProbMiss(params_.prob_miss);
+  tree_->setClampingThresMin(params_.clamp_min);
+  tree_->setClampingThresMax(params_.clamp_max);
+  tree_->setOccupancyThres(params_.occupancy_threshold);
+}
+
+OccupancyMap::OccupancyMap(double resolution) : OccupancyMap([resolution] {
+        MapParams p;
+        p.resolution = resolution;
+        return p;
+      }()) {}
 
 OccupancyMap::~OccupancyMap() = default;
 OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
 OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 
-void OccupancyMap::insertScan(const Scan& scan) {
-  octomap::Pointcloud cloud;
-  cloud.reserve(scan.hits.size());
-  for (const auto& h : scan.hits) cloud.push_back(float(h.x()), float(h.y()), float(h.z()));
-  const octomap::point3d origin(float(scan.origin.x()), float(scan.origin.y()),
-                                float(scan.origin.z()));
-  tree_->insertPointCloud(cloud, origin);
+bool OccupancyMap::inKeyRange(const Eigen::Vector3d& p) const {
+  octomap::OcTreeKey k;
+  return p.allFinite() && tree_->coordToKeyChecked(p.x(), p.y(), p.z(), k);
+}
+
+InsertStats OccupancyMap::insertScan(const Scan& scan) {
+  if (!scan.hit_origins.empty() && scan.hit_origins.size() != scan.hits.size())
+    throw std::invalid_argument("Scan.hit_origins has " + std::to_string(scan.hit_origins.size()) +
+                                " entries for " + std::to_string(scan.hits.size()) + " hits");
+  if (!scan.miss_origins.empty() && scan.miss_origins.size() != scan.misses.size())
+    throw std::invalid_argument("Scan.miss_origins has " + std::to_string(scan.miss_origins.size()) +
+                                " entries for " + std::to_string(scan.misses.size()) + " misses");
+  InsertStats stats;
+  std::vector<Beam> beams;
+  beams.reserve(scan.hits.size() + scan.misses.size());
+  const auto addBeams = [&](const std::vector<Eigen::Vector3d>& ends,
+                            const std::vector<Eigen::Vector3d>& origins, double range, bool hit) {
+    for (std::size_t i = 0; i < ends.size(); ++i) {
+      const Eigen::Vector3d& o = origins.empty() ? scan.origin : origins[i];
+      if (!ends[i].allFinite() || !o.allFinite()) {
+        ++stats.dropped_non_finite;
+        continue;
+      }
+      const Beam b = makeBeam(toPoint(o), toPoint(ends[i]), range, hit);
+      octomap::OcTreeKey k;
+      if (!tree_->coordToKeyChecked(b.origin, k) || !tree_->coordToKeyChecked(b.end, k)) {
+        throw std::invalid_argument("scan beam " + str(o) + " -> " + str(ends[i]) +
+                                    " leaves the map's key range (+-" +
+                                    std::to_string(32768.0 * resolution()) + " m at " +
+                                    std::to_string(resolution()) + " m resolution)");
+      }
+      beams.push_back(b);
+    }
+  };
+  addBeams(scan.hits, scan.hit_origins, params_.max_range, true);
+  if (params_.no_return_clear_range > 0.0)
+    addBeams(scan.misses, scan.miss_origins, params_.no_return_clear_range, false);
+  if (stats.dropped_non_finite > 0)
+    spdlog::warn("mapping: dropped {} non-finite scan points", stats.dropped_non_finite);
+  stats.beams = beams.size();
+  if (beams.empty()) return stats;
+
+  // Ray casting in parallel; each worker de-duplicates its own cells.
+  const KeyBox box = keyBoxOf(*tree_, params_);
+  std::size_t workers = params_.threads > 0 ? std::size_t(params_.threads)
+                                            : std::max(1u, std::thread::hardware_concurrency());
+  workers = std::max<std::size_t>(1, std::min(workers, beams.size() / std::max<std::size_t>(1, params_.min_beams_per_thread)));
+  std::vector<CellSets> sets(workers);
+  {
+    std::vector<std::thread> pool;
+    const std::size_t chunk = (beams.size() + workers - 1) / workers;
+    for (std::size_t w = 0; w < workers; ++w) {
+      const Beam* b = beams.data() + std::min(beams.size(), w * chunk);
+      const Beam* e = beams.data() + std::min(beams.size(), (w + 1) * chunk);
+      if (w + 1 == workers) {
+        castBeams(*tree_, box, b, e, sets[w]);
+      } else {
+        pool.emplace_back([&, b, e, w] { castBeams(*tree_, box, b, e, sets[w]); });
+      }
+    }
+    for (std::thread& t : pool) t.join();
+  }
+
+  // Merge: every cell once; occupied wins over free (OctoMap's computeUpdate).
+  FlatCodeSet occupied(sets[0].occupied.size() * workers);
+  for (const CellSets& s : sets)
+    for (std::uint64_t c : s.occupied) occupied.insert(c);
+  FlatCodeSet merged_free(workers > 1 ? sets[0].free.size() * 2 : 16);
+  FlatCodeSet& free = workers > 1 ? merged_free : sets[0].free;
+  if (workers > 1)
+    for (const CellSets& s : sets) s.free.forEach([&](std::uint64_t c) { merged_free.insert(c); });
+
+  const float hit = tree_->getProbHitLog();
+  const float miss = tree_->getProbMissLog();
+  std::vector<Update> updates;
+  updates.reserve(free.size() + occupied.size());
+  free.forEach([&](std::uint64_t c) {
+    if (!occupied.contains(c)) updates.push_back({c, miss});
+  });
+  stats.free_cells = updates.size();
+  stats.occupied_cells = occupied.size();
+  occupied.forEach([&](std::uint64_t c) { updates.push_back({c, hit}); });
+  return apply(updates, stats);
+}
+
+InsertStats OccupancyMap::insertOccupiedOnly(const std::vector<Eigen::Vector3f>& points) {
+  std::vector<Eigen::Vector3d> d;
+  d.reserve(points.size());
+  for (const Eigen::Vector3f& p : points) d.push_back(p.cast<double>());
+  return insertOccupiedOnly(d);
+}
+
+InsertStats OccupancyMap::insertOccupiedOnly(const std::vector<Eigen::Vector3d>& points) {
+  InsertStats stats;
+  const KeyBox box = keyBoxOf(*tree_, params_);
+  FlatCodeSet cells(points.size());
+  for (const Eigen::Vector3d& p : points) {
+    if (!p.allFinite()) {
+      ++stats.dropped_non_finite;
+      continue;
+    }
+    octomap::OcTreeKey k;
+    if (!tree_->coordToKeyChecked(p.x(), p.y(), p.z(), k)) {
+      throw std::invalid_argument("point " + str(p) + " lies beyond the map's key range (+-" +
+                                  std::to_string(32768.0 * resolution()) + " m at " +
+                                  std::to_string(resolution()) + " m resolution)");
+    }
+    if (box.contains(k)) cells.insert(mortonOf(k));
+  }
+  if (stats.dropped_non_finite > 0)
+    spdlog::warn("mapping: dropped {} non-finite points", stats.dropped_non_finite);
+  spdlog::info("mapping: {} points without sensor origins inserted occupied-only ({} cells, no "
+               "free space cleared)",
+               points.size() - stats.dropped_non_finite, cells.size());
+  std::vector<Update> updates;
+  updates.reserve(cells.size());
+  const float hit = tree_->getProbHitLog();
+  cells.forEach([&](std::uint64_t c) { updates.push_back({c, hit}); });
+  stats.occupied_cells = updates.size();
+  return apply(updates, stats);
+}
+
+InsertStats OccupancyMap::apply(std::vector<Update>& updates, InsertStats stats) {
+  if (updates.empty()) return stats;
+  std::sort(updates.begin(), updates.end(),
+            [](const Update& a, const Update& b) { return a.morton < b.morton; });
+  std::vector<LeafChange> changes;
+  BatchUpdater updater(*tree_, changes);
+  bool created = false;
+  octomap::OcTreeNode* root = tree_->rootForUpdate(created);
+  updater.run(root, created, updates.data(), updates.data() + updates.size(), 0);
+  stats.changed_leaves = changes.size();
+  if (updater.valueChanges() == 0) return stats;
+
+  ++revision_;
+  for (const LeafChange& c : changes) log_.push_back({revision_, c});
+  while (log_.size() > params_.change_log_capacity) {
+    log_floor_ = log_.front().revision;
+    log_.pop_front();
+  }
+  if (listener_ && !changes.empty()) listener_(revision_, changes);
+  return stats;
+}
+
+bool OccupancyMap::changesSince(std::uint64_t since, std::vector<LeafChange>& out) const {
+  if (since < log_floor_) return false;
+  auto first = std::upper_bound(log_.begin(), log_.end(), since,
+                                [](std::uint64_t r, const LoggedChange& c) { return r < c.revision; });
+  for (auto it = first; it != log_.end(); ++it) out.push_back(it->change);
+  return true;
 }
 
 Occupancy OccupancyMap::occupancy(const Eigen::Vector3d& p) const {
+  if (!p.allFinite()) return Occupancy::Unknown;
   const octomap::OcTreeNode* node = tree_->search(p.x(), p.y(), p.z());
   if (node == nullptr) return Occupancy::Unknown;
   return tree_->isNodeOccupied(node) ? Occupancy::Occupied : Occupancy::Free;
@@ -35,5 +401,34 @@ Occupancy OccupancyMap::occupancy(const Eigen::Vector3d& p) const {
 
 double OccupancyMap::resolution() const { return tree_->getResolution(); }
 const octomap::OcTree& OccupancyMap::tree() const { return *tree_; }
+std::shared_ptr<const octomap::OcTree> OccupancyMap::sharedTree() const { return tree_; }
+
+Eigen::Vector3d OccupancyMap::keyToCoord(const octomap::OcTreeKey& key) const {
+  const octomap::point3d c = tree_->keyToCoord(key);
+  return {c.x(), c.y(), c.z()};
+}
+
+void OccupancyMap::save(const std::string& path) const { detail::saveOcTree(*tree_, path); }
+
+OccupancyMap OccupancyMap::load(const std::string& path, const MapParams& params) {
+  const detail::OcTreeFile file = detail::readOcTreeFile(path);
+  MapParams p = params;
+  p.resolution = file.resolution;
+  OccupancyMap map(p);
+  std::istringstream body(file.body);
+  if (file.binary) {
+    map.tree_->readBinaryData(body);
+  } else {
+    map.tree_->readData(body);
+  }
+  if (map.tree_->size() != file.nodes) {
+    throw std::runtime_error(path + ": read " + std::to_string(map.tree_->size()) +
+                             " nodes, the header says " + std::to_string(file.nodes));
+  }
+  ++map.revision_;
+  map.log_floor_ = map.revision_;  // a loaded map has no change log: resynchronise from tree()
+  spdlog::info("mapping: loaded {} ({} nodes, {} m resolution)", path, file.nodes, file.resolution);
+  return map;
+}
 
 }  // namespace mapping
