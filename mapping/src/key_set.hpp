@@ -3,6 +3,8 @@
 // as OctoMap uses, costs a node allocation per cell).
 // OcTreeKey.h uses these without including them.
 #include <cstddef>
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 #include <octomap/OcTreeKey.h>
@@ -35,6 +37,15 @@ inline std::uint64_t compact3(std::uint64_t v) {
 /// index at that depth and ascending codes are a depth-first order of the tree.
 inline std::uint64_t mortonOf(const octomap::OcTreeKey& k) {
   return spread3(k[0]) | (spread3(k[1]) << 1) | (spread3(k[2]) << 2);
+}
+
+/// Key packed as x | y << 16 | z << 32: cheaper than Morton for hashing.
+inline std::uint64_t packKey(const octomap::OcTreeKey& k) {
+  return std::uint64_t(k[0]) | (std::uint64_t(k[1]) << 16) | (std::uint64_t(k[2]) << 32);
+}
+
+inline std::uint64_t mortonOfPacked(std::uint64_t p) {
+  return spread3(p) | (spread3(p >> 16) << 1) | (spread3(p >> 32) << 2);
 }
 
 inline octomap::OcTreeKey keyOfMorton(std::uint64_t m) {
@@ -75,6 +86,13 @@ class FlatCodeSet {
 
   std::size_t size() const { return size_; }
 
+  /// Empties the set, keeping its memory for the next scan.
+  void clear() {
+    if (size_ == 0) return;
+    std::fill(slots_.begin(), slots_.end(), kEmpty);
+    size_ = 0;
+  }
+
   /// The codes, in no particular order.
   template <class F>
   void forEach(F&& f) const {
@@ -109,5 +127,25 @@ class FlatCodeSet {
   int shift_ = 64;
   std::size_t size_ = 0;
 };
+
+/// Sorts by the 48-bit member `morton` (LSD radix, 8-bit digits; a digit on which all items
+/// agree, as the high bits of one scan's cells do, costs one counting pass and no move).
+template <class T>
+void radixSortByMorton(std::vector<T>& v, std::vector<T>& tmp) {
+  tmp.resize(v.size());
+  for (int shift = 0; shift < 48; shift += 8) {
+    std::array<std::size_t, 256> count{};
+    for (const T& x : v) ++count[(x.morton >> shift) & 0xff];
+    if (std::find(count.begin(), count.end(), v.size()) != count.end()) continue;
+    std::size_t sum = 0;
+    for (std::size_t& c : count) {
+      const std::size_t n = c;
+      c = sum;
+      sum += n;
+    }
+    for (const T& x : v) tmp[count[(x.morton >> shift) & 0xff]++] = x;
+    v.swap(tmp);
+  }
+}
 
 }  // namespace mapping::detail

@@ -34,7 +34,7 @@ class OccupancyMap::Tree : public octomap::OcTree {
 };
 
 /// One cell's update of a batch: its Morton code and its log-odds increment.
-struct OccupancyMap::Update {
+struct Update {
   std::uint64_t morton;
   float log_odds;
 };
@@ -57,6 +57,11 @@ octomap::point3d toPoint(const Eigen::Vector3d& p) {
 struct KeyBox {
   octomap::OcTreeKey lo{0, 0, 0};
   octomap::OcTreeKey hi{0xffff, 0xffff, 0xffff};
+  bool unlimited() const {
+    for (int i = 0; i < 3; ++i)
+      if (lo[i] != 0 || hi[i] != 0xffff) return false;
+    return true;
+  }
   bool contains(const octomap::OcTreeKey& k) const {
     for (int i = 0; i < 3; ++i)
       if (k[i] < lo[i] || k[i] > hi[i]) return false;
@@ -95,24 +100,90 @@ Occupancy classify(const octomap::OcTreeNode* node, float occupied_above) {
   return node->getLogOdds() > occupied_above ? Occupancy::Occupied : Occupancy::Free;
 }
 
-/// Cells touched by one worker's beams.
-struct CellSets {
-  FlatCodeSet free;
-  std::vector<std::uint64_t> occupied;
+/// Runs fn(0..n-1), one call per thread (the last on the calling thread).
+template <class F>
+void parallelFor(std::size_t n, F&& fn) {
+  std::vector<std::thread> pool;
+  for (std::size_t i = 0; i + 1 < n; ++i) pool.emplace_back([&fn, i] { fn(i); });
+  fn(n - 1);
+  for (std::thread& t : pool) t.join();
+}
+
+/// Which worker de-duplicates a cell: cells are split by hash so workers never share one.
+inline std::size_t partitionOf(std::uint64_t packed, std::size_t parts) {
+  return std::size_t((((packed * 0xD6E8FEB86659FD93ULL) >> 32) * parts) >> 32);
+}
+
+/// One ray-casting thread's buffers.
+struct Worker {
+  octomap::KeyRay ray;
+  std::vector<FlatCodeSet> free;                     // by partition: cells this worker cleared
+  std::vector<std::vector<std::uint64_t>> occupied;  // by partition: its hit cells
+  FlatCodeSet merged_free, merged_occupied;          // its partition, over all workers
+  std::vector<Update> updates;                       // its partition's updates
 };
 
-void castBeams(const octomap::OcTree& tree, const KeyBox& box, const Beam* begin, const Beam* end,
-               CellSets& out) {
-  octomap::KeyRay ray;
-  for (const Beam* b = begin; b != end; ++b) {
-    tree.computeRayKeys(b->origin, b->end, ray);  // in range: checked by the caller
-    for (const octomap::OcTreeKey& k : ray)
-      if (box.contains(k)) out.free.insert(mortonOf(k));
-    if (b->hit) {
-      const octomap::OcTreeKey k = tree.coordToKey(b->end);
-      if (box.contains(k)) out.occupied.push_back(mortonOf(k));
+}  // namespace
+
+/// Per-scan buffers, kept so that a scan costs no allocation once the sizes have settled.
+struct OccupancyMap::Scratch {
+  std::vector<Beam> beams;
+  std::vector<Worker> workers;
+  std::vector<Update> updates, sort_buffer;
+  std::vector<LeafChange> changes;
+
+  void resize(std::size_t n) {
+    if (workers.size() != n) workers = std::vector<Worker>(n);
+    for (Worker& w : workers) {
+      w.free.resize(n);
+      w.occupied.resize(n);
+      for (FlatCodeSet& f : w.free) f.clear();
+      for (auto& o : w.occupied) o.clear();
+      w.merged_free.clear();
+      w.merged_occupied.clear();
+      w.updates.clear();
     }
   }
+};
+
+namespace {
+
+/// Phase 1 of a scan: ray-cast beams [begin, end), filing each cell under its partition.
+void castBeams(const octomap::OcTree& tree, const KeyBox* box, const Beam* begin, const Beam* end,
+               Worker& w) {
+  const std::size_t parts = w.free.size();
+  for (const Beam* b = begin; b != end; ++b) {
+    tree.computeRayKeys(b->origin, b->end, w.ray);  // in range: checked by the caller
+    for (const octomap::OcTreeKey& k : w.ray) {
+      if (box && !box->contains(k)) continue;
+      const std::uint64_t c = detail::packKey(k);
+      w.free[parts == 1 ? 0 : partitionOf(c, parts)].insert(c);
+    }
+    if (b->hit) {
+      const octomap::OcTreeKey k = tree.coordToKey(b->end);
+      if (box && !box->contains(k)) continue;
+      const std::uint64_t c = detail::packKey(k);
+      w.occupied[parts == 1 ? 0 : partitionOf(c, parts)].push_back(c);
+    }
+  }
+}
+
+/// Phase 2: partition p's cells over all workers, each once; occupied wins over free
+/// (OctoMap's computeUpdate).
+void mergePartition(std::vector<Worker>& workers, std::size_t p, float hit,
+                    float miss) {
+  Worker& me = workers[p];
+  FlatCodeSet* free = &workers[0].free[p];
+  if (workers.size() > 1) {
+    free = &me.merged_free;
+    for (const auto& w : workers) w.free[p].forEach([&](std::uint64_t c) { free->insert(c); });
+  }
+  for (const auto& w : workers)
+    for (std::uint64_t c : w.occupied[p]) me.merged_occupied.insert(c);
+  free->forEach([&](std::uint64_t c) {
+    if (!me.merged_occupied.contains(c)) me.updates.push_back({detail::mortonOfPacked(c), miss});
+  });
+  me.merged_occupied.forEach([&](std::uint64_t c) { me.updates.push_back({detail::mortonOfPacked(c), hit}); });
 }
 
 /// The depth-first pass applying a batch sorted by Morton code: each touched inner node is
@@ -223,6 +294,7 @@ void MapParams::validate() const {
 OccupancyMap::OccupancyMap(const MapParams& params) : params_(params) {
   params_.validate();
   tree_ = std::make_shared<Tree>(params_.resolution);
+  scratch_ = std::make_unique<Scratch>();
   tree_->setProbHit(params_.prob_hit);
   tree_->setProbMiss(params_.prob_miss);
   tree_->setClampingThresMin(params_.clamp_min);
@@ -253,8 +325,8 @@ InsertStats OccupancyMap::insertScan(const Scan& scan) {
     throw std::invalid_argument("Scan.miss_origins has " + std::to_string(scan.miss_origins.size()) +
                                 " entries for " + std::to_string(scan.misses.size()) + " misses");
   InsertStats stats;
-  std::vector<Beam> beams;
-  beams.reserve(scan.hits.size() + scan.misses.size());
+  std::vector<Beam>& beams = scratch_->beams;
+  beams.clear();
   const auto addBeams = [&](const std::vector<Eigen::Vector3d>& ends,
                             const std::vector<Eigen::Vector3d>& origins, double range, bool hit) {
     for (std::size_t i = 0; i < ends.size(); ++i) {
@@ -282,47 +354,30 @@ InsertStats OccupancyMap::insertScan(const Scan& scan) {
   stats.beams = beams.size();
   if (beams.empty()) return stats;
 
-  // Ray casting in parallel; each worker de-duplicates its own cells.
-  const KeyBox box = keyBoxOf(*tree_, params_);
   std::size_t workers = params_.threads > 0 ? std::size_t(params_.threads)
                                             : std::max(1u, std::thread::hardware_concurrency());
-  workers = std::max<std::size_t>(1, std::min(workers, beams.size() / std::max<std::size_t>(1, params_.min_beams_per_thread)));
-  std::vector<CellSets> sets(workers);
-  {
-    std::vector<std::thread> pool;
-    const std::size_t chunk = (beams.size() + workers - 1) / workers;
-    for (std::size_t w = 0; w < workers; ++w) {
-      const Beam* b = beams.data() + std::min(beams.size(), w * chunk);
-      const Beam* e = beams.data() + std::min(beams.size(), (w + 1) * chunk);
-      if (w + 1 == workers) {
-        castBeams(*tree_, box, b, e, sets[w]);
-      } else {
-        pool.emplace_back([&, b, e, w] { castBeams(*tree_, box, b, e, sets[w]); });
-      }
-    }
-    for (std::thread& t : pool) t.join();
-  }
-
-  // Merge: every cell once; occupied wins over free (OctoMap's computeUpdate).
-  FlatCodeSet occupied(sets[0].occupied.size() * workers);
-  for (const CellSets& s : sets)
-    for (std::uint64_t c : s.occupied) occupied.insert(c);
-  FlatCodeSet merged_free(workers > 1 ? sets[0].free.size() * 2 : 16);
-  FlatCodeSet& free = workers > 1 ? merged_free : sets[0].free;
-  if (workers > 1)
-    for (const CellSets& s : sets) s.free.forEach([&](std::uint64_t c) { merged_free.insert(c); });
-
-  const float hit = tree_->getProbHitLog();
-  const float miss = tree_->getProbMissLog();
-  std::vector<Update> updates;
-  updates.reserve(free.size() + occupied.size());
-  free.forEach([&](std::uint64_t c) {
-    if (!occupied.contains(c)) updates.push_back({c, miss});
+  workers = std::max<std::size_t>(
+      1, std::min(workers, beams.size() / std::max<std::size_t>(1, params_.min_beams_per_thread)));
+  scratch_->resize(workers);
+  const KeyBox box = keyBoxOf(*tree_, params_);
+  const KeyBox* clip = box.unlimited() ? nullptr : &box;
+  const std::size_t chunk = (beams.size() + workers - 1) / workers;
+  parallelFor(workers, [&](std::size_t w) {
+    const Beam* b = beams.data() + std::min(beams.size(), w * chunk);
+    const Beam* e = beams.data() + std::min(beams.size(), (w + 1) * chunk);
+    castBeams(*tree_, clip, b, e, scratch_->workers[w]);
   });
-  stats.free_cells = updates.size();
-  stats.occupied_cells = occupied.size();
-  occupied.forEach([&](std::uint64_t c) { updates.push_back({c, hit}); });
-  return apply(updates, stats);
+  const float hit = tree_->getProbHitLog(), miss = tree_->getProbMissLog();
+  parallelFor(workers, [&](std::size_t p) { mergePartition(scratch_->workers, p, hit, miss); });
+
+  std::vector<Update>& updates = scratch_->updates;
+  updates.clear();
+  for (const auto& w : scratch_->workers) {
+    updates.insert(updates.end(), w.updates.begin(), w.updates.end());
+    stats.occupied_cells += w.merged_occupied.size();
+  }
+  stats.free_cells = updates.size() - stats.occupied_cells;
+  return apply(stats);
 }
 
 InsertStats OccupancyMap::insertOccupiedOnly(const std::vector<Eigen::Vector3f>& points) {
@@ -354,19 +409,20 @@ InsertStats OccupancyMap::insertOccupiedOnly(const std::vector<Eigen::Vector3d>&
   spdlog::info("mapping: {} points without sensor origins inserted occupied-only ({} cells, no "
                "free space cleared)",
                points.size() - stats.dropped_non_finite, cells.size());
-  std::vector<Update> updates;
-  updates.reserve(cells.size());
+  std::vector<Update>& updates = scratch_->updates;
+  updates.clear();
   const float hit = tree_->getProbHitLog();
   cells.forEach([&](std::uint64_t c) { updates.push_back({c, hit}); });
   stats.occupied_cells = updates.size();
-  return apply(updates, stats);
+  return apply(stats);
 }
 
-InsertStats OccupancyMap::apply(std::vector<Update>& updates, InsertStats stats) {
+InsertStats OccupancyMap::apply(InsertStats stats) {
+  std::vector<Update>& updates = scratch_->updates;
   if (updates.empty()) return stats;
-  std::sort(updates.begin(), updates.end(),
-            [](const Update& a, const Update& b) { return a.morton < b.morton; });
-  std::vector<LeafChange> changes;
+  detail::radixSortByMorton(updates, scratch_->sort_buffer);
+  std::vector<LeafChange>& changes = scratch_->changes;
+  changes.clear();
   BatchUpdater updater(*tree_, changes);
   bool created = false;
   octomap::OcTreeNode* root = tree_->rootForUpdate(created);

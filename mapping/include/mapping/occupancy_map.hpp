@@ -111,8 +111,8 @@ class OccupancyMap {
 
  private:
   class Tree;
-  struct Update;
-  InsertStats apply(std::vector<Update>& updates, InsertStats stats);
+  struct Scratch;
+  InsertStats apply(InsertStats stats);
 
   MapParams params_;
   std::shared_ptr<Tree> tree_;
@@ -124,6 +124,7 @@ class OccupancyMap {
   std::deque<LoggedChange> log_;
   std::uint64_t log_floor_ = 0;  ///< changes after this revision are all in log_
   ChangeListener listener_;
+  std::unique_ptr<Scratch> scratch_;  ///< buffers reused from scan to scan
 };
 
 }  // namespace mapping

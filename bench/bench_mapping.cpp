@@ -1,0 +1,66 @@
+// Scan insertion: mapping::OccupancyMap::insertScan against OctoMap's own insertPointCloud on
+// the same simulated 1081-beam fans (figures in docs/benchmarks.md, section "mapping").
+#include <benchmark/benchmark.h>
+#include <octomap/OcTree.h>
+
+#include <vector>
+
+#include "../tests/mapping/scan_fixtures.hpp"
+#include "mapping/occupancy_map.hpp"
+
+namespace {
+
+const std::vector<mapping::Scan>& scans() {
+  static const std::vector<mapping::Scan> s = mapping::test::flight(30, 11, 40.0);
+  return s;
+}
+
+std::size_t beams() {
+  std::size_t n = 0;
+  for (const auto& s : scans()) n += s.hits.size() + s.misses.size();
+  return n;
+}
+
+mapping::MapParams params(int threads) {
+  mapping::MapParams p;
+  p.max_range = 30.0;
+  p.no_return_clear_range = 30.0;
+  p.threads = threads;
+  return p;
+}
+
+// OctoMap's reference: hits and no-return end points in one cloud, cut at maxrange (the
+// no-return points lie beyond it, so they only clear, as in insertScan).
+void BM_OctomapInsertPointCloud(benchmark::State& state) {
+  std::vector<octomap::Pointcloud> clouds;
+  for (const auto& s : scans()) {
+    octomap::Pointcloud c;
+    for (const auto& h : s.hits) c.push_back(float(h.x()), float(h.y()), float(h.z()));
+    for (const auto& m : s.misses) c.push_back(float(m.x()), float(m.y()), float(m.z()));
+    clouds.push_back(c);
+  }
+  const mapping::MapParams p = params(1);
+  for (auto _ : state) {
+    octomap::OcTree tree(p.resolution);
+    for (std::size_t i = 0; i < clouds.size(); ++i) {
+      const auto& o = scans()[i].origin;
+      tree.insertPointCloud(clouds[i], octomap::point3d(float(o.x()), float(o.y()), float(o.z())), p.max_range);
+    }
+    benchmark::DoNotOptimize(tree.size());
+  }
+  state.SetItemsProcessed(state.iterations() * beams());
+}
+BENCHMARK(BM_OctomapInsertPointCloud)->Unit(benchmark::kMillisecond);
+
+void BM_OccupancyMapInsertScan(benchmark::State& state) {
+  const mapping::MapParams p = params(int(state.range(0)));
+  for (auto _ : state) {
+    mapping::OccupancyMap map(p);
+    for (const auto& s : scans()) map.insertScan(s);
+    benchmark::DoNotOptimize(map.tree().size());
+  }
+  state.SetItemsProcessed(state.iterations() * beams());
+}
+BENCHMARK(BM_OccupancyMapInsertScan)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+}  // namespace
