@@ -3,6 +3,7 @@ add_library(nbv_mapping
   src/occupancy_map.cpp
   src/octree_file.cpp
   src/file_util.cpp
+  src/fused_cloud.cpp
 )
 add_library(nbv::mapping ALIAS nbv_mapping)
 target_include_directories(nbv_mapping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
