@@ -1,5 +1,5 @@
 # nbv::mapping — OctoMap fused from scans, PCL clouds, the FCL collision model.
-add_library(nbv_mapping src/occupancy_map.cpp)
+add_library(nbv_mapping src/occupancy_map.cpp src/collision_model.cpp)
 add_library(nbv::mapping ALIAS nbv_mapping)
 target_include_directories(nbv_mapping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nbv_mapping PUBLIC Eigen3::Eigen nbv::octomap

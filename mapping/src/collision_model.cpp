@@ -1,0 +1,301 @@
+#include "mapping/collision_model.hpp"
+
+#include <fcl/geometry/octree/octree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <octomap/OcTree.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace mapping {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+/// Distance from p to the axis-aligned box [lo, hi] (0 inside).
+double distanceToBox(const Vec3& p, const Vec3& lo, const Vec3& hi) {
+  return (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
+}
+
+/// Minimum over t in [t0, t1] of a convex function f, by golden-section search. The distance
+/// from a moving point to a convex set is convex in t, which is all the sweep tests need.
+template <typename F>
+double minimiseConvex(F f, double t0, double t1) {
+  constexpr double kInvPhi = 0.6180339887498949;
+  double lo = t0, hi = t1;
+  double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
+  double f1 = f(x1), f2 = f(x2);
+  for (int i = 0; i < 48 && hi - lo > 1e-9; ++i) {
+    if (f1 < f2) {
+      hi = x2, x2 = x1, f2 = f1;
+      x1 = hi - kInvPhi * (hi - lo), f1 = f(x1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2;
+      x2 = lo + kInvPhi * (hi - lo), f2 = f(x2);
+    }
+  }
+  return std::min({f1, f2, f(t0), f(t1)});
+}
+
+/// The inflated shape swept along the segment a→b (a point when a == b).
+struct Sweep {
+  VehicleShape::Kind kind;
+  Vec3 half;  ///< inflated half extents (sphere/cylinder: x = radius)
+  Vec3 a, b;
+
+  Vec3 at(double t) const { return a + t * (b - a); }
+
+  /// True if the swept volume overlaps the open cube [lo, hi] (touching is not overlap).
+  bool touches(const Vec3& lo, const Vec3& hi) const {
+    switch (kind) {
+      case VehicleShape::Kind::Sphere:
+        return minimiseConvex([&](double t) { return distanceToBox(at(t), lo, hi); }, 0, 1) <
+               half.x();
+      case VehicleShape::Kind::Box: {
+        // Box ⊕ cube is the cube grown by the half extents; the segment must enter its inside.
+        const Vec3 glo = lo - half, ghi = hi + half;
+        double t0 = 0.0, t1 = 1.0;
+        for (int k = 0; k < 3; ++k) {
+          const double d = b[k] - a[k];
+          if (std::abs(d) < 1e-15) {
+            if (a[k] <= glo[k] || a[k] >= ghi[k]) return false;
+            continue;
+          }
+          double u0 = (glo[k] - a[k]) / d, u1 = (ghi[k] - a[k]) / d;
+          if (u0 > u1) std::swap(u0, u1);
+          t0 = std::max(t0, u0), t1 = std::min(t1, u1);
+        }
+        return t0 < t1;
+      }
+      case VehicleShape::Kind::Cylinder: {
+        // Vertical overlap restricts t to an interval; there the horizontal distance decides.
+        const double zlo = lo.z() - half.z(), zhi = hi.z() + half.z();
+        double t0 = 0.0, t1 = 1.0;
+        const double dz = b.z() - a.z();
+        if (std::abs(dz) < 1e-15) {
+          if (a.z() <= zlo || a.z() >= zhi) return false;
+        } else {
+          double u0 = (zlo - a.z()) / dz, u1 = (zhi - a.z()) / dz;
+          if (u0 > u1) std::swap(u0, u1);
+          t0 = std::max(t0, u0), t1 = std::min(t1, u1);
+          if (t0 >= t1) return false;
+        }
+        const Eigen::Vector2d lo2 = lo.head<2>(), hi2 = hi.head<2>();
+        auto d2 = [&](double t) {
+          const Eigen::Vector2d p = at(t).head<2>();
+          return (p.cwiseMax(lo2).cwiseMin(hi2) - p).norm();
+        };
+        return minimiseConvex(d2, t0, t1) < half.x();
+      }
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+void VehicleShape::validate() const {
+  const bool is_box = kind == Kind::Box;
+  const char* names[3] = {is_box ? "size.x (half extent)" : "size.x (radius)",
+                          is_box ? "size.y (half extent)" : "size.y",
+                          is_box ? "size.z (half extent)" : "size.z (half height)"};
+  for (int k = 0; k < 3; ++k) {
+    const bool used = kind == Kind::Box || k == 0 || (kind == Kind::Cylinder && k == 2);
+    if (used && !(size[k] > 0.0 && std::isfinite(size[k]))) {
+      throw std::invalid_argument(std::string("vehicle shape ") + names[k] + " must be > 0 m, got " +
+                                  std::to_string(size[k]));
+    }
+  }
+  if (!(safety_margin >= 0.0 && std::isfinite(safety_margin))) {
+    throw std::invalid_argument("vehicle safety_margin must be >= 0 m, got " +
+                                std::to_string(safety_margin));
+  }
+}
+
+Eigen::Vector3d VehicleShape::inflatedHalfExtents() const {
+  switch (kind) {
+    case Kind::Sphere: return Vec3::Constant(size.x() + safety_margin);
+    case Kind::Box: return size.array() + safety_margin;
+    case Kind::Cylinder:
+      return {size.x() + safety_margin, size.x() + safety_margin, size.z() + safety_margin};
+  }
+  return Vec3::Zero();
+}
+
+double VehicleShape::boundingRadius() const {
+  switch (kind) {
+    case Kind::Sphere: return size.x();
+    case Kind::Box: return size.norm();
+    case Kind::Cylinder: return std::hypot(size.x(), size.z());
+  }
+  return 0.0;
+}
+
+struct CollisionModel::Impl {
+  const OccupancyMap* map;
+  VehicleShape shape;
+  UnknownPolicy unknown;
+  const octomap::OcTree* tree = nullptr;
+  std::shared_ptr<fcl::OcTree<double>> fcl_tree;
+  std::shared_ptr<fcl::CollisionGeometry<double>> fcl_shape;  ///< inflated, for sampled poses
+  Vec3 half;                                                   ///< inflated half extents
+  Vec3 bubble_centre = Vec3::Zero();
+  double bubble_radius = 0.0;
+
+  void rebuild() {
+    tree = &map->tree();
+    // Alias the map's tree: FCL reads it in place, so map updates are seen without a copy.
+    fcl_tree = std::make_shared<fcl::OcTree<double>>(
+        std::shared_ptr<const octomap::OcTree>(tree, [](const octomap::OcTree*) {}));
+  }
+
+  bool collidesOccupied(const std::shared_ptr<fcl::CollisionGeometry<double>>& geom,
+                        const fcl::Transform3d& pose) const {
+    const fcl::CollisionObject<double> tree_obj(fcl_tree);
+    const fcl::CollisionObject<double> vehicle(geom, pose);
+    fcl::CollisionRequest<double> request;  // one contact, no contact details: a yes/no query
+    fcl::CollisionResult<double> result;
+    return fcl::collide(&tree_obj, &vehicle, request, result) > 0;
+  }
+
+  bool collidesOccupiedAt(const Vec3& p) const {
+    fcl::Transform3d pose = fcl::Transform3d::Identity();
+    pose.translation() = p;
+    return collidesOccupied(fcl_shape, pose);
+  }
+
+  /// One FCL collide of the capsule a sphere sweeps along a→b.
+  bool capsuleCollides(const Vec3& a, const Vec3& b) const {
+    const Vec3 d = b - a;
+    const double len = d.norm();
+    if (len < 1e-9) return collidesOccupiedAt(a);
+    auto capsule = std::make_shared<fcl::Capsule<double>>(half.x(), len);
+    fcl::Transform3d pose = fcl::Transform3d::Identity();
+    pose.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d / len).toRotationMatrix();
+    pose.translation() = 0.5 * (a + b);
+    return collidesOccupied(capsule, pose);
+  }
+
+  /// Does the sweep overlap unknown space (a missing OcTree node) outside the free bubble?
+  bool touchesUnknown(const Sweep& sweep) const {
+    const Vec3 qlo = sweep.a.cwiseMin(sweep.b) - half, qhi = sweep.a.cwiseMax(sweep.b) + half;
+    const double root_half = 0.5 * tree->getNodeSize(0);
+    return walkUnknown(tree->getRoot(), Vec3::Zero(), root_half, sweep, qlo, qhi);
+  }
+
+  bool walkUnknown(const octomap::OcTreeNode* node, const Vec3& centre, double h,
+                   const Sweep& sweep, const Vec3& qlo, const Vec3& qhi) const {
+    const Vec3 lo = centre.array() - h, hi = centre.array() + h;
+    if ((lo.array() >= qhi.array()).any() || (hi.array() <= qlo.array()).any()) return false;
+    if (!sweep.touches(lo, hi)) return false;
+    if (node == nullptr) {
+      // Unknown. Near the free bubble, split it down to map cells: only the cells the bubble
+      // does not wholly contain count.
+      if (bubble_radius <= 0.0 || distanceToBox(bubble_centre, lo, hi) >= bubble_radius) return true;
+      if (insideBubble(lo.cwiseMax(qlo), hi.cwiseMin(qhi))) return false;
+      if (2.0 * h <= 1.0001 * tree->getResolution()) return true;
+    } else if (!tree->nodeHasChildren(node)) {
+      return false;  // a known leaf (free or occupied)
+    }
+    const double ch = 0.5 * h;
+    for (unsigned i = 0; i < 8; ++i) {
+      const Vec3 c = centre + Vec3((i & 1) ? ch : -ch, (i & 2) ? ch : -ch, (i & 4) ? ch : -ch);
+      const octomap::OcTreeNode* child =
+          node != nullptr && tree->nodeChildExists(node, i) ? tree->getNodeChild(node, i) : nullptr;
+      if (walkUnknown(child, c, ch, sweep, qlo, qhi)) return true;
+    }
+    return false;
+  }
+
+  /// True if the box [lo, hi] lies inside the free bubble (a ball is convex: corners suffice).
+  bool insideBubble(const Vec3& lo, const Vec3& hi) const {
+    for (unsigned i = 0; i < 8; ++i) {
+      const Vec3 c((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(), (i & 4) ? hi.z() : lo.z());
+      if ((c - bubble_centre).squaredNorm() > bubble_radius * bubble_radius) return false;
+    }
+    return true;
+  }
+};
+
+CollisionModel::CollisionModel(const OccupancyMap& map, VehicleShape shape, UnknownPolicy unknown)
+    : impl_(std::make_unique<Impl>()) {
+  shape.validate();
+  impl_->map = &map;
+  impl_->shape = shape;
+  impl_->unknown = unknown;
+  impl_->half = shape.inflatedHalfExtents();
+  const Vec3& h = impl_->half;
+  switch (shape.kind) {
+    case VehicleShape::Kind::Sphere:
+      impl_->fcl_shape = std::make_shared<fcl::Sphere<double>>(h.x());
+      break;
+    case VehicleShape::Kind::Box:
+      impl_->fcl_shape = std::make_shared<fcl::Box<double>>(2.0 * h);
+      break;
+    case VehicleShape::Kind::Cylinder:
+      impl_->fcl_shape = std::make_shared<fcl::Cylinder<double>>(h.x(), 2.0 * h.z());
+      break;
+  }
+  impl_->rebuild();
+}
+
+CollisionModel::~CollisionModel() = default;
+CollisionModel::CollisionModel(CollisionModel&&) noexcept = default;
+CollisionModel& CollisionModel::operator=(CollisionModel&&) noexcept = default;
+
+void CollisionModel::sync() {
+  if (&impl_->map->tree() != impl_->tree) {
+    impl_->rebuild();
+  } else {
+    // Same tree, maybe new thresholds: FCL copies the occupancy threshold at construction.
+    impl_->fcl_tree->setOccupancyThres(impl_->tree->getOccupancyThres());
+  }
+}
+
+bool CollisionModel::isFree(const Eigen::Vector3d& p) const {
+  if (!p.allFinite()) return false;
+  if (impl_->unknown == UnknownPolicy::Pessimistic &&
+      impl_->touchesUnknown(Sweep{impl_->shape.kind, impl_->half, p, p})) {
+    return false;
+  }
+  return !impl_->collidesOccupiedAt(p);
+}
+
+bool CollisionModel::isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                   double step) const {
+  if (!(step > 0.0)) {
+    throw std::invalid_argument("segment check step must be > 0 m, got " + std::to_string(step));
+  }
+  if (!a.allFinite() || !b.allFinite()) return false;
+  if (impl_->unknown == UnknownPolicy::Pessimistic &&
+      impl_->touchesUnknown(Sweep{impl_->shape.kind, impl_->half, a, b})) {
+    return false;
+  }
+  if (impl_->shape.kind == VehicleShape::Kind::Sphere) return !impl_->capsuleCollides(a, b);
+  const double len = (b - a).norm();
+  const int n = std::max(1, int(std::ceil(len / step)));
+  for (int i = 0; i <= n; ++i) {
+    if (impl_->collidesOccupiedAt(a + (b - a) * (double(i) / n))) return false;
+  }
+  return true;
+}
+
+void CollisionModel::setFreeBubble(const Eigen::Vector3d& centre, double radius) {
+  impl_->bubble_centre = centre;
+  impl_->bubble_radius = std::max(0.0, radius);
+}
+
+const VehicleShape& CollisionModel::shape() const { return impl_->shape; }
+UnknownPolicy CollisionModel::unknownPolicy() const { return impl_->unknown; }
+const OccupancyMap& CollisionModel::map() const { return *impl_->map; }
+double CollisionModel::resolution() const { return impl_->tree->getResolution(); }
+
+}  // namespace mapping
