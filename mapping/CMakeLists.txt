@@ -4,6 +4,7 @@ add_library(nbv_mapping
   src/octree_file.cpp
   src/file_util.cpp
   src/fused_cloud.cpp
+  src/collision_model.cpp
 )
 add_library(nbv::mapping ALIAS nbv_mapping)
 target_include_directories(nbv_mapping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
