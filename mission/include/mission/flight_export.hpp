@@ -1,0 +1,105 @@
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mission/geodetic.hpp"
+#include "planning/route.hpp"
+
+/// Exports of a planned route to flight controllers and map viewers: QGroundControl `.plan`,
+/// the MAVLink waypoint list (`QGC WPL 110`), KML and GeoJSON; and the checks a route must
+/// pass before it is handed to a vehicle.
+namespace mission {
+
+/// The MAVLink enum values the exports use (common.xml).
+namespace mav {
+inline constexpr int kFrameGlobal = 0;             ///< MAV_FRAME_GLOBAL: altitude AMSL
+inline constexpr int kFrameMission = 2;            ///< MAV_FRAME_MISSION: not a position
+inline constexpr int kFrameGlobalRelativeAlt = 3;  ///< MAV_FRAME_GLOBAL_RELATIVE_ALT: above home
+inline constexpr int kCmdNavWaypoint = 16;
+inline constexpr int kCmdNavReturnToLaunch = 20;
+inline constexpr int kCmdNavLand = 21;
+inline constexpr int kCmdNavTakeoff = 22;
+inline constexpr int kCmdConditionYaw = 115;
+inline constexpr int kCmdDoChangeSpeed = 178;
+inline constexpr int kAutopilotArduPilot = 3;  ///< MAV_AUTOPILOT_ARDUPILOTMEGA
+inline constexpr int kAutopilotPx4 = 12;       ///< MAV_AUTOPILOT_PX4
+inline constexpr int kTypeQuadrotor = 2;       ///< MAV_TYPE_QUADROTOR
+}  // namespace mav
+
+/// One MAVLink MISSION_ITEM, as both the `.plan` and the waypoint list store it.
+struct MissionItem {
+  int command = 0;                 ///< MAV_CMD
+  int frame = mav::kFrameMission;  ///< MAV_FRAME
+  std::array<double, 7>
+      params{};  ///< param1..4, then latitude (deg), longitude (deg), altitude (m)
+  bool autocontinue = true;
+
+  bool operator==(const MissionItem& o) const {
+    return command == o.command && frame == o.frame && params == o.params &&
+           autocontinue == o.autocontinue;
+  }
+};
+
+/// Whose altitudes the exported positions carry.
+enum class AltitudeFrame {
+  RelativeToHome,  ///< metres above the home position (MAV_FRAME_GLOBAL_RELATIVE_ALT, 3)
+  Absolute,  ///< metres in the origin altitude's datum, AMSL for MAVLink (MAV_FRAME_GLOBAL, 0)
+};
+
+/// The autopilot the mission is written for: ArduPilot copters ignore a waypoint's yaw, so
+/// for them every waypoint is preceded by a MAV_CMD_CONDITION_YAW to the view's heading.
+enum class Autopilot { PX4, ArduPilot };
+
+/// What the vehicle does after the last waypoint.
+enum class MissionEnd { ReturnToLaunch, Land };
+
+/// How the route becomes mission items.
+struct ExportOptions {
+  AltitudeFrame altitude_frame = AltitudeFrame::RelativeToHome;
+  Autopilot autopilot = Autopilot::PX4;
+  MissionEnd end = MissionEnd::ReturnToLaunch;
+  double cruise_speed = 2.0;       ///< m/s ground speed set after take-off (the route's vmax); > 0
+  double acceptance_radius = 1.0;  ///< m, a waypoint counts as reached within it; > 0
+  double nbv_hold_s = 0.0;         ///< s hovering at each NBV waypoint to scan; >= 0
+  double yaw_rate = 1.05;          ///< rad/s for ArduPilot's CONDITION_YAW (the route's limit)
+};
+
+/// A route ready for export: local ENU positions and the geography to place them.
+struct FlightPlan {
+  planning::Route route;  ///< flying order; waypoint 0 is the start, hovered at after take-off
+  Eigen::AlignedBox3d geofence;  ///< the mapping box, ENU m: the inclusion fence
+  Eigen::Vector3d home;          ///< take-off and landing point on the ground, ENU m
+  LocalFrame frame;              ///< where the ENU frame lies on the earth
+};
+
+/// The mission items of a plan, home excluded: a take-off above home to the start's height,
+/// a speed change to the cruise speed, one MAV_CMD_NAV_WAYPOINT per route waypoint (yaw as
+/// compass heading), then return to launch or a landing at home. Throws std::invalid_argument
+/// on an empty route, an empty geofence, non-finite positions or bad options.
+std::vector<MissionItem> missionItems(const FlightPlan& plan, const ExportOptions& options);
+
+/// The planned home position as a MAVLink item (MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL):
+/// the waypoint list's item 0.
+MissionItem homeItem(const FlightPlan& plan);
+
+/// QGroundControl plan (JSON, docs: QGroundControl dev guide, "Plan File Format"): mission
+/// version 2 with the items of missionItems(), the geofence box as an inclusion polygon
+/// (clockwise), no rally points. Written atomically; std::runtime_error naming the file.
+void writeQgcPlan(const std::filesystem::path& path, const FlightPlan& plan,
+                  const ExportOptions& options);
+
+/// The MAVLink plain-text mission (`QGC WPL 110`): item 0 is home, then missionItems();
+/// tab-separated `index current frame command p1 p2 p3 p4 lat lon alt autocontinue`.
+void writeWaypointList(const std::filesystem::path& path, const FlightPlan& plan,
+                       const ExportOptions& options);
+
+/// Reads a `QGC WPL 110` file back: every item, home (item 0) included. Throws
+/// std::runtime_error naming the file and line on anything malformed.
+std::vector<MissionItem> readWaypointList(const std::filesystem::path& path);
+
+}  // namespace mission
