@@ -30,3 +30,16 @@ add_test(NAME cli.worlds COMMAND nbv worlds)
 set_tests_properties(cli.worlds PROPERTIES PASS_REGULAR_EXPRESSION "^urban ")
 add_test(NAME cli.unknown_subcommand COMMAND nbv fly)
 set_tests_properties(cli.unknown_subcommand PROPERTIES WILL_FAIL TRUE)
+
+# The report page: the C++ writer, the live view, progress bars; then the page itself in
+# headless Chromium (node + playwright-core from web/, chromium from Debian).
+nbv_add_test(test_report SOURCES report/test_report.cpp LIBS nbv::mission PkgConfig::NBV_HTTPLIB)
+add_executable(make_report_fixture report/make_report_fixture.cpp)
+target_link_libraries(make_report_fixture PRIVATE nbv::mission)
+nbv_target_warnings(make_report_fixture)
+set(NBV_REPORT_FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/report_page)
+add_test(NAME report.page.fixture COMMAND make_report_fixture ${NBV_REPORT_FIXTURE_DIR})
+set_tests_properties(report.page.fixture PROPERTIES FIXTURES_SETUP report_page)
+add_test(NAME report.page.chromium
+         COMMAND ${NBV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_page.test.mjs ${NBV_REPORT_FIXTURE_DIR})
+set_tests_properties(report.page.chromium PROPERTIES FIXTURES_REQUIRED report_page TIMEOUT 120)

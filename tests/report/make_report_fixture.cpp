@@ -1,0 +1,89 @@
+// Writes a report page of a small synthetic run (a terrain with a building, three NBVs, a
+// route, a flown trajectory, coverage of three planners, CPU and CUDA timings) into the
+// folder given as argument, with its data beside it for the browser test to compare.
+#include <Eigen/Core>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+
+#include "mission/report.hpp"
+
+namespace {
+
+mission::ReportData syntheticRun() {
+  mission::ReportData d;
+  d.title = "synthetic · particle · seed 7";
+  d.run = {{"planner", "particle"}, {"world", "synthetic"}, {"seed", 7}, {"t95_s", 412.5},
+           {"flight_time_s", 540.0}, {"path_length_m", 1210.3}, {"collisions", 0},
+           {"compute_ms", {{"nbv", 31.2}, {"route", 4.8}}}};
+  // Ground: a 40 m x 40 m grid; a 10 m x 10 m x 8 m building in the middle, open at one side.
+  for (int i = 0; i <= 80; ++i)
+    for (int j = 0; j <= 80; ++j) {
+      const float x = -20.0F + 0.5F * i, y = -20.0F + 0.5F * j;
+      d.cloud.emplace_back(x, y, 0.2F * std::sin(0.3F * x) * std::cos(0.2F * y));
+    }
+  for (int k = 0; k <= 16; ++k)
+    for (int s = 0; s <= 40; ++s) {
+      const float z = 0.5F * k, a = -5.0F + 0.25F * s;
+      d.cloud.emplace_back(a, -5.0F, z);
+      d.cloud.emplace_back(a, 5.0F, z);
+      d.cloud.emplace_back(-5.0F, a, z);
+      d.colliders.emplace_back(a, 5.0F, z + 0.1F);
+    }
+  d.gainCellSize = 2.0F;
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j)
+      d.gain.push_back({Eigen::Vector3f(6.0F + 2.0F * i, 2.0F * j, 1.0F),
+                        static_cast<float>(50 - 10 * (std::abs(i) + std::abs(j)))});
+  for (int p = 0; p < 500; ++p) d.particles.emplace_back(std::fmod(p * 0.37F, 20.0F) - 10.0F, std::fmod(p * 0.73F, 20.0F) - 10.0F, 12.0F - std::fmod(p * 0.11F, 12.0F));
+  d.nbvs = {{"backend", "cpu"}, {"steps", 800}, {"nbvs", nlohmann::json::array()}};
+  const float gains[] = {420.0F, 260.0F, 75.5F};
+  for (int r = 0; r < 3; ++r)
+    d.nbvs["nbvs"].push_back({{"rank", r + 1}, {"gain", gains[r]}, {"gap", {6.0, -4.0 + 4.0 * r, 1.0}},
+                              {"view", {{"position", {14.0, -6.0 + 6.0 * r, 4.0}}, {"yaw", 3.14159}}}});
+  d.route = {{"vehicle", {{"radius", 0.5}}}, {"flight_time_s", 61.0}, {"length_m", 60.0},
+             {"waypoints", {{{"position", {-15.0, -15.0, 10.0}}, {"yaw", 0.0}, {"t", 0.0}, {"nbv", nullptr}},
+                            {{"position", {14.0, -6.0, 4.0}}, {"yaw", 3.1}, {"t", 25.0}, {"nbv", 1}},
+                            {{"position", {14.0, 0.0, 4.0}}, {"yaw", 3.1}, {"t", 31.0}, {"nbv", 2}},
+                            {{"position", {14.0, 6.0, 4.0}}, {"yaw", 3.1}, {"t", 37.0}, {"nbv", 3}}}}};
+  for (int s = 0; s <= 100; ++s) {
+    const float t = 0.25F * s;
+    d.trajectory.emplace_back(t, -15.0F + 1.16F * t, -15.0F + 0.36F * t, 10.0F - 0.24F * t);
+  }
+  // The building as ground truth: four walls of two triangles each.
+  d.truthVertices = {{-5, -5, 0}, {5, -5, 0}, {5, 5, 0}, {-5, 5, 0}, {-5, -5, 8}, {5, -5, 8}, {5, 5, 8}, {-5, 5, 8}};
+  d.truthTriangles = {{0, 1, 5}, {0, 5, 4}, {3, 2, 6}, {3, 6, 7}, {0, 3, 7}, {0, 7, 4}, {4, 5, 6}, {4, 6, 7}};
+  for (const auto& [planner, speed] : {std::pair{"particle", 1.0}, {"frontier", 0.7}, {"nbvp", 0.55}}) {
+    nlohmann::json points = nlohmann::json::array();
+    for (int k = 0; k <= 30; ++k) {
+      const double t = 20.0 * k, f = 1.0 - std::exp(-speed * t / 150.0);
+      points.push_back({{"t", t}, {"surface", f}, {"volume", 0.9 * f}});
+    }
+    d.coverage.push_back({{"planner", planner}, {"points", points}});
+  }
+  for (const auto& [backend, perParticle] : {std::pair{"cpu", 2e-4}, {"cuda", 4e-6}})
+    for (int n : {1000, 10000, 100000, 1000000})
+      d.bench.push_back({{"backend", backend}, {"particles", n}, {"colliders", 200000},
+                         {"ms_per_step", 0.05 + perParticle * n}});
+  return d;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::cerr << "usage: make_report_fixture DIR\n";
+    return 2;
+  }
+  try {
+    const auto data = syntheticRun();
+    const auto page = mission::writeReport(argv[1], data);
+    std::ofstream(std::filesystem::path(argv[1]) / "fixture.json")
+        << mission::reportPayload(data).dump();
+    std::cout << page.string() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "make_report_fixture: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
