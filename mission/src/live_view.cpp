@@ -1,6 +1,7 @@
 #include "mission/live_view.hpp"
 
 #include <httplib.h>
+#include <sys/socket.h>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
@@ -56,6 +57,12 @@ void LiveView::start() {
   server.set_write_timeout(5, 0);
   server.set_keep_alive_max_count(20);
   server.set_payload_max_length(1 << 16);  // the page only ever GETs
+  // SO_REUSEADDR only: httplib's default adds SO_REUSEPORT, which would let a second
+  // mission share the port and answer half of the first one's polls.
+  server.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   server.Get("/", [this](const httplib::Request&, httplib::Response& res) {
     std::lock_guard lock(impl_->mutex);
     res.set_content(detail::renderPage(impl_->payload), "text/html; charset=utf-8");

@@ -12,7 +12,8 @@ namespace {
 
 mission::ReportData syntheticRun() {
   mission::ReportData d;
-  d.title = "synthetic · particle · seed 7";
+  // The title tries to end the data script early: the page must escape it.
+  d.title = "synthetic · particle · seed 7 </script><b>";
   d.run = {{"planner", "particle"}, {"world", "synthetic"}, {"seed", 7}, {"t95_s", 412.5},
            {"flight_time_s", 540.0}, {"path_length_m", 1210.3}, {"collisions", 0},
            {"compute_ms", {{"nbv", 31.2}, {"route", 4.8}}}};

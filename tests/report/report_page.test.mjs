@@ -96,6 +96,11 @@ test('the Fig. 8 chart has one series per backend', async () => {
   assert.deepEqual(names.sort(), [...new Set(fixture.bench.map((r) => r.backend))].sort());
 });
 
+test('text that looks like markup stays text', async () => {
+  assert.equal(await page.locator('#title').textContent(), fixture.title);
+  assert.ok(fixture.title.includes('</script>'));
+});
+
 test('the side panel lists the run figures and every layer', async () => {
   const keys = await page.locator('#figures td:first-child').allTextContents();
   for (const k of ['planner', 't95_s', 'compute_ms.nbv']) assert.ok(keys.includes(k), `${k} missing from ${keys}`);

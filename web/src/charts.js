@@ -3,7 +3,7 @@
 
 const SVG_NS = 'http://www.w3.org/2000/svg';
 const PALETTE = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf'];
-const MARGIN = { left: 52, right: 12, top: 10, bottom: 34 };
+const MARGIN = { left: 52, right: 20, top: 10, bottom: 34 };
 
 function el(name, attrs = {}, parent = null) {
   const node = document.createElementNS(SVG_NS, name);
@@ -86,7 +86,9 @@ function emptyChart(svg, message) {
 }
 
 // Draws each series as a polyline with markers; `series` = [{name, points: [[x, y], ...]}].
-function drawSeries(svg, f, x, y, series) {
+// The legend goes in the corner the curves leave free: bottom right for rising coverage,
+// top left for timings that grow with the particles.
+function drawSeries(svg, f, x, y, series, corner) {
   const legend = el('g', { class: 'legend' }, svg);
   series.forEach((s, i) => {
     const colour = PALETTE[i % PALETTE.length];
@@ -96,9 +98,10 @@ function drawSeries(svg, f, x, y, series) {
     if (s.points.length <= 40) {
       for (const [px, py] of s.points) el('circle', { cx: x(px), cy: y(py), r: 2.5, fill: colour }, g);
     }
-    const ly = f.y1 + 10 + i * 14;
-    el('line', { x1: f.x1 - 110, x2: f.x1 - 94, y1: ly, y2: ly, stroke: colour, 'stroke-width': 2 }, legend);
-    el('text', { x: f.x1 - 90, y: ly + 4 }, legend).textContent = s.name;
+    const lx = corner === 'top-left' ? f.x0 + 12 : f.x1 - 150;
+    const ly = corner === 'top-left' ? f.y1 + 10 + i * 14 : f.y0 - 10 - (series.length - 1 - i) * 14;
+    el('line', { x1: lx, x2: lx + 16, y1: ly, y2: ly, stroke: colour, 'stroke-width': 2 }, legend);
+    el('text', { x: lx + 20, y: ly + 4 }, legend).textContent = s.name;
   });
   svg.dataset.series = String(series.length);
 }
@@ -114,7 +117,7 @@ export function drawCoverage(svg, coverage) {
   const x = linearScale(0, tMax, f.x0, f.x1);
   const y = linearScale(0, 100, f.y0, f.y1);
   axes(svg, f, x, y, 'mission time [s]', 'surface coverage [%]');
-  drawSeries(svg, f, x, y, series);
+  drawSeries(svg, f, x, y, series, 'bottom-right');
 }
 
 /** ms per step against particles on log-log axes, one series per backend (and collider count). */
@@ -137,5 +140,5 @@ export function drawBench(svg, runs) {
   const x = logScale(xl, xh, f.x0, f.x1);
   const y = logScale(yl / 1.5, yh * 1.5, f.y0, f.y1);
   axes(svg, f, x, y, 'particles', 'ms per step');
-  drawSeries(svg, f, x, y, series);
+  drawSeries(svg, f, x, y, series, 'top-left');
 }

@@ -181,12 +181,13 @@ export class View {
   }
 
   frame() {
-    const box = new THREE.Box3().setFromObject(this.content);
+    const box = new THREE.Box3();
+    for (const layer of this.content.children) if (layer.visible) box.expandByObject(layer);
     if (box.isEmpty()) return;
     const centre = box.getCenter(new THREE.Vector3());
     const radius = Math.max(box.getSize(new THREE.Vector3()).length() / 2, 1);
     this.controls.target.copy(centre);
-    this.camera.position.copy(centre).add(new THREE.Vector3(-0.9, -1.3, 0.9).normalize().multiplyScalar(radius * 2.2));
+    this.camera.position.copy(centre).add(new THREE.Vector3(-0.9, -1.3, 0.9).normalize().multiplyScalar(radius * 1.6));
     this.camera.near = radius / 500;
     this.camera.far = radius * 50;
     this.camera.updateProjectionMatrix();
