@@ -19,7 +19,7 @@ nbv_add_test(test_sim_world SOURCES sim_world/test_catalog.cpp LIBS nbv::sim_wor
 nbv_add_test(test_mapping SOURCES mapping/test_occupancy_map.cpp LIBS nbv::mapping nbv::octomap)
 nbv_add_test(test_planning SOURCES planning/test_flight_limits.cpp LIBS nbv::planning)
 nbv_add_test(test_mission SOURCES mission/test_atomic_file.cpp mission/test_geodetic.cpp
-             mission/test_flight_export.cpp
+             mission/test_flight_export.cpp mission/test_config.cpp
              LIBS nbv::mission nlohmann_json::nlohmann_json)
 
 # The command-line contract, run against the real program.

@@ -15,6 +15,13 @@ inline std::string formatNumber(double value) {
   return std::string(buf, ec == std::errc() ? end : buf);
 }
 
+/// The shortest text that reads back to the same float (0.1f gives "0.1", not 0.100000001).
+inline std::string formatNumber(float value) {
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), value);
+  return std::string(buf, ec == std::errc() ? end : buf);
+}
+
 /// Parses the whole of `text` as a number (int or double); false when anything is left over.
 template <typename T>
 bool parseNumber(std::string_view text, T& value) {
