@@ -66,11 +66,18 @@ class Placement {
   int mavFrame() const { return relative_ ? mav::kFrameGlobalRelativeAlt : mav::kFrameGlobal; }
   const GeodeticPosition& home() const { return home_; }
 
+  bool relative() const { return relative_; }
+
   /// The position in the export's frame: latitude, longitude, altitude.
   GeodeticPosition place(const Eigen::Vector3d& enu) const {
     GeodeticPosition g = plan_.frame.toGeodetic(enu);
     if (relative_) g.alt -= home_.alt;
     return g;
+  }
+
+  /// Height above home as the autopilot measures it (along the ellipsoid's normal), m.
+  double heightAboveHome(const Eigen::Vector3d& enu) const {
+    return plan_.frame.toGeodetic(enu).alt - home_.alt;
   }
 
   /// An item at a position: params 5..7 from `at`, 1..4 given.
@@ -95,6 +102,20 @@ MissionItem rounded(MissionItem item) {
     item.params[p] = roundTo(item.params[p], (p == 4 || p == 5) ? kDegreeScale : kValueScale);
   }
   return item;
+}
+
+/// The geofence box's footprint at its floor, clockwise seen from above: SW, NW, NE, SE.
+std::array<GeodeticPosition, 4> fenceCorners(const FlightPlan& plan) {
+  const Eigen::AlignedBox3d& box = plan.geofence;
+  const double x[] = {box.min().x(), box.min().x(), box.max().x(), box.max().x()};
+  const double y[] = {box.min().y(), box.max().y(), box.max().y(), box.min().y()};
+  std::array<GeodeticPosition, 4> corners;
+  for (std::size_t i = 0; i < 4; ++i) {
+    corners[i] = plan.frame.toGeodetic({x[i], y[i], box.min().z()});
+    corners[i].lat = roundTo(corners[i].lat, kDegreeScale);
+    corners[i].lon = roundTo(corners[i].lon, kDegreeScale);
+  }
+  return corners;
 }
 
 MissionItem commandItem(int command, std::array<double, 4> p) {
@@ -164,17 +185,10 @@ void writeQgcPlan(const std::filesystem::path& path, const FlightPlan& plan,
                       {"type", "SimpleItem"}});
   }
 
-  // The fence polygon must wind clockwise seen from above: SW, NW, NE, SE.
-  const Eigen::AlignedBox3d& box = plan.geofence;
+  // QGroundControl wants the fence polygon wound clockwise, as fenceCorners() gives it.
   json polygon = json::array();
-  const std::array<std::pair<double, double>, 4> corners = {{{box.min().x(), box.min().y()},
-                                                             {box.min().x(), box.max().y()},
-                                                             {box.max().x(), box.max().y()},
-                                                             {box.max().x(), box.min().y()}}};
-  for (const auto& [x, y] : corners) {
-    const GeodeticPosition corner = plan.frame.toGeodetic({x, y, box.min().z()});
-    polygon.push_back({roundTo(corner.lat, kDegreeScale), roundTo(corner.lon, kDegreeScale)});
-  }
+  for (const GeodeticPosition& corner : fenceCorners(plan))
+    polygon.push_back({corner.lat, corner.lon});
 
   const json doc = {
       {"fileType", "Plan"},
@@ -257,6 +271,231 @@ std::vector<MissionItem> readWaypointList(const std::filesystem::path& path) {
   }
   if (items.empty()) throw fail(line_no, "no mission items (not even home)");
   return items;
+}
+
+// ---- map viewers ------------------------------------------------------------------------------
+
+namespace {
+
+/// "lon,lat,alt" as KML writes a position.
+std::string kmlPosition(const GeodeticPosition& g) {
+  return formatNumber(roundTo(g.lon, kDegreeScale)) + "," +
+         formatNumber(roundTo(g.lat, kDegreeScale)) + "," +
+         formatNumber(roundTo(g.alt, kValueScale));
+}
+
+std::string kmlPlacemark(const std::string& name, const std::string& description,
+                         const std::string& style, const std::string& geometry) {
+  return "    <Placemark>\n      <name>" + name + "</name>\n      <description>" + description +
+         "</description>\n      <styleUrl>#" + style + "</styleUrl>\n      " + geometry +
+         "\n    </Placemark>\n";
+}
+
+nlohmann::json geoJsonPosition(const GeodeticPosition& g) {
+  return {roundTo(g.lon, kDegreeScale), roundTo(g.lat, kDegreeScale), roundTo(g.alt, kValueScale)};
+}
+
+nlohmann::json geoJsonFeature(nlohmann::json geometry, nlohmann::json properties) {
+  return {{"type", "Feature"},
+          {"geometry", std::move(geometry)},
+          {"properties", std::move(properties)}};
+}
+
+std::string nbvDescription(const planning::Waypoint& w) {
+  return "NBV " + std::to_string(*w.nbv_rank) + ": heading " +
+         formatNumber(roundTo(compassHeadingDeg(w.yaw), 10.0)) +
+         " deg, reached at t = " + formatNumber(roundTo(w.t, 10.0)) + " s";
+}
+
+}  // namespace
+
+void writeKml(const std::filesystem::path& path, const FlightPlan& plan,
+              const ExportOptions& options) {
+  validate(plan, options);
+  const Placement place(plan, options.altitude_frame);
+  const std::string mode = place.relative() ? "relativeToGround" : "absolute";
+  const std::string mode_text =
+      place.relative() ? "Altitudes are heights above home (altitudeMode relativeToGround: "
+                         "the ground is taken as level with home)."
+                       : "Altitudes are absolute (altitudeMode absolute), in the datum of the "
+                         "geodetic origin's altitude.";
+  auto point = [&](const Eigen::Vector3d& enu) {
+    return "<Point><altitudeMode>" + mode + "</altitudeMode><coordinates>" +
+           kmlPosition(place.place(enu)) + "</coordinates></Point>";
+  };
+
+  std::string route;
+  for (const planning::Waypoint& w : plan.route.waypoints) {
+    route += (route.empty() ? "" : " ") + kmlPosition(place.place(w.position));
+  }
+  std::string fence;
+  const auto corners = fenceCorners(plan);
+  for (std::size_t i = 0; i <= corners.size(); ++i) {  // a KML ring repeats its first vertex
+    GeodeticPosition c = corners[i % corners.size()];
+    c.alt = 0.0;
+    fence += (i == 0 ? "" : " ") + kmlPosition(c);
+  }
+
+  std::string kml =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n  <Document>\n"
+      "    <name>nbv mission</name>\n    <description>" +
+      mode_text + " Flight time " + formatNumber(roundTo(plan.route.flight_time_s, 10.0)) +
+      " s, path length " + formatNumber(roundTo(plan.route.length_m, 10.0)) +
+      " m.</description>\n"
+      "    <Style "
+      "id=\"route\"><LineStyle><color>ff00a5ff</color><width>3</width></LineStyle></Style>\n"
+      "    <Style id=\"nbv\"><IconStyle><color>ff0000ff</color></IconStyle></Style>\n"
+      "    <Style id=\"home\"><IconStyle><color>ff00ff00</color></IconStyle></Style>\n"
+      "    <Style id=\"fence\"><LineStyle><color>ff0000ff</color><width>2</width></LineStyle>"
+      "<PolyStyle><color>330000ff</color></PolyStyle></Style>\n";
+  kml += kmlPlacemark("route", mode_text, "route",
+                      "<LineString><altitudeMode>" + mode + "</altitudeMode><coordinates>" + route +
+                          "</coordinates></LineString>");
+  for (const planning::Waypoint& w : plan.route.waypoints) {
+    if (w.nbv_rank) {
+      kml += kmlPlacemark("NBV " + std::to_string(*w.nbv_rank), nbvDescription(w), "nbv",
+                          point(w.position));
+    }
+  }
+  kml += kmlPlacemark("home", "take-off and landing", "home", point(plan.home));
+  kml += kmlPlacemark("geofence", "the mapping box: inclusion fence", "fence",
+                      "<Polygon><altitudeMode>clampToGround</altitudeMode><outerBoundaryIs>"
+                      "<LinearRing><coordinates>" +
+                          fence + "</coordinates></LinearRing></outerBoundaryIs></Polygon>");
+  kml += "  </Document>\n</kml>\n";
+  writeFileAtomically(path, kml);
+}
+
+void writeGeoJson(const std::filesystem::path& path, const FlightPlan& plan,
+                  const ExportOptions& options) {
+  using nlohmann::json;
+  validate(plan, options);
+  const Placement place(plan, AltitudeFrame::Absolute);  // RFC 7946: absolute heights
+
+  json features = json::array();
+  json line = json::array();
+  for (const planning::Waypoint& w : plan.route.waypoints) {
+    line.push_back(geoJsonPosition(place.place(w.position)));
+  }
+  features.push_back(geoJsonFeature({{"type", "LineString"}, {"coordinates", line}},
+                                    {{"name", "route"},
+                                     {"flight_time_s", plan.route.flight_time_s},
+                                     {"length_m", plan.route.length_m}}));
+  for (const planning::Waypoint& w : plan.route.waypoints) {
+    if (!w.nbv_rank) continue;
+    features.push_back(geoJsonFeature(
+        {{"type", "Point"}, {"coordinates", geoJsonPosition(place.place(w.position))}},
+        {{"name", "NBV " + std::to_string(*w.nbv_rank)},
+         {"rank", *w.nbv_rank},
+         {"heading_deg", roundTo(compassHeadingDeg(w.yaw), kValueScale)},
+         {"t_s", w.t},
+         {"height_above_home_m", roundTo(place.heightAboveHome(w.position), kValueScale)}}));
+  }
+  features.push_back(
+      geoJsonFeature({{"type", "Point"}, {"coordinates", geoJsonPosition(place.place(plan.home))}},
+                     {{"name", "home"}, {"height_above_home_m", 0.0}}));
+  // RFC 7946 winds exterior rings counter-clockwise and closes them.
+  json ring = json::array();
+  const auto corners = fenceCorners(plan);
+  for (std::size_t i = 0; i <= corners.size(); ++i) {
+    const GeodeticPosition& c = corners[(corners.size() - i) % corners.size()];
+    ring.push_back({c.lon, c.lat});
+  }
+  features.push_back(geoJsonFeature({{"type", "Polygon"}, {"coordinates", json::array({ring})}},
+                                    {{"name", "geofence"}, {"inclusion", true}}));
+  const json doc = {{"type", "FeatureCollection"}, {"features", features}};
+  writeFileAtomically(path, doc.dump(2) + "\n");
+}
+
+void writeFlightExports(const std::filesystem::path& folder, const FlightPlan& plan,
+                        const ExportOptions& options) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) throw std::runtime_error("cannot create folder " + folder.string() + ": " + ec.message());
+  writeQgcPlan(folder / kQgcPlanFile, plan, options);
+  writeWaypointList(folder / kWaypointListFile, plan, options);
+  writeKml(folder / kKmlFile, plan, options);
+  writeGeoJson(folder / kGeoJsonFile, plan, options);
+}
+
+// ---- checks -----------------------------------------------------------------------------------
+
+namespace {
+
+std::string describePosition(const Eigen::Vector3d& p) {
+  return "(" + formatNumber(roundTo(p.x(), 100.0)) + ", " + formatNumber(roundTo(p.y(), 100.0)) +
+         ", " + formatNumber(roundTo(p.z(), 100.0)) + ") m";
+}
+
+std::string describeBox(const Eigen::AlignedBox3d& box) {
+  return describePosition(box.min()) + " .. " + describePosition(box.max());
+}
+
+}  // namespace
+
+std::vector<Violation> checkFlightPlan(const FlightPlan& plan, const ExportOptions& options,
+                                       const FlightChecks& checks) {
+  validate(plan, options);
+  if (!(checks.min_altitude_m < checks.max_altitude_m) || !std::isfinite(checks.min_altitude_m) ||
+      !std::isfinite(checks.max_altitude_m)) {
+    throw std::invalid_argument(
+        "flight checks: min_altitude_m (" + formatNumber(checks.min_altitude_m) +
+        ") must be below max_altitude_m (" + formatNumber(checks.max_altitude_m) + ")");
+  }
+  requirePositive(checks.flight_time_budget_s, "flight_time_budget_s");
+
+  const Placement place(plan, AltitudeFrame::RelativeToHome);
+  std::vector<Violation> found;
+  const auto& waypoints = plan.route.waypoints;
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const Eigen::Vector3d& p = waypoints[i].position;
+    const std::string name = "waypoint " + std::to_string(i) + " at " + describePosition(p);
+    if (!plan.geofence.contains(p)) {
+      found.push_back({Violation::Kind::OutsideGeofence, i,
+                       name + " is outside the geofence box " + describeBox(plan.geofence)});
+    }
+    const double height = place.heightAboveHome(p);
+    if (height < checks.min_altitude_m) {
+      found.push_back({Violation::Kind::BelowMinAltitude, i,
+                       name + " is " + formatNumber(roundTo(height, 100.0)) +
+                           " m above home, below the minimum " +
+                           formatNumber(checks.min_altitude_m) + " m"});
+    } else if (height > checks.max_altitude_m) {
+      found.push_back({Violation::Kind::AboveMaxAltitude, i,
+                       name + " is " + formatNumber(roundTo(height, 100.0)) +
+                           " m above home, above the maximum " +
+                           formatNumber(checks.max_altitude_m) + " m"});
+    }
+  }
+  const Eigen::Vector2d home_xy = plan.home.head<2>();
+  if ((home_xy.array() < plan.geofence.min().head<2>().array()).any() ||
+      (home_xy.array() > plan.geofence.max().head<2>().array()).any()) {
+    found.push_back({Violation::Kind::HomeOutsideGeofence, std::nullopt,
+                     "home " + describePosition(plan.home) +
+                         " is outside the geofence's footprint " + describeBox(plan.geofence)});
+  }
+  std::size_t holds = 0;
+  for (const planning::Waypoint& w : waypoints) holds += w.nbv_rank ? 1 : 0;
+  const double time = plan.route.flight_time_s + static_cast<double>(holds) * options.nbv_hold_s;
+  if (time > checks.flight_time_budget_s) {
+    found.push_back({Violation::Kind::OverBudget, std::nullopt,
+                     "flight time " + formatNumber(roundTo(time, 10.0)) + " s (route " +
+                         formatNumber(roundTo(plan.route.flight_time_s, 10.0)) + " s + " +
+                         std::to_string(holds) + " NBV holds of " +
+                         formatNumber(options.nbv_hold_s) + " s) exceeds the budget of " +
+                         formatNumber(checks.flight_time_budget_s) + " s"});
+  }
+  return found;
+}
+
+void requireFlyable(const FlightPlan& plan, const ExportOptions& options,
+                    const FlightChecks& checks) {
+  const std::vector<Violation> found = checkFlightPlan(plan, options, checks);
+  if (found.empty()) return;
+  std::string message = "the route must not be flown as planned:";
+  for (const Violation& v : found) message += "\n  - " + v.message;
+  throw std::invalid_argument(message);
 }
 
 }  // namespace mission

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -257,4 +258,174 @@ TEST_F(FlightExport, BadPlansAreRejectedBeforeAnythingIsWritten) {
     EXPECT_NE(std::string(e.what()).find("cruise_speed"), std::string::npos);
   }
   EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+namespace {
+
+/// The "lon,lat,alt" tuples inside the first <coordinates> after `after` in a KML text.
+std::vector<mission::GeodeticPosition> kmlCoordinates(const std::string& kml,
+                                                      const std::string& after) {
+  const std::size_t from = kml.find("<coordinates>", kml.find(after)) + 13;
+  std::istringstream text(kml.substr(from, kml.find("</coordinates>", from) - from));
+  std::vector<mission::GeodeticPosition> out;
+  for (std::string tuple; text >> tuple;) {
+    mission::GeodeticPosition g;
+    char comma = 0;
+    std::istringstream(tuple) >> g.lon >> comma >> g.lat >> comma >> g.alt;
+    out.push_back(g);
+  }
+  return out;
+}
+
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_F(FlightExport, KmlShowsRouteNbvsHomeAndFenceWithItsAltitudeMode) {
+  const mission::FlightPlan plan = examplePlan();
+  mission::writeKml(dir_ / "mission.kml", plan, {});
+  const std::string kml = readText(dir_ / "mission.kml");
+  EXPECT_EQ(kml.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml "
+                      "xmlns=\"http://www.opengis.net/kml/2.2\">",
+                      0),
+            0u);
+  EXPECT_EQ(occurrences(kml, "<Placemark>"), occurrences(kml, "</Placemark>"));
+  EXPECT_EQ(occurrences(kml, "<Placemark>"), 1u + 2u + 1u + 1u);  // route, 2 NBVs, home, fence
+  EXPECT_NE(kml.find("<name>NBV 1</name>"), std::string::npos);
+  EXPECT_NE(kml.find("<name>NBV 2</name>"), std::string::npos);
+  EXPECT_NE(kml.find("heights above home"), std::string::npos);
+  EXPECT_EQ(occurrences(kml, "<altitudeMode>relativeToGround</altitudeMode>"), 1u + 2u + 1u);
+
+  const auto route = kmlCoordinates(kml, "<LineString>");
+  ASSERT_EQ(route.size(), plan.route.waypoints.size());
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    mission::GeodeticPosition g = route[i];
+    g.alt += kOrigin.alt;  // relative to home, which is at the origin
+    EXPECT_LT((plan.frame.toLocal(g) - plan.route.waypoints[i].position).norm(), 0.01) << i;
+  }
+  const auto ring = kmlCoordinates(kml, "<LinearRing>");
+  ASSERT_EQ(ring.size(), 5u);
+  EXPECT_EQ(ring.front().lat, ring.back().lat);
+  EXPECT_EQ(ring.front().lon, ring.back().lon);
+
+  mission::ExportOptions absolute;
+  absolute.altitude_frame = mission::AltitudeFrame::Absolute;
+  mission::writeKml(dir_ / "absolute.kml", plan, absolute);
+  const std::string akml = readText(dir_ / "absolute.kml");
+  EXPECT_EQ(occurrences(akml, "<altitudeMode>absolute</altitudeMode>"), 1u + 2u + 1u);
+  EXPECT_NEAR(kmlCoordinates(akml, "<LineString>")[1].alt, kOrigin.alt + 15.0, 1e-3);
+}
+
+TEST_F(FlightExport, GeoJsonFollowsRfc7946) {
+  const mission::FlightPlan plan = examplePlan();
+  mission::writeGeoJson(dir_ / "mission.geojson", plan, {});
+  const json doc = readJson(dir_ / "mission.geojson");
+  EXPECT_EQ(doc.at("type"), "FeatureCollection");
+  const json& features = doc.at("features");
+  ASSERT_EQ(features.size(), 1u + 2u + 1u + 1u);
+  for (const json& f : features) {
+    EXPECT_EQ(f.at("type"), "Feature");
+    EXPECT_TRUE(f.at("properties").is_object());
+  }
+
+  const json& line = features[0].at("geometry");
+  EXPECT_EQ(line.at("type"), "LineString");
+  ASSERT_EQ(line.at("coordinates").size(), plan.route.waypoints.size());
+  for (std::size_t i = 0; i < plan.route.waypoints.size(); ++i) {
+    const json& c = line.at("coordinates")[i];  // [lon, lat, absolute alt]
+    const mission::GeodeticPosition g{c[1].get<double>(), c[0].get<double>(), c[2].get<double>()};
+    EXPECT_LT((plan.frame.toLocal(g) - plan.route.waypoints[i].position).norm(), 0.01) << i;
+  }
+  EXPECT_EQ(features[1].at("properties").at("rank"), 1);
+  EXPECT_NEAR(features[1].at("properties").at("height_above_home_m").get<double>(), 15.0, 1e-3);
+  EXPECT_NEAR(features[1].at("properties").at("heading_deg").get<double>(), 0.0, 1e-9);
+  EXPECT_EQ(features[2].at("properties").at("rank"), 2);
+
+  const json& fence = features.back().at("geometry");
+  EXPECT_EQ(fence.at("type"), "Polygon");
+  const json& ring = fence.at("coordinates")[0];
+  ASSERT_EQ(ring.size(), 5u);
+  EXPECT_EQ(ring.front(), ring.back());
+  // Counter-clockwise: positive area with x = lon, y = lat (signedArea takes [lat, lon]).
+  json latlon = json::array();
+  for (std::size_t i = 0; i + 1 < ring.size(); ++i) latlon.push_back({ring[i][1], ring[i][0]});
+  EXPECT_GT(signedArea(latlon), 0.0);
+}
+
+TEST_F(FlightExport, WritesAllFourFilesIntoTheFolder) {
+  mission::writeFlightExports(dir_ / "out" / "flight", examplePlan(), {});
+  for (const char* name : {mission::kQgcPlanFile, mission::kWaypointListFile, mission::kKmlFile,
+                           mission::kGeoJsonFile}) {
+    EXPECT_GT(fs::file_size(dir_ / "out" / "flight" / name), 100u) << name;
+  }
+  EXPECT_EQ(
+      std::distance(fs::directory_iterator(dir_ / "out" / "flight"), fs::directory_iterator{}),
+      4);  // no temporaries left
+}
+
+TEST(FlightChecks, AFlyablePlanHasNoViolations) {
+  EXPECT_TRUE(mission::checkFlightPlan(examplePlan(), {}, {}).empty());
+  EXPECT_NO_THROW(mission::requireFlyable(examplePlan(), {}, {}));
+}
+
+TEST(FlightChecks, EachViolationIsReportedWithItsWaypoint) {
+  using Kind = mission::Violation::Kind;
+  mission::FlightPlan plan = examplePlan();
+  plan.route.waypoints[1].position = {80.0, 20.0, 15.0};  // east of the box
+  plan.route.waypoints[2].position.z() = 1.0;             // too low
+  plan.home = {0.0, 60.0, 0.0};                           // north of the box
+  mission::FlightChecks checks;
+  checks.max_altitude_m = 9.0;  // waypoints 0 and 3 at 10 m, waypoint 1 at 15 m
+  checks.flight_time_budget_s = 60.0;
+
+  const std::vector<mission::Violation> found = mission::checkFlightPlan(plan, {}, checks);
+  auto has = [&](Kind kind, std::optional<std::size_t> waypoint) {
+    return std::any_of(found.begin(), found.end(), [&](const mission::Violation& v) {
+      return v.kind == kind && v.waypoint == waypoint;
+    });
+  };
+  EXPECT_TRUE(has(Kind::OutsideGeofence, 1));
+  EXPECT_TRUE(has(Kind::BelowMinAltitude, 2));
+  EXPECT_TRUE(has(Kind::AboveMaxAltitude, 0));
+  EXPECT_TRUE(has(Kind::AboveMaxAltitude, 3));
+  EXPECT_TRUE(has(Kind::HomeOutsideGeofence, std::nullopt));
+  EXPECT_TRUE(has(Kind::OverBudget, std::nullopt));
+  EXPECT_EQ(found.size(), 7u);  // waypoint 1 is both outside and above 9 m
+
+  try {
+    mission::requireFlyable(plan, {}, checks);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("waypoint 1 at (80, 20, 15) m is outside the geofence box"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("waypoint 2 at (-25, 40, 1) m is 1 m above home, below the minimum 2 m"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(
+        what.find("flight time 80 s (route 80 s + 2 NBV holds of 0 s) exceeds the budget of 60 s"),
+        std::string::npos)
+        << what;
+  }
+}
+
+TEST(FlightChecks, NbvHoldsCountAgainstTheBudget) {
+  mission::ExportOptions options;
+  options.nbv_hold_s = 15.0;  // two NBVs: 80 s + 30 s
+  mission::FlightChecks checks;
+  checks.flight_time_budget_s = 100.0;
+  const auto found = mission::checkFlightPlan(examplePlan(), options, checks);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].kind, mission::Violation::Kind::OverBudget);
+  checks.flight_time_budget_s = 110.0;
+  EXPECT_TRUE(mission::checkFlightPlan(examplePlan(), options, checks).empty());
+
+  checks.min_altitude_m = 50.0;
+  checks.max_altitude_m = 40.0;
+  EXPECT_THROW(mission::checkFlightPlan(examplePlan(), options, checks), std::invalid_argument);
 }

@@ -102,4 +102,62 @@ void writeWaypointList(const std::filesystem::path& path, const FlightPlan& plan
 /// std::runtime_error naming the file and line on anything malformed.
 std::vector<MissionItem> readWaypointList(const std::filesystem::path& path);
 
+/// The route for a map viewer (KML 2.2, Google Earth, GIS): the route as a LineString, one
+/// placemark per NBV waypoint (rank, heading, arrival time), home, and the geofence. The
+/// altitude mode follows `options.altitude_frame` and is stated in the document:
+/// relativeToGround (height above home, taken as the ground everywhere) or absolute.
+void writeKml(const std::filesystem::path& path, const FlightPlan& plan,
+              const ExportOptions& options);
+
+/// The same as GeoJSON (RFC 7946): a FeatureCollection of the route (LineString), NBV
+/// waypoints and home (Points) and the geofence (Polygon, counter-clockwise). Positions are
+/// [lon, lat, alt] with alt in the origin altitude's datum, as RFC 7946 wants an absolute
+/// height; each point's `height_above_home_m` property gives the relative one.
+void writeGeoJson(const std::filesystem::path& path, const FlightPlan& plan,
+                  const ExportOptions& options);
+
+/// File names writeFlightExports() uses in its folder.
+inline constexpr const char* kQgcPlanFile = "mission.plan";
+inline constexpr const char* kWaypointListFile = "mission.waypoints";
+inline constexpr const char* kKmlFile = "mission.kml";
+inline constexpr const char* kGeoJsonFile = "mission.geojson";
+
+/// Writes all four exports into `folder` (created if missing), each atomically.
+void writeFlightExports(const std::filesystem::path& folder, const FlightPlan& plan,
+                        const ExportOptions& options);
+
+/// Limits a route must respect before it goes to a vehicle.
+struct FlightChecks {
+  double min_altitude_m = 2.0;          ///< lowest waypoint height above home, m
+  double max_altitude_m = 120.0;        ///< highest waypoint height above home, m (legal ceiling)
+  double flight_time_budget_s = 900.0;  ///< for the route and its NBV holds, take-off and
+                                        ///< landing excluded, s
+};
+
+/// One reason a route must not be flown as it is.
+struct Violation {
+  enum class Kind {
+    OutsideGeofence,
+    HomeOutsideGeofence,
+    BelowMinAltitude,
+    AboveMaxAltitude,
+    OverBudget
+  };
+  Kind kind;
+  std::optional<std::size_t> waypoint;  ///< the offending route waypoint, where there is one
+  std::string message;                  ///< says what, where and by how much
+};
+
+/// Every violation of `checks` by the plan: waypoints outside the geofence box (the box is
+/// convex, so legs between inside waypoints stay inside), home outside it horizontally,
+/// waypoint heights above home outside [min, max] (as exported, over the ellipsoid), and the
+/// route's flight time plus NBV holds over the budget. Empty when the plan may be flown.
+/// Collision freedom in the map is the planner's check, not this one.
+std::vector<Violation> checkFlightPlan(const FlightPlan& plan, const ExportOptions& options,
+                                       const FlightChecks& checks);
+
+/// Throws std::invalid_argument listing every violation, one per line, if there is any.
+void requireFlyable(const FlightPlan& plan, const ExportOptions& options,
+                    const FlightChecks& checks);
+
 }  // namespace mission
