@@ -173,7 +173,9 @@ struct ConfigSection::Impl {
       if (field->section) {
         apply(*field->section, kv.second, full);
       } else if (!field->set(read(*field, kv.second, full))) {
-        fail(kv.second, full, "value " + kv.second.Scalar() + " does not fit the field's type");
+        const std::string what =
+            kv.second.IsScalar() ? "value " + kv.second.Scalar() : std::string("a component");
+        fail(kv.second, full, what + " does not fit the field's type");
       }
     }
     for (const auto& rule : section.checks_) {

@@ -23,6 +23,7 @@ void requireFinite(const Eigen::Vector3d& v, const std::string& what) {
   if (!v.allFinite()) throw std::invalid_argument("flight export: " + what + " is not finite");
 }
 
+/// value > 0, or >= 0 where zero is allowed.
 void requirePositive(double value, const char* name, bool zero_allowed = false) {
   if (!std::isfinite(value) || value < 0.0 || (!zero_allowed && value == 0.0)) {
     throw std::invalid_argument(std::string("flight export: ") + name + " must be " +
@@ -91,12 +92,12 @@ class Placement {
   bool relative_;
 };
 
-/// Rounds to what a flight controller can use, so the files read well: latitude and longitude
-/// to 1e-8 deg (1 mm; MISSION_ITEM_INT carries 1e-7), the other values to 0.1 mm or 1e-4 deg.
 double roundTo(double value, double scale) { return std::round(value * scale) / scale; }
-constexpr double kDegreeScale = 1e8;
-constexpr double kValueScale = 1e4;
+constexpr double kDegreeScale = 1e8;  // latitude, longitude: 1e-8 deg is about 1 mm
+constexpr double kValueScale = 1e4;   // metres, seconds, degrees of heading: 0.1 mm, 1e-4
 
+/// Rounds to what a flight controller can use, so the files read well (MISSION_ITEM_INT
+/// carries 1e-7 deg): latitude and longitude to 1e-8 deg, the other values to 1e-4.
 MissionItem rounded(MissionItem item) {
   for (std::size_t p = 0; p < item.params.size(); ++p) {
     item.params[p] = roundTo(item.params[p], (p == 4 || p == 5) ? kDegreeScale : kValueScale);

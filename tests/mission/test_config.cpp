@@ -288,6 +288,8 @@ TEST(ConfigSection, EveryFieldKindLoadsAndDumps) {
       std::string::npos);
   EXPECT_NE(rejected("all:\n  radius: 1e39\n").find("all.radius: value 1e39 does not fit"),
             std::string::npos);
+  EXPECT_NE(rejected("all:\n  gap: [0, 1e39, 1]\n").find("all.gap: a component does not fit"),
+            std::string::npos);
   EXPECT_NE(rejected("all:\n  gap: [0, .inf, 1]\n").find("all.gap[1]: must be finite"),
             std::string::npos);
   EXPECT_NE(rejected("all:\n  name: [a]\n").find("all.name: expected text, got a list"),
