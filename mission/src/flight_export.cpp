@@ -50,10 +50,16 @@ void validate(const FlightPlan& plan, const ExportOptions& options) {
       << "), max (" << plan.geofence.max().transpose() << ")";
     throw std::invalid_argument(s.str());
   }
-  requirePositive(options.cruise_speed, "cruise_speed");
+  requirePositive(plan.limits.vmax, "limits.vmax");
+  requirePositive(plan.limits.yaw_rate, "limits.yaw_rate");
   requirePositive(options.acceptance_radius, "acceptance_radius");
   requirePositive(options.nbv_hold_s, "nbv_hold_s", /*zero_allowed=*/true);
-  requirePositive(options.yaw_rate, "yaw_rate");
+  if (!(options.min_altitude_m < options.max_altitude_m) ||
+      !std::isfinite(options.min_altitude_m) || !std::isfinite(options.max_altitude_m)) {
+    throw std::invalid_argument(
+        "flight export: min_altitude_m (" + formatNumber(options.min_altitude_m) +
+        ") must be below max_altitude_m (" + formatNumber(options.max_altitude_m) + ")");
+  }
 }
 
 /// Places ENU positions on the earth with the altitudes of the chosen frame.
@@ -136,15 +142,15 @@ std::vector<MissionItem> missionItems(const FlightPlan& plan, const ExportOption
   GeodeticPosition takeoff = place.home();
   takeoff.alt = place.place(waypoints.front().position).alt;
   items.push_back(place.item(mav::kCmdNavTakeoff, takeoff, {0.0, 0.0, 0.0, first_heading}));
-  // Ground speed (type 1), throttle unchanged (-1): the speed the route was timed for.
-  items.push_back(commandItem(mav::kCmdDoChangeSpeed, {1.0, options.cruise_speed, -1.0, 0.0}));
+  // Ground speed (type 1) of the route's timing, throttle unchanged (-1).
+  items.push_back(commandItem(mav::kCmdDoChangeSpeed, {1.0, plan.limits.vmax, -1.0, 0.0}));
 
   for (const planning::Waypoint& w : waypoints) {
     const double heading = compassHeadingDeg(w.yaw);
     if (options.autopilot == Autopilot::ArduPilot) {
       // Runs while flying to the next waypoint: absolute heading (param4 0), shortest turn.
-      items.push_back(
-          commandItem(mav::kCmdConditionYaw, {heading, options.yaw_rate * kRadToDeg, 0.0, 0.0}));
+      items.push_back(commandItem(mav::kCmdConditionYaw,
+                                  {heading, plan.limits.yaw_rate * kRadToDeg, 0.0, 0.0}));
     }
     const double hold = w.nbv_rank ? options.nbv_hold_s : 0.0;
     items.push_back(place.item(mav::kCmdNavWaypoint, place.place(w.position),
@@ -200,8 +206,8 @@ void writeQgcPlan(const std::filesystem::path& path, const FlightPlan& plan,
         {"firmwareType",
          options.autopilot == Autopilot::PX4 ? mav::kAutopilotPx4 : mav::kAutopilotArduPilot},
         {"vehicleType", mav::kTypeQuadrotor},
-        {"cruiseSpeed", options.cruise_speed},
-        {"hoverSpeed", options.cruise_speed},
+        {"cruiseSpeed", plan.limits.vmax},
+        {"hoverSpeed", plan.limits.vmax},
         {"plannedHomePosition", {home_item.params[4], home_item.params[5], home_item.params[6]}},
         {"items", jitems}}},
       {"geoFence",
@@ -436,15 +442,9 @@ std::string describeBox(const Eigen::AlignedBox3d& box) {
 }  // namespace
 
 std::vector<Violation> checkFlightPlan(const FlightPlan& plan, const ExportOptions& options,
-                                       const FlightChecks& checks) {
+                                       double flight_time_budget_s) {
   validate(plan, options);
-  if (!(checks.min_altitude_m < checks.max_altitude_m) || !std::isfinite(checks.min_altitude_m) ||
-      !std::isfinite(checks.max_altitude_m)) {
-    throw std::invalid_argument(
-        "flight checks: min_altitude_m (" + formatNumber(checks.min_altitude_m) +
-        ") must be below max_altitude_m (" + formatNumber(checks.max_altitude_m) + ")");
-  }
-  requirePositive(checks.flight_time_budget_s, "flight_time_budget_s");
+  requirePositive(flight_time_budget_s, "flight_time_budget_s");
 
   const Placement place(plan, AltitudeFrame::RelativeToHome);
   std::vector<Violation> found;
@@ -457,16 +457,16 @@ std::vector<Violation> checkFlightPlan(const FlightPlan& plan, const ExportOptio
                        name + " is outside the geofence box " + describeBox(plan.geofence)});
     }
     const double height = place.heightAboveHome(p);
-    if (height < checks.min_altitude_m) {
+    if (height < options.min_altitude_m) {
       found.push_back({Violation::Kind::BelowMinAltitude, i,
                        name + " is " + formatNumber(roundTo(height, 100.0)) +
                            " m above home, below the minimum " +
-                           formatNumber(checks.min_altitude_m) + " m"});
-    } else if (height > checks.max_altitude_m) {
+                           formatNumber(options.min_altitude_m) + " m"});
+    } else if (height > options.max_altitude_m) {
       found.push_back({Violation::Kind::AboveMaxAltitude, i,
                        name + " is " + formatNumber(roundTo(height, 100.0)) +
                            " m above home, above the maximum " +
-                           formatNumber(checks.max_altitude_m) + " m"});
+                           formatNumber(options.max_altitude_m) + " m"});
     }
   }
   const Eigen::Vector2d home_xy = plan.home.head<2>();
@@ -479,20 +479,20 @@ std::vector<Violation> checkFlightPlan(const FlightPlan& plan, const ExportOptio
   std::size_t holds = 0;
   for (const planning::Waypoint& w : waypoints) holds += w.nbv_rank ? 1 : 0;
   const double time = plan.route.flight_time_s + static_cast<double>(holds) * options.nbv_hold_s;
-  if (time > checks.flight_time_budget_s) {
+  if (time > flight_time_budget_s) {
     found.push_back({Violation::Kind::OverBudget, std::nullopt,
                      "flight time " + formatNumber(roundTo(time, 10.0)) + " s (route " +
                          formatNumber(roundTo(plan.route.flight_time_s, 10.0)) + " s + " +
                          std::to_string(holds) + " NBV holds of " +
                          formatNumber(options.nbv_hold_s) + " s) exceeds the budget of " +
-                         formatNumber(checks.flight_time_budget_s) + " s"});
+                         formatNumber(flight_time_budget_s) + " s"});
   }
   return found;
 }
 
 void requireFlyable(const FlightPlan& plan, const ExportOptions& options,
-                    const FlightChecks& checks) {
-  const std::vector<Violation> found = checkFlightPlan(plan, options, checks);
+                    double flight_time_budget_s) {
+  const std::vector<Violation> found = checkFlightPlan(plan, options, flight_time_budget_s);
   if (found.empty()) return;
   std::string message = "the route must not be flown as planned:";
   for (const Violation& v : found) message += "\n  - " + v.message;

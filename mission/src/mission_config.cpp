@@ -43,12 +43,38 @@ void bindConfig(ConfigSection& s, planning::FlightLimits& l) {
       .add("yaw_rate", l.yaw_rate, "maximum yaw rate", "rad/s", Range::positive());
 }
 
+void bindConfig(ConfigSection& s, ExportOptions& o) {
+  s.addChoice(
+       "altitude_frame", o.altitude_frame,
+       {{"relative_to_home", AltitudeFrame::RelativeToHome}, {"absolute", AltitudeFrame::Absolute}},
+       "altitudes of the exported positions: above home, or in the origin's datum (AMSL)")
+      .addChoice("autopilot", o.autopilot,
+                 {{"px4", Autopilot::PX4}, {"ardupilot", Autopilot::ArduPilot}},
+                 "flight stack the mission is written for")
+      .addChoice("end", o.end,
+                 {{"return_to_launch", MissionEnd::ReturnToLaunch}, {"land", MissionEnd::Land}},
+                 "what the vehicle does after the last waypoint")
+      .add("acceptance_radius", o.acceptance_radius, "a waypoint counts as reached within it", "m",
+           Range::positive())
+      .add("nbv_hold_s", o.nbv_hold_s, "hover time at each NBV waypoint", "s", Range::nonNegative())
+      .add("min_altitude_m", o.min_altitude_m, "lowest waypoint height above home allowed", "m")
+      .add("max_altitude_m", o.max_altitude_m, "highest waypoint height above home allowed", "m")
+      .check([&o] {
+        if (!(o.min_altitude_m < o.max_altitude_m)) {
+          throw std::invalid_argument("min_altitude_m (" + detail::formatNumber(o.min_altitude_m) +
+                                      ") must be below max_altitude_m (" +
+                                      detail::formatNumber(o.max_altitude_m) + ")");
+        }
+      });
+}
+
 ConfigSection missionConfigSection(MissionConfig& c) {
   ConfigSection root;
   bindConfig(root.section("mission", "the closed exploration loop: budget, stop rules, start"),
              c.mission);
   ConfigSection& planning = root.section("planning", "paths, timing and ordering of the NBVs");
   bindConfig(planning.section("flight", "the vehicle's kinematic limits"), c.flight);
+  bindConfig(root.section("export", "flight-controller missions of `nbv plan`"), c.flight_export);
   // Each further module is one line here (its section) and one bindConfig overload above.
   return root;
 }

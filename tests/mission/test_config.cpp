@@ -57,6 +57,13 @@ void expectDefaults(const mission::MissionConfig& c) {
   EXPECT_EQ(c.flight.vmax, d.flight.vmax);
   EXPECT_EQ(c.flight.amax, d.flight.amax);
   EXPECT_EQ(c.flight.yaw_rate, d.flight.yaw_rate);
+  EXPECT_EQ(c.flight_export.altitude_frame, d.flight_export.altitude_frame);
+  EXPECT_EQ(c.flight_export.autopilot, d.flight_export.autopilot);
+  EXPECT_EQ(c.flight_export.end, d.flight_export.end);
+  EXPECT_EQ(c.flight_export.acceptance_radius, d.flight_export.acceptance_radius);
+  EXPECT_EQ(c.flight_export.nbv_hold_s, d.flight_export.nbv_hold_s);
+  EXPECT_EQ(c.flight_export.min_altitude_m, d.flight_export.min_altitude_m);
+  EXPECT_EQ(c.flight_export.max_altitude_m, d.flight_export.max_altitude_m);
 }
 
 /// A struct with every kind of field the binder supports.
@@ -176,6 +183,9 @@ TEST_F(ConfigFile, OutOfRangeValuesAreRejectedWithTheKeyPath) {
                 .find("mission: reserve_s (1000) must be less than flight_time_budget_s (900)"),
             std::string::npos);
   EXPECT_EQ(rejection("mission:\n  reserve_s: 1000\n  flight_time_budget_s: 1200\n"), "");
+  EXPECT_NE(rejection("export:\n  min_altitude_m: 50\n  max_altitude_m: 30\n")
+                .find("export: min_altitude_m (50) must be below max_altitude_m (30)"),
+            std::string::npos);
 }
 
 TEST_F(ConfigFile, MissingOrNonYamlFilesAreNamed) {
@@ -212,7 +222,7 @@ TEST_F(ConfigFile, DefaultDumpDocumentsEveryKeyAndLoadsBackToTheDefaults) {
   const std::vector<std::string> keys = mission::missionConfigSection(any).keys();
   ASSERT_GE(keys.size(), 12u);
   EXPECT_EQ(keys.front(), "mission.flight_time_budget_s");
-  EXPECT_EQ(keys.back(), "planning.flight.yaw_rate");
+  EXPECT_EQ(keys.back(), "export.max_altitude_m");
   for (const std::string& path : keys) {
     const std::string key = path.substr(path.rfind('.') + 1);
     const std::size_t at = yaml.find(" " + key + ": ");
@@ -235,6 +245,8 @@ TEST_F(ConfigFile, DumpOfChangedValuesLoadsBackToThem) {
   changed.mission.home = {0.1, -7.25, 3.0};
   changed.mission.coverage_target = 0.8;
   changed.flight.yaw_rate = 0.7;
+  changed.flight_export.autopilot = mission::Autopilot::ArduPilot;
+  changed.flight_export.end = mission::MissionEnd::Land;
   const fs::path file = write(mission::missionConfigSection(changed).dump());
   const mission::MissionConfig loaded = mission::loadMissionConfig(file);
   EXPECT_EQ(loaded.mission.sensor, mission::SensorKind::DepthCamera);
@@ -242,6 +254,8 @@ TEST_F(ConfigFile, DumpOfChangedValuesLoadsBackToThem) {
   EXPECT_EQ(loaded.mission.home, changed.mission.home);
   EXPECT_EQ(loaded.mission.coverage_target, 0.8);
   EXPECT_EQ(loaded.flight.yaw_rate, 0.7);
+  EXPECT_EQ(loaded.flight_export.autopilot, mission::Autopilot::ArduPilot);
+  EXPECT_EQ(loaded.flight_export.end, mission::MissionEnd::Land);
 }
 
 TEST(ConfigSection, EveryFieldKindLoadsAndDumps) {

@@ -29,9 +29,12 @@ mission::FlightPlan examplePlan() {
                      waypoint(-25, 40, 25, M_PI, 50.0, 2), waypoint(0, 0, 10, -M_PI / 2, 80.0)};
   route.flight_time_s = 80.0;
   route.length_m = 150.0;
+  planning::FlightLimits limits;
+  limits.vmax = 3.0;
+  limits.yaw_rate = 0.5;
   return mission::FlightPlan{
       route, Eigen::AlignedBox3d(Eigen::Vector3d(-50, -50, 0), Eigen::Vector3d(50, 50, 40)),
-      Eigen::Vector3d(0, 0, 0), mission::LocalFrame(kOrigin)};
+      Eigen::Vector3d(0, 0, 0), mission::LocalFrame(kOrigin), limits};
 }
 
 class FlightExport : public ::testing::Test {
@@ -89,6 +92,7 @@ TEST_F(FlightExport, QgcPlanHasTheDocumentedFieldsAndTypes) {
   EXPECT_EQ(m.at("firmwareType"), 12);  // MAV_AUTOPILOT_PX4
   EXPECT_EQ(m.at("vehicleType"), 2);    // MAV_TYPE_QUADROTOR
   EXPECT_TRUE(m.at("cruiseSpeed").is_number());
+  EXPECT_EQ(m.at("cruiseSpeed"), 3.0);  // the route's vmax
   EXPECT_TRUE(m.at("hoverSpeed").is_number());
   const json& home = m.at("plannedHomePosition");
   ASSERT_TRUE(home.is_array());
@@ -115,7 +119,7 @@ TEST_F(FlightExport, QgcPlanHasTheDocumentedFieldsAndTypes) {
   EXPECT_EQ(items.front().at("frame"), 3);                               // relative to home
   EXPECT_NEAR(items.front().at("params")[6].get<double>(), 10.0, 1e-3);  // to the start's height
   EXPECT_EQ(items[1].at("command"), 178);                                // MAV_CMD_DO_CHANGE_SPEED
-  EXPECT_EQ(items[1].at("params")[1], 2.0);                              // the cruise speed
+  EXPECT_EQ(items[1].at("params")[1], 3.0);                              // the cruise speed
   EXPECT_EQ(items.back().at("command"), 20);  // MAV_CMD_NAV_RETURN_TO_LAUNCH
 
   const json& fence = doc.at("geoFence");
@@ -169,7 +173,8 @@ TEST_F(FlightExport, AbsoluteFrameArduPilotAndLandingOptions) {
     const mission::MissionItem& yaw = items[2 + 2 * i];
     const mission::MissionItem& wp = items[3 + 2 * i];
     EXPECT_EQ(yaw.command, mission::mav::kCmdConditionYaw);
-    EXPECT_DOUBLE_EQ(yaw.params[0], wp.params[3]);  // same heading as the waypoint
+    EXPECT_DOUBLE_EQ(yaw.params[0], wp.params[3]);         // same heading as the waypoint
+    EXPECT_NEAR(yaw.params[1], 0.5 * 180.0 / M_PI, 1e-4);  // the yaw-rate limit, deg/s
     EXPECT_EQ(wp.frame, mission::mav::kFrameGlobal);
     EXPECT_NEAR(wp.params[6], kOrigin.alt + plan.route.waypoints[i].position.z(), 1e-3);
     EXPECT_EQ(wp.params[0], plan.route.waypoints[i].nbv_rank ? 3.0 : 0.0);  // hold at NBVs
@@ -249,14 +254,18 @@ TEST_F(FlightExport, BadPlansAreRejectedBeforeAnythingIsWritten) {
     EXPECT_NE(std::string(e.what()).find("inverted or flat"), std::string::npos);
   }
 
-  mission::ExportOptions slow;
-  slow.cruise_speed = 0.0;
+  mission::FlightPlan still = examplePlan();
+  still.limits.vmax = 0.0;
   try {
-    mission::missionItems(examplePlan(), slow);
-    FAIL() << "zero cruise speed accepted";
+    mission::missionItems(still, {});
+    FAIL() << "zero vmax accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("cruise_speed"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("limits.vmax must be > 0"), std::string::npos);
   }
+  mission::ExportOptions upside_down;
+  upside_down.min_altitude_m = 50.0;
+  upside_down.max_altitude_m = 40.0;
+  EXPECT_THROW(mission::missionItems(examplePlan(), upside_down), std::invalid_argument);
   EXPECT_TRUE(fs::is_empty(dir_));
 }
 
@@ -367,22 +376,22 @@ TEST_F(FlightExport, WritesAllFourFilesIntoTheFolder) {
       4);  // no temporaries left
 }
 
-TEST(FlightChecks, AFlyablePlanHasNoViolations) {
-  EXPECT_TRUE(mission::checkFlightPlan(examplePlan(), {}, {}).empty());
-  EXPECT_NO_THROW(mission::requireFlyable(examplePlan(), {}, {}));
+TEST(FlightPlanChecks, AFlyablePlanHasNoViolations) {
+  EXPECT_TRUE(mission::checkFlightPlan(examplePlan(), {}, 900.0).empty());
+  EXPECT_NO_THROW(mission::requireFlyable(examplePlan(), {}, 900.0));
 }
 
-TEST(FlightChecks, EachViolationIsReportedWithItsWaypoint) {
+TEST(FlightPlanChecks, EachViolationIsReportedWithItsWaypoint) {
   using Kind = mission::Violation::Kind;
   mission::FlightPlan plan = examplePlan();
   plan.route.waypoints[1].position = {80.0, 20.0, 15.0};  // east of the box
   plan.route.waypoints[2].position.z() = 1.0;             // too low
   plan.home = {0.0, 60.0, 0.0};                           // north of the box
-  mission::FlightChecks checks;
-  checks.max_altitude_m = 9.0;  // waypoints 0 and 3 at 10 m, waypoint 1 at 15 m
-  checks.flight_time_budget_s = 60.0;
+  mission::ExportOptions options;
+  options.max_altitude_m = 9.0;  // waypoints 0 and 3 at 10 m, waypoint 1 at 15 m
+  const double budget_s = 60.0;
 
-  const std::vector<mission::Violation> found = mission::checkFlightPlan(plan, {}, checks);
+  const std::vector<mission::Violation> found = mission::checkFlightPlan(plan, options, budget_s);
   auto has = [&](Kind kind, std::optional<std::size_t> waypoint) {
     return std::any_of(found.begin(), found.end(), [&](const mission::Violation& v) {
       return v.kind == kind && v.waypoint == waypoint;
@@ -397,7 +406,7 @@ TEST(FlightChecks, EachViolationIsReportedWithItsWaypoint) {
   EXPECT_EQ(found.size(), 7u);  // waypoint 1 is both outside and above 9 m
 
   try {
-    mission::requireFlyable(plan, {}, checks);
+    mission::requireFlyable(plan, options, budget_s);
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
@@ -414,18 +423,12 @@ TEST(FlightChecks, EachViolationIsReportedWithItsWaypoint) {
   }
 }
 
-TEST(FlightChecks, NbvHoldsCountAgainstTheBudget) {
+TEST(FlightPlanChecks, NbvHoldsCountAgainstTheBudget) {
   mission::ExportOptions options;
   options.nbv_hold_s = 15.0;  // two NBVs: 80 s + 30 s
-  mission::FlightChecks checks;
-  checks.flight_time_budget_s = 100.0;
-  const auto found = mission::checkFlightPlan(examplePlan(), options, checks);
+  const auto found = mission::checkFlightPlan(examplePlan(), options, 100.0);
   ASSERT_EQ(found.size(), 1u);
   EXPECT_EQ(found[0].kind, mission::Violation::Kind::OverBudget);
-  checks.flight_time_budget_s = 110.0;
-  EXPECT_TRUE(mission::checkFlightPlan(examplePlan(), options, checks).empty());
-
-  checks.min_altitude_m = 50.0;
-  checks.max_altitude_m = 40.0;
-  EXPECT_THROW(mission::checkFlightPlan(examplePlan(), options, checks), std::invalid_argument);
+  EXPECT_TRUE(mission::checkFlightPlan(examplePlan(), options, 110.0).empty());
+  EXPECT_THROW(mission::checkFlightPlan(examplePlan(), options, 0.0), std::invalid_argument);
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mission/geodetic.hpp"
+#include "planning/flight_limits.hpp"
 #include "planning/route.hpp"
 
 /// Exports of a planned route to flight controllers and map viewers: QGroundControl `.plan`,
@@ -58,15 +59,15 @@ enum class Autopilot { PX4, ArduPilot };
 /// What the vehicle does after the last waypoint.
 enum class MissionEnd { ReturnToLaunch, Land };
 
-/// How the route becomes mission items.
+/// How the route becomes mission items, and the limits it must respect.
 struct ExportOptions {
   AltitudeFrame altitude_frame = AltitudeFrame::RelativeToHome;
   Autopilot autopilot = Autopilot::PX4;
   MissionEnd end = MissionEnd::ReturnToLaunch;
-  double cruise_speed = 2.0;       ///< m/s ground speed set after take-off (the route's vmax); > 0
   double acceptance_radius = 1.0;  ///< m, a waypoint counts as reached within it; > 0
   double nbv_hold_s = 0.0;         ///< s hovering at each NBV waypoint to scan; >= 0
-  double yaw_rate = 1.05;          ///< rad/s for ArduPilot's CONDITION_YAW (the route's limit)
+  double min_altitude_m = 2.0;     ///< lowest waypoint height above home allowed, m
+  double max_altitude_m = 120.0;  ///< highest waypoint height above home allowed, m (legal ceiling)
 };
 
 /// A route ready for export: local ENU positions and the geography to place them.
@@ -75,12 +76,16 @@ struct FlightPlan {
   Eigen::AlignedBox3d geofence;  ///< the mapping box, ENU m: the inclusion fence
   Eigen::Vector3d home;          ///< take-off and landing point on the ground, ENU m
   LocalFrame frame;              ///< where the ENU frame lies on the earth
+  /// The limits the route was timed for: vmax becomes the mission's cruise speed, the yaw
+  /// rate that of ArduPilot's yaw commands.
+  planning::FlightLimits limits;
 };
 
 /// The mission items of a plan, home excluded: a take-off above home to the start's height,
-/// a speed change to the cruise speed, one MAV_CMD_NAV_WAYPOINT per route waypoint (yaw as
+/// a speed change to the route's vmax, one MAV_CMD_NAV_WAYPOINT per route waypoint (yaw as
 /// compass heading), then return to launch or a landing at home. Throws std::invalid_argument
-/// on an empty route, an empty geofence, non-finite positions or bad options.
+/// on an empty route, an inverted or flat geofence, non-finite positions, bad limits or
+/// options.
 std::vector<MissionItem> missionItems(const FlightPlan& plan, const ExportOptions& options);
 
 /// The planned home position as a MAVLink item (MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL):
@@ -126,14 +131,6 @@ inline constexpr const char* kGeoJsonFile = "mission.geojson";
 void writeFlightExports(const std::filesystem::path& folder, const FlightPlan& plan,
                         const ExportOptions& options);
 
-/// Limits a route must respect before it goes to a vehicle.
-struct FlightChecks {
-  double min_altitude_m = 2.0;          ///< lowest waypoint height above home, m
-  double max_altitude_m = 120.0;        ///< highest waypoint height above home, m (legal ceiling)
-  double flight_time_budget_s = 900.0;  ///< for the route and its NBV holds, take-off and
-                                        ///< landing excluded, s
-};
-
 /// One reason a route must not be flown as it is.
 struct Violation {
   enum class Kind {
@@ -148,16 +145,17 @@ struct Violation {
   std::string message;                  ///< says what, where and by how much
 };
 
-/// Every violation of `checks` by the plan: waypoints outside the geofence box (the box is
+/// Every reason the plan must not be flown: waypoints outside the geofence box (the box is
 /// convex, so legs between inside waypoints stay inside), home outside it horizontally,
-/// waypoint heights above home outside [min, max] (as exported, over the ellipsoid), and the
-/// route's flight time plus NBV holds over the budget. Empty when the plan may be flown.
+/// waypoint heights above home outside the options' [min, max] (as exported, over the
+/// ellipsoid), and the route's flight time plus NBV holds over `flight_time_budget_s` (the
+/// battery's time less reserve, take-off and landing). Empty when the plan may be flown.
 /// Collision freedom in the map is the planner's check, not this one.
 std::vector<Violation> checkFlightPlan(const FlightPlan& plan, const ExportOptions& options,
-                                       const FlightChecks& checks);
+                                       double flight_time_budget_s);
 
 /// Throws std::invalid_argument listing every violation, one per line, if there is any.
 void requireFlyable(const FlightPlan& plan, const ExportOptions& options,
-                    const FlightChecks& checks);
+                    double flight_time_budget_s);
 
 }  // namespace mission

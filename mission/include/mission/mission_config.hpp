@@ -5,6 +5,7 @@
 #include <string>
 
 #include "mission/config.hpp"
+#include "mission/flight_export.hpp"
 #include "planning/flight_limits.hpp"
 
 /// The mission YAML (`nbv explore --config FILE`): one file with a section per module,
@@ -35,11 +36,13 @@ struct MissionParams {
 struct MissionConfig {
   MissionParams mission;          ///< section `mission`
   planning::FlightLimits flight;  ///< section `planning.flight`
+  ExportOptions flight_export;    ///< section `export` (`nbv plan`'s flight-controller files)
 };
 
 /// Registers a struct's fields into a section (one binder per parameter struct).
 void bindConfig(ConfigSection& section, MissionParams& params);
 void bindConfig(ConfigSection& section, planning::FlightLimits& limits);
+void bindConfig(ConfigSection& section, ExportOptions& options);
 
 /// The whole mission YAML's layout, bound to `config`.
 ConfigSection missionConfigSection(MissionConfig& config);
