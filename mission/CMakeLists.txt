@@ -4,6 +4,8 @@ add_library(nbv_mission
   src/coverage_log.cpp
   src/geodetic.cpp
   src/flight_export.cpp
+  src/config.cpp
+  src/mission_config.cpp
 )
 add_library(nbv::mission ALIAS nbv_mission)
 target_include_directories(nbv_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -25,6 +25,7 @@ nbv_add_test(test_mission SOURCES
   mission/test_coverage_log.cpp
   mission/test_geodetic.cpp
   mission/test_flight_export.cpp
+  mission/test_config.cpp
   LIBS nbv::mission nlohmann_json::nlohmann_json)
 
 # The command-line contract, run against the real program.

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -28,9 +29,12 @@ mission::FlightPlan examplePlan() {
                      waypoint(-25, 40, 25, M_PI, 50.0, 2), waypoint(0, 0, 10, -M_PI / 2, 80.0)};
   route.flight_time_s = 80.0;
   route.length_m = 150.0;
+  planning::FlightLimits limits;
+  limits.vmax = 3.0;
+  limits.yaw_rate = 0.5;
   return mission::FlightPlan{
       route, Eigen::AlignedBox3d(Eigen::Vector3d(-50, -50, 0), Eigen::Vector3d(50, 50, 40)),
-      Eigen::Vector3d(0, 0, 0), mission::LocalFrame(kOrigin)};
+      Eigen::Vector3d(0, 0, 0), mission::LocalFrame(kOrigin), limits};
 }
 
 class FlightExport : public ::testing::Test {
@@ -88,6 +92,7 @@ TEST_F(FlightExport, QgcPlanHasTheDocumentedFieldsAndTypes) {
   EXPECT_EQ(m.at("firmwareType"), 12);  // MAV_AUTOPILOT_PX4
   EXPECT_EQ(m.at("vehicleType"), 2);    // MAV_TYPE_QUADROTOR
   EXPECT_TRUE(m.at("cruiseSpeed").is_number());
+  EXPECT_EQ(m.at("cruiseSpeed"), 3.0);  // the route's vmax
   EXPECT_TRUE(m.at("hoverSpeed").is_number());
   const json& home = m.at("plannedHomePosition");
   ASSERT_TRUE(home.is_array());
@@ -114,7 +119,7 @@ TEST_F(FlightExport, QgcPlanHasTheDocumentedFieldsAndTypes) {
   EXPECT_EQ(items.front().at("frame"), 3);                               // relative to home
   EXPECT_NEAR(items.front().at("params")[6].get<double>(), 10.0, 1e-3);  // to the start's height
   EXPECT_EQ(items[1].at("command"), 178);                                // MAV_CMD_DO_CHANGE_SPEED
-  EXPECT_EQ(items[1].at("params")[1], 2.0);                              // the cruise speed
+  EXPECT_EQ(items[1].at("params")[1], 3.0);                              // the cruise speed
   EXPECT_EQ(items.back().at("command"), 20);  // MAV_CMD_NAV_RETURN_TO_LAUNCH
 
   const json& fence = doc.at("geoFence");
@@ -168,7 +173,8 @@ TEST_F(FlightExport, AbsoluteFrameArduPilotAndLandingOptions) {
     const mission::MissionItem& yaw = items[2 + 2 * i];
     const mission::MissionItem& wp = items[3 + 2 * i];
     EXPECT_EQ(yaw.command, mission::mav::kCmdConditionYaw);
-    EXPECT_DOUBLE_EQ(yaw.params[0], wp.params[3]);  // same heading as the waypoint
+    EXPECT_DOUBLE_EQ(yaw.params[0], wp.params[3]);         // same heading as the waypoint
+    EXPECT_NEAR(yaw.params[1], 0.5 * 180.0 / M_PI, 1e-4);  // the yaw-rate limit, deg/s
     EXPECT_EQ(wp.frame, mission::mav::kFrameGlobal);
     EXPECT_NEAR(wp.params[6], kOrigin.alt + plan.route.waypoints[i].position.z(), 1e-3);
     EXPECT_EQ(wp.params[0], plan.route.waypoints[i].nbv_rank ? 3.0 : 0.0);  // hold at NBVs
@@ -248,13 +254,181 @@ TEST_F(FlightExport, BadPlansAreRejectedBeforeAnythingIsWritten) {
     EXPECT_NE(std::string(e.what()).find("inverted or flat"), std::string::npos);
   }
 
-  mission::ExportOptions slow;
-  slow.cruise_speed = 0.0;
+  mission::FlightPlan still = examplePlan();
+  still.limits.vmax = 0.0;
   try {
-    mission::missionItems(examplePlan(), slow);
-    FAIL() << "zero cruise speed accepted";
+    mission::missionItems(still, {});
+    FAIL() << "zero vmax accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("cruise_speed"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("limits.vmax must be > 0"), std::string::npos);
   }
+  mission::ExportOptions upside_down;
+  upside_down.min_altitude_m = 50.0;
+  upside_down.max_altitude_m = 40.0;
+  EXPECT_THROW(mission::missionItems(examplePlan(), upside_down), std::invalid_argument);
   EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+namespace {
+
+/// The "lon,lat,alt" tuples inside the first <coordinates> after `after` in a KML text.
+std::vector<mission::GeodeticPosition> kmlCoordinates(const std::string& kml,
+                                                      const std::string& after) {
+  const std::size_t from = kml.find("<coordinates>", kml.find(after)) + 13;
+  std::istringstream text(kml.substr(from, kml.find("</coordinates>", from) - from));
+  std::vector<mission::GeodeticPosition> out;
+  for (std::string tuple; text >> tuple;) {
+    mission::GeodeticPosition g;
+    char comma = 0;
+    std::istringstream(tuple) >> g.lon >> comma >> g.lat >> comma >> g.alt;
+    out.push_back(g);
+  }
+  return out;
+}
+
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_F(FlightExport, KmlShowsRouteNbvsHomeAndFenceWithItsAltitudeMode) {
+  const mission::FlightPlan plan = examplePlan();
+  mission::writeKml(dir_ / "mission.kml", plan, {});
+  const std::string kml = readText(dir_ / "mission.kml");
+  EXPECT_EQ(kml.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml "
+                      "xmlns=\"http://www.opengis.net/kml/2.2\">",
+                      0),
+            0u);
+  EXPECT_EQ(occurrences(kml, "<Placemark>"), occurrences(kml, "</Placemark>"));
+  EXPECT_EQ(occurrences(kml, "<Placemark>"), 1u + 2u + 1u + 1u);  // route, 2 NBVs, home, fence
+  EXPECT_NE(kml.find("<name>NBV 1</name>"), std::string::npos);
+  EXPECT_NE(kml.find("<name>NBV 2</name>"), std::string::npos);
+  EXPECT_NE(kml.find("heights above home"), std::string::npos);
+  EXPECT_EQ(occurrences(kml, "<altitudeMode>relativeToGround</altitudeMode>"), 1u + 2u + 1u);
+
+  const auto route = kmlCoordinates(kml, "<LineString>");
+  ASSERT_EQ(route.size(), plan.route.waypoints.size());
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    mission::GeodeticPosition g = route[i];
+    g.alt += kOrigin.alt;  // relative to home, which is at the origin
+    EXPECT_LT((plan.frame.toLocal(g) - plan.route.waypoints[i].position).norm(), 0.01) << i;
+  }
+  const auto ring = kmlCoordinates(kml, "<LinearRing>");
+  ASSERT_EQ(ring.size(), 5u);
+  EXPECT_EQ(ring.front().lat, ring.back().lat);
+  EXPECT_EQ(ring.front().lon, ring.back().lon);
+
+  mission::ExportOptions absolute;
+  absolute.altitude_frame = mission::AltitudeFrame::Absolute;
+  mission::writeKml(dir_ / "absolute.kml", plan, absolute);
+  const std::string akml = readText(dir_ / "absolute.kml");
+  EXPECT_EQ(occurrences(akml, "<altitudeMode>absolute</altitudeMode>"), 1u + 2u + 1u);
+  EXPECT_NEAR(kmlCoordinates(akml, "<LineString>")[1].alt, kOrigin.alt + 15.0, 1e-3);
+}
+
+TEST_F(FlightExport, GeoJsonFollowsRfc7946) {
+  const mission::FlightPlan plan = examplePlan();
+  mission::writeGeoJson(dir_ / "mission.geojson", plan, {});
+  const json doc = readJson(dir_ / "mission.geojson");
+  EXPECT_EQ(doc.at("type"), "FeatureCollection");
+  const json& features = doc.at("features");
+  ASSERT_EQ(features.size(), 1u + 2u + 1u + 1u);
+  for (const json& f : features) {
+    EXPECT_EQ(f.at("type"), "Feature");
+    EXPECT_TRUE(f.at("properties").is_object());
+  }
+
+  const json& line = features[0].at("geometry");
+  EXPECT_EQ(line.at("type"), "LineString");
+  ASSERT_EQ(line.at("coordinates").size(), plan.route.waypoints.size());
+  for (std::size_t i = 0; i < plan.route.waypoints.size(); ++i) {
+    const json& c = line.at("coordinates")[i];  // [lon, lat, absolute alt]
+    const mission::GeodeticPosition g{c[1].get<double>(), c[0].get<double>(), c[2].get<double>()};
+    EXPECT_LT((plan.frame.toLocal(g) - plan.route.waypoints[i].position).norm(), 0.01) << i;
+  }
+  EXPECT_EQ(features[1].at("properties").at("rank"), 1);
+  EXPECT_NEAR(features[1].at("properties").at("height_above_home_m").get<double>(), 15.0, 1e-3);
+  EXPECT_NEAR(features[1].at("properties").at("heading_deg").get<double>(), 0.0, 1e-9);
+  EXPECT_EQ(features[2].at("properties").at("rank"), 2);
+
+  const json& fence = features.back().at("geometry");
+  EXPECT_EQ(fence.at("type"), "Polygon");
+  const json& ring = fence.at("coordinates")[0];
+  ASSERT_EQ(ring.size(), 5u);
+  EXPECT_EQ(ring.front(), ring.back());
+  // Counter-clockwise: positive area with x = lon, y = lat (signedArea takes [lat, lon]).
+  json latlon = json::array();
+  for (std::size_t i = 0; i + 1 < ring.size(); ++i) latlon.push_back({ring[i][1], ring[i][0]});
+  EXPECT_GT(signedArea(latlon), 0.0);
+}
+
+TEST_F(FlightExport, WritesAllFourFilesIntoTheFolder) {
+  mission::writeFlightExports(dir_ / "out" / "flight", examplePlan(), {});
+  for (const char* name : {mission::kQgcPlanFile, mission::kWaypointListFile, mission::kKmlFile,
+                           mission::kGeoJsonFile}) {
+    EXPECT_GT(fs::file_size(dir_ / "out" / "flight" / name), 100u) << name;
+  }
+  EXPECT_EQ(
+      std::distance(fs::directory_iterator(dir_ / "out" / "flight"), fs::directory_iterator{}),
+      4);  // no temporaries left
+}
+
+TEST(FlightPlanChecks, AFlyablePlanHasNoViolations) {
+  EXPECT_TRUE(mission::checkFlightPlan(examplePlan(), {}, 900.0).empty());
+  EXPECT_NO_THROW(mission::requireFlyable(examplePlan(), {}, 900.0));
+}
+
+TEST(FlightPlanChecks, EachViolationIsReportedWithItsWaypoint) {
+  using Kind = mission::Violation::Kind;
+  mission::FlightPlan plan = examplePlan();
+  plan.route.waypoints[1].position = {80.0, 20.0, 15.0};  // east of the box
+  plan.route.waypoints[2].position.z() = 1.0;             // too low
+  plan.home = {0.0, 60.0, 0.0};                           // north of the box
+  mission::ExportOptions options;
+  options.max_altitude_m = 9.0;  // waypoints 0 and 3 at 10 m, waypoint 1 at 15 m
+  const double budget_s = 60.0;
+
+  const std::vector<mission::Violation> found = mission::checkFlightPlan(plan, options, budget_s);
+  auto has = [&](Kind kind, std::optional<std::size_t> waypoint) {
+    return std::any_of(found.begin(), found.end(), [&](const mission::Violation& v) {
+      return v.kind == kind && v.waypoint == waypoint;
+    });
+  };
+  EXPECT_TRUE(has(Kind::OutsideGeofence, 1));
+  EXPECT_TRUE(has(Kind::BelowMinAltitude, 2));
+  EXPECT_TRUE(has(Kind::AboveMaxAltitude, 0));
+  EXPECT_TRUE(has(Kind::AboveMaxAltitude, 3));
+  EXPECT_TRUE(has(Kind::HomeOutsideGeofence, std::nullopt));
+  EXPECT_TRUE(has(Kind::OverBudget, std::nullopt));
+  EXPECT_EQ(found.size(), 7u);  // waypoint 1 is both outside and above 9 m
+
+  try {
+    mission::requireFlyable(plan, options, budget_s);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("waypoint 1 at (80, 20, 15) m is outside the geofence box"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("waypoint 2 at (-25, 40, 1) m is 1 m above home, below the minimum 2 m"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(
+        what.find("flight time 80 s (route 80 s + 2 NBV holds of 0 s) exceeds the budget of 60 s"),
+        std::string::npos)
+        << what;
+  }
+}
+
+TEST(FlightPlanChecks, NbvHoldsCountAgainstTheBudget) {
+  mission::ExportOptions options;
+  options.nbv_hold_s = 15.0;  // two NBVs: 80 s + 30 s
+  const auto found = mission::checkFlightPlan(examplePlan(), options, 100.0);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].kind, mission::Violation::Kind::OverBudget);
+  EXPECT_TRUE(mission::checkFlightPlan(examplePlan(), options, 110.0).empty());
+  EXPECT_THROW(mission::checkFlightPlan(examplePlan(), options, 0.0), std::invalid_argument);
 }
