@@ -4,6 +4,10 @@ add_library(nbv_mapping
   src/octree_file.cpp
   src/file_util.cpp
   src/fused_cloud.cpp
+  src/cloud_io.cpp
+  src/text_cloud_io.cpp
+  src/las_reader.cpp
+  src/pcl_cloud_io.cpp
 )
 add_library(nbv::mapping ALIAS nbv_mapping)
 target_include_directories(nbv_mapping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,0 +1,336 @@
+// .pcd and .ply through PCL. PCL's readers trust their headers (and have crashed on files
+// that lie), so each file's header is parsed here first and checked against the body; PCL
+// only ever sees a file whose layout adds up, and whatever it throws is caught.
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <algorithm>
+#include <cstring>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cloud_readers.hpp"
+#include "file_util.hpp"
+#include "mapped_file.hpp"
+
+namespace mapping::detail {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw std::runtime_error(path + ": " + what);
+}
+
+std::vector<std::string> tokens(std::string_view line) {
+  std::istringstream s{std::string(line)};
+  std::vector<std::string> out;
+  for (std::string t; s >> t;) out.push_back(t);
+  return out;
+}
+
+/// Lines of `text` from `pos` on that are not blank.
+std::size_t countLines(std::string_view text, std::size_t pos) {
+  std::size_t n = 0;
+  while (pos < text.size()) {
+    if (nextLine(text, pos).find_first_not_of(" \t") != std::string_view::npos) ++n;
+  }
+  return n;
+}
+
+long long parseCount(const std::string& path, const std::string& field, const std::string& value) {
+  std::size_t used = 0;
+  long long v = -1;
+  try {
+    v = std::stoll(value, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != value.size() || v < 0) fail(path, "bad " + field + " '" + value + "' in the header");
+  return v;
+}
+
+/// x, y, z of every point of a PCLPointCloud2, whatever their numeric type.
+LoadedCloud extractXyz(const std::string& path, const pcl::PCLPointCloud2& c, const char* format) {
+  const pcl::PCLPointField* f[3] = {nullptr, nullptr, nullptr};
+  for (const pcl::PCLPointField& field : c.fields)
+    for (int a = 0; a < 3; ++a)
+      if (field.name == std::string(1, char('x' + a))) f[a] = &field;
+  if (!f[0] || !f[1] || !f[2]) fail(path, "no x/y/z fields");
+  const std::size_t n = std::size_t(c.width) * c.height;
+  if (c.data.size() < n * c.point_step) fail(path, "PCL read fewer bytes than the points need");
+  for (int a = 0; a < 3; ++a) {
+    static const std::size_t width[] = {0, 1, 1, 2, 2, 4, 4, 4, 8};
+    if (f[a]->datatype < 1 || f[a]->datatype > 8 || f[a]->offset + width[f[a]->datatype] > c.point_step)
+      fail(path, "field " + f[a]->name + " has a bad type or offset");
+  }
+  LoadedCloud cloud;
+  cloud.format = format;
+  cloud.points.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    double v[3] = {0.0, 0.0, 0.0};  // every datatype is handled: checked above
+    for (int a = 0; a < 3; ++a) {
+      const std::uint8_t* p = c.data.data() + i * c.point_step + f[a]->offset;
+      switch (f[a]->datatype) {
+#define NBV_FIELD(CODE, T) \
+  case CODE: {             \
+    T t;                   \
+    std::memcpy(&t, p, sizeof t); \
+    v[a] = double(t);      \
+    break;                 \
+  }
+        NBV_FIELD(pcl::PCLPointField::INT8, std::int8_t)
+        NBV_FIELD(pcl::PCLPointField::UINT8, std::uint8_t)
+        NBV_FIELD(pcl::PCLPointField::INT16, std::int16_t)
+        NBV_FIELD(pcl::PCLPointField::UINT16, std::uint16_t)
+        NBV_FIELD(pcl::PCLPointField::INT32, std::int32_t)
+        NBV_FIELD(pcl::PCLPointField::UINT32, std::uint32_t)
+        NBV_FIELD(pcl::PCLPointField::FLOAT32, float)
+        NBV_FIELD(pcl::PCLPointField::FLOAT64, double)
+#undef NBV_FIELD
+      }
+    }
+    addPoint(cloud, v[0], v[1], v[2]);
+  }
+  return cloud;
+}
+
+/// Runs a PCL reader, turning its error codes and exceptions into our error.
+template <class Read>
+void runPcl(const std::string& path, Read&& read) {
+  int rc = -1;
+  try {
+    rc = read();
+  } catch (const std::exception& e) {
+    fail(path, std::string("PCL could not read it: ") + e.what());
+  }
+  if (rc < 0) fail(path, "PCL could not read it (corrupt body)");
+}
+
+// ---- PCD -------------------------------------------------------------------------------
+
+void checkPcd(const std::string& path, std::string_view b) {
+  std::map<std::string, std::vector<std::string>> h;
+  std::size_t pos = 0;
+  while (pos < b.size() && !h.count("DATA")) {
+    const std::vector<std::string> t = tokens(nextLine(b, pos));
+    if (t.empty() || t[0][0] == '#') continue;
+    // PCL ends its header at the first line it does not know, and then crashes on the rest.
+    static const char* known[] = {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    if (std::find(std::begin(known), std::end(known), t[0]) == std::end(known))
+      fail(path, "not a PCD file or corrupt header (unknown line '" + t[0].substr(0, 20) + "')");
+    if (h.count(t[0])) fail(path, "header repeats " + t[0]);
+    h[t[0]] = std::vector<std::string>(t.begin() + 1, t.end());
+  }
+  if (h.count("VIEWPOINT") && h["VIEWPOINT"].size() != 7) fail(path, "VIEWPOINT takes 7 values");
+  for (const char* key : {"FIELDS", "SIZE", "TYPE", "WIDTH", "POINTS", "DATA"})
+    if (!h.count(key)) fail(path, std::string("not a PCD file or header lacks ") + key);
+  const auto& fields = h["FIELDS"];
+  for (const char* key : {"SIZE", "TYPE", "COUNT"}) {
+    if (h.count(key) && h[key].size() != fields.size())
+      fail(path, std::string(key) + " lists " + std::to_string(h[key].size()) + " entries for " +
+                     std::to_string(fields.size()) + " fields");
+  }
+  int xyz = 0;
+  for (const std::string& f : fields) xyz += f == "x" || f == "y" || f == "z";
+  if (xyz != 3) fail(path, "no x/y/z fields (FIELDS " + std::to_string(fields.size()) + ")");
+  std::size_t point_size = 0;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const long long size = parseCount(path, "SIZE", h["SIZE"][i]);
+    const long long count = h.count("COUNT") ? parseCount(path, "COUNT", h["COUNT"][i]) : 1;
+    const std::string& type = h["TYPE"][i];
+    if ((size != 1 && size != 2 && size != 4 && size != 8) || (type != "I" && type != "U" && type != "F") ||
+        (type == "F" && size < 4) || count < 1 || count > 1 << 20)
+      fail(path, "field " + fields[i] + " has a bad SIZE/TYPE/COUNT");
+    point_size += std::size_t(size * count);
+  }
+  if (h["WIDTH"].size() != 1 || h["POINTS"].size() != 1 || h["DATA"].size() != 1)
+    fail(path, "WIDTH, POINTS and DATA take one value each");
+  const long long width = parseCount(path, "WIDTH", h["WIDTH"][0]);
+  const long long height = h.count("HEIGHT") && !h["HEIGHT"].empty() ? parseCount(path, "HEIGHT", h["HEIGHT"][0]) : 1;
+  const long long points = parseCount(path, "POINTS", h["POINTS"][0]);
+  if (width * height != points)
+    fail(path, "WIDTH x HEIGHT (" + std::to_string(width * height) + ") differs from POINTS (" +
+                   std::to_string(points) + ")");
+  if (points == 0) fail(path, "empty cloud (POINTS 0)");
+  const std::string& data = h["DATA"][0];
+  const std::size_t body = b.size() - pos;
+  const std::size_t need = std::size_t(points) * point_size;
+  if (data == "binary") {
+    if (body < need)
+      fail(path, "truncated: the binary body has " + std::to_string(body) + " bytes, " + std::to_string(points) +
+                     " points need " + std::to_string(need));
+  } else if (data == "binary_compressed") {
+    if (body < 8) fail(path, "truncated: no compressed-size words after the header");
+    std::uint32_t compressed = 0, uncompressed = 0;
+    std::memcpy(&compressed, b.data() + pos, 4);
+    std::memcpy(&uncompressed, b.data() + pos + 4, 4);
+    if (uncompressed != need)
+      fail(path, "compressed body unpacks to " + std::to_string(uncompressed) + " bytes, " + std::to_string(points) +
+                     " points need " + std::to_string(need));
+    if (compressed > body - 8)
+      fail(path, "truncated: the compressed body claims " + std::to_string(compressed) + " bytes, the file holds " +
+                     std::to_string(body - 8));
+  } else if (data == "ascii") {
+    const std::size_t lines = countLines(b, pos);
+    if (lines < std::size_t(points))
+      fail(path, "truncated: " + std::to_string(lines) + " data lines, POINTS says " + std::to_string(points));
+  } else {
+    fail(path, "unknown DATA '" + data + "'");
+  }
+}
+
+// ---- PLY -------------------------------------------------------------------------------
+
+struct PlyProperty {
+  std::string name;
+  int size = 0;          // bytes of a scalar, or of each list item
+  int count_size = 0;    // > 0: a list, with a count of this many bytes
+};
+struct PlyElement {
+  std::string name;
+  std::size_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+int plyTypeSize(const std::string& path, const std::string& t) {
+  static const std::map<std::string, int> sizes = {
+      {"char", 1}, {"uchar", 1}, {"int8", 1},  {"uint8", 1},  {"short", 2},   {"ushort", 2},
+      {"int16", 2}, {"uint16", 2}, {"int", 4}, {"uint", 4},   {"int32", 4},   {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  const auto it = sizes.find(t);
+  if (it == sizes.end()) fail(path, "unknown PLY property type '" + t + "'");
+  return it->second;
+}
+
+/// Unsigned value of a little- or big-endian integer of `size` bytes.
+std::uint64_t readCount(const char* p, int size, bool big_endian) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < size; ++i) {
+    const std::uint64_t byte = std::uint8_t(p[big_endian ? i : size - 1 - i]);
+    v = (v << 8) | byte;
+  }
+  return v;
+}
+
+void checkPly(const std::string& path, std::string_view b) {
+  std::size_t pos = 0;
+  if (nextLine(b, pos) != "ply") fail(path, "not a PLY file (first line is not 'ply')");
+  std::string format;
+  std::vector<PlyElement> elements;
+  bool ended = false;
+  while (pos < b.size() && !ended) {
+    const std::vector<std::string> t = tokens(nextLine(b, pos));
+    if (t.empty() || t[0] == "comment" || t[0] == "obj_info") continue;
+    if (t[0] == "format" && t.size() >= 2) {
+      format = t[1];
+    } else if (t[0] == "element" && t.size() == 3) {
+      elements.push_back({t[1], std::size_t(parseCount(path, "element count", t[2])), {}});
+    } else if (t[0] == "property" && !elements.empty()) {
+      PlyProperty p;
+      if (t.size() == 5 && t[1] == "list") {
+        p = {t[4], plyTypeSize(path, t[3]), plyTypeSize(path, t[2])};
+      } else if (t.size() == 3) {
+        p = {t[2], plyTypeSize(path, t[1]), 0};
+      } else {
+        fail(path, "bad property line in the header");
+      }
+      elements.back().properties.push_back(p);
+    } else if (t[0] == "end_header") {
+      ended = true;
+    } else {
+      fail(path, "unexpected header line starting '" + t[0] + "'");
+    }
+  }
+  if (!ended) fail(path, "truncated: no end_header");
+  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+    fail(path, "unknown PLY format '" + format + "'");
+  const PlyElement* vertex = nullptr;
+  std::size_t rows = 0;
+  for (const PlyElement& e : elements) {
+    if (e.name == "vertex") vertex = &e;
+    rows += e.count;
+  }
+  if (!vertex) fail(path, "no vertex element");
+  int xyz = 0;
+  for (const PlyProperty& p : vertex->properties)
+    xyz += p.count_size == 0 && (p.name == "x" || p.name == "y" || p.name == "z");
+  if (xyz != 3) fail(path, "no x/y/z vertex properties");
+  if (vertex->count == 0) fail(path, "empty cloud (0 vertices)");
+  if (format == "ascii") {
+    const std::size_t lines = countLines(b, pos);
+    if (lines < rows)
+      fail(path, "truncated: " + std::to_string(lines) + " data lines, the elements need " + std::to_string(rows));
+    return;
+  }
+  // Binary: walk every row of every element, lists included.
+  const bool big = format == "binary_big_endian";
+  std::size_t at = pos;
+  for (const PlyElement& e : elements) {
+    for (std::size_t r = 0; r < e.count; ++r) {
+      for (const PlyProperty& p : e.properties) {
+        std::uint64_t bytes = std::uint64_t(p.size);
+        if (p.count_size > 0) {
+          if (at + std::size_t(p.count_size) > b.size()) at = b.size() + 1;
+          else {
+            bytes = readCount(b.data() + at, p.count_size, big) * std::uint64_t(p.size);
+            at += std::size_t(p.count_size);
+          }
+        }
+        if (at > b.size() || bytes > b.size() - at)
+          fail(path, "truncated: the body ends inside element '" + e.name + "' row " + std::to_string(r));
+        at += std::size_t(bytes);
+      }
+    }
+  }
+}
+
+pcl::PointCloud<pcl::PointXYZ> toPcl(const std::vector<Eigen::Vector3f>& points) {
+  pcl::PointCloud<pcl::PointXYZ> c;
+  c.reserve(points.size());
+  for (const Eigen::Vector3f& p : points) c.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  return c;
+}
+
+}  // namespace
+
+LoadedCloud readPcd(const std::string& path) {
+  {
+    const MappedFile file(path);
+    checkPcd(path, file.bytes());
+  }
+  pcl::PCLPointCloud2 c;
+  runPcl(path, [&] { return pcl::PCDReader().read(path, c); });
+  return extractXyz(path, c, "pcd");
+}
+
+LoadedCloud readPly(const std::string& path) {
+  {
+    const MappedFile file(path);
+    checkPly(path, file.bytes());
+  }
+  pcl::PCLPointCloud2 c;
+  runPcl(path, [&] { return pcl::PLYReader().read(path, c); });
+  return extractXyz(path, c, "ply");
+}
+
+void writePcd(const std::string& path, const std::vector<Eigen::Vector3f>& points) {
+  const auto c = toPcl(points);
+  writeFileAtomicallyByName(path, [&](const std::string& tmp) {
+    if (pcl::io::savePCDFileBinary(tmp, c) < 0) fail(path, "PCL could not write it");
+  });
+}
+
+void writePly(const std::string& path, const std::vector<Eigen::Vector3f>& points) {
+  const auto c = toPcl(points);
+  writeFileAtomicallyByName(path, [&](const std::string& tmp) {
+    if (pcl::io::savePLYFileBinary(tmp, c) < 0) fail(path, "PCL could not write it");
+  });
+}
+
+}  // namespace mapping::detail
