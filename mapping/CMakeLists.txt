@@ -8,6 +8,7 @@ add_library(nbv_mapping
   src/text_cloud_io.cpp
   src/las_reader.cpp
   src/pcl_cloud_io.cpp
+  src/frontiers.cpp
 )
 add_library(nbv::mapping ALIAS nbv_mapping)
 target_include_directories(nbv_mapping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,0 +1,133 @@
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include "mapping/frontiers.hpp"
+#include "scan_fixtures.hpp"
+
+using mapping::Occupancy;
+
+namespace {
+
+/// A map at 1 m with free blocks [lo, hi] (cell indices, inclusive) and occupied cells,
+/// written through OctoMap and loaded back (the public way to get an exact map).
+mapping::OccupancyMap handMadeMap(const std::vector<std::pair<Eigen::Vector3i, Eigen::Vector3i>>& free_blocks,
+                                  const std::vector<Eigen::Vector3i>& occupied = {}) {
+  octomap::OcTree t(1.0);
+  for (const auto& [lo, hi] : free_blocks)
+    for (int x = lo.x(); x <= hi.x(); ++x)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int z = lo.z(); z <= hi.z(); ++z) t.updateNode(x + 0.5, y + 0.5, z + 0.5, false);
+  for (const auto& c : occupied) t.updateNode(c.x() + 0.5, c.y() + 0.5, c.z() + 0.5, true);
+  const std::string path = ::testing::TempDir() + "frontiers_hand.ot";
+  t.write(path);
+  return mapping::OccupancyMap::load(path);
+}
+
+const Eigen::AlignedBox3d kEverywhere(Eigen::Vector3d::Constant(-100), Eigen::Vector3d::Constant(100));
+
+}  // namespace
+
+TEST(Frontiers, SurfaceOfAFreeBlockIsOneCluster) {
+  const auto map = handMadeMap({{{0, 0, 0}, {4, 4, 4}}});
+  const auto clusters = mapping::findFrontiers(map, kEverywhere);
+  ASSERT_EQ(clusters.size(), 1u);
+  EXPECT_EQ(clusters[0].size(), 125u - 27u);  // the block's 5^3 cells minus its 3^3 interior
+  EXPECT_TRUE(clusters[0].centroid.isApprox(Eigen::Vector3d(2.5, 2.5, 2.5)));
+  EXPECT_TRUE(clusters[0].bounds.min().isApprox(Eigen::Vector3d(0.5, 0.5, 0.5)));
+  for (const auto& c : clusters[0].cells) EXPECT_EQ(map.occupancy(c), Occupancy::Free);
+}
+
+TEST(Frontiers, AnOccupiedWallClosesItsFace) {
+  std::vector<Eigen::Vector3i> wall;
+  for (int y = 0; y <= 4; ++y)
+    for (int z = 0; z <= 4; ++z) wall.push_back({-1, y, z});
+  const auto map = handMadeMap({{{0, 0, 0}, {4, 4, 4}}}, wall);
+  const auto clusters = mapping::findFrontiers(map, kEverywhere);
+  ASSERT_EQ(clusters.size(), 1u);
+  EXPECT_EQ(clusters[0].size(), 98u - 9u);  // the x = 0 face's 3x3 middle now sees only known cells
+}
+
+TEST(Frontiers, SeparateBlocksAreSeparateClustersLargestFirst) {
+  const auto map = handMadeMap({{{0, 0, 0}, {4, 4, 4}}, {{10, 0, 0}, {11, 1, 1}}});
+  auto clusters = mapping::findFrontiers(map, kEverywhere);
+  ASSERT_EQ(clusters.size(), 2u);
+  EXPECT_EQ(clusters[0].size(), 98u);
+  EXPECT_EQ(clusters[1].size(), 8u);
+  EXPECT_TRUE(clusters[1].centroid.isApprox(Eigen::Vector3d(11, 1, 1)));
+  mapping::FrontierParams p;
+  p.min_cluster_size = 9;
+  EXPECT_EQ(mapping::findFrontiers(map, kEverywhere, p).size(), 1u);
+}
+
+TEST(Frontiers, TheBoxLimitsCellsButNotNeighbours) {
+  const auto map = handMadeMap({{{0, 0, 0}, {4, 4, 4}}});
+  // x in [0, 2): the cells of columns x = 0 and 1. Their x + 1 neighbours are free, outside
+  // the box, so only the block's real surface counts.
+  const Eigen::AlignedBox3d half(Eigen::Vector3d(-10, -10, -10), Eigen::Vector3d(1.99, 10, 10));
+  const auto clusters = mapping::findFrontiers(map, half);
+  ASSERT_EQ(clusters.size(), 1u);
+  EXPECT_EQ(clusters[0].size(), 25u + 16u);  // the x = 0 face, plus the x = 1 ring
+  for (const auto& c : clusters[0].cells) EXPECT_LT(c.x(), 2.0);
+  EXPECT_TRUE(mapping::findFrontiers(map, Eigen::AlignedBox3d(Eigen::Vector3d(50, 50, 50), Eigen::Vector3d(60, 60, 60))).empty());
+}
+
+TEST(Frontiers, EmptyMapAndOversizedBox) {
+  const mapping::OccupancyMap empty(0.25);
+  EXPECT_TRUE(mapping::findFrontiers(empty, kEverywhere).empty());
+  const auto map = handMadeMap({{{0, 0, 0}, {4, 4, 4}}});
+  mapping::FrontierParams p;
+  p.max_grid_cells = 100;
+  EXPECT_THROW(mapping::findFrontiers(map, kEverywhere, p), std::invalid_argument);
+}
+
+// On a scanned map, the clusters' cells are exactly the free cells with an unknown face
+// neighbour, checked cell by cell through OccupancyMap::occupancy.
+TEST(Frontiers, MatchBruteForceOnAScannedMap) {
+  mapping::MapParams mp;
+  mp.max_range = 20.0;
+  mp.no_return_clear_range = 20.0;
+  mapping::OccupancyMap map(mp);
+  for (const auto& s : mapping::test::flight(6, 9)) map.insertScan(s);
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(-8, -6, 0), Eigen::Vector3d(6, 6, 8));
+  mapping::FrontierParams p;
+  p.min_cluster_size = 1;
+  std::set<std::tuple<long, long, long>> found;
+  const double r = map.resolution();
+  const auto cellOf = [&](const Eigen::Vector3d& c) {
+    return std::make_tuple(std::lround(c.x() / r - 0.5), std::lround(c.y() / r - 0.5), std::lround(c.z() / r - 0.5));
+  };
+  for (const auto& k : mapping::findFrontiers(map, box, p))
+    for (const auto& c : k.cells) found.insert(cellOf(c));
+  std::set<std::tuple<long, long, long>> expected;
+  for (double x = box.min().x() + r / 2; x < box.max().x(); x += r)
+    for (double y = box.min().y() + r / 2; y < box.max().y(); y += r)
+      for (double z = box.min().z() + r / 2; z < box.max().z(); z += r) {
+        const Eigen::Vector3d c(x, y, z);
+        if (map.occupancy(c) != Occupancy::Free) continue;
+        bool open = false;
+        for (int a = 0; a < 3; ++a)
+          for (double s : {-r, r}) open |= map.occupancy(c + s * Eigen::Vector3d::Unit(a)) == Occupancy::Unknown;
+        if (open) expected.insert(cellOf(c));
+      }
+  EXPECT_GT(expected.size(), 100u);
+  std::size_t missing = 0, extra = 0;
+  for (const auto& c : expected) missing += !found.count(c);
+  for (const auto& c : found) extra += !expected.count(c);
+  EXPECT_EQ(missing, 0u);
+  EXPECT_EQ(extra, 0u);
+  for (const auto& c : found)
+    if (!expected.count(c)) {
+      ADD_FAILURE() << "extra " << std::get<0>(c) << " " << std::get<1>(c) << " " << std::get<2>(c);
+      break;
+    }
+  for (const auto& c : expected)
+    if (!found.count(c)) {
+      ADD_FAILURE() << "missing " << std::get<0>(c) << " " << std::get<1>(c) << " " << std::get<2>(c);
+      break;
+    }
+}
