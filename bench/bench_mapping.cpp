@@ -1,15 +1,19 @@
-// Scan insertion: mapping::OccupancyMap::insertScan against OctoMap's own insertPointCloud on
-// the same simulated 1081-beam fans (figures in docs/benchmarks.md, section "mapping").
+// mapping: scan insertion (OccupancyMap::insertScan against OctoMap's own insertPointCloud on
+// the same simulated 1081-beam fans), frontier extraction, cloud fusion. Figures in
+// docs/benchmarks.md, section "mapping".
 #include <benchmark/benchmark.h>
 #include <octomap/OcTree.h>
 
 #include <vector>
 
 #include "../tests/mapping/scan_fixtures.hpp"
+#include "mapping/frontiers.hpp"
+#include "mapping/fused_cloud.hpp"
 #include "mapping/occupancy_map.hpp"
 
 namespace {
 
+// A 30-scan flight: overlapping fans, so later scans update cells earlier ones created.
 const std::vector<mapping::Scan>& scans() {
   static const std::vector<mapping::Scan> s = mapping::test::flight(30, 11, 40.0);
   return s;
@@ -30,7 +34,7 @@ mapping::MapParams params(int threads) {
 }
 
 // OctoMap's reference: hits and no-return end points in one cloud, cut at maxrange (the
-// no-return points lie beyond it, so they only clear, as in insertScan).
+// no-return points lie beyond it, so they only clear, as in insertScan: the same tree).
 void BM_OctomapInsertPointCloud(benchmark::State& state) {
   std::vector<octomap::Pointcloud> clouds;
   for (const auto& s : scans()) {
@@ -48,9 +52,9 @@ void BM_OctomapInsertPointCloud(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(tree.size());
   }
-  state.SetItemsProcessed(state.iterations() * beams());
+  state.SetItemsProcessed(state.iterations() * std::int64_t(beams()));
 }
-BENCHMARK(BM_OctomapInsertPointCloud)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OctomapInsertPointCloud)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_OccupancyMapInsertScan(benchmark::State& state) {
   const mapping::MapParams p = params(int(state.range(0)));
@@ -59,8 +63,34 @@ void BM_OccupancyMapInsertScan(benchmark::State& state) {
     for (const auto& s : scans()) map.insertScan(s);
     benchmark::DoNotOptimize(map.tree().size());
   }
-  state.SetItemsProcessed(state.iterations() * beams());
+  state.SetItemsProcessed(state.iterations() * std::int64_t(beams()));
 }
-BENCHMARK(BM_OccupancyMapInsertScan)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OccupancyMapInsertScan)->ArgName("threads")->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Frontiers of a 64 x 64 x 32 m box at 0.25 m (2.1 M cells) over the flight's map.
+void BM_FindFrontiers(benchmark::State& state) {
+  mapping::OccupancyMap map(params(0));
+  for (const auto& s : scans()) map.insertScan(s);
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(-32, -32, 0), Eigen::Vector3d(32, 32, 32));
+  std::size_t clusters = 0;
+  for (auto _ : state) {
+    clusters = mapping::findFrontiers(map, box).size();
+    benchmark::DoNotOptimize(clusters);
+  }
+  state.counters["clusters"] = double(clusters);
+}
+BENCHMARK(BM_FindFrontiers)->Unit(benchmark::kMillisecond);
+
+void BM_FusedCloudInsert(benchmark::State& state) {
+  for (auto _ : state) {
+    mapping::FusedCloud cloud;
+    for (const auto& s : scans()) cloud.insert(s.hits);
+    benchmark::DoNotOptimize(cloud.takeNewColliderPoints().size());
+  }
+  std::size_t hits = 0;
+  for (const auto& s : scans()) hits += s.hits.size();
+  state.SetItemsProcessed(state.iterations() * std::int64_t(hits));
+}
+BENCHMARK(BM_FusedCloudInsert)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -10,7 +10,9 @@
 #include <string>
 #include <thread>
 
+#include "file_util.hpp"
 #include "key_set.hpp"
+#include "mapping/cloud_io.hpp"
 #include "octree_file.hpp"
 
 namespace mapping {
@@ -484,6 +486,22 @@ OccupancyMap OccupancyMap::load(const std::string& path, const MapParams& params
   ++map.revision_;
   map.log_floor_ = map.revision_;  // a loaded map has no change log: resynchronise from tree()
   spdlog::info("mapping: loaded {} ({} nodes, {} m resolution)", path, file.nodes, file.resolution);
+  return map;
+}
+
+OccupancyMap OccupancyMap::fromFile(const std::string& path, const MapParams& params) {
+  const std::string ext = detail::extensionOf(path);
+  if (ext == ".bt" || ext == ".ot") return load(path, params);
+  const LoadedCloud cloud = loadCloud(path);
+  OccupancyMap map(params);
+  try {
+    map.insertOccupiedOnly(cloud.points);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  spdlog::warn("mapping: {} holds no sensor origins: its map is occupied-only (unknown space "
+               "was not cleared)",
+               path);
   return map;
 }
 

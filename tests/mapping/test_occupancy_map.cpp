@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "mapping/cloud_io.hpp"
 #include "mapping/occupancy_map.hpp"
 #include "scan_fixtures.hpp"
 
@@ -355,4 +356,28 @@ TEST(OccupancyMap, MalformedMapFilesAreClearErrors) {
   expectError(notmap, "not an OctoMap");
   expectError(tempPath("missing.bt"), "cannot open");
   EXPECT_THROW(map.save(tempPath("map.txt")), std::runtime_error);
+}
+
+TEST(OccupancyMap, FromFileBuildsOccupiedOnlyMapsFromCloudsAndRejectsFarOnes) {
+  const std::string cloud = tempPath("cloud.ply");
+  mapping::saveCloud(cloud, {{0.1f, 0.1f, 0.1f}, {2.1f, 0.1f, 0.1f}});
+  const OccupancyMap map = OccupancyMap::fromFile(cloud, params());
+  EXPECT_EQ(map.occupancy({0.1, 0.1, 0.1}), Occupancy::Occupied);
+  EXPECT_EQ(map.occupancy({1.1, 0.1, 0.1}), Occupancy::Unknown);  // nothing cleared
+  EXPECT_EQ(map.tree().getNumLeafNodes(), 2u);
+
+  const std::string bt = tempPath("from_file.bt");
+  map.save(bt);
+  EXPECT_EQ(OccupancyMap::fromFile(bt).occupancy({2.1, 0.1, 0.1}), Occupancy::Occupied);
+
+  const std::string far = tempPath("far.xyz");
+  mapping::saveCloud(far, {{0.f, 0.f, 0.f}, {9000.f, 0.f, 0.f}});  // beyond +-8192 m at 0.25 m
+  try {
+    OccupancyMap::fromFile(far, params());
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind(far, 0), 0u) << msg;
+    EXPECT_NE(msg.find("key range"), std::string::npos) << msg;
+  }
 }

@@ -108,6 +108,10 @@ class OccupancyMap {
   /// Reads a .bt or .ot map; resolution from the file, the rest from `params`.
   /// std::runtime_error naming the file when it is missing, truncated or not an OcTree.
   static OccupancyMap load(const std::string& path, const MapParams& params = {});
+  /// A map from any file: .bt/.ot through load(), a cloud (cloud_io.hpp: .pcd, .ply, .xyz,
+  /// .csv, .las) inserted occupied-only, since a file has no sensor origins (logged). A cloud
+  /// reaching beyond the key range, or any loading problem: std::runtime_error naming the file.
+  static OccupancyMap fromFile(const std::string& path, const MapParams& params = {});
 
  private:
   class Tree;
