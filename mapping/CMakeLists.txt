@@ -5,6 +5,11 @@ add_library(nbv_mapping
   src/file_util.cpp
   src/fused_cloud.cpp
   src/collision_model.cpp
+  src/cloud_io.cpp
+  src/text_cloud_io.cpp
+  src/las_reader.cpp
+  src/pcl_cloud_io.cpp
+  src/frontiers.cpp
 )
 add_library(nbv::mapping ALIAS nbv_mapping)
 target_include_directories(nbv_mapping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
