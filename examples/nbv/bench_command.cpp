@@ -1,19 +1,160 @@
+// `nbv bench`: per-step timings of the particle simulation by stage, on synthetic collider
+// clouds (a terrain with holes, stacked as floors where more points are asked for than one
+// surface holds), with the device-to-device copy bandwidth of the same run as the baseline.
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "nbv/cuda_device.hpp"
+#include "nbv/generator.hpp"
+#include "nbv/physics.hpp"
 
 namespace nbv_cli {
 
 namespace {
 struct BenchOptions {
   std::string backend = "auto";
-  std::vector<int> particles;
-  std::vector<int> colliders;
+  std::vector<int> particles{16384};
+  std::vector<int> colliders{65536};
   int steps = 100;
+  std::string cell_order = "linear";
+  bool to_nbv = false;
+  float box = 64.f;
   std::string json;
 };
+
+/// Exactly `count` points, deterministic for a seed: a rolling terrain (spacing just over d,
+/// so downsampling keeps it) with 24 round holes of 0.5-3 m radius; points beyond what the
+/// terrain holds go to vertical walls (facades, which do not stop falling particles) with
+/// windows, spread evenly across x.
+std::vector<Eigen::Vector3f> terrainCloud(const nbv::Box& box, std::size_t count, float spacing,
+                                          std::uint32_t seed) {
+  const Eigen::Vector3f ext = box.max - box.min;
+  const auto nx = static_cast<std::size_t>(ext.x() / spacing), ny = static_cast<std::size_t>(ext.y() / spacing);
+  const auto nz = static_cast<std::size_t>(0.7f * ext.z() / spacing);
+  nbv::StepConstants rng{};
+  rng.seed_lo = seed;
+  const auto terrain = [&](float x, float y) {
+    return box.min.z() + 0.2f * ext.z() + 1.5f * std::sin(0.21f * x) * std::cos(0.17f * y);
+  };
+  std::vector<Eigen::Vector3f> pts;
+  pts.reserve(count);
+  std::vector<Eigen::Vector3f> holes;  // (x, y, radius)
+  for (std::uint32_t h = 0; h < 24; ++h) {
+    holes.emplace_back(box.min.x() + ext.x() * nbv::uniform01(rng, 0, h, 0),
+                       box.min.y() + ext.y() * nbv::uniform01(rng, 0, h, 1), 0.5f + 2.5f * nbv::uniform01(rng, 0, h, 2));
+  }
+  for (std::size_t j = 0; j < ny && pts.size() < count; ++j) {
+    for (std::size_t i = 0; i < nx && pts.size() < count; ++i) {
+      const float x = box.min.x() + (float(i) + 0.5f) * spacing, y = box.min.y() + (float(j) + 0.5f) * spacing;
+      bool hole = false;
+      for (const auto& h : holes) hole |= (Eigen::Vector2f(x, y) - h.head<2>()).norm() < h.z();
+      if (!hole) pts.emplace_back(x, y, terrain(x, y));
+    }
+  }
+  const std::size_t per_wall = ny * nz;
+  const std::size_t walls = (count - pts.size() + per_wall - 1) / per_wall;
+  for (std::size_t w = 0; w < walls && pts.size() < count; ++w) {
+    const float x = box.min.x() + ext.x() * (float(w) + 0.5f) / float(walls) + 0.01f;
+    for (std::size_t k = 0; k < nz && pts.size() < count; ++k) {
+      for (std::size_t j = 0; j < ny && pts.size() < count; ++j) {
+        const float y = box.min.y() + (float(j) + 0.5f) * spacing;
+        const float z = terrain(x, y) + 1.f + float(k) * spacing;
+        const bool window = (j / 8) % 3 == 1 && (k / 6) % 2 == 1;
+        if (!window && z < box.max.z() - 1.f) pts.emplace_back(x, y, z);
+      }
+    }
+  }
+  return pts;
+}
+
+/// Device-memory bytes one step must move at least (each table read and written once;
+/// 3 onesweep passes over 32-bit keys and values for the sort), per particle.
+double minimalBytesPerParticleStep() {
+  const double state = 3 * sizeof(nbv::Float4);      // pos, vel, col
+  const double clear = 4;                             // sorted key
+  const double sort = 3 * 2 * 8 + 8;                  // 3 passes of read+write key+value, one histogram read
+  const double reorder = 8 + 2 * state + 8;           // key+value, gather state, write state, cell ranges
+  const double step = state + state + 8;              // read sorted state, write new state, next key+value
+  return clear + sort + reorder + step;
+}
+
+void writeAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("nbv bench: cannot write " + tmp);
+    out << text;
+    if (!out.flush()) throw std::runtime_error("nbv bench: cannot write " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("nbv bench: cannot rename " + tmp + " to " + path);
+}
+
+nbv::Backend parseBackend(const std::string& s) {
+  return s == "cpu" ? nbv::Backend::Cpu : s == "cuda" ? nbv::Backend::Cuda : nbv::Backend::Auto;
+}
+
+int runBench(const BenchOptions& opt) {
+  nlohmann::json out;
+  const auto dev = nbv::queryCudaDevice();
+  out["device"] = dev ? dev->name : "cpu only";
+  if (const auto bw = nbv::measureDeviceCopyBandwidth()) out["d2d_copy_gbps"] = *bw;
+  out["box_m"] = opt.box;
+  out["steps"] = opt.steps;
+  out["cell_order"] = opt.cell_order;
+  out["runs"] = nlohmann::json::array();
+  const nbv::Box box{Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(opt.box)};
+  for (const int particles : opt.particles) {
+    for (const int colliders : opt.colliders) {
+      nbv::SimulationParams p;
+      p.particle_count = static_cast<std::uint32_t>(particles);
+      p.cell_order = opt.cell_order == "morton" ? nbv::CellOrder::Morton : nbv::CellOrder::Linear;
+      auto gen = nbv::NbvGenerator::create(parseBackend(opt.backend), p, box);
+      gen->addColliders(terrainCloud(box, std::size_t(colliders), 1.02f * nbv::colliderMinDistance(p), 7));
+      out["backend"] = gen->backendName();
+      nlohmann::json run;
+      run["particles"] = particles;
+      run["colliders"] = gen->colliderCount();
+      const auto stages = gen->runSteps(opt.steps);
+      nlohmann::json st;
+      double total = 0;
+      for (const auto& [name, ms] : stages) {
+        if (name == "total") total = ms;
+        else st[name] = ms;
+      }
+      run["ms_per_step"] = total;
+      run["stages_ms"] = st;
+      run["bytes"] = gen->deviceBytes();
+      run["particle_steps_per_s"] = particles / (total * 1e-3);
+      run["min_traffic_gbps"] = minimalBytesPerParticleStep() * particles / (total * 1e-3) / 1e9;
+      if (opt.to_nbv) {
+        // A fresh generator: time to NBVs from the first step, as the paper's "< 3 s".
+        auto fresh = nbv::NbvGenerator::create(parseBackend(opt.backend), p, box);
+        fresh->addColliders(terrainCloud(box, std::size_t(colliders), 1.02f * nbv::colliderMinDistance(p), 7));
+        const nbv::NbvResult r = fresh->run(Eigen::Vector3f(opt.box / 2, opt.box / 2, opt.box * 0.9f));
+        run["to_nbv"] = {{"ms", r.compute_ms}, {"steps", r.steps}, {"converged", r.converged},
+                         {"viewpoints", r.viewpoints.size()}, {"gain_events", r.gain_events}};
+      }
+      spdlog::info("{} particles, {} colliders: {:.4f} ms/step", particles, gen->colliderCount(), total);
+      out["runs"].push_back(run);
+    }
+  }
+  const std::string text = out.dump(2);
+  if (opt.json.empty()) {
+    std::puts(text.c_str());
+  } else {
+    writeAtomically(opt.json, text + "\n");
+  }
+  return 0;
+}
 }  // namespace
 
 Command addBench(CLI::App& app) {
@@ -22,8 +163,11 @@ Command addBench(CLI::App& app) {
   app.add_option("--particles", opt->particles, "particle counts")->delimiter(',');
   app.add_option("--colliders", opt->colliders, "collider counts")->delimiter(',');
   app.add_option("--steps", opt->steps, "steps per run")->check(CLI::PositiveNumber);
+  app.add_option("--cell-order", opt->cell_order)->check(CLI::IsMember({"linear", "morton"}));
+  app.add_option("--box", opt->box, "edge of the cubic box b, m")->check(CLI::PositiveNumber);
+  app.add_flag("--to-nbv", opt->to_nbv, "also time a whole run() to NBVs from a fresh start");
   app.add_option("--json", opt->json, "write the results to this file");
-  return [opt] { return notAvailableYet("bench"); };
+  return [opt] { return runBench(*opt); };
 }
 
 }  // namespace nbv_cli

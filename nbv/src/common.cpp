@@ -138,6 +138,12 @@ Geometry makeGeometry(const SimulationParams& p, const Box& box) {
   s.restitution = p.wall_restitution;
   s.max_displacement = maxDisplacement(p);
   s.spawn_speed = p.spawn_speed;
+  const auto columns = [&](int a) {
+    const float span = box.max[a] - box.min[a] - 2.2f * p.particle_radius;  // jitter stays inside
+    return std::max(1u, static_cast<std::uint32_t>(span / (2.02f * p.particle_radius)) + 1u);
+  };
+  s.lattice_nx = columns(0);
+  s.lattice_ny = columns(1);
   s.seed_lo = static_cast<std::uint32_t>(p.seed);
   s.seed_hi = static_cast<std::uint32_t>(p.seed >> 32);
   return g;

@@ -4,4 +4,5 @@
 namespace nbv {
 bool cudaBackendBuilt() { return false; }
 std::optional<CudaDeviceInfo> queryCudaDevice() { return std::nullopt; }
+std::optional<double> measureDeviceCopyBandwidth(std::size_t) { return std::nullopt; }
 }  // namespace nbv

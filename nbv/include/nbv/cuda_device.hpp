@@ -20,4 +20,8 @@ bool cudaBackendBuilt();
 /// The first CUDA device, or nothing when the backend is not built or no device answers.
 std::optional<CudaDeviceInfo> queryCudaDevice();
 
+/// Device-to-device copy bandwidth of the first device, GB/s counting bytes read plus bytes
+/// written (the baseline for the simulation's memory traffic); nothing without a device.
+std::optional<double> measureDeviceCopyBandwidth(std::size_t bytes = std::size_t(1) << 28);
+
 }  // namespace nbv

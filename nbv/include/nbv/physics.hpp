@@ -38,6 +38,7 @@ struct StepConstants {
   float restitution;
   float max_displacement;  ///< m per step
   float spawn_speed;
+  std::uint32_t lattice_nx, lattice_ny;  ///< initial lattice columns (spacing 2.02 r)
   float lo[3], hi[3];      ///< box b
   std::uint32_t seed_lo, seed_hi;
 };
@@ -68,15 +69,26 @@ NBV_HD std::uint32_t particleId(const Float4& pos) { return static_cast<std::uin
 NBV_HD std::uint32_t spawnCount(const Float4& vel) { return static_cast<std::uint32_t>(vel.w); }
 
 /// A fresh position in the top layer of b (a layer 2r thick) and a fresh random velocity;
-/// the stored contact is cleared. `spawn` numbers the respawn (0 = initial placement).
+/// the stored contact is cleared. `spawn` numbers the respawn: 0 is the initial placement, a
+/// jittered lattice at 2.02 r spacing filling b from the top down (no initial overlaps).
 NBV_HD void spawnParticle(const StepConstants& c, std::uint32_t id, std::uint32_t spawn,
                           Float4& pos, Float4& vel, Float4& col) {
   const float r = c.r;
   const float u0 = uniform01(c, id, spawn, 0), u1 = uniform01(c, id, spawn, 1);
   const float u2 = uniform01(c, id, spawn, 2);
-  pos.x = c.lo[0] + r + u0 * (c.hi[0] - c.lo[0] - 2.f * r);
-  pos.y = c.lo[1] + r + u1 * (c.hi[1] - c.lo[1] - 2.f * r);
-  pos.z = c.hi[2] - r - u2 * 2.f * r;
+  const std::uint32_t per_layer = c.lattice_nx * c.lattice_ny;
+  const float layer_z = c.hi[2] - r - static_cast<float>(id / per_layer) * 2.02f * r;
+  if (spawn == 0 && layer_z > c.lo[2] + 2.f * r) {
+    const std::uint32_t k = id % per_layer;
+    const float jitter = 0.1f * r;
+    pos.x = c.lo[0] + r + static_cast<float>(k % c.lattice_nx) * 2.02f * r + jitter * u0;
+    pos.y = c.lo[1] + r + static_cast<float>(k / c.lattice_nx) * 2.02f * r + jitter * u1;
+    pos.z = layer_z - jitter * u2;
+  } else {
+    pos.x = c.lo[0] + r + u0 * (c.hi[0] - c.lo[0] - 2.f * r);
+    pos.y = c.lo[1] + r + u1 * (c.hi[1] - c.lo[1] - 2.f * r);
+    pos.z = c.hi[2] - r - u2 * 2.f * r;
+  }
   pos.w = static_cast<float>(id);
   const float v0 = uniform01(c, id, spawn, 3) * 2.f - 1.f;
   const float v1 = uniform01(c, id, spawn, 4) * 2.f - 1.f;
