@@ -14,15 +14,19 @@ for phase in "$@"; do
       nvidia-smi --query-gpu=name,memory.total,clocks.max.sm --format=csv | tee "$out/gpu.txt"
       timeout 300 $B/bin/test_nbv --gtest_brief=1 2>&1 | tee "$out/tests.log" | tail -25 ;;
     sanitize)
-      for tool in memcheck racecheck; do
-        timeout 240 compute-sanitizer --tool $tool --error-exitcode 9 $B/bin/test_nbv \
-          --gtest_filter='*Hole*cuda:*Colliders*cuda:*OneHole*cuda:CudaDevice.*' 2>&1 \
-          | tee "$out/$tool.log" | grep -E "ERROR SUMMARY|PASSED|FAILED|rc=" ; echo "$tool rc=${PIPESTATUS[0]}"
-      done ;;
+      # memcheck over the GPU tests of few steps; racecheck (shared-memory hazards: the
+      # one-block sort) over the step-by-step comparison, which runs both sort paths.
+      run_tool() {
+        timeout "$3" compute-sanitizer --tool "$1" --error-exitcode 9 $B/bin/test_nbv --gtest_filter="$2" 2>&1 \
+          | tee "$out/$1.log" | grep -E "ERROR SUMMARY|PASSED|FAILED" ; echo "$1 rc=${PIPESTATUS[0]}"
+      }
+      run_tool memcheck '*Hole*cuda:*Colliders*cuda:*OneHole*cuda:CudaDevice.*:*GpuStepsMatch*' 200
+      run_tool racecheck '*GpuStepsMatch*:*Colliders*cuda' 150 ;;
     bench)
       b() { timeout 200 $B/bin/nbv bench --backend cuda "$@" 2>&1 | grep -E "info|error" ; }
       b --particles 1024,4096,16384,65536,262144,1048576 --colliders 16384 --steps 200 --json "$out/particles.json"
       b --particles 16384 --colliders 65536 --steps 200 --to-nbv --json "$out/headline.json"
+      b --particles 16384 --colliders 65536 --steps 200 --to-nbv --cell-order morton --json "$out/headline_morton.json"
       b --particles 16384,1048576 --colliders 262144,1048576,4194304 --steps 100 --json "$out/colliders.json" ;;
     morton)
       timeout 200 $B/bin/nbv bench --backend cuda --cell-order morton --particles 16384,262144,1048576 \

@@ -288,13 +288,23 @@ std::vector<Viewpoint> extractViewpoints(std::vector<CellGain> cells, const Simu
 }
 
 bool ConvergenceTracker::update(const std::vector<Viewpoint>& ranking, std::uint64_t gain_events) {
-  bool stable = gain_events >= params_.min_gain_events && !ranking.empty() &&
-                ranking.size() == previous_.size();
-  for (std::size_t i = 0; stable && i < ranking.size(); ++i) {
-    stable = (ranking[i].gap - previous_[i].gap).norm() < params_.merge_radius &&
-             std::abs(ranking[i].normalized_gain - previous_[i].normalized_gain) <=
-                 params_.convergence_tolerance;
-  }
+  // Compared by place, not by rank: two NBVs of similar gain may swap ranks without the
+  // ranking having changed. An NBV with no counterpart in the other check counts its whole
+  // normalised gain as the change.
+  const auto change = [&](const std::vector<Viewpoint>& a, const std::vector<Viewpoint>& b) {
+    double worst = 0;
+    for (const Viewpoint& v : a) {
+      double d = v.normalized_gain;
+      for (const Viewpoint& w : b) {
+        if ((v.gap - w.gap).norm() < params_.merge_radius) d = std::min(d, std::abs(v.normalized_gain - w.normalized_gain));
+      }
+      worst = std::max(worst, d);
+    }
+    return worst;
+  };
+  const bool stable = gain_events >= params_.min_gain_events && !ranking.empty() && !previous_.empty() &&
+                      std::max(change(ranking, previous_), change(previous_, ranking)) <=
+                          params_.convergence_tolerance;
   stable_ = stable ? stable_ + 1 : 0;
   previous_ = ranking;
   return stable_ >= params_.stable_checks;

@@ -335,6 +335,27 @@ TEST(Backends, AutoChoosesCudaOnlyWhereADeviceAnswers) {
   }
 }
 
+TEST(Backends, GpuStepsMatchCpuSteps) {
+  // The same lattice, physics and stable sort: after a few steps the states agree to float
+  // rounding (summation order differs), particle by particle, in the same sorted order.
+  if (!nbv::queryCudaDevice()) GTEST_SKIP() << "no CUDA device answers";
+  const nbv::Box b = box(40, 40, 6);
+  for (std::uint32_t n : {3000u, 40000u}) {  // the one-block sort and the device sort
+    nbv::SimulationParams p = smallParams(n);
+    std::vector<std::vector<Eigen::Vector3f>> states;
+    for (Backend be : {Backend::Cpu, Backend::Cuda}) {
+      auto g = nbv::NbvGenerator::create(be, p, b);
+      g->addColliders(ground(b, 1.f, nbv::colliderMinDistance(p), {Hole{20.f, 20.f, 1.f}}));
+      g->runSteps(8);
+      states.push_back(g->particleSample(n));
+    }
+    ASSERT_EQ(states[0].size(), states[1].size());
+    float worst = 0;
+    for (std::size_t i = 0; i < states[0].size(); ++i) worst = std::max(worst, (states[0][i] - states[1][i]).norm());
+    EXPECT_LT(worst, 1e-3f) << n << " particles";
+  }
+}
+
 TEST(Backends, CpuAndGpuTopTenOverlapAtLeast80Percent) {
   if (!nbv::queryCudaDevice()) GTEST_SKIP() << "no CUDA device answers";
   const nbv::Box b = box(24, 24, 6);

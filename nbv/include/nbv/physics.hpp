@@ -145,39 +145,57 @@ struct Tables {
   const std::uint32_t* c_stop;
 };
 
+/// The sorted entries of the cells with keys [k0, k1]: contiguous, because the keys are
+/// consecutive (a row of x-neighbours in linear order, or a single cell).
+NBV_HD void keyRange(const std::uint32_t* start, const std::uint32_t* stop, std::uint32_t k0,
+                     std::uint32_t k1, std::uint32_t& b, std::uint32_t& e) {
+  b = Tables::kEmpty;
+  e = 0;
+  for (std::uint32_t k = k0; k <= k1; ++k) {
+    const std::uint32_t s = start[k];
+    if (s == Tables::kEmpty) continue;
+    if (b == Tables::kEmpty) b = s;
+    e = stop[k];
+  }
+}
+
 /// Velocity change of sorted particle i from all contacts in its 27 cells; records the
-/// deepest collider contact in `contact`.
+/// deepest collider contact in `contact`. In linear order a row of three x-neighbours is
+/// one contiguous range (9 ranges per table instead of 27 cells).
 NBV_HD Float3 collide(const Tables& t, std::uint32_t i, const StepConstants& c,
                       ContactTracker& contact) {
   const Float4 p4 = t.pos[i];
   const Float4 v4 = t.vel[i];
   const Float3 p = xyz(p4), v = xyz(v4);
-  const Cell cell = t.grid.geom.cellOf(p.x, p.y, p.z);
+  const Float3 minus_v{-v.x, -v.y, -v.z};
+  const GridGeometry& g = t.grid.geom;
+  const Cell cell = g.cellOf(p.x, p.y, p.z);
+  const int x0 = cell.x > 0 ? cell.x - 1 : 0;
+  const int x1 = cell.x + 1 < g.dims[0] ? cell.x + 1 : g.dims[0] - 1;
+  const int runs = t.grid.morton ? x1 - x0 + 1 : 1;  // Morton: each x-neighbour alone
   Float3 acc{0.f, 0.f, 0.f};
+  if (x0 > x1) return acc;  // outside the grid in x: nothing to touch
   for (int dz = -1; dz <= 1; ++dz) {
     const int z = cell.z + dz;
-    if (z < 0 || z >= t.grid.geom.dims[2]) continue;
+    if (z < 0 || z >= g.dims[2]) continue;
     const std::uint32_t kz = t.grid.axisKey(2, z);
     for (int dy = -1; dy <= 1; ++dy) {
       const int y = cell.y + dy;
-      if (y < 0 || y >= t.grid.geom.dims[1]) continue;
+      if (y < 0 || y >= g.dims[1]) continue;
       const std::uint32_t kyz = kz + t.grid.axisKey(1, y);
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int x = cell.x + dx;
-        if (x < 0 || x >= t.grid.geom.dims[0]) continue;
-        const std::uint32_t key = kyz + t.grid.axisKey(0, x);
-        const std::uint32_t cs = t.c_start[key];
-        if (cs != Tables::kEmpty) {
-          for (std::uint32_t j = cs, e = t.c_stop[key]; j < e; ++j) {
-            const Float3 rel = xyz(t.colliders[j]) - p;
-            acc = acc + demAcceleration(rel, Float3{-v.x, -v.y, -v.z}, c.collider_contact,
-                                        c.spring, c.collider_damping, c.shear, c.attraction);
-            contact.offer(p, rel, c.collider_contact, c.r);
-          }
+      for (int run = 0; run < runs; ++run) {
+        const std::uint32_t k0 = kyz + t.grid.axisKey(0, t.grid.morton ? x0 + run : x0);
+        const std::uint32_t k1 = t.grid.morton ? k0 : kyz + t.grid.axisKey(0, x1);
+        std::uint32_t b, e;
+        keyRange(t.c_start, t.c_stop, k0, k1, b, e);
+        for (std::uint32_t j = b; b != Tables::kEmpty && j < e; ++j) {
+          const Float3 rel = xyz(t.colliders[j]) - p;
+          acc = acc + demAcceleration(rel, minus_v, c.collider_contact, c.spring, c.collider_damping,
+                                      c.shear, c.attraction);
+          contact.offer(p, rel, c.collider_contact, c.r);
         }
-        const std::uint32_t ps = t.p_start[key];
-        if (ps == Tables::kEmpty) continue;
-        for (std::uint32_t j = ps, e = t.p_stop[key]; j < e; ++j) {
+        keyRange(t.p_start, t.p_stop, k0, k1, b, e);
+        for (std::uint32_t j = b; b != Tables::kEmpty && j < e; ++j) {
           if (j == i) continue;
           acc = acc + demAcceleration(xyz(t.pos[j]) - p, xyz(t.vel[j]) - v, c.particle_contact,
                                       c.spring, c.particle_damping, c.shear, c.attraction);

@@ -2,6 +2,9 @@
 // only the key bits the cell count needs; the steps between two convergence checks run as
 // CUDA-graph replays with no host synchronisation; G_IG is compacted on the device so that
 // only the cells with gain travel back.
+#include <cub/block/block_load.cuh>
+#include <cub/block/block_radix_sort.cuh>
+#include <cub/block/block_store.cuh>
 #include <cub/device/device_radix_sort.cuh>
 
 #include <algorithm>
@@ -58,6 +61,27 @@ class DeviceArray {
   std::size_t size_ = 0;
   std::size_t* counter_ = nullptr;
 };
+
+// Up to kSmallSort keys sort inside one block: one launch instead of the device sort's
+// several passes, which at 16k particles cost more in launch gaps than in work.
+constexpr int kSmallThreads = 1024;
+constexpr int kSmallItems = 16;
+constexpr std::uint32_t kSmallSort = kSmallThreads * kSmallItems;
+using SmallSort = cub::BlockRadixSort<std::uint32_t, kSmallThreads, kSmallItems, std::uint32_t>;
+
+__global__ void __launch_bounds__(kSmallThreads) smallSortKernel(const std::uint32_t* keys_in, const std::uint32_t* vals_in,
+                                                                 std::uint32_t* keys_out, std::uint32_t* vals_out,
+                                                                 std::uint32_t n, int bits) {
+  extern __shared__ __align__(16) unsigned char smem[];
+  auto& temp = *reinterpret_cast<typename SmallSort::TempStorage*>(smem);
+  std::uint32_t k[kSmallItems], v[kSmallItems];
+  // Padding keys sort last (all bits set within the sorted range), so they land past n.
+  cub::LoadDirectBlocked(threadIdx.x, keys_in, k, n, (1u << bits) - 1u);
+  cub::LoadDirectBlocked(threadIdx.x, vals_in, v, n, 0u);
+  SmallSort(temp).SortBlockedToStriped(k, v, 0, bits);
+  cub::StoreDirectStriped<kSmallThreads>(threadIdx.x, keys_out, k, n);
+  cub::StoreDirectStriped<kSmallThreads>(threadIdx.x, vals_out, v, n);
+}
 
 __global__ void spawnKernel(StepConstants c, Float4* pos, Float4* vel, Float4* col,
                             std::uint32_t* keys, std::uint32_t* vals, HashGrid grid,
@@ -155,6 +179,8 @@ class CudaGenerator final : public GeneratorBase {
     sort_bits_ = bitsFor(sentinel_);
     requireMemory(estimateMemory(params, box, kInitialColliders).total(), "the simulation tables");
     NBV_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
+    NBV_CUDA_CHECK(cudaFuncSetAttribute(smallSortKernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
+                                        int(sizeof(SmallSort::TempStorage))));
     for (auto* a : {&pos_, &vel_, &col_, &spos_, &svel_, &scol_}) a->allocate(n, bytes_);
     for (auto* a : {&keys_in_, &vals_in_, &keys_out_, &vals_out_}) a->allocate(n, bytes_);
     p_start_.allocate(sentinel_, bytes_);
@@ -188,19 +214,11 @@ class CudaGenerator final : public GeneratorBase {
   std::size_t deviceBytes() const override { return bytes_; }
 
   std::vector<std::pair<std::string, double>> runSteps(int steps) override {
-    cudaEvent_t a, b;
-    NBV_CUDA_CHECK(cudaEventCreate(&a));
-    NBV_CUDA_CHECK(cudaEventCreate(&b));
-    simulate(kBatch);  // warm-up: graph instantiation stays out of the numbers
-    NBV_CUDA_CHECK(cudaEventRecord(a, stream_));
-    simulate(static_cast<std::uint32_t>(steps));
-    NBV_CUDA_CHECK(cudaEventRecord(b, stream_));
-    NBV_CUDA_CHECK(cudaEventSynchronize(b));
-    float total = 0;
-    NBV_CUDA_CHECK(cudaEventElapsedTime(&total, a, b));
-    // Stage breakdown: the same launches one by one with events between them (this adds the
-    // launch gaps the graph removes, so the stages sum to more than "total").
-    const int staged = std::min(steps, 20);
+    // Exactly `steps` steps: a few launched one by one with events between the stages (for
+    // the breakdown; this adds the launch gaps the graphs remove, so the stages sum to more
+    // than "total"), the rest as graph replays, which give "total".
+    const int staged = std::min(steps / 2, 20);
+    const int replayed = steps - staged;
     std::vector<cudaEvent_t> ev(kStages + 1);
     for (auto& e : ev) NBV_CUDA_CHECK(cudaEventCreate(&e));
     double stage_ms[kStages] = {};
@@ -217,12 +235,17 @@ class CudaGenerator final : public GeneratorBase {
         stage_ms[k] += ms;
       }
     }
+    ensureGraphs();  // instantiation stays out of the numbers
+    NBV_CUDA_CHECK(cudaEventRecord(ev[0], stream_));
+    simulate(static_cast<std::uint32_t>(replayed));
+    NBV_CUDA_CHECK(cudaEventRecord(ev[1], stream_));
+    NBV_CUDA_CHECK(cudaEventSynchronize(ev[1]));
+    float total = 0;
+    NBV_CUDA_CHECK(cudaEventElapsedTime(&total, ev[0], ev[1]));
     std::vector<std::pair<std::string, double>> out;
-    for (int k = 0; k < kStages; ++k) out.emplace_back(kStageNames[k], stage_ms[k] / staged);
-    out.emplace_back("total", total / steps);
+    for (int k = 0; k < kStages; ++k) out.emplace_back(kStageNames[k], staged ? stage_ms[k] / staged : 0.0);
+    out.emplace_back("total", replayed ? total / replayed : 0.0);
     for (auto& e : ev) cudaEventDestroy(e);
-    cudaEventDestroy(a);
-    cudaEventDestroy(b);
     return out;
   }
 
@@ -254,11 +277,15 @@ class CudaGenerator final : public GeneratorBase {
     NBV_CUDA_CHECK(cudaMemsetAsync(sums_.get(), 0, sums_.bytes(), stream_));
   }
 
-  void simulate(std::uint32_t steps) override {
+  void ensureGraphs() {
     if (!batch_graph_) {
       batch_graph_ = capture(kBatch);
       single_graph_ = capture(1);
     }
+  }
+
+  void simulate(std::uint32_t steps) override {
+    ensureGraphs();
     for (std::uint32_t s = 0; s + kBatch <= steps; s += kBatch) NBV_CUDA_CHECK(cudaGraphLaunch(batch_graph_, stream_));
     for (std::uint32_t s = 0; s < steps % kBatch; ++s) NBV_CUDA_CHECK(cudaGraphLaunch(single_graph_, stream_));
   }
@@ -351,6 +378,11 @@ class CudaGenerator final : public GeneratorBase {
         clearRangesKernel<<<blocks(n), kBlock, 0, stream_>>>(keys_out_.get(), p_start_.get(), sentinel_, n);
         break;
       case 1: {
+        if (n <= kSmallSort) {
+          smallSortKernel<<<1, kSmallThreads, sizeof(SmallSort::TempStorage), stream_>>>(
+              keys_in_.get(), vals_in_.get(), keys_out_.get(), vals_out_.get(), n, sort_bits_);
+          break;
+        }
         std::size_t temp = sort_temp_.size();
         NBV_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(sort_temp_.get(), temp, keys_in_.get(), keys_out_.get(),
                                                        vals_in_.get(), vals_out_.get(), n, 0, sort_bits_, stream_));
