@@ -17,7 +17,9 @@ if(NBV_HAVE_CUDA)
 endif()
 nbv_add_test(test_sim_world SOURCES sim_world/test_catalog.cpp LIBS nbv::sim_world)
 nbv_add_test(test_mapping SOURCES mapping/test_occupancy_map.cpp mapping/test_collision_model.cpp LIBS nbv::mapping nbv::octomap)
-nbv_add_test(test_planning SOURCES planning/test_flight_limits.cpp LIBS nbv::planning)
+nbv_add_test(test_planning SOURCES planning/test_flight_limits.cpp planning/test_path_planner.cpp
+             planning/test_tour_order.cpp planning/test_trajectory.cpp planning/test_route_planner.cpp
+             LIBS nbv::planning nbv::mapping nbv::ompl nlohmann_json::nlohmann_json)
 nbv_add_test(test_mission SOURCES mission/test_atomic_file.cpp LIBS nbv::mission)
 
 # The command-line contract, run against the real program.

@@ -1,0 +1,29 @@
+#pragma once
+#include <Eigen/Core>
+#include <vector>
+
+#include "planning/path_planner.hpp"
+
+namespace planning {
+
+/// Flight times and paths between the vehicle (node 0) and K goals (nodes 1..K).
+struct CostMatrix {
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<double> yaws;
+  /// time(i, j): flight time of the leg i→j, s (timed trajectory); +inf if none.
+  Eigen::MatrixXd time;
+  /// paths[i][j] for i < j (the leg j→i flies it backwards); empty if none.
+  std::vector<std::vector<Path>> paths;
+
+  int size() const { return int(positions.size()); }
+  /// The path of the leg i→j (empty if none).
+  Path path(int i, int j) const;
+};
+
+/// Plans every pair in parallel (`threads`), each query seeded by its pair so the result does
+/// not depend on scheduling. A pair of goals that found no direct path falls back to flying
+/// through the vehicle's position (both legs from node 0 are known to be free).
+CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen::Vector3d>& positions,
+                             const std::vector<double>& yaws, int threads);
+
+}  // namespace planning

@@ -1,0 +1,52 @@
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "planning/flight_limits.hpp"
+
+namespace planning {
+
+/// Every parameter of the planning module (SI units). The mission YAML fills this struct.
+struct PlanningParams {
+  /// OMPL planner by name: "RRTConnect" (fast, stops at the first path, then simplified),
+  /// "InformedRRTstar" or "BITstar" (asymptotically optimal: use the whole time budget).
+  std::string planner = "RRTConnect";
+  /// Wall-clock budget per path query, s (> 0).
+  double time_budget_s = 0.05;
+  /// Motion-check resolution, m; 0 = half the map resolution. Never coarser than half a cell.
+  double motion_resolution_m = 0.0;
+  /// Shortcut and reduce the planner's path (OMPL's PathSimplifier).
+  bool simplify = true;
+  /// A view position in collision is moved to the nearest free position within this radius
+  /// that still sees the gap, m (>= 0; 0 = never move).
+  double goal_search_radius_m = 2.0;
+  /// How many alternative view positions to try when the vehicle cannot reach an NBV (>= 0).
+  int goal_alternatives = 2;
+  FlightLimits limits;
+  /// Trade gain for time: an NBV whose gain per second of its detour is below this fraction
+  /// of the route's mean gain per second is dropped (the worst first, re-ordering after each
+  /// drop). 0 keeps every reachable NBV; 1 keeps only those that pay their way on average.
+  double gain_rate_drop_ratio = 0.0;
+  /// Tours of up to this many NBVs are ordered exactly (Held–Karp, 1..16); larger ones by
+  /// nearest-neighbour construction + 2-opt + Or-opt.
+  int exact_order_max = 12;
+  /// Random restarts of the heuristic order (>= 0), on top of nearest neighbour.
+  int order_restarts = 8;
+  /// Threads for the cost matrix (>= 1).
+  int threads = 2;
+  /// Seed of every random choice (OMPL samplers, simplifier, restarts): same seed, same route
+  /// (for RRTConnect, which does not depend on the time budget unless it runs out).
+  std::uint32_t seed = 1;
+  /// The planning box (the mission's bounding box), m. The vehicle never leaves it.
+  Eigen::Vector3d box_min = Eigen::Vector3d(-32.0, -32.0, 0.0);
+  Eigen::Vector3d box_max = Eigen::Vector3d(32.0, 32.0, 64.0);
+
+  /// Throws std::invalid_argument naming the first bad field. `map_resolution` bounds the
+  /// motion-check resolution.
+  void validate(double map_resolution) const;
+  /// The motion-check resolution in use, m.
+  double motionResolution(double map_resolution) const;
+};
+
+}  // namespace planning

@@ -1,0 +1,49 @@
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "mapping/collision_model.hpp"
+#include "nbv/viewpoint.hpp"
+#include "planning/path_planner.hpp"
+#include "planning/planning_params.hpp"
+#include "planning/route.hpp"
+
+namespace planning {
+
+/// An NBV the route leaves out, and why.
+struct DroppedNbv {
+  int rank = 0;
+  std::string reason;
+};
+
+/// The outcome of planRoute.
+struct RoutePlan {
+  Route route;                     ///< timed waypoints, the vehicle's position first
+  std::vector<int> order;          ///< NBV ranks in flying order
+  std::vector<DroppedNbv> dropped;
+  struct Timings {
+    double goals_ms = 0, paths_ms = 0, order_ms = 0, trajectory_ms = 0, total_ms = 0;
+  } timings;
+};
+
+/// Candidate view positions for a gap, nearest to `view` first: in the box, free, and with a
+/// line of sight to `gap` through no occupied cell; `view` itself first if it qualifies.
+/// Searches a lattice within `radius`; at most `max_count` are returned.
+std::vector<Eigen::Vector3d> viewCandidates(const PathPlanner& planner, const Eigen::Vector3d& view,
+                                            const Eigen::Vector3d& gap, double radius,
+                                            int max_count);
+
+/// True if no occupied cell lies on the segment from `from` to within one cell of `gap`.
+bool seesGap(const mapping::OccupancyMap& map, const Eigen::Vector3d& from, const Eigen::Vector3d& gap);
+
+/// The whole pipeline: NBVs → goals fixed (moved to the nearest free position within the
+/// search radius that still sees the gap, or dropped with the reason) → paths between the
+/// vehicle and all goals (parallel) → order (minimal flight time, or best gain per second)
+/// → the timed route. Throws std::invalid_argument if the vehicle is outside the box or in
+/// collision, or a parameter is bad.
+RoutePlan planRoute(const mapping::CollisionModel& model, const Eigen::Vector3d& vehicle,
+                    double vehicle_yaw, const std::vector<nbv::Viewpoint>& nbvs,
+                    const PlanningParams& params);
+
+}  // namespace planning

@@ -1,0 +1,75 @@
+#include "planning/cost_matrix.hpp"
+
+#include <atomic>
+#include <limits>
+#include <thread>
+#include <utility>
+
+#include "planning/trajectory.hpp"
+
+namespace planning {
+
+namespace {
+
+/// The seed of the query between nodes i and j: independent of which thread runs it.
+std::uint32_t pairSeed(std::uint32_t seed, int i, int j) {
+  return seed * 2654435761u + std::uint32_t(i) * 40503u + std::uint32_t(j) * 97u + 1u;
+}
+
+Path reversed(Path p) {
+  std::reverse(p.begin(), p.end());
+  return p;
+}
+
+}  // namespace
+
+Path CostMatrix::path(int i, int j) const {
+  return i < j ? paths[i][j] : reversed(paths[j][i]);
+}
+
+CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen::Vector3d>& positions,
+                             const std::vector<double>& yaws, int threads) {
+  CostMatrix m;
+  m.positions = positions;
+  m.yaws = yaws;
+  const int n = int(positions.size());
+  m.paths.assign(n, std::vector<Path>(n));
+  std::vector<std::pair<int, int>> pairs;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
+  }
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t k; (k = next++) < pairs.size();) {
+      const auto [i, j] = pairs[k];
+      if (auto p = planner.plan(positions[i], positions[j], pairSeed(planner.params().seed, i, j))) {
+        m.paths[i][j] = std::move(*p);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+
+  // Goals both reachable from the vehicle but not found from each other: via the vehicle.
+  for (auto [i, j] : pairs) {
+    if (i == 0 || !m.paths[i][j].empty() || m.paths[0][i].empty() || m.paths[0][j].empty()) continue;
+    Path via = reversed(m.paths[0][i]);
+    via.insert(via.end(), m.paths[0][j].begin() + 1, m.paths[0][j].end());
+    m.paths[i][j] = std::move(via);
+  }
+  const FlightLimits& lim = planner.params().limits;
+  m.time = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
+  for (int i = 0; i < n; ++i) {
+    m.time(i, i) = 0.0;
+    for (int j = 0; j < n; ++j) {
+      if (i == j) continue;
+      const Path p = m.path(i, j);
+      if (!p.empty()) m.time(i, j) = legFlightTime(p, yaws[i], yaws[j], lim);
+    }
+  }
+  return m;
+}
+
+}  // namespace planning

@@ -1,0 +1,171 @@
+#include "planning/route_planner.hpp"
+
+#include <octomap/OcTree.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "planning/cost_matrix.hpp"
+#include "planning/tour_order.hpp"
+#include "planning/trajectory.hpp"
+
+namespace planning {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double yawFacing(const Eigen::Vector3d& from, const Eigen::Vector3d& gap, double fallback) {
+  const Eigen::Vector3d d = gap - from;
+  return d.head<2>().norm() > 1e-6 ? std::atan2(d.y(), d.x()) : fallback;
+}
+
+/// A goal that survived fixing: where to fly for one NBV, and the other places it may fall
+/// back to if that one cannot be reached.
+struct Goal {
+  const nbv::Viewpoint* nbv;
+  std::vector<Eigen::Vector3d> candidates;
+};
+
+}  // namespace
+
+bool seesGap(const mapping::OccupancyMap& map, const Eigen::Vector3d& from, const Eigen::Vector3d& gap) {
+  const double res = map.resolution();
+  const Eigen::Vector3d d = gap - from;
+  const double len = d.norm();
+  if (len <= res) return true;
+  // Stop a cell short: the gap lies on the surface that was scanned.
+  const Eigen::Vector3d end = from + d * ((len - res) / len);
+  octomap::KeyRay ray;
+  const octomap::OcTree& tree = map.tree();
+  if (!tree.computeRayKeys(octomap::point3d(float(from.x()), float(from.y()), float(from.z())),
+                           octomap::point3d(float(end.x()), float(end.y()), float(end.z())), ray)) {
+    return false;
+  }
+  for (const octomap::OcTreeKey& k : ray) {
+    const octomap::OcTreeNode* node = tree.search(k);
+    if (node != nullptr && tree.isNodeOccupied(node)) return false;
+  }
+  return true;
+}
+
+std::vector<Eigen::Vector3d> viewCandidates(const PathPlanner& planner, const Eigen::Vector3d& view,
+                                            const Eigen::Vector3d& gap, double radius,
+                                            int max_count) {
+  std::vector<Eigen::Vector3d> out;
+  const auto& map = planner.model().map();
+  auto accept = [&](const Eigen::Vector3d& p) {
+    if (planner.isValid(p) && seesGap(map, p, gap)) out.push_back(p);
+    return int(out.size()) >= max_count;
+  };
+  if (accept(view) || radius <= 0.0) return out;
+  // A lattice no finer than a map cell and at most ~5 steps per radius, nearest first.
+  const double step = std::max(planner.model().resolution(), radius / 5.0);
+  const int r = int(std::floor(radius / step));
+  std::vector<Eigen::Vector3d> offsets;
+  for (int i = -r; i <= r; ++i) {
+    for (int j = -r; j <= r; ++j) {
+      for (int k = -r; k <= r; ++k) {
+        const Eigen::Vector3d o = step * Eigen::Vector3d(i, j, k);
+        if ((i || j || k) && o.norm() <= radius) offsets.push_back(o);
+      }
+    }
+  }
+  std::stable_sort(offsets.begin(), offsets.end(),
+                   [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.norm() < b.norm(); });
+  for (const Eigen::Vector3d& o : offsets) {
+    if (accept(view + o)) break;
+  }
+  return out;
+}
+
+RoutePlan planRoute(const mapping::CollisionModel& model, const Eigen::Vector3d& vehicle,
+                    double vehicle_yaw, const std::vector<nbv::Viewpoint>& nbvs,
+                    const PlanningParams& params) {
+  const auto t_start = Clock::now();
+  const PathPlanner planner(model, params);
+  RoutePlan plan;
+  if (!planner.isValid(vehicle)) {
+    // Reuse the planner's message: it says whether it is outside the box or in collision.
+    planner.plan(vehicle, vehicle);
+  }
+
+  // 1. Goals: a free view position that sees the gap, or the reason there is none.
+  std::vector<Goal> goals;
+  for (const nbv::Viewpoint& v : nbvs) {
+    const Eigen::Vector3d view = v.view_position.cast<double>(), gap = v.gap.cast<double>();
+    Goal g{&v, viewCandidates(planner, view, gap, params.goal_search_radius_m,
+                              1 + params.goal_alternatives)};
+    if (g.candidates.empty()) {
+      plan.dropped.push_back({v.rank, "no free position within " +
+                                          std::to_string(params.goal_search_radius_m) +
+                                          " m of the view position sees the gap"});
+    } else {
+      goals.push_back(std::move(g));
+    }
+  }
+  plan.timings.goals_ms = msSince(t_start);
+
+  // 2. Paths: vehicle to every goal, trying the alternatives of a goal it cannot reach.
+  auto t0 = Clock::now();
+  std::vector<Eigen::Vector3d> positions{vehicle};
+  std::vector<double> yaws{vehicle_yaw};
+  std::vector<const nbv::Viewpoint*> node_nbv{nullptr};
+  for (const Goal& g : goals) {
+    for (std::size_t c = 0; c < g.candidates.size(); ++c) {
+      if (planner.plan(vehicle, g.candidates[c], params.seed + std::uint32_t(c))) {
+        positions.push_back(g.candidates[c]);
+        yaws.push_back(c == 0 && g.candidates[c] == g.nbv->view_position.cast<double>()
+                           ? double(g.nbv->yaw)
+                           : yawFacing(g.candidates[c], g.nbv->gap.cast<double>(), g.nbv->yaw));
+        node_nbv.push_back(g.nbv);
+        break;
+      }
+      if (c + 1 == g.candidates.size()) {
+        plan.dropped.push_back({g.nbv->rank, "unreachable: no path from the vehicle within " +
+                                                 std::to_string(params.time_budget_s) + " s (" +
+                                                 std::to_string(c + 1) + " view positions tried)"});
+      }
+    }
+  }
+  const CostMatrix costs = computeCostMatrix(planner, positions, yaws, params.threads);
+  plan.timings.paths_ms = msSince(t0);
+
+  // 3. Order.
+  t0 = Clock::now();
+  std::vector<int> order;
+  if (params.gain_rate_drop_ratio > 0.0) {
+    std::vector<double> gains{0.0};
+    for (std::size_t i = 1; i < node_nbv.size(); ++i) gains.push_back(node_nbv[i]->gain);
+    std::vector<int> dropped;
+    order = orderForGainRate(costs.time, gains, params.gain_rate_drop_ratio, params.exact_order_max,
+                             params.order_restarts, params.seed, dropped);
+    for (int d : dropped) plan.dropped.push_back({node_nbv[d]->rank, "gain per second: not worth the detour"});
+  } else {
+    order = orderTour(costs.time, params.exact_order_max, params.order_restarts, params.seed);
+  }
+  plan.timings.order_ms = msSince(t0);
+
+  // 4. The timed route.
+  t0 = Clock::now();
+  plan.route = startRoute(vehicle, vehicle_yaw);
+  int at = 0;
+  for (int node : order) {
+    appendLeg(plan.route, costs.path(at, node), yaws[node], node_nbv[node]->rank, params.limits);
+    plan.order.push_back(node_nbv[node]->rank);
+    at = node;
+  }
+  plan.timings.trajectory_ms = msSince(t0);
+  plan.timings.total_ms = msSince(t_start);
+  spdlog::debug("planning: {} NBVs -> route of {} ({} dropped), {:.1f} s flight, {:.1f} ms", nbvs.size(),
+                plan.order.size(), plan.dropped.size(), plan.route.flight_time_s, plan.timings.total_ms);
+  return plan;
+}
+
+}  // namespace planning

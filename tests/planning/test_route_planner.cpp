@@ -1,0 +1,200 @@
+#include <gtest/gtest.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <stdexcept>
+
+#include "planning/route_json.hpp"
+#include "planning/route_planner.hpp"
+#include "planning/route_validator.hpp"
+#include "planning/trajectory.hpp"
+#include "planning_world.hpp"
+
+using namespace planning;
+using namespace planning_test;
+
+namespace {
+
+/// NBVs at random free, in-box view positions looking at a point 2 m away.
+std::vector<nbv::Viewpoint> randomNbvs(const PathPlanner& planner, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(0, 16), uz(0, 6), uy(-M_PI, M_PI);
+  std::vector<nbv::Viewpoint> out;
+  while (int(out.size()) < n) {
+    const Eigen::Vector3d p(ux(rng), ux(rng), uz(rng));
+    if (!planner.isValid(p)) continue;
+    const double yaw = uy(rng);
+    nbv::Viewpoint v;
+    v.rank = int(out.size()) + 1;
+    v.gain = 100.0 / v.rank;
+    v.view_position = p.cast<float>();
+    v.yaw = float(yaw);
+    v.gap = (p + 2.0 * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0)).cast<float>();
+    out.push_back(v);
+  }
+  return out;
+}
+
+Eigen::Vector3d freePoint(const PathPlanner& planner, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(0, 16), uz(0, 6);
+  for (;;) {
+    const Eigen::Vector3d p(ux(rng), ux(rng), uz(rng));
+    if (planner.isValid(p)) return p;
+  }
+}
+
+}  // namespace
+
+TEST(PlanRoute, VisitsEveryReachableNbvOnACollisionFreeTimedRoute) {
+  const mapping::CollisionModel model(map(), vehicle(), mapping::UnknownPolicy::Pessimistic);
+  const PathPlanner planner(model, params());
+  const auto nbvs = randomNbvs(planner, 8, 3);
+  const Eigen::Vector3d start = freePoint(planner, 99);
+  const RoutePlan plan = planRoute(model, start, 0.3, nbvs, params());
+
+  ASSERT_FALSE(plan.route.waypoints.empty());
+  EXPECT_EQ(plan.route.waypoints.front().position, start);
+  EXPECT_EQ(plan.route.waypoints.front().t, 0.0);
+  std::set<int> seen(plan.order.begin(), plan.order.end());
+  for (const DroppedNbv& d : plan.dropped) {
+    EXPECT_FALSE(d.reason.empty());
+    seen.insert(d.rank);
+  }
+  EXPECT_EQ(seen.size(), nbvs.size());  // each NBV either flown to or dropped with a reason
+  EXPECT_GE(plan.order.size(), 7u);
+
+  std::vector<int> visited;
+  for (std::size_t i = 0; i < plan.route.waypoints.size(); ++i) {
+    const Waypoint& w = plan.route.waypoints[i];
+    if (i > 0) {
+      const Waypoint& u = plan.route.waypoints[i - 1];
+      EXPECT_GE(w.t, u.t);
+      EXPECT_TRUE(model.isSegmentFree(u.position, w.position, 0.05)) << "segment " << i;
+      for (int k = 0; k <= 20; ++k) {
+        const Eigen::Vector3d p = u.position + (w.position - u.position) * (k / 20.0);
+        ASSERT_GT(clearance(p), vehicle().size.x() + vehicle().safety_margin - 0.01);
+      }
+    }
+    if (w.nbv_rank) {
+      visited.push_back(*w.nbv_rank);
+      const nbv::Viewpoint& v = nbvs[*w.nbv_rank - 1];
+      EXPECT_TRUE(seesGap(map(), w.position, v.gap.cast<double>()));
+      const Eigen::Vector3d d = v.gap.cast<double>() - w.position;
+      EXPECT_NEAR(std::remainder(w.yaw - std::atan2(d.y(), d.x()), 2 * M_PI), 0.0, 1e-4);
+    }
+  }
+  EXPECT_EQ(visited, plan.order);
+  EXPECT_NEAR(plan.route.flight_time_s, plan.route.waypoints.back().t, 1e-12);
+  EXPECT_GT(plan.timings.total_ms, 0.0);
+
+  // Deterministic for a seed.
+  const RoutePlan again = planRoute(model, start, 0.3, nbvs, params());
+  EXPECT_EQ(again.order, plan.order);
+  EXPECT_EQ(again.route.waypoints.size(), plan.route.waypoints.size());
+}
+
+TEST(PlanRoute, MovesAViewInCollisionAndDropsOneThatCannotBeFixed) {
+  const mapping::CollisionModel model(map(), vehicle(), mapping::UnknownPolicy::Pessimistic);
+  const PathPlanner planner(model, params());
+  // Find a pillar face with free space in front of it; put the view just inside the pillar.
+  const synthetic::Box& pillar = world().obstacles.front();
+  const Eigen::Vector3d c = 0.5 * (pillar.lo + pillar.hi);
+  nbv::Viewpoint bad;
+  bool found = false;
+  for (const Eigen::Vector3d& dir : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0),
+                                    Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, -1, 0)}) {
+    const double half = std::abs(dir.dot(pillar.hi - pillar.lo)) / 2;
+    const Eigen::Vector3d view = c + dir * (half + 0.1), gap = c + dir * (half + 2.5);
+    if (planner.isValid(view + dir * 1.0) && !planner.isValid(view)) {
+      bad.rank = 1, bad.view_position = view.cast<float>(), bad.gap = gap.cast<float>();
+      found = true;
+      break;
+    }
+  }
+  ASSERT_TRUE(found);
+  nbv::Viewpoint hopeless;  // under the floor: never scanned, more than 2 m from free space
+  hopeless.rank = 2;
+  hopeless.view_position = Eigen::Vector3f(8, 8, -3.0f);
+  hopeless.gap = Eigen::Vector3f(8, 8, -3.5f);
+  auto p = params();
+  p.box_min.z() = -6.0;
+  const RoutePlan plan = planRoute(model, freePoint(planner, 5), 0.0, {bad, hopeless}, p);
+  ASSERT_EQ(plan.order, std::vector<int>{1});
+  const Waypoint& arrival = plan.route.waypoints.back();
+  EXPECT_EQ(arrival.nbv_rank, 1);
+  EXPECT_LE((arrival.position - bad.view_position.cast<double>()).norm(), p.goal_search_radius_m + 1e-9);
+  EXPECT_TRUE(model.isFree(arrival.position));
+  ASSERT_EQ(plan.dropped.size(), 1u);
+  EXPECT_EQ(plan.dropped[0].rank, 2);
+  EXPECT_NE(plan.dropped[0].reason.find("no free position"), std::string::npos);
+}
+
+TEST(PlanRoute, VehicleInCollisionIsAClearError) {
+  const mapping::CollisionModel model(map(), vehicle(), mapping::UnknownPolicy::Pessimistic);
+  const synthetic::Box& pillar = world().obstacles.front();
+  try {
+    planRoute(model, 0.5 * (pillar.lo + pillar.hi), 0.0, {}, params());
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("in collision"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RouteJson, WritesTheIssueFormatAtomically) {
+  const mapping::CollisionModel model(map(), vehicle(), mapping::UnknownPolicy::Pessimistic);
+  const PathPlanner planner(model, params());
+  const RoutePlan plan = planRoute(model, freePoint(planner, 8), 0.0, randomNbvs(planner, 3, 4), params());
+  const std::string file = ::testing::TempDir() + "route_test.json";
+  writeRouteJson(file, plan, vehicle());
+  std::ifstream in(file);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_DOUBLE_EQ(j["vehicle"]["radius"].get<double>(), 0.3);
+  EXPECT_EQ(j["waypoints"].size(), plan.route.waypoints.size());
+  EXPECT_TRUE(j["waypoints"][0]["nbv"].is_null());
+  EXPECT_EQ(j["waypoints"].back()["nbv"].get<int>(), plan.order.back());
+  EXPECT_EQ(j["waypoints"][0]["position"].size(), 3u);
+  EXPECT_DOUBLE_EQ(j["flight_time_s"].get<double>(), plan.route.flight_time_s);
+  EXPECT_DOUBLE_EQ(j["length_m"].get<double>(), plan.route.length_m);
+  std::remove(file.c_str());
+  EXPECT_THROW(writeRouteJson("/nonexistent-dir/route.json", plan, vehicle()), std::runtime_error);
+}
+
+TEST(RouteValidator, ReportsTheFirstSegmentANewObstacleBlocks) {
+  // An empty hall, scanned once; the route runs round it at mid height.
+  const synthetic::World hall{{0, 0, 0}, {12, 6, 4}, {}};
+  mapping::OccupancyMap local = synthetic::scanWorld(hall, {{3, 3, 2}, {9, 3, 2}}, 4000, 0.25);
+  mapping::CollisionModel model(local, vehicle(), mapping::UnknownPolicy::Pessimistic);
+  const FlightLimits lim;
+  Route route = startRoute({2, 2, 2}, 0.0);
+  appendLeg(route, {{2, 2, 2}, {10, 2, 2}}, 0.0, 1, lim);
+  appendLeg(route, {{10, 2, 2}, {10, 4, 2}, {2, 4, 2}}, M_PI, 2, lim);
+  const RouteValidator validator(model, 0.1);
+  ASSERT_FALSE(validator.firstBlocked(route).has_value());
+  // Something appears across the third segment (10,4) -> (2,4), beyond the segments before.
+  int segment = -1;
+  for (std::size_t i = 1; i < route.waypoints.size(); ++i) {
+    if (route.waypoints[i].position == Eigen::Vector3d(2, 4, 2)) segment = int(i) - 1;
+  }
+  ASSERT_GE(segment, 2);
+  mapping::Scan scan;
+  scan.origin = {4, 5.5, 2};
+  scan.hits = {{4, 4, 2}};
+  local.insertScan(scan);
+  model.sync();
+  const auto blocked = validator.firstBlocked(route);
+  ASSERT_TRUE(blocked.has_value());
+  EXPECT_EQ(blocked->segment, segment);
+  EXPECT_DOUBLE_EQ(blocked->t, route.waypoints[segment].t);
+  // Past the obstacle on that segment: nothing ahead is blocked.
+  const auto& a = route.waypoints[segment];
+  const auto& b = route.waypoints[segment + 1];
+  const double t_late = a.t + 0.95 * (b.t - a.t);
+  EXPECT_FALSE(validator.firstBlocked(route, t_late, sampleRoute(route, t_late, lim).position));
+  // Before it: blocked.
+  EXPECT_TRUE(validator.firstBlocked(route, a.t + 0.1, sampleRoute(route, a.t + 0.1, lim).position));
+}
