@@ -1,3 +1,7 @@
 # Google Benchmark programs; their recorded figures live in docs/benchmarks.md.
 add_executable(bench_grid bench_grid.cpp)
 target_link_libraries(bench_grid PRIVATE nbv::core benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(bench_planning bench_planning.cpp)
+target_link_libraries(bench_planning PRIVATE nbv::planning nbv::mapping nbv::ompl
+                                             benchmark::benchmark benchmark::benchmark_main)

@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -25,25 +26,46 @@ double distanceToBox(const Vec3& p, const Vec3& lo, const Vec3& hi) {
   return (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
 }
 
-/// Minimum over t in [t0, t1] of a convex function f, by golden-section search. The distance
-/// from a moving point to a convex set is convex in t, which is all the sweep tests need.
-template <typename F>
-double minimiseConvex(F f, double t0, double t1) {
-  constexpr double kInvPhi = 0.6180339887498949;
-  double lo = t0, hi = t1;
-  double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
-  double f1 = f(x1), f2 = f(x2);
-  for (int i = 0; i < 48 && hi - lo > 1e-9; ++i) {
-    if (f1 < f2) {
-      hi = x2, x2 = x1, f2 = f1;
-      x1 = hi - kInvPhi * (hi - lo), f1 = f(x1);
-    } else {
-      lo = x1, x1 = x2, f1 = f2;
-      x2 = lo + kInvPhi * (hi - lo), f2 = f(x2);
+/// Exact distance from the segment p(t) = a + t d, t in [t0, t1], to the box [lo, hi], over the
+/// axes in `axes` (the others ignored). The squared distance is a quadratic in t between the
+/// parameters where p(t) crosses a face plane, so each piece is minimised in closed form.
+double segmentBoxDistance(const Vec3& a, const Vec3& d, const Vec3& lo, const Vec3& hi, double t0,
+                          double t1, int axes = 3) {
+  double cuts[8];
+  int n = 0;
+  cuts[n++] = t0;
+  for (int k = 0; k < axes; ++k) {
+    if (d[k] == 0.0) continue;
+    for (double plane : {lo[k], hi[k]}) {
+      const double t = (plane - a[k]) / d[k];
+      if (t > t0 && t < t1) cuts[n++] = t;
     }
   }
-  return std::min({f1, f2, f(t0), f(t1)});
+  cuts[n++] = t1;
+  for (int i = 1; i < n; ++i) {  // insertion sort of at most 8 values
+    for (int j = i; j > 0 && cuts[j] < cuts[j - 1]; --j) std::swap(cuts[j], cuts[j - 1]);
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i + 1 < n; ++i) {
+    // On this piece each axis is below, inside or above the box throughout: f(t) = Σ (e + t d)².
+    const double mid = 0.5 * (cuts[i] + cuts[i + 1]);
+    double A = 0.0, B = 0.0;
+    Vec3 e = Vec3::Zero(), dk = Vec3::Zero();  // dk = 0 on the axes that are inside
+    for (int k = 0; k < axes; ++k) {
+      const double x = a[k] + mid * d[k];
+      if (x >= lo[k] && x <= hi[k]) continue;
+      e[k] = a[k] - (x < lo[k] ? lo[k] : hi[k]), dk[k] = d[k];
+      A += d[k] * d[k], B += e[k] * d[k];
+    }
+    const double t = A > 0.0 ? std::clamp(-B / A, cuts[i], cuts[i + 1]) : cuts[i];
+    const double f = (e + t * dk).squaredNorm();
+    best = std::min(best, f);
+  }
+  return std::sqrt(best);
 }
+
+/// How a cube lies relative to a swept volume.
+enum class Overlap { None, Partial, Inside };
 
 /// The inflated shape swept along the segment a→b (a point when a == b).
 struct Sweep {
@@ -53,27 +75,44 @@ struct Sweep {
 
   Vec3 at(double t) const { return a + t * (b - a); }
 
-  /// True if the swept volume overlaps the open cube [lo, hi] (touching is not overlap).
-  bool touches(const Vec3& lo, const Vec3& hi) const {
+  /// Distance from p to the segment.
+  double distanceToAxis(const Vec3& p) const {
+    const Vec3 d = b - a;
+    const double dd = d.squaredNorm();
+    const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
+    return (at(t) - p).norm();
+  }
+
+  /// Where the open cube [lo, hi] lies: outside the swept volume (touching is outside),
+  /// overlapping it, or wholly inside (then its sub-cubes need no further test).
+  Overlap classify(const Vec3& lo, const Vec3& hi) const {
     switch (kind) {
-      case VehicleShape::Kind::Sphere:
-        return minimiseConvex([&](double t) { return distanceToBox(at(t), lo, hi); }, 0, 1) <
-               half.x();
+      case VehicleShape::Kind::Sphere: {
+        // Bounds from the cube's centre settle most cubes without the exact distance.
+        const double r = half.x(), hd = 0.5 * (hi - lo).norm();
+        const double dc = distanceToAxis(0.5 * (lo + hi));
+        if (dc < r) return dc + hd < r ? Overlap::Inside : Overlap::Partial;
+        if (dc - hd >= r) return Overlap::None;
+        return segmentBoxDistance(a, b - a, lo, hi, 0.0, 1.0) < r ? Overlap::Partial : Overlap::None;
+      }
       case VehicleShape::Kind::Box: {
+        if (a == b && (lo.array() >= (a - half).array()).all() && (hi.array() <= (a + half).array()).all()) {
+          return Overlap::Inside;
+        }
         // Box ⊕ cube is the cube grown by the half extents; the segment must enter its inside.
         const Vec3 glo = lo - half, ghi = hi + half;
         double t0 = 0.0, t1 = 1.0;
         for (int k = 0; k < 3; ++k) {
           const double d = b[k] - a[k];
           if (std::abs(d) < 1e-15) {
-            if (a[k] <= glo[k] || a[k] >= ghi[k]) return false;
+            if (a[k] <= glo[k] || a[k] >= ghi[k]) return Overlap::None;
             continue;
           }
           double u0 = (glo[k] - a[k]) / d, u1 = (ghi[k] - a[k]) / d;
           if (u0 > u1) std::swap(u0, u1);
           t0 = std::max(t0, u0), t1 = std::min(t1, u1);
         }
-        return t0 < t1;
+        return t0 < t1 ? Overlap::Partial : Overlap::None;
       }
       case VehicleShape::Kind::Cylinder: {
         // Vertical overlap restricts t to an interval; there the horizontal distance decides.
@@ -81,22 +120,26 @@ struct Sweep {
         double t0 = 0.0, t1 = 1.0;
         const double dz = b.z() - a.z();
         if (std::abs(dz) < 1e-15) {
-          if (a.z() <= zlo || a.z() >= zhi) return false;
+          if (a.z() <= zlo || a.z() >= zhi) return Overlap::None;
         } else {
           double u0 = (zlo - a.z()) / dz, u1 = (zhi - a.z()) / dz;
           if (u0 > u1) std::swap(u0, u1);
           t0 = std::max(t0, u0), t1 = std::min(t1, u1);
-          if (t0 >= t1) return false;
+          if (t0 >= t1) return Overlap::None;
         }
-        const Eigen::Vector2d lo2 = lo.head<2>(), hi2 = hi.head<2>();
-        auto d2 = [&](double t) {
-          const Eigen::Vector2d p = at(t).head<2>();
-          return (p.cwiseMax(lo2).cwiseMin(hi2) - p).norm();
-        };
-        return minimiseConvex(d2, t0, t1) < half.x();
+        if (a == b) {
+          const Eigen::Vector2d far =
+              (a.head<2>() - lo.head<2>()).cwiseAbs().cwiseMax((a.head<2>() - hi.head<2>()).cwiseAbs());
+          if (lo.z() >= a.z() - half.z() && hi.z() <= a.z() + half.z() && far.norm() <= half.x()) {
+            return Overlap::Inside;
+          }
+        }
+        // Horizontal distance only (axes x, y) over the vertically overlapping stretch.
+        return segmentBoxDistance(a, b - a, lo, hi, t0, t1, 2) < half.x() ? Overlap::Partial
+                                                                            : Overlap::None;
       }
     }
-    return true;
+    return Overlap::Partial;
   }
 };
 
@@ -191,11 +234,16 @@ struct CollisionModel::Impl {
     return walkUnknown(tree->getRoot(), Vec3::Zero(), root_half, sweep, qlo, qhi);
   }
 
+  /// `inside`: the cube is known to lie wholly inside the sweep (no geometry test needed).
   bool walkUnknown(const octomap::OcTreeNode* node, const Vec3& centre, double h,
-                   const Sweep& sweep, const Vec3& qlo, const Vec3& qhi) const {
+                   const Sweep& sweep, const Vec3& qlo, const Vec3& qhi, bool inside = false) const {
     const Vec3 lo = centre.array() - h, hi = centre.array() + h;
-    if ((lo.array() >= qhi.array()).any() || (hi.array() <= qlo.array()).any()) return false;
-    if (!sweep.touches(lo, hi)) return false;
+    if (!inside) {
+      if ((lo.array() >= qhi.array()).any() || (hi.array() <= qlo.array()).any()) return false;
+      const Overlap o = sweep.classify(lo, hi);
+      if (o == Overlap::None) return false;
+      inside = o == Overlap::Inside;
+    }
     if (node == nullptr) {
       // Unknown. Near the free bubble, split it down to map cells: only the cells the bubble
       // does not wholly contain count.
@@ -210,7 +258,7 @@ struct CollisionModel::Impl {
       const Vec3 c = centre + Vec3((i & 1) ? ch : -ch, (i & 2) ? ch : -ch, (i & 4) ? ch : -ch);
       const octomap::OcTreeNode* child =
           node != nullptr && tree->nodeChildExists(node, i) ? tree->getNodeChild(node, i) : nullptr;
-      if (walkUnknown(child, c, ch, sweep, qlo, qhi)) return true;
+      if (walkUnknown(child, c, ch, sweep, qlo, qhi, inside)) return true;
     }
     return false;
   }

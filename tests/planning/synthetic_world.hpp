@@ -60,10 +60,11 @@ inline double castRay(const std::vector<Box>& boxes, const Eigen::Vector3d& o,
 }
 
 /// Scans the world from each origin with `rays` beams spread evenly over the sphere
-/// (Fibonacci lattice) and fuses them into a map of the given resolution.
+/// (Fibonacci lattice; only those with direction z <= max_up) and fuses them into a map of the
+/// given resolution.
 inline mapping::OccupancyMap scanWorld(const World& world,
                                        const std::vector<Eigen::Vector3d>& origins, int rays,
-                                       double resolution) {
+                                       double resolution, double max_up = 1.0) {
   mapping::OccupancyMap map(resolution);
   const std::vector<Box> boxes = world.allBoxes();
   const double golden = M_PI * (3.0 - std::sqrt(5.0));
@@ -72,6 +73,7 @@ inline mapping::OccupancyMap scanWorld(const World& world,
     scan.origin = o;
     for (int i = 0; i < rays; ++i) {
       const double z = 1.0 - 2.0 * (i + 0.5) / rays, r = std::sqrt(1.0 - z * z);
+      if (z > max_up) continue;
       const Eigen::Vector3d d(r * std::cos(golden * i), r * std::sin(golden * i), z);
       const double t = castRay(boxes, o, d);
       // Nudge the end point into the surface so the hit voxel is the obstacle's.

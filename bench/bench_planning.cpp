@@ -1,0 +1,124 @@
+// Planning benchmarks (docs/benchmarks.md, "planning"): FCL state and motion checks, and the
+// issue's goal — paths to and order of 16 NBVs in a 64³ m urban-like map, ≤ 100 ms.
+#include <benchmark/benchmark.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <random>
+#include <vector>
+
+#include "../tests/planning/synthetic_world.hpp"
+#include "planning/route_planner.hpp"
+
+namespace {
+
+/// Blocks of buildings (5–40 m tall) on streets in a 64 m cube, scanned from 12 points above
+/// the streets (beams at most 30 degrees above the horizon: the sky stays unknown).
+struct Urban {
+  synthetic::World world{{-32, -32, 0}, {32, 32, 64}, {}};
+  mapping::OccupancyMap map{0.25};
+  std::vector<Eigen::Vector3d> origins;
+
+  Urban() {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> h(5, 40), f(5, 9);
+    for (double x = -28; x < 28; x += 14) {
+      for (double y = -28; y < 28; y += 14) {
+        const double sx = f(rng), sy = f(rng);
+        world.obstacles.push_back({{x, y, 0}, {x + sx, y + sy, h(rng)}});
+      }
+    }
+    for (double x : {-22.0, -8.0, 6.0}) {
+      for (double y : {-22.0, -8.0, 6.0, 20.0}) origins.push_back({x + 5.5, y + 5.5, 12.0});
+    }
+    map = synthetic::scanWorld(world, origins, 40000, 0.25, 0.5);
+  }
+};
+
+const Urban& urban() {
+  static const Urban u;
+  return u;
+}
+
+planning::PlanningParams params() {
+  planning::PlanningParams p;
+  p.box_min = urban().world.lo;
+  p.box_max = urban().world.hi;
+  return p;
+}
+
+std::vector<Eigen::Vector3d> freePoints(const mapping::CollisionModel& model, int n, unsigned seed) {
+  const planning::PathPlanner planner(model, params());
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-32, 32), uz(2, 20);
+  std::vector<Eigen::Vector3d> out;
+  while (int(out.size()) < n) {
+    const Eigen::Vector3d p(u(rng), u(rng), uz(rng));
+    if (planner.isValid(p)) out.push_back(p);
+  }
+  return out;
+}
+
+mapping::VehicleShape vehicle() { return {}; }  // r = 0.5 m + 0.3 m margin
+
+mapping::UnknownPolicy policyOf(const benchmark::State& s) {
+  return s.range(0) ? mapping::UnknownPolicy::Pessimistic : mapping::UnknownPolicy::Optimistic;
+}
+
+void BM_StateCheck(benchmark::State& state) {
+  const mapping::CollisionModel model(urban().map, vehicle(), policyOf(state));
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-32, 32), uz(0, 40);
+  std::vector<Eigen::Vector3d> pts(4096);
+  for (auto& p : pts) p = {u(rng), u(rng), uz(rng)};
+  std::size_t i = 0, free = 0;
+  for (auto _ : state) free += model.isFree(pts[i++ & 4095]);
+  state.counters["free_fraction"] = double(free) / double(state.iterations());
+}
+BENCHMARK(BM_StateCheck)->Arg(0)->Arg(1)->ArgName("pessimistic");
+
+void BM_SegmentCheck5m(benchmark::State& state) {
+  const mapping::CollisionModel model(urban().map, vehicle(), policyOf(state));
+  const auto starts = freePoints(model, 512, 2);
+  std::mt19937 rng(2);
+  std::normal_distribution<double> n(0, 1);
+  std::vector<Eigen::Vector3d> ends;
+  for (const auto& s : starts) ends.push_back(s + 5.0 * Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(model.isSegmentFree(starts[i & 511], ends[i & 511], 0.125));
+    ++i;
+  }
+}
+BENCHMARK(BM_SegmentCheck5m)->Arg(0)->Arg(1)->ArgName("pessimistic");
+
+/// The goal: goals, all paths between the vehicle and 16 NBVs (2 threads), the
+/// order and the timed route.
+void BM_PlanRoute16Nbvs(benchmark::State& state) {
+  ompl::RNG::setSeed(1);
+  const mapping::CollisionModel model(urban().map, vehicle(), mapping::UnknownPolicy::Pessimistic);
+  const auto pts = freePoints(model, 17, 5);
+  std::vector<nbv::Viewpoint> nbvs;
+  for (int i = 1; i <= 16; ++i) {
+    nbv::Viewpoint v;
+    v.rank = i;
+    v.gain = 100.0 / i;
+    v.view_position = pts[i].cast<float>();
+    v.yaw = float(0.4 * i);
+    v.gap = (pts[i] + 3.0 * Eigen::Vector3d(std::cos(v.yaw), std::sin(v.yaw), -0.5)).cast<float>();
+    nbvs.push_back(v);
+  }
+  double paths_ms = 0, order_ms = 0, flight = 0, kept = 0;
+  for (auto _ : state) {
+    const auto plan = planning::planRoute(model, pts[0], 0.0, nbvs, params());
+    paths_ms += plan.timings.paths_ms, order_ms += plan.timings.order_ms;
+    flight += plan.route.flight_time_s, kept += double(plan.order.size());
+  }
+  const double n = double(state.iterations());
+  state.counters["paths_ms"] = paths_ms / n;
+  state.counters["order_ms"] = order_ms / n;
+  state.counters["flight_s"] = flight / n;
+  state.counters["nbvs_in_route"] = kept / n;
+}
+BENCHMARK(BM_PlanRoute16Nbvs)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
