@@ -26,6 +26,10 @@ nbv_add_test(test_mission SOURCES
   mission/test_geodetic.cpp
   mission/test_flight_export.cpp
   mission/test_config.cpp
+  planning/test_path_planner.cpp
+  planning/test_tour_order.cpp
+  planning/test_trajectory.cpp
+  planning/test_route_planner.cpp
   LIBS nbv::mission nlohmann_json::nlohmann_json)
 
 # The command-line contract, run against the real program.
