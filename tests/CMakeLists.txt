@@ -43,3 +43,6 @@ set_tests_properties(report.page.fixture PROPERTIES FIXTURES_SETUP report_page)
 add_test(NAME report.page.chromium
          COMMAND ${NBV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_page.test.mjs ${NBV_REPORT_FIXTURE_DIR})
 set_tests_properties(report.page.chromium PROPERTIES FIXTURES_REQUIRED report_page TIMEOUT 120)
+add_test(NAME report.live.chromium
+         COMMAND ${NBV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_live.test.mjs $<TARGET_FILE:make_report_fixture>)
+set_tests_properties(report.live.chromium PROPERTIES TIMEOUT 120)

@@ -1,11 +1,18 @@
-// Writes a report page of a small synthetic run (a terrain with a building, three NBVs, a
-// route, a flown trajectory, coverage of three planners, CPU and CUDA timings) into the
-// folder given as argument, with its data beside it for the browser test to compare.
+// A small synthetic run (a terrain with a building, three NBVs, a route, a flown trajectory,
+// coverage of three planners, CPU and CUDA timings) for the browser tests:
+//   make_report_fixture DIR            writes DIR/report.html and DIR/fixture.json (its data)
+//   make_report_fixture --serve SEC    serves it on 127.0.0.1 (its URL alone on a line of
+//                                      stdout) with no NBV; after a line on stdin, publishes
+//                                      one more NBV a second; ends after SEC s
 #include <Eigen/Core>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <string>
+#include <thread>
 
+#include "mission/live_view.hpp"
 #include "mission/report.hpp"
 
 namespace {
@@ -71,12 +78,36 @@ mission::ReportData syntheticRun() {
 
 }  // namespace
 
+/// The live view as a mission would drive it: the NBVs arrive one by one.
+void serve(double seconds) {
+  const auto full = syntheticRun();
+  auto partial = full;
+  partial.nbvs["nbvs"] = nlohmann::json::array();
+  mission::LiveView view({0, {}});
+  view.update(partial);
+  view.start();
+  std::cout << view.url() << std::endl;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  std::string go;
+  std::getline(std::cin, go);  // the test has seen the empty page
+  for (const auto& n : full.nbvs["nbvs"]) {
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    partial.nbvs["nbvs"].push_back(n);
+    view.update(partial);
+  }
+  std::this_thread::sleep_until(end);
+}
+
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: make_report_fixture DIR\n";
+  if (argc != 2 && !(argc == 3 && std::string(argv[1]) == "--serve")) {
+    std::cerr << "usage: make_report_fixture DIR | --serve SECONDS\n";
     return 2;
   }
   try {
+    if (argc == 3) {
+      serve(std::stod(argv[2]));
+      return 0;
+    }
     const auto data = syntheticRun();
     const auto page = mission::writeReport(argv[1], data);
     std::ofstream(std::filesystem::path(argv[1]) / "fixture.json")

@@ -3,39 +3,25 @@
 // DIR holds report.html and fixture.json (the data embedded in it), written by
 // make_report_fixture. Fails loudly when chromium or playwright-core is missing.
 import assert from 'node:assert/strict';
-import { existsSync, readFileSync } from 'node:fs';
-import { createRequire } from 'node:module';
-import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { readFileSync } from 'node:fs';
+import { join, resolve } from 'node:path';
+import { pathToFileURL } from 'node:url';
 import { test, before, after } from 'node:test';
+import { launchChromium, watch } from './chromium.mjs';
 
-const here = dirname(fileURLToPath(import.meta.url));
-const webDir = resolve(here, '../../web');
 const dir = process.argv[2];
 if (!dir) throw new Error('usage: report_page.test.mjs DIR (with report.html and fixture.json)');
-const chromiumPath = process.env.NBV_CHROMIUM || '/usr/bin/chromium';
-if (!existsSync(chromiumPath)) throw new Error(`${chromiumPath} not found: run scripts/install-deps.sh`);
-const { chromium } = createRequire(join(webDir, 'package.json'))('playwright-core');
 
 const pageUrl = pathToFileURL(resolve(dir, 'report.html')).href;
 const fixture = JSON.parse(readFileSync(join(dir, 'fixture.json'), 'utf8'));
 const CLEAR = [0x10, 0x14, 0x1c];  // the 3-D view's background
 
-let browser, page;
-const consoleErrors = [];
-const foreignRequests = [];
+let browser, page, log;
 
 before(async () => {
-  browser = await chromium.launch({
-    executablePath: chromiumPath,
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  });
+  browser = await launchChromium();
   page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
-  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
-  page.on('pageerror', (e) => consoleErrors.push(String(e)));
-  page.on('request', (r) => { if (r.url() !== pageUrl) foreignRequests.push(r.url()); });
+  log = watch(page);
   await page.goto(pageUrl, { waitUntil: 'load' });
   await page.waitForFunction(() => window.nbvReport?.ready === true, null, { timeout: 20000 });
   await page.waitForTimeout(300);  // one more frame after the resize observer
@@ -62,8 +48,8 @@ async function litFraction() {
 }
 
 test('loads with no console error and no network request', () => {
-  assert.deepEqual(consoleErrors, []);
-  assert.deepEqual(foreignRequests, []);
+  assert.deepEqual(log.errors, []);
+  assert.deepEqual(log.requests, [pageUrl]);
 });
 
 test('the 3-D view is not blank, and hiding every layer blanks it', async () => {

@@ -30,6 +30,7 @@ function cell(row, text, className) {
 function showPanel(data) {
   document.title = data.title ? `nbv report · ${data.title}` : 'nbv report';
   $('title').textContent = data.title || 'nbv report';
+  $('view-title').textContent = data.title || '';
   const figures = $('figures');
   figures.replaceChildren();
   for (const [k, v] of figureRows(data.run)) {
@@ -94,6 +95,7 @@ function main() {
   const show = (d) => {
     current = d;
     const layers = buildLayers(d);
+    document.body.classList.toggle('no-scene', layers.length === 0);
     view.setLayers(layers);
     showLayerToggles(layers, view, visibility);
     showPanel(d);
