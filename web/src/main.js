@@ -38,6 +38,8 @@ function showPanel(data) {
     cell(row, k);
     cell(row, formatValue(v), 'num');
   }
+  $('nbv-section').hidden = !(data.nbvs ?? []).length;
+  $('figures-section').hidden = figures.rows.length === 0;
   const body = $('nbv-table').tBodies[0];
   body.replaceChildren();
   for (const n of data.nbvs ?? []) {
@@ -53,6 +55,7 @@ function showPanel(data) {
 function showLayerToggles(layers, view, visibility) {
   const box = $('layers');
   box.replaceChildren();
+  $('layers-section').hidden = layers.length === 0;
   for (const l of layers) {
     if (visibility.has(l.key)) l.object.visible = visibility.get(l.key);
     const row = document.createElement('label');
@@ -79,6 +82,22 @@ function showLayerToggles(layers, view, visibility) {
   }
 }
 
+// A chart without data is left out, unless both are empty (a plan has neither).
+function drawCharts(d) {
+  const coverage = $('coverage-chart'), bench = $('bench-chart');
+  for (const svg of [coverage, bench]) svg.closest('figure').hidden = false;
+  $('charts').hidden = false;
+  drawCoverage(coverage, d.coverage);
+  drawBench(bench, d.bench);
+  const empty = [coverage, bench].filter((svg) => svg.dataset.series === '0');
+  if (empty.length === 2) $('charts').hidden = true;
+  if (empty.length !== 1) return;
+  empty[0].closest('figure').hidden = true;
+  // The other chart now has the whole width: draw it again at its new size.
+  if (empty[0] === coverage) drawBench(bench, d.bench);
+  else drawCoverage(coverage, d.coverage);
+}
+
 function main() {
   const data = JSON.parse($('nbv-data').textContent);
   if (location.hash === '#figure') document.body.classList.add('figure');
@@ -99,8 +118,7 @@ function main() {
     view.setLayers(layers);
     showLayerToggles(layers, view, visibility);
     showPanel(d);
-    drawCoverage($('coverage-chart'), d.coverage);
-    drawBench($('bench-chart'), d.bench);
+    drawCharts(d);
     window.nbvReport = {
       version: d.version ?? 0,
       nbvs: view.content.getObjectsByProperty('name', 'nbv').map((o) => o.userData),
@@ -110,8 +128,7 @@ function main() {
   };
   show(data);
   window.addEventListener('resize', () => {
-    drawCoverage($('coverage-chart'), current.coverage);
-    drawBench($('bench-chart'), current.bench);
+    drawCharts(current);
   });
   if (data.live) poll(data.version ?? 0, show);
 }
