@@ -1,6 +1,14 @@
 # nbv::sim_world — synthetic worlds, ground truth, simulated sensors and vehicle.
-add_library(nbv_sim_world src/catalog.cpp)
+add_library(nbv_sim_world
+  src/catalog.cpp
+  src/mesh.cpp
+  src/world.cpp
+  src/procedural.cpp
+  src/trajectory.cpp
+  src/vehicle.cpp
+  src/sensor.cpp
+  src/coverage.cpp)
 add_library(nbv::sim_world ALIAS nbv_sim_world)
 target_include_directories(nbv_sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(nbv_sim_world PUBLIC Eigen3::Eigen PRIVATE embree assimp::assimp)
+target_link_libraries(nbv_sim_world PUBLIC Eigen3::Eigen PRIVATE embree assimp::assimp Threads::Threads)
 nbv_target_warnings(nbv_sim_world)

@@ -1,0 +1,98 @@
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim_world/mesh.hpp"
+
+namespace sim_world {
+
+/// One ray of a batch cast.
+struct RayQuery {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  ///< unit length
+  double max_range = 0.0;                                ///< m
+};
+
+/// Where a ray passes through the world's surface, and which way.
+struct SurfaceCrossing {
+  double range = 0.0;  ///< m from the ray's origin
+  bool entering = false;  ///< true: from free space into solid (the face looks at the ray)
+};
+
+/// How point clouds become solid geometry when a world is loaded from a .pcd/.ply cloud.
+struct CloudWorldParams {
+  double voxel_size = 0.2;  ///< m, edge of the solid cube each occupied voxel becomes
+};
+
+/// The ground truth the vehicle flies in: a triangle mesh in metres, the mission's bounding
+/// box, a home position, and an Embree scene over the mesh (BVH built once, on construction).
+/// Copies share the immutable scene, so a World is cheap to pass around and safe to query from
+/// several threads at once.
+class World {
+ public:
+  /// One of catalog()'s worlds, generated from `seed` (same seed, same world).
+  /// Throws std::invalid_argument naming the valid names for an unknown one.
+  static World procedural(const std::string& name, unsigned seed);
+
+  /// A mesh file (.stl ascii/binary, .obj, .ply with faces) or a point-cloud map (.pcd, .ply
+  /// without faces: every occupied voxel of `cloud.voxel_size` becomes a small solid cube).
+  /// Units are metres. Without `box`, the file's bounds with a 2 m margin (floor at the lowest
+  /// point). Throws std::runtime_error naming the file when it is missing, empty or broken.
+  static World fromFile(const std::filesystem::path& file,
+                        std::optional<Eigen::AlignedBox3d> box = {}, CloudWorldParams cloud = {});
+
+  /// A world of the given triangles (any mesh; closed, outward-oriented shapes also give
+  /// insideSolid() and volumetric ground truth a meaning). Without `box`: the mesh bounds.
+  static World fromMesh(std::string name, TriangleMesh mesh,
+                        std::optional<Eigen::AlignedBox3d> box = {},
+                        std::optional<Eigen::Vector3d> home = {});
+
+  const std::string& name() const;
+  const Eigen::AlignedBox3d& box() const;
+  const TriangleMesh& mesh() const;
+
+  /// Where a mission takes off and lands. Procedural worlds: (min.x + 4, min.y + 4) on the
+  /// ground, with a column of at least 5 m radius free of obstacles up to the box top. Other
+  /// worlds: the same corner, on the first surface below the box top there (or the box floor).
+  const Eigen::Vector3d& homePosition() const;
+
+  /// Range to the first surface along `unit_dir` within `max_range`, if any.
+  std::optional<double> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir,
+                                double max_range) const;
+  /// Many rays at once, on up to `threads` threads: range of each, or +infinity for no hit.
+  std::vector<double> raycast(const std::vector<RayQuery>& rays, unsigned threads = 2) const;
+  /// Every surface crossing along a ray within `max_range`, nearest first.
+  std::vector<SurfaceCrossing> crossings(const Eigen::Vector3d& origin,
+                                         const Eigen::Vector3d& unit_dir, double max_range) const;
+  /// Whether `p` lies inside a closed solid or below a terrain surface (crossing parity
+  /// upwards; meaningful for closed, outward-oriented geometry as the procedural worlds are).
+  bool insideSolid(const Eigen::Vector3d& p) const;
+
+  /// Distance from `p` to the nearest surface, or `search_radius` if none is nearer.
+  double clearance(const Eigen::Vector3d& p, double search_radius) const;
+  /// Whether a sphere (the vehicle's shape) touches the exact geometry or lies inside a solid.
+  bool collides(const Eigen::Vector3d& centre, double radius) const;
+
+  /// Points spread uniformly over the surface that is visible from free space (faces buried
+  /// inside other solids or below the terrain are left out), `per_m2` on average.
+  std::vector<Eigen::Vector3d> surfaceSamples(double per_m2, unsigned seed) const;
+
+  /// The mesh as .ply (binary) or .obj, chosen by extension; written atomically.
+  void exportMesh(const std::filesystem::path& file) const;
+  /// surfaceSamples(per_m2, 0) as a binary .pcd (PointXYZ); written atomically.
+  void exportGroundTruth(const std::filesystem::path& file, double per_m2) const;
+
+  struct Impl;
+
+ private:
+  explicit World(std::shared_ptr<const Impl> impl);
+  std::shared_ptr<const Impl> impl_;
+};
+
+}  // namespace sim_world

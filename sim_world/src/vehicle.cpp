@@ -1,0 +1,101 @@
+#include "sim_world/vehicle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+namespace sim_world {
+
+namespace {
+
+void requirePositive(double v, const char* field) {
+  if (!(v > 0.0) || !std::isfinite(v))
+    throw std::invalid_argument(std::string("sim_world::VehicleParams: ") + field +
+                                " must be positive, got " + std::to_string(v));
+}
+
+/// Distance covered after tau of a rest-to-rest trapezoid with peak speed v, acceleration a.
+double trapezoid(double tau, double duration, double v, double a) {
+  const double ramp = v / a;
+  if (tau <= ramp) return 0.5 * a * tau * tau;
+  if (tau >= duration - ramp) {
+    const double left = std::max(0.0, duration - tau);
+    return v * (duration - ramp) - 0.5 * a * left * left;
+  }
+  return 0.5 * a * ramp * ramp + v * (tau - ramp);
+}
+
+/// Peak speed that covers `distance` rest to rest in exactly `duration` under acceleration a.
+double peakSpeed(double distance, double duration, double a) {
+  const double disc = a * a * duration * duration - 4.0 * a * distance;
+  return 0.5 * (a * duration - std::sqrt(std::max(0.0, disc)));
+}
+
+}  // namespace
+
+Vehicle::Vehicle(VehicleParams params) : params_(params) {
+  requirePositive(params_.vmax, "vmax");
+  requirePositive(params_.amax, "amax");
+  requirePositive(params_.yaw_rate, "yaw_rate");
+  requirePositive(params_.sample_dt, "sample_dt");
+  requirePositive(params_.noise_correlation_time, "noise_correlation_time");
+  if (!(params_.position_noise >= 0.0) || !(params_.yaw_noise >= 0.0))
+    throw std::invalid_argument("sim_world::VehicleParams: position_noise and yaw_noise must be >= 0");
+}
+
+double Vehicle::legTime(double distance, double yaw_change) const {
+  const double v = params_.vmax, a = params_.amax;
+  const double move = distance > v * v / a ? distance / v + v / a : 2.0 * std::sqrt(distance / a);
+  return std::max(move, std::abs(yaw_change) / params_.yaw_rate);
+}
+
+Trajectory Vehicle::fly(const Pose& start, const std::vector<TimedWaypoint>& route, unsigned seed) const {
+  if (!start.position.allFinite() || !std::isfinite(start.yaw) || !std::isfinite(start.t))
+    throw std::invalid_argument("sim_world::Vehicle::fly: start pose is not finite");
+  std::vector<Pose> knots{start};
+  Pose from = start;
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    const TimedWaypoint& w = route[i];
+    if (!w.position.allFinite() || !std::isfinite(w.yaw) || !std::isfinite(w.t))
+      throw std::invalid_argument("sim_world::Vehicle::fly: waypoint " + std::to_string(i) + " is not finite");
+    const Eigen::Vector3d delta = w.position - from.position;
+    const double distance = delta.norm();
+    const double turn = std::remainder(w.yaw - from.yaw, 2.0 * M_PI);
+    const double duration = std::max(start.t + w.t - from.t, legTime(distance, turn));
+    if (duration <= 0.0) continue;  // already there, already facing that way
+    const double v = peakSpeed(distance, duration, params_.amax);
+    const double turn_time = std::abs(turn) / params_.yaw_rate;
+    const auto steps = static_cast<int>(std::ceil(duration / params_.sample_dt));
+    for (int k = 1; k <= steps; ++k) {
+      const double tau = duration * k / steps;
+      const double s = distance > 0.0 ? trapezoid(tau, duration, v, params_.amax) / distance : 1.0;
+      const double yaw_share = turn_time > 0.0 ? std::min(1.0, tau / turn_time) : 1.0;
+      knots.push_back({from.position + std::min(1.0, s) * delta,
+                       std::remainder(from.yaw + yaw_share * turn, 2.0 * M_PI), from.t + tau});
+    }
+    from = knots.back();
+    from.position = w.position;  // exact at the waypoint, whatever the rounding
+    knots.back().position = w.position;
+  }
+  if (params_.position_noise == 0.0 && params_.yaw_noise == 0.0) return Trajectory(std::move(knots));
+
+  // First-order Gauss-Markov error, zero at take-off, stationary deviation as configured.
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<Pose> estimated(knots);
+  Eigen::Vector3d dp = Eigen::Vector3d::Zero();
+  double dyaw = 0.0;
+  for (std::size_t k = 1; k < knots.size(); ++k) {
+    const double phi = std::exp(-(knots[k].t - knots[k - 1].t) / params_.noise_correlation_time);
+    const double kick = std::sqrt(1.0 - phi * phi);
+    for (int j = 0; j < 3; ++j) dp[j] = phi * dp[j] + params_.position_noise * kick * gauss(rng);
+    dyaw = phi * dyaw + params_.yaw_noise * kick * gauss(rng);
+    estimated[k].position += dp;
+    estimated[k].yaw = std::remainder(estimated[k].yaw + dyaw, 2.0 * M_PI);
+  }
+  return Trajectory(std::move(knots), std::move(estimated));
+}
+
+}  // namespace sim_world

@@ -1,0 +1,41 @@
+#pragma once
+// Private: the state behind sim_world::World, shared by world.cpp, world_io.cpp and procedural.cpp.
+#include <embree3/rtcore.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim_world/world.hpp"
+
+namespace sim_world {
+
+struct World::Impl {
+  std::string name;
+  Eigen::AlignedBox3d box;
+  Eigen::Vector3d home = Eigen::Vector3d::Zero();
+  TriangleMesh mesh;
+  std::vector<Eigen::Vector3d> unit_normals;  // one per triangle, outward
+  std::shared_ptr<RTCDeviceTy> device;        // keeps the device alive as long as the scene
+  RTCScene scene = nullptr;
+
+  Impl() = default;
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  ~Impl();
+};
+
+/// Writes `write(tmp)` to a temporary file next to `file`, then renames it over `file`, so a
+/// killed run never leaves a half-written file.
+void writeAtomically(const std::filesystem::path& file,
+                     const std::function<void(const std::filesystem::path&)>& write);
+
+/// A procedural world's geometry and home position (procedural.cpp).
+struct ProceduralScene {
+  TriangleMesh mesh;
+  Eigen::AlignedBox3d box;
+  Eigen::Vector3d home;
+};
+ProceduralScene buildProceduralScene(const std::string& name, unsigned seed);
+
+}  // namespace sim_world

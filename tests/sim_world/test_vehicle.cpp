@@ -1,0 +1,100 @@
+// The point-mass vehicle: limits respected, waypoints reached on time when feasible,
+// interpolation, and localisation noise.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim_world/vehicle.hpp"
+
+using namespace sim_world;
+using Eigen::Vector3d;
+
+namespace {
+
+/// Largest speed, acceleration and yaw rate along the knots (finite differences).
+struct Peaks {
+  double v = 0, a = 0, yaw_rate = 0;
+};
+Peaks peaks(const Trajectory& t) {
+  Peaks p;
+  const auto& k = t.knots();
+  std::vector<Vector3d> vel;
+  for (std::size_t i = 1; i < k.size(); ++i) {
+    const double dt = k[i].t - k[i - 1].t;
+    vel.push_back((k[i].position - k[i - 1].position) / dt);
+    p.v = std::max(p.v, vel.back().norm());
+    p.yaw_rate = std::max(p.yaw_rate, std::abs(std::remainder(k[i].yaw - k[i - 1].yaw, 2 * M_PI)) / dt);
+    if (vel.size() > 1) p.a = std::max(p.a, (vel.back() - vel[vel.size() - 2]).norm() / dt);
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST(Vehicle, FastestLegIsATrapezoidUnderTheLimits) {
+  const Vehicle v({3.0, 2.0, 1.0, 0.01});
+  const Trajectory t = v.fly({Vector3d(0, 0, 2), 0.0, 5.0}, {{Vector3d(30, 0, 2), 0.0, 0.0}});
+  EXPECT_NEAR(t.endTime() - t.startTime(), 30.0 / 3.0 + 3.0 / 2.0, 0.01);
+  EXPECT_TRUE(t.knots().back().position.isApprox(Vector3d(30, 0, 2)));
+  const Peaks p = peaks(t);
+  EXPECT_NEAR(p.v, 3.0, 0.05);
+  EXPECT_LE(p.a, 2.0 * 1.05);
+  EXPECT_NEAR(v.legTime(1.0, 0.0), 2.0 * std::sqrt(0.5), 1e-12) << "short legs never reach vmax";
+}
+
+TEST(Vehicle, KeepsTheRoutesTimesWhenTheyAreFeasible) {
+  const Vehicle v({3.0, 2.0, 1.0, 0.02});
+  const std::vector<TimedWaypoint> route{{Vector3d(10, 0, 3), 0.0, 10.0},
+                                         {Vector3d(10, 10, 3), M_PI / 2, 20.0},
+                                         {Vector3d(10, 10, 3), M_PI / 2, 25.0}};  // hover
+  const Trajectory t = v.fly({Vector3d(0, 0, 3), 0.0, 0.0}, route);
+  for (const auto& w : route) EXPECT_TRUE(t.pose(w.t).position.isApprox(w.position, 1e-9)) << w.t;
+  EXPECT_NEAR(t.pose(20.0).yaw, M_PI / 2, 1e-9);
+  EXPECT_NEAR(t.endTime(), 25.0, 1e-9);
+  const Peaks p = peaks(t);
+  EXPECT_LE(p.v, 3.0 + 1e-6);
+  EXPECT_LE(p.yaw_rate, 1.0 + 1e-6);
+}
+
+TEST(Vehicle, ArrivesLateWhenTheRouteAsksTooMuch) {
+  const Vehicle v({2.0, 1.0, 0.5, 0.02});
+  const Trajectory t = v.fly({Vector3d::Zero(), 0.0, 0.0},
+                             {{Vector3d(20, 0, 0), 0.0, 1.0}, {Vector3d(20, 0, 0), 3.0, 2.0}});
+  EXPECT_NEAR(t.endTime(), v.legTime(20.0, 0.0) + v.legTime(0.0, 3.0), 0.05);
+  const Peaks p = peaks(t);
+  EXPECT_LE(p.v, 2.0 + 1e-6);
+  EXPECT_LE(p.yaw_rate, 0.5 + 1e-6);
+}
+
+TEST(Trajectory, InterpolatesPositionAndYawTheShortWay) {
+  const Trajectory t({{Vector3d(0, 0, 0), 3.0, 0.0}, {Vector3d(2, 4, 6), -3.0, 2.0}});
+  const Pose mid = t.pose(1.0);
+  EXPECT_TRUE(mid.position.isApprox(Vector3d(1, 2, 3)));
+  EXPECT_NEAR(std::abs(mid.yaw), M_PI, 1e-9) << "3 to -3 rad turns through pi, not through 0";
+  EXPECT_TRUE(t.pose(-5.0).position.isApprox(Vector3d::Zero()));
+  EXPECT_EQ(t.sample(10.0).size(), 21u);
+  EXPECT_THROW(Trajectory({{Vector3d::Zero(), 0, 1.0}, {Vector3d::Zero(), 0, 1.0}}), std::invalid_argument);
+  EXPECT_THROW(Trajectory(std::vector<Pose>{}), std::invalid_argument);
+}
+
+TEST(Vehicle, LocalisationNoiseDriftsWithTheConfiguredSpreadFromZero) {
+  VehicleParams p;
+  p.position_noise = 0.3;
+  p.yaw_noise = 0.02;
+  p.noise_correlation_time = 2.0;
+  p.sample_dt = 0.05;
+  const Vehicle v(p);
+  const Trajectory t = v.fly({Vector3d::Zero(), 0.0, 0.0}, {{Vector3d::Zero(), 0.0, 2000.0}}, 11);
+  EXPECT_TRUE(t.estimatedPose(0.0).position.isApprox(Vector3d::Zero())) << "no error at take-off";
+  double sum2 = 0, yaw2 = 0;
+  int n = 0;
+  for (double s = 20.0; s < 2000.0; s += 1.0, ++n) {
+    sum2 += (t.estimatedPose(s).position - t.pose(s).position).squaredNorm() / 3.0;
+    yaw2 += std::pow(std::remainder(t.estimatedPose(s).yaw - t.pose(s).yaw, 2 * M_PI), 2);
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.3, 0.3 * 0.15);
+  EXPECT_NEAR(std::sqrt(yaw2 / n), 0.02, 0.02 * 0.25);
+  const Trajectory again = v.fly({Vector3d::Zero(), 0.0, 0.0}, {{Vector3d::Zero(), 0.0, 2000.0}}, 11);
+  EXPECT_TRUE(again.estimatedPose(700.0).position.isApprox(t.estimatedPose(700.0).position));
+  EXPECT_THROW(Vehicle(VehicleParams{0.0}), std::invalid_argument);
+}
