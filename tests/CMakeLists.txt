@@ -17,7 +17,7 @@ if(NBV_HAVE_CUDA)
 endif()
 nbv_add_test(test_sim_world SOURCES sim_world/test_catalog.cpp sim_world/test_world.cpp
   sim_world/test_worlds.cpp sim_world/test_sensor.cpp sim_world/test_vehicle.cpp
-  sim_world/test_coverage.cpp LIBS nbv::sim_world)
+  sim_world/test_coverage.cpp sim_world/test_io.cpp LIBS nbv::sim_world)
 nbv_add_test(test_mapping SOURCES mapping/test_occupancy_map.cpp LIBS nbv::mapping nbv::octomap)
 nbv_add_test(test_planning SOURCES planning/test_flight_limits.cpp LIBS nbv::planning)
 nbv_add_test(test_mission SOURCES mission/test_atomic_file.cpp LIBS nbv::mission)

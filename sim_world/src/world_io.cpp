@@ -1,0 +1,244 @@
+// Worlds from files (Assimp for meshes, PCL for point clouds) and exports.
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+#include <pcl/point_types.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_set>
+
+#include "world_impl.hpp"
+
+namespace fs = std::filesystem;
+
+namespace sim_world {
+
+namespace {
+
+std::runtime_error fileError(const fs::path& file, const std::string& what) {
+  return std::runtime_error("sim_world: world file '" + file.string() + "' " + what);
+}
+
+std::string lowerExtension(const fs::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+/// A mesh file's triangles (and, for a .ply without faces, its points).
+struct Loaded {
+  TriangleMesh mesh;
+  std::vector<Eigen::Vector3d> points;
+};
+
+Loaded loadWithAssimp(const fs::path& file) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(
+      file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                         aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure);
+  if (!scene) throw fileError(file, std::string("could not be read: ") + importer.GetErrorString());
+  Loaded out;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    const int offset = static_cast<int>(out.mesh.vertices.size());
+    if (mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) {
+      for (unsigned v = 0; v < mesh->mNumVertices; ++v)
+        out.mesh.vertices.emplace_back(mesh->mVertices[v].x, mesh->mVertices[v].y, mesh->mVertices[v].z);
+      for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+        const aiFace& face = mesh->mFaces[f];
+        if (face.mNumIndices != 3) continue;
+        out.mesh.triangles.emplace_back(offset + static_cast<int>(face.mIndices[0]),
+                                        offset + static_cast<int>(face.mIndices[1]),
+                                        offset + static_cast<int>(face.mIndices[2]));
+      }
+    } else if (mesh->mPrimitiveTypes & aiPrimitiveType_POINT) {
+      for (unsigned v = 0; v < mesh->mNumVertices; ++v)
+        out.points.emplace_back(mesh->mVertices[v].x, mesh->mVertices[v].y, mesh->mVertices[v].z);
+    }
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> loadPcd(const fs::path& file) {
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  pcl::PCDReader reader;
+  if (reader.read(file.string(), cloud) < 0) throw fileError(file, "is not a readable .pcd point cloud");
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(cloud.size());
+  for (const auto& p : cloud)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) out.emplace_back(p.x, p.y, p.z);
+  return out;
+}
+
+std::vector<Eigen::Vector3d> loadPlyPoints(const fs::path& file) {
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  pcl::PLYReader reader;
+  if (reader.read(file.string(), cloud) < 0) throw fileError(file, "is not a readable .ply point cloud");
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(cloud.size());
+  for (const auto& p : cloud)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) out.emplace_back(p.x, p.y, p.z);
+  return out;
+}
+
+/// Whether a .ply header declares faces (a mesh) rather than only vertices (a point cloud).
+bool plyHasFaces(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line) && line.rfind("end_header", 0) != 0) {
+    std::istringstream words(line);
+    std::string element, name;
+    long count = 0;
+    if (words >> element >> name >> count && element == "element" && name == "face") return count > 0;
+  }
+  return false;
+}
+
+/// Every occupied voxel becomes a solid cube; only faces between occupied and free voxels are
+/// kept, so the result is the closed outer surface of the voxel set.
+TriangleMesh voxelSurface(const std::vector<Eigen::Vector3d>& points, double size) {
+  struct Hash {
+    std::size_t operator()(const Eigen::Vector3i& v) const {
+      return (static_cast<std::size_t>(v.x()) * 73856093u) ^ (static_cast<std::size_t>(v.y()) * 19349663u) ^
+             (static_cast<std::size_t>(v.z()) * 83492791u);
+    }
+  };
+  std::unordered_set<Eigen::Vector3i, Hash> occupied;
+  for (const auto& p : points) occupied.insert((p / size).array().floor().cast<int>());
+  // Sorted, so the mesh does not depend on the hash table's order.
+  const std::set<std::array<int, 3>> cells = [&] {
+    std::set<std::array<int, 3>> s;
+    for (const auto& c : occupied) s.insert({c.x(), c.y(), c.z()});
+    return s;
+  }();
+  TriangleMesh m;
+  for (const auto& a : cells) {
+    const Eigen::Vector3i c(a[0], a[1], a[2]);
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int side : {-1, 1}) {
+        Eigen::Vector3i nb = c;
+        nb[axis] += side;
+        if (occupied.count(nb)) continue;
+        // The face's four corners, ordered counter-clockwise seen from outside.
+        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        Eigen::Vector3d base = c.cast<double>() * size;
+        if (side > 0) base[axis] += size;
+        Eigen::Vector3d du = Eigen::Vector3d::Zero(), dv = Eigen::Vector3d::Zero();
+        du[u] = size;
+        dv[v] = size;
+        if (side < 0) std::swap(du, dv);
+        const int o = static_cast<int>(m.vertices.size());
+        m.vertices.insert(m.vertices.end(), {base, base + du, base + du + dv, base + dv});
+        m.triangles.emplace_back(o, o + 1, o + 2);
+        m.triangles.emplace_back(o, o + 2, o + 3);
+      }
+    }
+  }
+  return m;
+}
+
+void writeMeshPly(const TriangleMesh& m, const fs::path& file) {
+  std::ofstream out(file, std::ios::binary);
+  out << "ply\nformat binary_little_endian 1.0\ncomment nbv sim_world\nelement vertex " << m.vertices.size()
+      << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << m.triangles.size()
+      << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& v : m.vertices) {
+    const float xyz[3] = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+    out.write(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  }
+  for (const auto& t : m.triangles) {
+    const unsigned char three = 3;
+    const std::int32_t idx[3] = {t[0], t[1], t[2]};
+    out.write(reinterpret_cast<const char*>(&three), 1);
+    out.write(reinterpret_cast<const char*>(idx), sizeof idx);
+  }
+  if (!out) throw std::runtime_error("sim_world: could not write '" + file.string() + "'");
+}
+
+void writeMeshObj(const TriangleMesh& m, const fs::path& file) {
+  std::ofstream out(file);
+  out << "# nbv sim_world mesh, metres, z up\n";
+  out.precision(9);
+  for (const auto& v : m.vertices) out << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+  for (const auto& t : m.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+  if (!out) throw std::runtime_error("sim_world: could not write '" + file.string() + "'");
+}
+
+}  // namespace
+
+void writeAtomically(const fs::path& file, const std::function<void(const fs::path&)>& write) {
+  const fs::path tmp = file.string() + ".tmp";
+  try {
+    write(tmp);
+    fs::rename(tmp, file);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw;
+  }
+}
+
+World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> box, CloudWorldParams cloud) {
+  if (!(cloud.voxel_size > 0.0) || !std::isfinite(cloud.voxel_size))
+    throw std::invalid_argument("sim_world: CloudWorldParams.voxel_size must be positive, got " +
+                                std::to_string(cloud.voxel_size));
+  std::error_code ec;
+  if (!fs::exists(file, ec)) throw fileError(file, "does not exist");
+  if (fs::is_directory(file, ec)) throw fileError(file, "is a directory, not a mesh or point cloud");
+  if (fs::file_size(file, ec) == 0 || ec) throw fileError(file, "is empty");
+  const std::string ext = lowerExtension(file);
+  Loaded loaded;
+  if (ext == ".pcd") {
+    loaded.points = loadPcd(file);
+  } else if (ext == ".ply" && !plyHasFaces(file)) {
+    loaded.points = loadPlyPoints(file);
+  } else if (ext == ".stl" || ext == ".obj" || ext == ".ply") {
+    loaded = loadWithAssimp(file);
+  } else {
+    throw fileError(file, "has an unsupported extension '" + ext + "' (use .stl, .obj, .ply or .pcd)");
+  }
+  if (loaded.mesh.triangles.empty()) {
+    if (loaded.points.empty()) throw fileError(file, "holds no triangles and no points");
+    loaded.mesh = voxelSurface(loaded.points, cloud.voxel_size);
+  }
+  for (const auto& v : loaded.mesh.vertices)
+    if (!v.allFinite()) throw fileError(file, "has a vertex that is not a finite number");
+  if (!box) {
+    // The file's bounds with a 2 m margin to fly in, the floor on the lowest point.
+    const Eigen::AlignedBox3d b = loaded.mesh.bounds();
+    box = Eigen::AlignedBox3d(b.min() - Eigen::Vector3d(2, 2, 0), b.max() + Eigen::Vector3d(2, 2, 2));
+  }
+  return fromMesh(file.stem().string(), std::move(loaded.mesh), box);
+}
+
+void World::exportMesh(const fs::path& file) const {
+  const std::string ext = lowerExtension(file);
+  if (ext != ".ply" && ext != ".obj")
+    throw std::invalid_argument("sim_world: cannot export a mesh as '" + file.string() + "' (use .ply or .obj)");
+  writeAtomically(file, [&](const fs::path& tmp) {
+    if (ext == ".ply") writeMeshPly(impl_->mesh, tmp);
+    else writeMeshObj(impl_->mesh, tmp);
+  });
+}
+
+void World::exportGroundTruth(const fs::path& file, double per_m2) const {
+  if (lowerExtension(file) != ".pcd")
+    throw std::invalid_argument("sim_world: ground truth is written as .pcd, not '" + file.string() + "'");
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  for (const auto& p : surfaceSamples(per_m2, 0))
+    cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+  writeAtomically(file, [&](const fs::path& tmp) {
+    if (pcl::io::savePCDFileBinary(tmp.string(), cloud) != 0)
+      throw std::runtime_error("sim_world: could not write '" + file.string() + "'");
+  });
+}
+
+}  // namespace sim_world
