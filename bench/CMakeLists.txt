@@ -1,3 +1,6 @@
 # Google Benchmark programs; their recorded figures live in docs/benchmarks.md.
 add_executable(bench_grid bench_grid.cpp)
 target_link_libraries(bench_grid PRIVATE nbv::core benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(bench_sim_world bench_sim_world.cpp)
+target_link_libraries(bench_sim_world PRIVATE nbv::sim_world benchmark::benchmark benchmark::benchmark_main)

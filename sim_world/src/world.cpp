@@ -210,16 +210,25 @@ std::vector<double> World::raycast(const std::vector<RayQuery>& rays, unsigned t
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // sensor beams are ordered fans
-    for (std::size_t i = begin; i < end; ++i) {
-      RTCRayHit rh = makeRayHit(rays[i].origin, rays[i].direction, rays[i].max_range);
-      rtcIntersect1(impl_->scene, &ctx, &rh);
-      ranges[i] = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID
-                      ? std::numeric_limits<double>::infinity()
-                      : static_cast<double>(rh.ray.tfar);
+    // Streams let Embree trace neighbouring beams together as packets.
+    constexpr std::size_t kStream = 256;
+    std::vector<RTCRayHit> stream(kStream);
+    for (std::size_t first = begin; first < end; first += kStream) {
+      const std::size_t m = std::min(kStream, end - first);
+      for (std::size_t j = 0; j < m; ++j) {
+        const RayQuery& r = rays[first + j];
+        stream[j] = makeRayHit(r.origin, r.direction, r.max_range);
+      }
+      rtcIntersect1M(impl_->scene, &ctx, stream.data(), static_cast<unsigned>(m), sizeof(RTCRayHit));
+      for (std::size_t j = 0; j < m; ++j) {
+        ranges[first + j] = stream[j].hit.geomID == RTC_INVALID_GEOMETRY_ID
+                                ? std::numeric_limits<double>::infinity()
+                                : static_cast<double>(stream[j].ray.tfar);
+      }
     }
   };
   // A thread costs tens of microseconds to start: only worth it for larger batches.
-  constexpr std::size_t kMinRaysPerThread = 2048;
+  constexpr std::size_t kMinRaysPerThread = 512;
   const std::size_t n_threads =
       std::max<std::size_t>(1, std::min<std::size_t>(threads, rays.size() / kMinRaysPerThread));
   std::vector<std::thread> pool;
