@@ -52,9 +52,11 @@ SensorScan Sensor::scan(const World& world, const Trajectory& trajectory, double
   for (std::size_t i = 0; i < beams_.size(); ++i) {
     const double t = t0 + beams_[i].dt;
     const Eigen::Matrix3d sensor = mount_rotation_ * mountMotion(t);
+    const Eigen::Vector3d in_body = sensor * beams_[i].direction;
     auto place = [&](const Pose& p) {
-      const Eigen::Matrix3d body = Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      return RayQuery{p.position + body * mount_position_, body * sensor * beams_[i].direction, max_range_};
+      const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+      auto turn = [&](const Eigen::Vector3d& v) { return Eigen::Vector3d(c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()); };
+      return RayQuery{p.position + turn(mount_position_), turn(in_body), max_range_};
     };
     rays[i] = place(trajectory.pose(t));
     reported[i] = place(trajectory.estimatedPose(t));
@@ -68,8 +70,8 @@ SensorScan Sensor::scan(const World& world, const Trajectory& trajectory, double
   scan.returns.reserve(beams_.size());
   for (std::size_t i = 0; i < beams_.size(); ++i) {
     // Draw both for every beam, so one beam's fate does not shift the others' random numbers.
-    const bool dropped = drop(rng);
-    const double e = noise_.range_sigma * error(rng);
+    const bool dropped = noise_.dropout > 0.0 && drop(rng);
+    const double e = noise_.range_sigma > 0.0 ? noise_.range_sigma * error(rng) : 0.0;
     const bool hit = std::isfinite(ranges[i]);
     const double range = hit ? ranges[i] + e : max_range_;
     if (dropped || range < min_range_) continue;

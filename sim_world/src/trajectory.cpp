@@ -8,7 +8,8 @@ namespace sim_world {
 
 namespace {
 
-double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
+// Into [-pi, pi); std::remainder is exact but slow, and this runs for every sensor beam.
+double wrapAngle(double a) { return a - 2.0 * M_PI * std::floor((a + M_PI) / (2.0 * M_PI)); }
 
 Pose interpolate(const std::vector<Pose>& knots, double t) {
   if (t <= knots.front().t) return {knots.front().position, knots.front().yaw, t};

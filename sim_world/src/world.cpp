@@ -228,7 +228,7 @@ std::vector<double> World::raycast(const std::vector<RayQuery>& rays, unsigned t
     }
   };
   // A thread costs tens of microseconds to start: only worth it for larger batches.
-  constexpr std::size_t kMinRaysPerThread = 512;
+  constexpr std::size_t kMinRaysPerThread = 2048;
   const std::size_t n_threads =
       std::max<std::size_t>(1, std::min<std::size_t>(threads, rays.size() / kMinRaysPerThread));
   std::vector<std::thread> pool;
