@@ -81,6 +81,19 @@ SensorScan Sensor::scan(const World& world, const Trajectory& trajectory, double
   return scan;
 }
 
+std::vector<SensorScan> Sensor::scans(const World& world, const Trajectory& trajectory, double t_begin,
+                                      double t_end, std::mt19937& rng) const {
+  if (!std::isfinite(t_begin) || !std::isfinite(t_end))
+    throw std::invalid_argument("sim_world::Sensor::scans: t_begin and t_end must be finite");
+  std::vector<SensorScan> out;
+  for (long k = 0;; ++k) {
+    const double t0 = t_begin + k / rate_hz_;
+    if (t0 >= t_end) break;
+    out.push_back(scan(world, trajectory, t0, rng));
+  }
+  return out;
+}
+
 // ---- Hokuyo2D ---------------------------------------------------------------------------
 
 namespace {

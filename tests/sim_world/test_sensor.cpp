@@ -214,3 +214,16 @@ TEST(DepthCamera, MeasuresAWallAheadAndNothingBeyondMaxRange) {
     EXPECT_NEAR((r.end - r.origin).norm(), 10.0, 1e-9);
   }
 }
+
+TEST(Hokuyo2D, ScansAlongAFlightComeAtTheSensorRate) {
+  const World w = flatGround();
+  const Hokuyo2D s(noiseless());
+  const Trajectory t({{Vector3d(0, 0, 5), 0.0, 0.0}, {Vector3d(20, 0, 5), 0.0, 4.0}});
+  std::mt19937 rng(9);
+  const auto scans = s.scans(w, t, 1.0, 2.0, rng);
+  ASSERT_EQ(scans.size(), 40u);
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    EXPECT_NEAR(scans[k].t0, 1.0 + k / 40.0, 1e-12);
+    EXPECT_NEAR(scans[k].returns.front().origin.x(), 5.0 * scans[k].t0, 1e-9);
+  }
+}

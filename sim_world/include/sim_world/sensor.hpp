@@ -49,6 +49,9 @@ class Sensor {
 
   /// The sweep that starts at `t0` along `trajectory`; `rng` draws noise and dropouts.
   SensorScan scan(const World& world, const Trajectory& trajectory, double t0, std::mt19937& rng) const;
+  /// Every sweep that starts in [t_begin, t_end), one each 1 / rateHz() from t_begin.
+  std::vector<SensorScan> scans(const World& world, const Trajectory& trajectory, double t_begin,
+                                double t_end, std::mt19937& rng) const;
 
  protected:
   /// A beam of the pattern: direction in the sensor frame, firing time after the sweep start.
