@@ -18,6 +18,12 @@ endif()
 nbv_add_test(test_sim_world SOURCES sim_world/test_catalog.cpp LIBS nbv::sim_world)
 nbv_add_test(test_mapping SOURCES mapping/test_occupancy_map.cpp mapping/test_fused_cloud.cpp
              mapping/test_collision_model.cpp mapping/test_cloud_io.cpp mapping/test_frontiers.cpp
+  sim_world/test_world.cpp
+  sim_world/test_worlds.cpp
+  sim_world/test_sensor.cpp
+  sim_world/test_vehicle.cpp
+  sim_world/test_coverage.cpp
+  sim_world/test_io.cpp
              LIBS nbv::mapping nbv::octomap)
 nbv_add_test(test_planning SOURCES planning/test_flight_limits.cpp LIBS nbv::planning)
 nbv_add_test(test_mission SOURCES
