@@ -2,5 +2,14 @@
 add_executable(bench_grid bench_grid.cpp)
 target_link_libraries(bench_grid PRIVATE nbv::core benchmark::benchmark benchmark::benchmark_main)
 
-add_executable(bench_mapping bench_mapping.cpp bench_planning.cpp bench_sim_world.cpp)
-target_link_libraries(bench_mapping PRIVATE nbv::mapping nbv::octomap benchmark::benchmark benchmark::benchmark_main)
+add_executable(bench_mapping bench_mapping.cpp)
+target_link_libraries(bench_mapping PRIVATE nbv::mapping nbv::octomap
+                                            benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(bench_planning bench_planning.cpp)
+target_link_libraries(bench_planning PRIVATE nbv::planning nbv::mapping nbv::ompl
+                                             benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(bench_sim_world bench_sim_world.cpp)
+target_link_libraries(bench_sim_world PRIVATE nbv::sim_world
+                                              benchmark::benchmark benchmark::benchmark_main)

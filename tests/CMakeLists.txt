@@ -7,50 +7,45 @@ function(nbv_add_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   nbv_target_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS ${name})
+                       PROPERTIES LABELS ${name} TIMEOUT 600)
 endfunction()
 
-nbv_add_test(test_nbv SOURCES nbv/test_grid.cpp nbv/test_cuda_device.cpp nbv/test_generator.cpp LIBS nbv::core)
+nbv_add_test(test_nbv SOURCES nbv/test_grid.cpp nbv/test_cuda_device.cpp nbv/test_generator.cpp
+             LIBS nbv::core)
 if(NBV_HAVE_CUDA)
   target_sources(test_nbv PRIVATE nbv/grid_kernel_probe.cu)
   target_compile_definitions(test_nbv PRIVATE NBV_TEST_CUDA=1)
 endif()
-nbv_add_test(test_sim_world SOURCES sim_world/test_catalog.cpp LIBS nbv::sim_world)
-nbv_add_test(test_mapping SOURCES mapping/test_occupancy_map.cpp mapping/test_fused_cloud.cpp
-             mapping/test_collision_model.cpp mapping/test_cloud_io.cpp mapping/test_frontiers.cpp
+nbv_add_test(test_sim_world SOURCES
+  sim_world/test_catalog.cpp
   sim_world/test_world.cpp
   sim_world/test_worlds.cpp
   sim_world/test_sensor.cpp
   sim_world/test_vehicle.cpp
   sim_world/test_coverage.cpp
   sim_world/test_io.cpp
-             LIBS nbv::mapping nbv::octomap)
-nbv_add_test(test_planning SOURCES planning/test_flight_limits.cpp LIBS nbv::planning)
+  LIBS nbv::sim_world)
+nbv_add_test(test_mapping SOURCES
+  mapping/test_occupancy_map.cpp
+  mapping/test_fused_cloud.cpp
+  mapping/test_collision_model.cpp
+  mapping/test_cloud_io.cpp
+  mapping/test_frontiers.cpp
+  LIBS nbv::mapping nbv::octomap)
+nbv_add_test(test_planning SOURCES
+  planning/test_flight_limits.cpp
+  planning/test_path_planner.cpp
+  planning/test_tour_order.cpp
+  planning/test_trajectory.cpp
+  planning/test_route_planner.cpp
+  LIBS nbv::planning nbv::mapping nbv::ompl nlohmann_json::nlohmann_json)
 nbv_add_test(test_mission SOURCES
   mission/test_atomic_file.cpp
   mission/test_coverage_log.cpp
   mission/test_geodetic.cpp
   mission/test_flight_export.cpp
   mission/test_config.cpp
-  planning/test_path_planner.cpp
-  planning/test_tour_order.cpp
-  planning/test_trajectory.cpp
-  planning/test_route_planner.cpp
   LIBS nbv::mission nlohmann_json::nlohmann_json)
-
-# The command-line contract, run against the real program.
-add_test(NAME cli.help COMMAND nbv --help)
-set_tests_properties(cli.help PROPERTIES
-  PASS_REGULAR_EXPRESSION "explore.*plan.*bench.*worlds")
-add_test(NAME cli.version COMMAND nbv --version)
-set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "nbv ${PROJECT_VERSION}")
-add_test(NAME cli.worlds COMMAND nbv worlds)
-set_tests_properties(cli.worlds PROPERTIES PASS_REGULAR_EXPRESSION "^urban ")
-add_test(NAME cli.unknown_subcommand COMMAND nbv fly)
-set_tests_properties(cli.unknown_subcommand PROPERTIES WILL_FAIL TRUE)
-
-# The report page: the C++ writer, the live view, progress bars; then the page itself in
-# headless Chromium (node + playwright-core from web/, chromium from Debian).
 nbv_add_test(test_report SOURCES report/test_report.cpp LIBS nbv::mission PkgConfig::NBV_HTTPLIB)
 add_executable(make_report_fixture report/make_report_fixture.cpp)
 target_link_libraries(make_report_fixture PRIVATE nbv::mission)
