@@ -6,6 +6,12 @@ add_library(nbv_mission
   src/flight_export.cpp
   src/config.cpp
   src/mission_config.cpp
+  src/exploration_mission.cpp
+  src/explore_outputs.cpp
+  src/strategies.cpp
+  src/particle_strategy.cpp
+  src/frontier_strategy.cpp
+  src/nbvp_strategy.cpp
 )
 add_library(nbv::mission ALIAS nbv_mission)
 target_include_directories(nbv_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

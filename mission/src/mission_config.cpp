@@ -68,14 +68,269 @@ void bindConfig(ConfigSection& s, ExportOptions& o) {
       });
 }
 
+void bindConfig(ConfigSection& s, LoopParams& p) {
+  s.add("scan_batch_s", p.scan_batch_s, "sweeps gathered per map insertion", "s", Range::positive())
+      .add("revalidate_interval_s", p.revalidate_interval_s,
+           "the rest of the route is re-checked against the map this often", "s", Range::positive())
+      .add("coverage_interval_s", p.coverage_interval_s, "surface coverage sampled this often", "s",
+           Range::positive())
+      .add("volume_interval_s", p.volume_interval_s, "volumetric coverage sampled this often", "s",
+           Range::positive())
+      .add("free_bubble_radius_m", p.free_bubble_radius_m,
+           "unknown space in the take-off column, and this much around it, counts as free", "m",
+           Range::nonNegative())
+      .add("home_path_factor", p.home_path_factor,
+           "the way home is budgeted as this times the straight line", "", Range::atLeast(1.0))
+      .add("max_empty_rounds", p.max_empty_rounds,
+           "rounds in a row with nowhere to go that end exploration", "", Range::atLeast(1));
+}
+
+void bindConfig(ConfigSection& s, planning::PlanningParams& p) {
+  s.add("planner", p.planner, "OMPL planner: RRTConnect, InformedRRTstar or BITstar")
+      .add("time_budget_s", p.time_budget_s, "wall-clock budget per path query", "s",
+           Range::positive())
+      .add("motion_resolution_m", p.motion_resolution_m,
+           "motion-check step; 0 = half the map resolution (never coarser)", "m",
+           Range::nonNegative())
+      .add("simplify", p.simplify, "shortcut and reduce every path")
+      .add("goal_search_radius_m", p.goal_search_radius_m,
+           "a blocked view position moves to the nearest free one this close that sees the gap",
+           "m", Range::nonNegative())
+      .add("goal_alternatives", p.goal_alternatives,
+           "alternative view positions tried for an unreachable NBV", "", Range::atLeast(0))
+      .add("gain_rate_drop_ratio", p.gain_rate_drop_ratio,
+           "drop an NBV when the tour's gain per second rises by more than this ratio; 0 = keep all",
+           "", Range::nonNegative())
+      .add("exact_order_max", p.exact_order_max, "tours up to this size are ordered exactly",
+           "NBVs", Range::between(1, 16))
+      .add("order_restarts", p.order_restarts, "random restarts of the heuristic order", "",
+           Range::atLeast(0))
+      .add("threads", p.threads, "threads computing the cost matrix", "", Range::atLeast(1));
+  bindConfig(s.section("flight", "the vehicle's kinematic limits"), p.limits);
+}
+
+void bindConfig(ConfigSection& s, mapping::MapParams& p) {
+  s.add("resolution", p.resolution, "OctoMap leaf edge", "m", Range::positive())
+      .add("max_range", p.max_range, "longer beams only clear free space; <= 0: unlimited", "m")
+      .add("no_return_clear_range", p.no_return_clear_range,
+           "no-return beams clear free space this far", "m", Range::nonNegative())
+      .add("prob_hit", p.prob_hit, "probability that a hit cell is occupied", "",
+           Range::aboveUpTo(0.5, 1.0))
+      .add("prob_miss", p.prob_miss, "probability that a traversed cell is occupied", "",
+           Range::between(0.0, 0.5))
+      .add("clamp_min", p.clamp_min, "lower occupancy clamp", "", Range::between(0.0, 1.0))
+      .add("clamp_max", p.clamp_max, "upper occupancy clamp", "", Range::between(0.0, 1.0))
+      .add("occupancy_threshold", p.occupancy_threshold, "occupied above this probability", "",
+           Range::between(0.0, 1.0))
+      .add("threads", p.threads, "ray-casting threads; 0 = all hardware threads", "",
+           Range::atLeast(0))
+      .add("fused_voxel", p.fused_voxel, "de-duplication voxel of the fused cloud", "m",
+           Range::positive())
+      .add("collider_voxel", p.collider_voxel, "voxel of the collider cloud handed to nbv", "m",
+           Range::positive())
+      .check([&p] { p.validate(); });
+}
+
+void bindConfig(ConfigSection& s, mapping::VehicleShape& v) {
+  s.addChoice("shape", v.kind,
+              {{"sphere", mapping::VehicleShape::Kind::Sphere},
+               {"box", mapping::VehicleShape::Kind::Box},
+               {"cylinder", mapping::VehicleShape::Kind::Cylinder}},
+              "collision volume of the vehicle")
+      .add("size", v.size, "sphere: [radius, -, -]; box: half extents; cylinder: [radius, -, half height]",
+           "m", Range::positive())
+      .add("safety_margin", v.safety_margin, "added to every extent before checking", "m",
+           Range::nonNegative())
+      .check([&v] { v.validate(); });
+}
+
+void bindConfig(ConfigSection& s, nbv::SimulationParams& p) {
+  s.add("particle_radius", p.particle_radius, "particle radius r", "m", Range::positive())
+      .add("particle_count", p.particle_count, "particles poured", "", Range::atLeast(1))
+      .add("spawn_speed", p.spawn_speed, "random speed given at (re)spawn", "m/s",
+           Range::nonNegative())
+      .add("collider_radius", p.collider_radius, "radius of each collider point", "m",
+           Range::positive())
+      .add("collider_min_distance", p.collider_min_distance,
+           "downsampling distance d (< 2r); 0 = 2r less the tunnelling margin", "m",
+           Range::nonNegative())
+      .add("spring", p.spring, "DEM normal stiffness per unit mass", "1/s^2", Range::positive())
+      .add("particle_damping", p.particle_damping, "damping against particles", "1/s",
+           Range::nonNegative())
+      .add("collider_damping", p.collider_damping, "damping against colliders", "1/s",
+           Range::nonNegative())
+      .add("shear", p.shear, "tangential damping", "1/s", Range::nonNegative())
+      .add("attraction", p.attraction, "attraction along the contact", "1/s^2",
+           Range::nonNegative())
+      .add("timestep", p.timestep, "integration step", "s", Range::positive())
+      .add("gravity", p.gravity, "gravity along -z", "m/s^2", Range::positive())
+      .add("global_damping", p.global_damping, "velocity decay rate", "1/s", Range::nonNegative())
+      .add("wall_restitution", p.wall_restitution, "velocity kept (reversed) at box walls", "",
+           Range::between(0.0, 1.0))
+      .add("max_displacement_fraction", p.max_displacement_fraction,
+           "largest move per step, as a fraction of r (no tunnelling)", "",
+           Range::aboveUpTo(0.0, 1.0))
+      .add("hash_cell_size", p.hash_cell_size, "spatial-hash cell edge (>= 2r); 0 = 2r", "m",
+           Range::nonNegative())
+      .addChoice("cell_order", p.cell_order,
+                 {{"linear", nbv::CellOrder::Linear}, {"morton", nbv::CellOrder::Morton}},
+                 "order of the spatial-hash cells")
+      .add("gain_cell_horizontal", p.gain_cell_horizontal, "information-gain cell in x and y", "m",
+           Range::positive())
+      .add("gain_cell_vertical", p.gain_cell_vertical, "information-gain cell in z", "m",
+           Range::positive())
+      .add("max_steps", p.max_steps, "step budget per round", "", Range::atLeast(1))
+      .add("max_time_ms", p.max_time_ms, "wall-time budget per round; 0 = none", "ms",
+           Range::nonNegative())
+      .add("check_interval", p.check_interval, "steps between convergence checks", "",
+           Range::atLeast(1))
+      .add("min_gain_events", p.min_gain_events, "floor hits before a round may converge")
+      .add("convergence_tolerance", p.convergence_tolerance,
+           "largest change of a normalised gain between checks that counts as stable", "",
+           Range::positive())
+      .add("stable_checks", p.stable_checks, "stable checks in a row that mean converged", "",
+           Range::atLeast(1))
+      .add("max_viewpoints", p.max_viewpoints, "NBVs returned after merging", "", Range::atLeast(1))
+      .add("candidate_cells", p.candidate_cells, "top gain cells considered before merging", "",
+           Range::atLeast(1))
+      .add("merge_radius", p.merge_radius, "NBVs closer than this merge", "m", Range::nonNegative())
+      .add("view_lift", p.view_lift, "first height tried above a gap", "m", Range::nonNegative())
+      .add("view_lift_max", p.view_lift_max, "highest height tried above a gap", "m",
+           Range::nonNegative())
+      .add("view_standoff", p.view_standoff, "horizontal set-back toward the vehicle", "m",
+           Range::nonNegative())
+      .add("view_clearance", p.view_clearance, "free radius around a view position", "m",
+           Range::nonNegative())
+      .add("cpu_threads", p.cpu_threads, "CPU backend threads; 0 = all hardware threads");
+}
+
+void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
+  s.addChoice("backend", p.backend,
+              {{"auto", nbv::Backend::Auto}, {"cpu", nbv::Backend::Cpu}, {"cuda", nbv::Backend::Cuda}},
+              "where particles run: auto picks CUDA when a device answers")
+      .add("frontier_fallback", p.frontier_fallback,
+           "fly to the nearest frontier when no NBV is worth it (regions without points)");
+  bindConfig(s.section("simulation", "the particle simulation (Adler et al.)"), p.simulation);
+}
+
+void bindConfig(ConfigSection& s, FrontierStrategyParams& p) {
+  s.add("min_cluster_size", p.frontiers.min_cluster_size, "smaller frontier clusters are noise",
+        "cells", Range::atLeast(1))
+      .add("max_candidates", p.max_candidates, "clusters tried, nearest first", "",
+           Range::atLeast(1))
+      .add("goal_radius_m", p.goal_radius_m, "view positions are searched this far from a cluster",
+           "m", Range::positive())
+      .add("goal_candidates", p.goal_candidates, "view positions tried per cluster", "",
+           Range::atLeast(1));
+}
+
+void bindConfig(ConfigSection& s, NbvpStrategyParams& p) {
+  s.add("tree_nodes", p.tree_nodes, "RRT nodes per round", "", Range::atLeast(1))
+      .add("tree_radius_m", p.tree_radius_m, "nodes sampled this close to the vehicle", "m",
+           Range::positive())
+      .add("max_edge_m", p.max_edge_m, "RRT steering step", "m", Range::positive())
+      .add("lambda", p.lambda, "distance discount of the gain", "1/m", Range::nonNegative())
+      .add("gain_range_m", p.gain_range_m, "unknown cells counted this far", "m", Range::positive())
+      .add("gain_rays", p.gain_rays, "rays cast per node", "", Range::atLeast(1))
+      .add("min_gain", p.min_gain, "exploration ends when the best branch gains less", "cells",
+           Range::nonNegative());
+}
+
+void bindConfig(ConfigSection& s, sim_world::SensorNoise& n) {
+  s.add("range_sigma", n.range_sigma, "Gaussian range noise", "m", Range::nonNegative())
+      .add("dropout", n.dropout, "probability a beam gives no measurement", "",
+           Range::between(0.0, 1.0));
+}
+
+namespace {
+void bindMount(ConfigSection& s, sim_world::MountPose& m) {
+  s.add("x", m.x, "forward offset", "m").add("y", m.y, "left offset", "m")
+      .add("z", m.z, "up offset", "m").add("roll", m.roll, "roll", "rad")
+      .add("pitch", m.pitch, "pitch", "rad").add("yaw", m.yaw, "yaw", "rad");
+}
+}  // namespace
+
+void bindConfig(ConfigSection& s, sim_world::Hokuyo2DParams& p) {
+  s.add("fov_deg", p.fov_deg, "fan opening", "deg", Range::aboveUpTo(0.0, 360.0))
+      .add("beams", p.beams, "beams per sweep", "", Range::atLeast(1))
+      .add("min_range", p.min_range, "closer echoes are dropped", "m", Range::nonNegative())
+      .add("max_range", p.max_range, "no return beyond", "m", Range::positive())
+      .add("rate_hz", p.rate_hz, "sweeps per second", "Hz", Range::positive())
+      .addChoice("motion", p.motion,
+                 {{"fixed", sim_world::Hokuyo2DParams::Motion::Fixed},
+                  {"rotating", sim_world::Hokuyo2DParams::Motion::Rotating},
+                  {"nodding", sim_world::Hokuyo2DParams::Motion::Nodding}},
+                 "mount: fixed facing down (push-broom), rotating or nodding")
+      .add("motion_rate_hz", p.motion_rate_hz, "turns or nods per second", "Hz", Range::positive())
+      .add("nod_amplitude_deg", p.nod_amplitude_deg, "nodding tilt either way", "deg",
+           Range::nonNegative());
+  bindConfig(s.section("noise", "range noise and dropouts"), p.noise);
+  bindMount(s.section("mount", "pose on the vehicle (body frame: x forward, z up)"), p.mount);
+}
+
+void bindConfig(ConfigSection& s, sim_world::SpinningLidarParams& p) {
+  s.add("channels", p.channels, "beams in elevation", "", Range::atLeast(1))
+      .add("elevation_min_deg", p.elevation_min_deg, "lowest beam", "deg")
+      .add("elevation_max_deg", p.elevation_max_deg, "highest beam", "deg")
+      .add("azimuth_step_deg", p.azimuth_step_deg, "azimuth resolution", "deg", Range::positive())
+      .add("min_range", p.min_range, "closer echoes are dropped", "m", Range::nonNegative())
+      .add("max_range", p.max_range, "no return beyond", "m", Range::positive())
+      .add("rate_hz", p.rate_hz, "turns per second", "Hz", Range::positive());
+  bindConfig(s.section("noise", "range noise and dropouts"), p.noise);
+  bindMount(s.section("mount", "pose on the vehicle"), p.mount);
+}
+
+void bindConfig(ConfigSection& s, sim_world::DepthCameraParams& p) {
+  s.add("hfov_deg", p.hfov_deg, "horizontal field of view", "deg", Range::aboveUpTo(0.0, 179.0))
+      .add("vfov_deg", p.vfov_deg, "vertical field of view", "deg", Range::aboveUpTo(0.0, 179.0))
+      .add("width", p.width, "pixels per row", "", Range::atLeast(1))
+      .add("height", p.height, "pixel rows", "", Range::atLeast(1))
+      .add("min_range", p.min_range, "closer pixels are dropped", "m", Range::nonNegative())
+      .add("max_range", p.max_range, "no return beyond", "m", Range::positive())
+      .add("rate_hz", p.rate_hz, "frames per second", "Hz", Range::positive());
+  bindConfig(s.section("noise", "range noise and dropouts"), p.noise);
+  bindMount(s.section("mount", "pose on the vehicle"), p.mount);
+}
+
+void bindConfig(ConfigSection& s, sim_world::VehicleParams& p) {
+  s.add("sample_dt", p.sample_dt, "spacing of the simulated trajectory's knots", "s",
+        Range::positive())
+      .add("position_noise", p.position_noise, "localisation error per axis (std. dev.)", "m",
+           Range::nonNegative())
+      .add("yaw_noise", p.yaw_noise, "heading error (std. dev.)", "rad", Range::nonNegative())
+      .add("noise_correlation_time", p.noise_correlation_time,
+           "the error drifts as a Gauss-Markov process of this time constant", "s",
+           Range::positive());
+}
+
+void bindConfig(ConfigSection& s, sim_world::CoverageParams& p) {
+  s.add("samples_per_m2", p.samples_per_m2, "ground-truth surface samples per m^2", "1/m^2",
+        Range::positive())
+      .add("tau", p.tau, "a sample counts as seen once an observed point is this close", "m",
+           Range::positive())
+      .add("voxel_size", p.voxel_size, "edge of the volumetric ground-truth voxels", "m",
+           Range::positive())
+      .add("seed", p.seed, "draws the surface samples");
+}
+
 ConfigSection missionConfigSection(MissionConfig& c) {
   ConfigSection root;
   bindConfig(root.section("mission", "the closed exploration loop: budget, stop rules, start"),
              c.mission);
-  ConfigSection& planning = root.section("planning", "paths, timing and ordering of the NBVs");
-  bindConfig(planning.section("flight", "the vehicle's kinematic limits"), c.flight);
+  bindConfig(root.section("loop", "how the closed loop simulates and checks"), c.loop);
+  bindConfig(root.section("planning", "paths, timing and ordering of the NBVs"), c.planning);
+  bindConfig(root.section("mapping", "the occupancy map and clouds"), c.map);
+  bindConfig(root.section("vehicle", "the vehicle's collision volume"), c.vehicle);
+  bindConfig(root.section("particle", "the particle NBV strategy (--planner particle)"), c.particle);
+  bindConfig(root.section("frontier", "the frontier baseline (--planner frontier)"), c.frontier);
+  bindConfig(root.section("nbvp", "the receding-horizon NBV baseline (--planner nbvp)"), c.nbvp);
+  ConfigSection& sensors = root.section("sensors", "the simulated scanners (mission.sensor picks one)");
+  bindConfig(sensors.section("hokuyo2d", "2-D laser fan under the vehicle (the paper's)"), c.hokuyo);
+  bindConfig(sensors.section("lidar3d", "16-beam spinning LIDAR"), c.lidar);
+  bindConfig(sensors.section("depth_camera", "depth camera"), c.camera);
+  bindConfig(root.section("localisation", "the simulated vehicle's pose error"), c.localisation);
+  bindConfig(root.section("coverage", "how coverage is measured against ground truth"), c.coverage);
   bindConfig(root.section("export", "flight-controller missions of `nbv plan`"), c.flight_export);
-  // Each further module is one line here (its section) and one bindConfig overload above.
   return root;
 }
 

@@ -54,9 +54,9 @@ void expectDefaults(const mission::MissionConfig& c) {
   EXPECT_EQ(c.mission.sensor, d.mission.sensor);
   EXPECT_EQ(c.mission.seed, d.mission.seed);
   EXPECT_EQ(c.mission.home, d.mission.home);
-  EXPECT_EQ(c.flight.vmax, d.flight.vmax);
-  EXPECT_EQ(c.flight.amax, d.flight.amax);
-  EXPECT_EQ(c.flight.yaw_rate, d.flight.yaw_rate);
+  EXPECT_EQ(c.planning.limits.vmax, d.planning.limits.vmax);
+  EXPECT_EQ(c.planning.limits.amax, d.planning.limits.amax);
+  EXPECT_EQ(c.planning.limits.yaw_rate, d.planning.limits.yaw_rate);
   EXPECT_EQ(c.flight_export.altitude_frame, d.flight_export.altitude_frame);
   EXPECT_EQ(c.flight_export.autopilot, d.flight_export.autopilot);
   EXPECT_EQ(c.flight_export.end, d.flight_export.end);
@@ -111,8 +111,8 @@ TEST_F(ConfigFile, ValuesOverrideOnlyTheirKeys) {
   EXPECT_EQ(c.mission.sensor, mission::SensorKind::Lidar3D);
   EXPECT_EQ(c.mission.seed, 42u);
   EXPECT_EQ(c.mission.home, Eigen::Vector3d(1.5, -2.0, 0.5));
-  EXPECT_EQ(c.flight.vmax, 3.5);
-  EXPECT_EQ(c.flight.amax, mission::MissionConfig{}.flight.amax);  // untouched
+  EXPECT_EQ(c.planning.limits.vmax, 3.5);
+  EXPECT_EQ(c.planning.limits.amax, mission::MissionConfig{}.planning.limits.amax);  // untouched
   EXPECT_EQ(c.mission.coverage_target, 0.95);
 }
 
@@ -244,7 +244,7 @@ TEST_F(ConfigFile, DumpOfChangedValuesLoadsBackToThem) {
   changed.mission.seed = 1234567890123ull;
   changed.mission.home = {0.1, -7.25, 3.0};
   changed.mission.coverage_target = 0.8;
-  changed.flight.yaw_rate = 0.7;
+  changed.planning.limits.yaw_rate = 0.7;
   changed.flight_export.autopilot = mission::Autopilot::ArduPilot;
   changed.flight_export.end = mission::MissionEnd::Land;
   const fs::path file = write(mission::missionConfigSection(changed).dump());
@@ -253,7 +253,7 @@ TEST_F(ConfigFile, DumpOfChangedValuesLoadsBackToThem) {
   EXPECT_EQ(loaded.mission.seed, 1234567890123ull);
   EXPECT_EQ(loaded.mission.home, changed.mission.home);
   EXPECT_EQ(loaded.mission.coverage_target, 0.8);
-  EXPECT_EQ(loaded.flight.yaw_rate, 0.7);
+  EXPECT_EQ(loaded.planning.limits.yaw_rate, 0.7);
   EXPECT_EQ(loaded.flight_export.autopilot, mission::Autopilot::ArduPilot);
   EXPECT_EQ(loaded.flight_export.end, mission::MissionEnd::Land);
 }

@@ -6,7 +6,13 @@
 
 #include "mission/config.hpp"
 #include "mission/flight_export.hpp"
-#include "planning/flight_limits.hpp"
+#include "mapping/collision_model.hpp"
+#include "mapping/map_params.hpp"
+#include "nbv/params.hpp"
+#include "planning/planning_params.hpp"
+#include "sim_world/coverage.hpp"
+#include "sim_world/sensor.hpp"
+#include "sim_world/vehicle.hpp"
 
 /// The mission YAML (`nbv explore --config FILE`): one file with a section per module,
 /// embedded defaults, every key documented (print them with defaultMissionConfigYaml()).
@@ -29,19 +35,84 @@ struct MissionParams {
   int max_rounds = 100;                 ///< NBV rounds before the mission ends
   SensorKind sensor = SensorKind::Hokuyo2D;
   std::uint64_t seed = 1;  ///< every random choice of the run derives from it
-  Eigen::Vector3d home = Eigen::Vector3d::Zero();  ///< take-off and landing point, ENU m
+  Eigen::Vector3d home = Eigen::Vector3d::Zero();  ///< `nbv plan`'s take-off point, ENU m
+};
+
+/// How the closed loop simulates and checks (section `loop`).
+struct LoopParams {
+  double scan_batch_s = 0.25;          ///< sweeps gathered per map insertion, s
+  double revalidate_interval_s = 1.0;  ///< the rest of the route is re-checked this often, s
+  double coverage_interval_s = 2.0;    ///< surface coverage sampled this often, s
+  double volume_interval_s = 10.0;     ///< volumetric coverage sampled this often, s
+  double free_bubble_radius_m = 1.5;   ///< the take-off column counts as free this much wider, m
+  double home_path_factor = 1.5;       ///< the way home is taken as this times the straight line
+  int max_empty_rounds = 2;            ///< rounds in a row with nowhere to go that end the mission
+};
+
+/// The particle NBVs of Adler et al., with the frontier strategy as a fallback for regions
+/// the cloud has no points of yet (particles can only find gaps in what was scanned).
+struct ParticleStrategyParams {
+  nbv::Backend backend = nbv::Backend::Auto;
+  nbv::SimulationParams simulation;
+  bool frontier_fallback = true;  ///< fly to frontiers when no NBV is worth it
+};
+
+/// Yamauchi's frontier strategy: fly to the nearest reachable frontier cluster.
+struct FrontierStrategyParams {
+  mapping::FrontierParams frontiers;
+  int max_candidates = 8;      ///< clusters tried, nearest first, before giving up
+  double goal_radius_m = 4.0;  ///< free view positions are searched this far from a cluster, m
+  int goal_candidates = 6;     ///< view positions tried per cluster
+};
+
+/// Bircher et al.'s receding-horizon NBV planner: an RRT around the vehicle, each node's gain
+/// the unknown cells its sensor would see, summed along a branch with exp(-lambda * distance);
+/// the vehicle flies the first edge of the best branch, then plans again.
+struct NbvpStrategyParams {
+  int tree_nodes = 40;          ///< RRT nodes per round
+  double tree_radius_m = 10.0;  ///< nodes are sampled within this distance of the vehicle, m
+  double max_edge_m = 4.0;      ///< RRT steering step, m
+  double lambda = 0.5;          ///< distance discount of the gain, 1/m (Bircher: 0.5)
+  double gain_range_m = 10.0;   ///< unknown cells further than this are not counted, m
+  int gain_rays = 128;          ///< rays cast per node to count unknown cells
+  double min_gain = 20.0;       ///< exploration ends when the best branch gains less, cells
 };
 
 /// Every module's parameters, as one mission YAML holds them.
 struct MissionConfig {
-  MissionParams mission;          ///< section `mission`
-  planning::FlightLimits flight;  ///< section `planning.flight`
-  ExportOptions flight_export;    ///< section `export` (`nbv plan`'s flight-controller files)
+  MissionParams mission;               ///< section `mission`
+  LoopParams loop;                     ///< section `loop`
+  planning::PlanningParams planning;   ///< section `planning` (limits: `planning.flight`)
+  mapping::MapParams map;              ///< section `mapping`
+  mapping::VehicleShape vehicle;       ///< section `vehicle`
+  ParticleStrategyParams particle;     ///< section `particle` (nbv: `particle.simulation`)
+  FrontierStrategyParams frontier;     ///< section `frontier`
+  NbvpStrategyParams nbvp;             ///< section `nbvp`
+  sim_world::Hokuyo2DParams hokuyo;    ///< section `sensors.hokuyo2d`
+  sim_world::SpinningLidarParams lidar;  ///< section `sensors.lidar3d`
+  sim_world::DepthCameraParams camera;   ///< section `sensors.depth_camera`
+  sim_world::VehicleParams localisation;  ///< section `localisation` (its limits: planning.flight)
+  sim_world::CoverageParams coverage;  ///< section `coverage`
+  ExportOptions flight_export;         ///< section `export` (`nbv plan`'s flight-controller files)
 };
 
 /// Registers a struct's fields into a section (one binder per parameter struct).
 void bindConfig(ConfigSection& section, MissionParams& params);
 void bindConfig(ConfigSection& section, planning::FlightLimits& limits);
+void bindConfig(ConfigSection& section, LoopParams& params);
+void bindConfig(ConfigSection& section, planning::PlanningParams& params);
+void bindConfig(ConfigSection& section, mapping::MapParams& params);
+void bindConfig(ConfigSection& section, mapping::VehicleShape& shape);
+void bindConfig(ConfigSection& section, nbv::SimulationParams& params);
+void bindConfig(ConfigSection& section, ParticleStrategyParams& params);
+void bindConfig(ConfigSection& section, FrontierStrategyParams& params);
+void bindConfig(ConfigSection& section, NbvpStrategyParams& params);
+void bindConfig(ConfigSection& section, sim_world::SensorNoise& noise);
+void bindConfig(ConfigSection& section, sim_world::Hokuyo2DParams& params);
+void bindConfig(ConfigSection& section, sim_world::SpinningLidarParams& params);
+void bindConfig(ConfigSection& section, sim_world::DepthCameraParams& params);
+void bindConfig(ConfigSection& section, sim_world::VehicleParams& params);
+void bindConfig(ConfigSection& section, sim_world::CoverageParams& params);
 void bindConfig(ConfigSection& section, ExportOptions& options);
 
 /// The whole mission YAML's layout, bound to `config`.

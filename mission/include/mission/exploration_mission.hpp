@@ -1,0 +1,69 @@
+#pragma once
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "mapping/fused_cloud.hpp"
+#include "mapping/occupancy_map.hpp"
+#include "mission/coverage_log.hpp"
+#include "mission/mission_config.hpp"
+#include "nbv/viewpoint.hpp"
+#include "planning/route.hpp"
+#include "sim_world/trajectory.hpp"
+#include "sim_world/world.hpp"
+
+namespace mission {
+
+/// The phases of a mission; every transition is logged.
+enum class MissionPhase { TakeOff, InitialScan, Plan, Fly, ReturnHome, Land, Done };
+const char* toString(MissionPhase phase);
+
+/// What a closed-loop run did (summary.json is written from it).
+struct MissionResult {
+  std::string planner, world, backend;
+  std::uint64_t seed = 0;
+  CoverageLog coverage;
+  double flight_time_s = 0.0;   ///< take-off to touch-down, s of mission time
+  double path_length_m = 0.0;
+  int rounds = 0;               ///< planning rounds
+  int replans = 0;              ///< routes cut short because the map blocked them
+  int collisions = 0;           ///< contacts of the vehicle's sphere with the ground truth
+  std::string termination;      ///< why exploration ended
+  bool landed_home = false;
+  /// Where mission time went, s: flying routes, hovering while a round computes, and the
+  /// phases take-off, initial scan, return and landing.
+  std::map<std::string, double> time_s;
+  std::map<std::string, double> compute_ms;  ///< wall time by stage, summed over rounds
+  std::vector<double> round_ms;              ///< wall time of each round
+  std::vector<sim_world::Pose> trajectory;   ///< flown (true) poses
+  std::vector<nbv::Viewpoint> last_viewpoints;
+  planning::Route last_route;
+};
+
+/// Progress on the way: mission time, coverage, round.
+using MissionProgress = std::function<void(double t, const CoverageSample& coverage, int round)>;
+
+/// The closed exploration loop in a simulated world: take off, scan, then repeat {fuse scans,
+/// plan with the strategy, fly while scanning, re-validate the rest of the route when the map
+/// changes, replan when it is blocked} until the coverage target, no gain, or the flight-time
+/// budget (keeping the reserve to get home), then return home and land. Compute time of each
+/// round is charged to mission time: the vehicle hovers while a round computes.
+class ExplorationMission {
+ public:
+  ExplorationMission(MissionConfig config, sim_world::World world, std::string planner);
+  MissionResult run(const MissionProgress& progress = {});
+
+  /// The vehicle's map and fused cloud after run() (map.bt, cloud.pcd).
+  const mapping::OccupancyMap& map() const { return map_; }
+  const mapping::FusedCloud& cloud() const { return cloud_; }
+
+ private:
+  MissionConfig config_;
+  sim_world::World world_;
+  std::string planner_;
+  mapping::OccupancyMap map_;
+  mapping::FusedCloud cloud_;
+};
+
+}  // namespace mission

@@ -1,0 +1,51 @@
+#pragma once
+#include <Eigen/Geometry>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mapping/collision_model.hpp"
+#include "mapping/fused_cloud.hpp"
+#include "mapping/occupancy_map.hpp"
+#include "nbv/viewpoint.hpp"
+#include "planning/route.hpp"
+
+namespace mission {
+
+/// What the vehicle knows when it decides where to go next.
+struct MapState {
+  const mapping::OccupancyMap& map;
+  const mapping::CollisionModel& collision;
+  mapping::FusedCloud& cloud;  ///< strategies take the new collider points from it
+  Eigen::AlignedBox3d box;
+};
+
+/// Where the vehicle is.
+struct VehicleState {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double yaw = 0.0;  ///< rad
+  double t = 0.0;    ///< mission time, s
+};
+
+/// One round's decision: the route to fly next, or none and why.
+struct StrategyPlan {
+  planning::Route route;                   ///< the vehicle's position first; <2 waypoints = none
+  double best_gain = 0.0;                  ///< the strategy's own gain unit
+  std::vector<nbv::Viewpoint> viewpoints;  ///< NBVs or goals behind the route (for the report)
+  std::map<std::string, double> compute_ms;  ///< wall time by stage
+  std::string note;                        ///< why there is no route, or what was chosen
+
+  bool empty() const { return route.waypoints.size() < 2; }
+};
+
+/// An exploration strategy (particle NBVs or a baseline) behind one small interface, so all
+/// run in the same loop with the same sensor, vehicle and map.
+class ExplorationStrategy {
+ public:
+  virtual ~ExplorationStrategy() = default;
+  virtual std::string name() const = 0;
+  virtual StrategyPlan plan(MapState& state, const VehicleState& vehicle) = 0;
+};
+
+}  // namespace mission

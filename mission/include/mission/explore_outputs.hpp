@@ -1,0 +1,20 @@
+#pragma once
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "mission/exploration_mission.hpp"
+
+namespace mission {
+
+/// summary.json of a closed-loop run (issue 7's fields, plus where mission time went).
+nlohmann::json summaryJson(const MissionResult& result);
+
+/// NBVs in nbvs.json's shape: [{"rank", "gain", "normalized_gain", "gap", "view"}, ...].
+nlohmann::json viewpointsJson(const std::vector<nbv::Viewpoint>& viewpoints);
+
+/// Writes every output of `nbv explore` into `dir` (created), each file atomically:
+/// summary.json, map.bt, cloud.pcd, trajectory.csv and report.html.
+void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& result,
+                         const ExplorationMission& mission, const sim_world::World& world);
+
+}  // namespace mission

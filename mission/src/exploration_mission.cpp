@@ -1,0 +1,344 @@
+#include "mission/exploration_mission.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <random>
+
+#include "mapping/collision_model.hpp"
+#include "mission/strategies.hpp"
+#include "planning/path_planner.hpp"
+#include "planning/route_validator.hpp"
+#include "planning/trajectory.hpp"
+#include "sim_world/coverage.hpp"
+#include "sim_world/sensor.hpp"
+#include "sim_world/vehicle.hpp"
+#include "stopwatch.hpp"
+
+namespace mission {
+
+const char* toString(MissionPhase phase) {
+  switch (phase) {
+    case MissionPhase::TakeOff: return "take-off";
+    case MissionPhase::InitialScan: return "initial scan";
+    case MissionPhase::Plan: return "plan";
+    case MissionPhase::Fly: return "fly";
+    case MissionPhase::ReturnHome: return "return home";
+    case MissionPhase::Land: return "land";
+    case MissionPhase::Done: return "done";
+  }
+  return "?";
+}
+
+namespace {
+
+std::unique_ptr<sim_world::Sensor> makeSensor(const MissionConfig& c) {
+  switch (c.mission.sensor) {
+    case SensorKind::Hokuyo2D: return std::make_unique<sim_world::Hokuyo2D>(c.hokuyo);
+    case SensorKind::Lidar3D: return std::make_unique<sim_world::SpinningLidar>(c.lidar);
+    case SensorKind::DepthCamera: return std::make_unique<sim_world::DepthCamera>(c.camera);
+  }
+  throw std::invalid_argument("unknown sensor kind");
+}
+
+sim_world::VehicleParams vehicleParams(const MissionConfig& c) {
+  sim_world::VehicleParams v = c.localisation;
+  v.vmax = c.planning.limits.vmax;
+  v.amax = c.planning.limits.amax;
+  v.yaw_rate = c.planning.limits.yaw_rate;
+  return v;
+}
+
+/// The simulated vehicle in the world: flies timed routes while its sensor scans, and fuses
+/// every sweep into the map, the cloud and the coverage meter. Holds the mission clock.
+class Flight {
+ public:
+  static constexpr double kGroundClearance = 0.05;  ///< m between the vehicle and the ground
+
+  Flight(const MissionConfig& config, const sim_world::World& world, mapping::OccupancyMap& map,
+         mapping::FusedCloud& cloud, MissionResult& result, const MissionProgress& progress)
+      : config_(config),
+        world_(world),
+        map_(map),
+        cloud_(cloud),
+        result_(result),
+        progress_(progress),
+        sensor_(makeSensor(config)),
+        vehicle_(vehicleParams(config)),
+        coverage_(world, config.coverage),
+        collision_(map, config.vehicle, mapping::UnknownPolicy::Pessimistic),
+        rng_(config.mission.seed) {
+    // The vehicle stands on the ground: its centre is its own radius above home.
+    pose_.position = world.homePosition() +
+                     Eigen::Vector3d(0, 0, config.vehicle.boundingRadius() + kGroundClearance);
+    // The take-off column is clear (the operator chose it; the worlds guarantee it), though
+    // the map has not seen it yet: a bubble from the ground to the take-off altitude.
+    const double half = 0.5 * config.mission.takeoff_altitude_m;
+    collision_.setFreeBubble(pose_.position + Eigen::Vector3d(0, 0, half),
+                             half + config.loop.free_bubble_radius_m);
+    result_.trajectory.push_back(pose_);
+    sampleCoverage(true);
+  }
+
+  double t() const { return pose_.t; }
+  const sim_world::Pose& pose() const { return pose_; }
+  mapping::CollisionModel& collision() { return collision_; }
+  const sim_world::Coverage& coverage() const { return coverage_; }
+
+  /// Flies `route` (its first waypoint is where the vehicle is) while scanning. Returns false
+  /// when re-validation found the rest of the route blocked and the vehicle stopped.
+  bool fly(const planning::Route& route, const char* phase, bool revalidate = true) {
+    std::vector<sim_world::TimedWaypoint> legs;
+    for (std::size_t i = 1; i < route.waypoints.size(); ++i) {
+      const planning::Waypoint& w = route.waypoints[i];
+      legs.push_back({w.position, w.yaw, w.t});
+    }
+    if (legs.empty()) return true;
+    const double t0 = pose_.t;
+    const sim_world::Trajectory traj = vehicle_.fly(pose_, legs, rng_());
+    const planning::RouteValidator validator(collision_, collision_.resolution() / 2);
+    const double period = 1.0 / sensor_->rateHz();
+    double next_check = t0 + config_.loop.revalidate_interval_s;
+    bool completed = true;
+    double ts = t0;
+    for (; ts < traj.endTime(); ts += period) {
+      sense(traj, ts);
+      if (revalidate && ts >= next_check) {
+        next_check += config_.loop.revalidate_interval_s;
+        fuse();
+        const auto blocked = validator.firstBlocked(route, ts - t0, traj.estimatedPose(ts).position);
+        if (blocked) {
+          spdlog::info("[{:7.1f} s] route blocked at segment {}: replanning", ts, blocked->segment);
+          completed = false;
+          break;
+        }
+      }
+    }
+    const double t_end = completed ? traj.endTime() : ts;
+    moveTo(traj.pose(t_end));
+    fuse();
+    result_.time_s[phase] += pose_.t - t0;
+    return completed;
+  }
+
+  /// Hovers for `seconds`, scanning (the vehicle waits for a round's compute).
+  void hover(double seconds, const char* phase) {
+    if (seconds <= 0.0) return;
+    sim_world::Pose end = pose_;
+    end.t += seconds;
+    const sim_world::Trajectory traj({pose_, end});
+    for (double ts = pose_.t; ts < end.t; ts += 1.0 / sensor_->rateHz()) sense(traj, ts);
+    moveTo(end);
+    fuse();
+    result_.time_s[phase] += seconds;
+  }
+
+ private:
+  void sense(const sim_world::Trajectory& traj, double ts) {
+    const sim_world::SensorScan scan = sensor_->scan(world_, traj, ts, rng_);
+    for (const sim_world::Return& r : scan.returns) {
+      if (r.hit) {
+        batch_.hits.push_back(r.end);
+        batch_.hit_origins.push_back(r.origin);
+      } else {
+        batch_.misses.push_back(r.end);
+        batch_.miss_origins.push_back(r.origin);
+      }
+    }
+    coverage_.observe(scan);
+    moveTo(traj.pose(ts));
+    if (ts - batch_start_ >= config_.loop.scan_batch_s) fuse();
+  }
+
+  /// Inserts the sweeps gathered since the last call into the map and the cloud.
+  void fuse() {
+    batch_start_ = pose_.t;
+    if (batch_.hits.empty() && batch_.misses.empty()) return;
+    map_.insertScan(batch_);
+    cloud_.insert(batch_.hits);
+    collision_.sync();
+    batch_ = mapping::Scan{};
+    sampleCoverage(false);
+  }
+
+  void moveTo(const sim_world::Pose& next) {
+    result_.path_length_m += (next.position - pose_.position).norm();
+    pose_ = next;
+    if (result_.trajectory.empty() || pose_.t - result_.trajectory.back().t >= 0.5) {
+      result_.trajectory.push_back(pose_);
+    }
+    const bool touching = world_.collides(pose_.position, config_.vehicle.boundingRadius());
+    if (touching && !touching_) {
+      ++result_.collisions;
+      spdlog::error("[{:7.1f} s] COLLISION with the ground truth at ({:.2f}, {:.2f}, {:.2f})",
+                    pose_.t, pose_.position.x(), pose_.position.y(), pose_.position.z());
+    }
+    touching_ = touching;
+  }
+
+  void sampleCoverage(bool force) {
+    if (!force && pose_.t - last_coverage_t_ < config_.loop.coverage_interval_s) return;
+    last_coverage_t_ = pose_.t;
+    if (force || pose_.t - last_volume_t_ >= config_.loop.volume_interval_s) {
+      last_volume_t_ = pose_.t;
+      volume_ = coverage_.volumetric([&](const Eigen::Vector3d& p) { return map_.isKnown(p); });
+    }
+    const CoverageSample sample{pose_.t, coverage_.surface(), volume_};
+    result_.coverage.add(sample);
+    if (progress_) progress_(pose_.t, sample, result_.rounds);
+  }
+
+  const MissionConfig& config_;
+  const sim_world::World& world_;
+  mapping::OccupancyMap& map_;
+  mapping::FusedCloud& cloud_;
+  MissionResult& result_;
+  const MissionProgress& progress_;
+  std::unique_ptr<sim_world::Sensor> sensor_;
+  sim_world::Vehicle vehicle_;
+  sim_world::Coverage coverage_;
+  mapping::CollisionModel collision_;
+  std::mt19937 rng_;
+  sim_world::Pose pose_;
+  mapping::Scan batch_;
+  double batch_start_ = 0.0;
+  double last_coverage_t_ = 0.0, last_volume_t_ = 0.0, volume_ = 0.0;
+  bool touching_ = false;
+};
+
+/// A route of one straight leg (take-off, landing) or turns in place (the initial scan).
+planning::Route straightRoute(const sim_world::Pose& from, const std::vector<Eigen::Vector3d>& to,
+                              const std::vector<double>& yaws, const planning::FlightLimits& lim) {
+  planning::Route route = planning::startRoute(from.position, from.yaw);
+  for (std::size_t i = 0; i < to.size(); ++i) {
+    planning::appendLeg(route, {route.waypoints.back().position, to[i]}, yaws[i], std::nullopt, lim);
+  }
+  return route;
+}
+
+/// Flies to `above_home` on a planned path; if none is found, retraces the flown trajectory,
+/// every pose of which the vehicle has already flown without collision.
+void returnHome(Flight& flight, const MissionConfig& config, const Eigen::Vector3d& above_home,
+                MissionResult& result) {
+  const planning::FlightLimits& lim = config.planning.limits;
+  planning::PlanningParams params = config.planning;
+  for (int attempt = 0; attempt < 3; ++attempt, params.time_budget_s *= 4) {
+    if ((flight.pose().position - above_home).norm() < 0.1) return;
+    std::optional<planning::Path> path;
+    try {
+      path = planning::PathPlanner(flight.collision(), params).plan(flight.pose().position, above_home);
+    } catch (const std::invalid_argument& e) {
+      spdlog::warn("[{:7.1f} s] no path home: {}", flight.t(), e.what());
+      break;
+    }
+    if (!path) continue;
+    planning::Route route = planning::startRoute(flight.pose().position, flight.pose().yaw);
+    planning::appendLeg(route, *path, flight.pose().yaw, std::nullopt, lim);
+    if (flight.fly(route, "return home")) return;
+  }
+  spdlog::warn("[{:7.1f} s] retracing the flown trajectory home", flight.t());
+  planning::Route route = planning::startRoute(flight.pose().position, flight.pose().yaw);
+  planning::Path path{flight.pose().position};
+  for (auto it = result.trajectory.rbegin(); it != result.trajectory.rend(); ++it) {
+    if ((it->position - path.back()).norm() >= 1.0) path.push_back(it->position);
+  }
+  path.push_back(above_home);
+  planning::appendLeg(route, path, flight.pose().yaw, std::nullopt, lim);
+  flight.fly(route, "return home", /*revalidate=*/false);
+}
+
+}  // namespace
+
+ExplorationMission::ExplorationMission(MissionConfig config, sim_world::World world,
+                                       std::string planner)
+    : config_(std::move(config)),
+      world_(std::move(world)),
+      planner_(std::move(planner)),
+      map_(config_.map),
+      cloud_(config_.map) {
+  config_.planning.box_min = world_.box().min();
+  config_.planning.box_max = world_.box().max();
+}
+
+MissionResult ExplorationMission::run(const MissionProgress& progress) {
+  MissionResult result;
+  result.planner = planner_;
+  result.world = world_.name();
+  result.seed = config_.mission.seed;
+  const MissionParams& mp = config_.mission;
+  const planning::FlightLimits& lim = config_.planning.limits;
+  const Eigen::AlignedBox3d box = world_.box();
+  auto strategy = makeStrategy(planner_, config_, box);
+  Flight flight(config_, world_, map_, cloud_, result, progress);
+  auto enter = [&](MissionPhase phase) {
+    spdlog::info("[{:7.1f} s] {} (surface coverage {:.1f}%)", flight.t(), toString(phase),
+                 100.0 * result.coverage.last().surface);
+  };
+
+  const Eigen::Vector3d home = flight.pose().position;
+  const Eigen::Vector3d above_home = home + Eigen::Vector3d(0, 0, mp.takeoff_altitude_m);
+  enter(MissionPhase::TakeOff);
+  flight.fly(straightRoute(flight.pose(), {above_home}, {flight.pose().yaw}, lim), "take-off");
+  enter(MissionPhase::InitialScan);
+  const double yaw0 = flight.pose().yaw;
+  flight.fly(straightRoute(flight.pose(), {above_home, above_home, above_home},
+                           {yaw0 + 2.0 * M_PI / 3, yaw0 + 4.0 * M_PI / 3, yaw0}, lim),
+             "initial scan");
+
+  // Time to get home from p and land, with the straight line as a lower bound of the path.
+  auto timeHome = [&](const Eigen::Vector3d& p) {
+    return planning::segmentFlightTime((p - above_home).norm() * config_.loop.home_path_factor, lim) +
+           planning::segmentFlightTime(mp.takeoff_altitude_m, lim);
+  };
+  int failures = 0;
+  while (result.termination.empty()) {
+    const double left = mp.flight_time_budget_s - mp.reserve_s - flight.t();
+    if (result.coverage.last().surface >= mp.coverage_target) {
+      result.termination = "coverage target reached";
+    } else if (left <= timeHome(flight.pose().position)) {
+      result.termination = "flight-time budget";
+    } else if (result.rounds >= mp.max_rounds) {
+      result.termination = "round limit";
+    }
+    if (!result.termination.empty()) break;
+
+    enter(MissionPhase::Plan);
+    MapState state{map_, flight.collision(), cloud_, box};
+    const VehicleState vehicle{flight.pose().position, flight.pose().yaw, flight.t()};
+    Stopwatch watch;
+    StrategyPlan plan;
+    try {
+      plan = strategy->plan(state, vehicle);
+    } catch (const std::invalid_argument& e) {  // e.g. the vehicle's position is no longer free
+      plan.note = std::string("round failed: ") + e.what();
+    }
+    const double ms = watch.lap();
+    ++result.rounds;
+    result.round_ms.push_back(ms);
+    for (const auto& [stage, stage_ms] : plan.compute_ms) result.compute_ms[stage] += stage_ms;
+    spdlog::info("[{:7.1f} s] round {}: {} ({:.0f} ms)", flight.t(), result.rounds, plan.note, ms);
+    flight.hover(ms / 1000.0, "waiting for rounds");
+    if (!plan.viewpoints.empty()) result.last_viewpoints = plan.viewpoints;
+    if (plan.empty()) {
+      if (++failures >= config_.loop.max_empty_rounds) result.termination = "no gain left: " + plan.note;
+      continue;
+    }
+    failures = 0;
+    result.last_route = plan.route;
+    enter(MissionPhase::Fly);
+    if (!flight.fly(plan.route, "flying")) ++result.replans;
+  }
+  spdlog::info("[{:7.1f} s] exploration ends: {}", flight.t(), result.termination);
+
+  enter(MissionPhase::ReturnHome);
+  returnHome(flight, config_, above_home, result);
+  enter(MissionPhase::Land);
+  flight.fly(straightRoute(flight.pose(), {home}, {flight.pose().yaw}, lim), "landing");
+  result.landed_home = (flight.pose().position - home).norm() < 0.5;
+  result.flight_time_s = flight.t();
+  result.backend = strategy->name();
+  enter(MissionPhase::Done);
+  return result;
+}
+
+}  // namespace mission

@@ -1,0 +1,115 @@
+#include "mission/explore_outputs.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+#include "mapping/cloud_io.hpp"
+#include "mission/atomic_file.hpp"
+#include "mission/report.hpp"
+
+namespace mission {
+
+namespace {
+nlohmann::json optionalSeconds(const std::optional<double>& t) {
+  return t ? nlohmann::json(*t) : nlohmann::json(nullptr);
+}
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json routeJson(const planning::Route& route) {
+  nlohmann::json waypoints = nlohmann::json::array();
+  for (const planning::Waypoint& w : route.waypoints) {
+    waypoints.push_back({{"position", vec(w.position)},
+                         {"yaw", w.yaw},
+                         {"t", w.t},
+                         {"nbv", w.nbv_rank ? nlohmann::json(*w.nbv_rank) : nlohmann::json(nullptr)}});
+  }
+  return {{"waypoints", waypoints}, {"flight_time_s", route.flight_time_s}, {"length_m", route.length_m}};
+}
+
+std::string trajectoryCsv(const std::vector<sim_world::Pose>& poses) {
+  std::ostringstream out;
+  out << "t_s,x_m,y_m,z_m,yaw_rad\n";
+  char line[160];
+  for (const sim_world::Pose& p : poses) {
+    std::snprintf(line, sizeof line, "%.3f,%.4f,%.4f,%.4f,%.5f\n", p.t, p.position.x(),
+                  p.position.y(), p.position.z(), p.yaw);
+    out << line;
+  }
+  return out.str();
+}
+}  // namespace
+
+nlohmann::json viewpointsJson(const std::vector<nbv::Viewpoint>& viewpoints) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const nbv::Viewpoint& v : viewpoints) {
+    out.push_back({{"rank", v.rank},
+                   {"gain", v.gain},
+                   {"normalized_gain", v.normalized_gain},
+                   {"gap", vec(v.gap)},
+                   {"view", {{"position", vec(v.view_position)}, {"yaw", v.yaw}}}});
+  }
+  return out;
+}
+
+nlohmann::json summaryJson(const MissionResult& r) {
+  nlohmann::json coverage = nlohmann::json::array();
+  for (const CoverageSample& s : r.coverage.samples()) {
+    coverage.push_back({{"t", s.t}, {"surface", s.surface}, {"volume", s.volume}});
+  }
+  double mean_round = 0.0, max_round = 0.0;
+  for (double ms : r.round_ms) {
+    mean_round += ms / static_cast<double>(r.round_ms.size());
+    max_round = std::max(max_round, ms);
+  }
+  return {{"planner", r.planner},
+          {"world", r.world},
+          {"seed", r.seed},
+          {"backend", r.backend},
+          {"coverage", coverage},
+          {"final_coverage", {{"surface", r.coverage.last().surface}, {"volume", r.coverage.last().volume}}},
+          {"t50_s", optionalSeconds(r.coverage.timeToSurface(0.50))},
+          {"t80_s", optionalSeconds(r.coverage.timeToSurface(0.80))},
+          {"t95_s", optionalSeconds(r.coverage.timeToSurface(0.95))},
+          {"flight_time_s", r.flight_time_s},
+          {"path_length_m", r.path_length_m},
+          {"rounds", r.rounds},
+          {"replans", r.replans},
+          {"compute_ms", r.compute_ms},
+          {"round_ms", {{"mean", mean_round}, {"max", max_round}}},
+          {"mission_time_s", r.time_s},
+          {"collisions", r.collisions},
+          {"landed_home", r.landed_home},
+          {"termination", r.termination}};
+}
+
+void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& result,
+                         const ExplorationMission& mission, const sim_world::World& world) {
+  std::filesystem::create_directories(dir);
+  const nlohmann::json summary = summaryJson(result);
+  writeFileAtomically(dir / "summary.json", summary.dump(2) + "\n");
+  mission.map().save((dir / "map.bt").string());
+  mapping::saveCloud((dir / "cloud.pcd").string(), mission.cloud().points());
+  writeFileAtomically(dir / "trajectory.csv", trajectoryCsv(result.trajectory));
+
+  ReportData report;
+  report.title = "explore · " + result.world + " · " + result.planner + " · seed " +
+                 std::to_string(result.seed);
+  report.run = summary;
+  report.run.erase("coverage");
+  report.cloud = mission.cloud().points();
+  report.colliders = mission.cloud().colliderPoints();
+  report.nbvs = viewpointsJson(result.last_viewpoints);
+  report.route = routeJson(result.last_route);
+  for (const sim_world::Pose& p : result.trajectory) {
+    report.trajectory.emplace_back(float(p.t), float(p.position.x()), float(p.position.y()),
+                                   float(p.position.z()));
+  }
+  for (const Eigen::Vector3d& v : world.mesh().vertices) report.truthVertices.push_back(v.cast<float>());
+  for (const Eigen::Vector3i& t : world.mesh().triangles) report.truthTriangles.push_back(t);
+  report.coverage = nlohmann::json::array({{{"planner", result.planner}, {"points", summary["coverage"]}}});
+  writeReport(dir, report);
+}
+
+}  // namespace mission

@@ -1,0 +1,18 @@
+#pragma once
+#include "mission/strategies.hpp"
+
+namespace mission {
+
+/// Yamauchi: the nearest reachable frontier cluster (see FrontierStrategyParams).
+class FrontierStrategy : public ExplorationStrategy {
+ public:
+  FrontierStrategy(FrontierStrategyParams params, planning::PlanningParams planning);
+  std::string name() const override { return "frontier"; }
+  StrategyPlan plan(MapState& state, const VehicleState& vehicle) override;
+
+ private:
+  FrontierStrategyParams params_;
+  planning::PlanningParams planning_;
+};
+
+}  // namespace mission
