@@ -85,6 +85,8 @@ class ConfigSection {
   /// Applies a YAML file onto the registered fields; absent keys keep their values. Throws
   /// std::runtime_error naming the file when it cannot be read or is not YAML, and
   /// std::invalid_argument "FILE:LINE: KEY.PATH: what is wrong" for a bad key or value.
+  /// After an error some fields may hold loaded values: load into fresh structs and keep
+  /// them only on success (as loadMissionConfig() does).
   void loadFile(const std::filesystem::path& file);
   /// The same for YAML text; `source` names it in messages.
   void loadText(std::string_view yaml, std::string_view source = "<text>");
