@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <chrono>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -40,14 +41,12 @@ LiveView::~LiveView() { stop(); }
 
 void LiveView::update(const ReportData& data) {
   nlohmann::json payload = reportPayload(data, impl_->options.report);
-  const std::uint64_t v = impl_->version.load() + 1;
   payload["live"] = true;
-  payload["version"] = v;
-  std::string text = payload.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  std::lock_guard lock(impl_->mutex);
+  std::lock_guard lock(impl_->mutex);  // one version per update, also from several threads
+  payload["version"] = impl_->version + 1;
+  impl_->payloadText = payload.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   impl_->payload = std::move(payload);
-  impl_->payloadText = std::move(text);
-  impl_->version = v;
+  ++impl_->version;
 }
 
 void LiveView::start() {
@@ -81,6 +80,10 @@ void LiveView::start() {
                              std::to_string(impl_->options.port) + " (in use?)");
   impl_->port = port;
   impl_->thread = std::thread([&server] { server.listen_after_bind(); });
+  // httplib's stop() is a no-op until the loop runs: wait for it, so stop() always ends it.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!server.is_running() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   spdlog::info("live view on {}", url());
 }
 

@@ -98,7 +98,7 @@ json trajectoryPayload(const std::vector<Eigen::Vector4f>& states, std::size_t k
                [](const Eigen::Vector4f& s) { return s.allFinite(); });
   json out = json::array();
   auto idx = evenSample(valid.size(), keep);
-  if (!valid.empty() && idx.back() != valid.size() - 1) idx.back() = valid.size() - 1;  // end where it ended
+  if (!idx.empty() && idx.back() != valid.size() - 1) idx.back() = valid.size() - 1;  // end where it ended
   for (std::size_t i : idx)
     out.push_back({rounded(valid[i][0]), rounded(valid[i][1]), rounded(valid[i][2]), rounded(valid[i][3])});
   return out;

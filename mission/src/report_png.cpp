@@ -7,8 +7,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cctype>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -58,6 +60,22 @@ int runQuietly(const std::vector<std::string>& args, std::chrono::seconds limit)
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+/// file:// URL of an absolute path, percent-encoding all but unreserved characters and '/'.
+std::string fileUrl(const fs::path& path) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  std::string url = "file://";
+  for (unsigned char c : fs::absolute(path).lexically_normal().string()) {
+    if (std::isalnum(c) != 0 || c == '/' || c == '-' || c == '_' || c == '.' || c == '~') {
+      url += static_cast<char>(c);
+    } else {
+      url += '%';
+      url += kHex[c >> 4];
+      url += kHex[c & 15];
+    }
+  }
+  return url;
+}
+
 }  // namespace
 
 std::optional<fs::path> findChromium() {
@@ -97,7 +115,7 @@ bool writeReportPng(const fs::path& html, const fs::path& png, int width, int he
       "--disable-component-update", "--disable-sync", "--hide-scrollbars",
       "--user-data-dir=" + profile.string(),
       "--window-size=" + std::to_string(width) + "," + std::to_string(height),
-      "--screenshot=" + tmp.string(), "file://" + fs::absolute(html).string() + "#figure"};
+      "--screenshot=" + tmp.string(), fileUrl(html) + "#figure"};
   int status = 0;
   try {
     status = runQuietly(args, std::chrono::seconds(120));

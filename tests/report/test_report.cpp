@@ -115,6 +115,19 @@ TEST(ReportWriter, ThinsLargeCloudsEvenlyAndDropsNonFinitePoints) {
   EXPECT_EQ(mission::reportPayload(d, o)["cloud"].size(), 3U * 9999U);
 }
 
+TEST(ReportWriter, ThinnedTrajectoryEndsWhereTheFlightEnded) {
+  mission::ReportData d;
+  for (int i = 0; i <= 999; ++i) d.trajectory.emplace_back(0.1F * i, i, 0.0F, 5.0F);
+  mission::ReportOptions o;
+  o.maxTrajectoryStates = 10;
+  const json t = mission::reportPayload(d, o)["trajectory"];
+  ASSERT_EQ(t.size(), 10U);
+  EXPECT_EQ(t.front()[1], 0.0);
+  EXPECT_EQ(t.back()[1], 999.0);
+  o.maxTrajectoryStates = 0;
+  EXPECT_TRUE(mission::reportPayload(d, o)["trajectory"].empty());
+}
+
 TEST(ReportWriter, KeepsTheHighestGainCells) {
   mission::ReportData d;
   for (int i = 0; i < 50; ++i) d.gain.push_back({Eigen::Vector3f(i, 0, 0), static_cast<float>(i % 10)});

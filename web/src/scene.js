@@ -105,7 +105,12 @@ export function buildLayers(data) {
     const group = new THREE.Group();
     const points = waypoints.map((w) => vec(w.position));
     group.add(polyline(points, 0x36c5f0));
-    points.forEach((p, i) => group.add(label(String(i), 'route-label', p)));
+    // The order: where the route starts, then the NBVs in the order they are visited.
+    group.add(label('start', 'route-label', points[0]));
+    let visit = 0;
+    waypoints.forEach((w, i) => {
+      if (w.nbv !== null && w.nbv !== undefined) group.add(label(`${++visit}.`, 'route-label', points[i]));
+    });
     add('route', 'Planned route', '#36c5f0', waypoints.length, group);
   }
 
