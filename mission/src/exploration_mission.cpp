@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -119,6 +120,37 @@ class Flight {
     fuse();
     result_.time_s[phase] += pose_.t - t0;
     return completed;
+  }
+
+  /// When new scans put the vehicle's own position in collision (an obstacle seen late, within
+  /// the safety margin), moves it to the nearest position that is free, along a segment that
+  /// crosses no occupied cell. Returns false when there is none within `radius`.
+  bool escapeToFreeSpace(double radius) {
+    if (collision_.isFree(pose_.position)) return true;
+    const mapping::CollisionModel occupied_only(map_, config_.vehicle, mapping::UnknownPolicy::Optimistic);
+    const double step = map_.resolution();
+    std::vector<Eigen::Vector3d> offsets;
+    const int n = static_cast<int>(std::ceil(radius / step));
+    for (int x = -n; x <= n; ++x)
+      for (int y = -n; y <= n; ++y)
+        for (int z = -n; z <= n; ++z) {
+          const Eigen::Vector3d o = step * Eigen::Vector3d(x, y, z);
+          if (o.norm() <= radius) offsets.push_back(o);
+        }
+    std::sort(offsets.begin(), offsets.end(),
+              [](const auto& a, const auto& b) { return a.squaredNorm() < b.squaredNorm(); });
+    for (const Eigen::Vector3d& o : offsets) {
+      const Eigen::Vector3d p = pose_.position + o;
+      if (!collision_.isFree(p) || !occupied_only.isSegmentFree(pose_.position, p, step / 2)) continue;
+      spdlog::warn("[{:7.1f} s] position no longer free: moving {:.2f} m to free space", pose_.t,
+                   o.norm());
+      planning::Route route = planning::startRoute(pose_.position, pose_.yaw);
+      planning::appendLeg(route, {pose_.position, p}, pose_.yaw, std::nullopt,
+                          config_.planning.limits);
+      fly(route, "flying", /*revalidate=*/false);
+      return true;
+    }
+    return false;
   }
 
   /// Hovers for `seconds`, scanning (the vehicle waits for a round's compute).
@@ -303,6 +335,10 @@ MissionResult ExplorationMission::run(const MissionProgress& progress) {
     if (!result.termination.empty()) break;
 
     enter(MissionPhase::Plan);
+    if (!flight.escapeToFreeSpace(config_.loop.escape_radius_m)) {
+      result.termination = "stuck: no free space within reach";
+      break;
+    }
     MapState state{map_, flight.collision(), cloud_, box};
     const VehicleState vehicle{flight.pose().position, flight.pose().yaw, flight.t()};
     Stopwatch watch;
@@ -331,12 +367,16 @@ MissionResult ExplorationMission::run(const MissionProgress& progress) {
   spdlog::info("[{:7.1f} s] exploration ends: {}", flight.t(), result.termination);
 
   enter(MissionPhase::ReturnHome);
+  flight.escapeToFreeSpace(config_.loop.escape_radius_m);
   returnHome(flight, config_, above_home, result);
   enter(MissionPhase::Land);
-  flight.fly(straightRoute(flight.pose(), {home}, {flight.pose().yaw}, lim), "landing");
+  // The last metre meets the ground within the safety margin: landing is not re-validated
+  // (the vehicle descends the column it took off from).
+  flight.fly(straightRoute(flight.pose(), {home}, {flight.pose().yaw}, lim), "landing",
+             /*revalidate=*/false);
   result.landed_home = (flight.pose().position - home).norm() < 0.5;
   result.flight_time_s = flight.t();
-  result.backend = strategy->name();
+  result.backend = strategy->backend();
   enter(MissionPhase::Done);
   return result;
 }

@@ -81,6 +81,9 @@ void bindConfig(ConfigSection& s, LoopParams& p) {
            Range::nonNegative())
       .add("home_path_factor", p.home_path_factor,
            "the way home is budgeted as this times the straight line", "", Range::atLeast(1.0))
+      .add("escape_radius_m", p.escape_radius_m,
+           "how far the vehicle may move to leave space that scans showed to be blocked", "m",
+           Range::nonNegative())
       .add("max_empty_rounds", p.max_empty_rounds,
            "rounds in a row with nowhere to go that end exploration", "", Range::atLeast(1));
 }

@@ -22,6 +22,7 @@ class ParticleStrategy : public ExplorationStrategy {
             nbv::Box{box.min().cast<float>(), box.max().cast<float>()})) {}
 
   std::string name() const override { return "particle"; }
+  std::string backend() const override { return generator_->backendName(); }
 
   StrategyPlan plan(MapState& state, const VehicleState& vehicle) override {
     StrategyPlan out;

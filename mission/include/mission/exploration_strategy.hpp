@@ -45,6 +45,8 @@ class ExplorationStrategy {
  public:
   virtual ~ExplorationStrategy() = default;
   virtual std::string name() const = 0;
+  /// Where its computation runs ("cpu", "cuda (NVIDIA H100 ...)").
+  virtual std::string backend() const { return "cpu"; }
   virtual StrategyPlan plan(MapState& state, const VehicleState& vehicle) = 0;
 };
 

@@ -46,6 +46,7 @@ struct LoopParams {
   double volume_interval_s = 10.0;     ///< volumetric coverage sampled this often, s
   double free_bubble_radius_m = 1.5;   ///< the take-off column counts as free this much wider, m
   double home_path_factor = 1.5;       ///< the way home is taken as this times the straight line
+  double escape_radius_m = 3.0;        ///< how far the vehicle may move to leave space seen late, m
   int max_empty_rounds = 2;            ///< rounds in a row with nowhere to go that end the mission
 };
 
