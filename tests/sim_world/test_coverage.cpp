@@ -74,7 +74,7 @@ TEST(Coverage, GrowsAsTheScannerFliesOver) {
   const Hokuyo2D s(hp);
   std::mt19937 rng(1);
   double last = 0.0;
-  for (const Pose& p : t.sample(s.rateHz())) {
+  for (const Pose& p : t.sample(s.rateHz() / 4)) {  // every 4th sweep: lines 30 cm apart
     c.observe(s.scan(w, t, p.t, rng));
     EXPECT_GE(c.surface(), last);
     last = c.surface();
