@@ -32,9 +32,13 @@ void BM_RaycastBatch(benchmark::State& state, const char* world) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(rays.size()));
   state.counters["threads"] = threads;
 }
+// Wall-clock rate (what a mission sees) and the rate per second of the process's CPU time
+// over all its threads (what each core gives; on a busy shared machine the honest figure).
 BENCHMARK_CAPTURE(BM_RaycastBatch, urban, "urban")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RaycastBatch, forest, "forest")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RaycastBatch, industrial, "industrial")->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RaycastBatch, urban_cpu, "urban")->Arg(2)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RaycastBatch, forest_cpu, "forest")->Arg(2)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
 void BM_Hokuyo2DSweep(benchmark::State& state) {
   const sim_world::World w = sim_world::World::procedural("urban", 1);
@@ -50,6 +54,7 @@ void BM_Hokuyo2DSweep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.beamCount()));
 }
 BENCHMARK(BM_Hokuyo2DSweep)->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Hokuyo2DSweep)->Name("BM_Hokuyo2DSweep_cpu")->MeasureProcessCPUTime()->Unit(benchmark::kMicrosecond);
 
 void BM_Collides(benchmark::State& state) {
   const sim_world::World w = sim_world::World::procedural("industrial", 1);
