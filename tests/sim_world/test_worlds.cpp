@@ -105,3 +105,22 @@ TEST(Worlds, GapMeasureIsZeroForABlockWorld) {
   const World w = World::fromMesh("blocks", m, Eigen::AlignedBox3d(Vector3d(-32, -32, 0), Vector3d(32, 32, 32)));
   EXPECT_EQ(hiddenGapShare(w), 0.0);
 }
+
+TEST(Worlds, TheBridgeDeckSpansOpenAirAndTheQuarryHasACave) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const World bridge = World::procedural("bridge", seed);
+    double best_gap = 0;  // free height under the deck, between the piers, over the river
+    for (double y = -12; y < 12; y += 0.5) {
+      const auto c = bridge.crossings(Vector3d(-5.5, y, 31.5), -Vector3d::UnitZ(), 32.0);
+      if (c.size() >= 3 && c[0].entering && !c[1].entering) best_gap = std::max(best_gap, c[2].range - c[1].range);
+    }
+    EXPECT_GT(best_gap, 8.0) << "seed " << seed;
+
+    const World quarry = World::procedural("quarry", seed);
+    double deepest = 0;  // how far a level ray at 3 m goes past the cliff face
+    for (double x = -30; x < 30; x += 0.5)
+      deepest = std::max(deepest, quarry.raycast(Vector3d(x, 0, 3), Vector3d::UnitY(), 40.0).value_or(40.0));
+    EXPECT_GT(deepest, 8.5 + 10.0) << "seed " << seed << ": no cave 10 m deep behind the face";
+    EXPECT_LT(deepest, 40.0) << "seed " << seed << ": the cave has a back wall";
+  }
+}
