@@ -120,6 +120,7 @@ TEST_F(Files, ExportsRoundTrip) {
     const World back = World::fromFile(f, w.box());
     EXPECT_EQ(back.mesh().triangles.size(), w.mesh().triangles.size()) << ext;
     EXPECT_NEAR(back.mesh().area(), w.mesh().area(), 1e-3 * w.mesh().area()) << ext;
+    EXPECT_TRUE(back.homePosition().isApprox(w.homePosition(), 1e-6)) << "the same corner, on the ground";
     const Vector3d o(0.3, 0.2, 31.0);
     EXPECT_NEAR(*back.raycast(o, -Vector3d::UnitZ(), 40.0), *w.raycast(o, -Vector3d::UnitZ(), 40.0), 1e-4);
   }
