@@ -36,6 +36,7 @@ std::vector<Eigen::Vector3d> groundTruthVoxels(const World& world, double size,
   for (int j = 0; j < n.y(); ++j) {
     for (int i = 0; i < n.x(); ++i) {
       const Eigen::Vector3d start(centre(i, j, 0).x(), centre(i, j, 0).y(), below);
+      if (!world.hasSolidInteriors()) continue;  // surfaces only: every voxel is free
       const auto crossings = world.crossings(start, Eigen::Vector3d::UnitZ(), reach);
       for (int k = 0; k < n.z(); ++k) {
         const double z = centre(i, j, k).z();

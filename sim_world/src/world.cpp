@@ -4,6 +4,7 @@
 #include <random>
 #include <stdexcept>
 #include <thread>
+#include <unordered_map>
 
 #include "world_impl.hpp"
 
@@ -117,8 +118,20 @@ World::Impl::~Impl() {
 
 World::World(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
 
+bool isWatertight(const TriangleMesh& mesh) {
+  std::unordered_map<std::uint64_t, int> directed;  // edge a->b: how many triangles run along it
+  auto key = [](int a, int b) { return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b); };
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++directed[key(t[k], t[(k + 1) % 3])];
+  for (const auto& [edge, count] : directed) {
+    const auto back = directed.find(key(static_cast<int>(edge & 0xFFFFFFFFu), static_cast<int>(edge >> 32)));
+    if (count != 1 || back == directed.end() || back->second != 1) return false;
+  }
+  return true;
+}
+
 World World::fromMesh(std::string name, TriangleMesh mesh, std::optional<Eigen::AlignedBox3d> box,
-                      std::optional<Eigen::Vector3d> home) {
+                      std::optional<Eigen::Vector3d> home, bool solid_interiors) {
   if (mesh.triangles.empty())
     throw std::invalid_argument("sim_world: world '" + name + "' has no triangles");
   for (const auto& t : mesh.triangles) {
@@ -134,6 +147,7 @@ World World::fromMesh(std::string name, TriangleMesh mesh, std::optional<Eigen::
   }
   auto impl = std::make_shared<Impl>();
   impl->name = std::move(name);
+  impl->solid_interiors = solid_interiors;
   impl->box = box ? *box : mesh.bounds();
   if (impl->box.isEmpty())
     throw std::invalid_argument("sim_world: world '" + impl->name + "' has an empty box");
@@ -280,7 +294,10 @@ std::vector<SurfaceCrossing> World::crossings(const Eigen::Vector3d& origin,
   return out;
 }
 
+bool World::hasSolidInteriors() const { return impl_->solid_interiors; }
+
 bool World::insideSolid(const Eigen::Vector3d& p) const {
+  if (!impl_->solid_interiors) return false;
   // Going up from p, every exit of a solid not matched by an entry means p is inside one.
   const double reach = std::max(1.0, impl_->box.max().z() - p.z()) + impl_->box.sizes().norm();
   int depth = 0;

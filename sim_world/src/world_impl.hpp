@@ -16,6 +16,7 @@ struct World::Impl {
   Eigen::Vector3d home = Eigen::Vector3d::Zero();
   TriangleMesh mesh;
   std::vector<Eigen::Vector3d> unit_normals;  // one per triangle, outward
+  bool solid_interiors = true;
   std::shared_ptr<RTCDeviceTy> device;        // keeps the device alive as long as the scene
   RTCScene scene = nullptr;
 
@@ -29,6 +30,10 @@ struct World::Impl {
 /// killed run never leaves a half-written file.
 void writeAtomically(const std::filesystem::path& file,
                      const std::function<void(const std::filesystem::path&)>& write);
+
+/// Whether every edge is shared by exactly two triangles that run along it in opposite
+/// directions: a closed, consistently oriented surface.
+bool isWatertight(const TriangleMesh& mesh);
 
 /// A procedural world's geometry and home position (procedural.cpp).
 struct ProceduralScene {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -46,18 +47,23 @@ Loaded loadWithAssimp(const fs::path& file) {
                          aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure);
   if (!scene) throw fileError(file, std::string("could not be read: ") + importer.GetErrorString());
   Loaded out;
+  // Vertices at the same position become one (Assimp keeps them apart where their normals
+  // differ, as in STL), so that the mesh's edges show whether it is closed.
+  std::map<std::array<float, 3>, int> weld;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
-    const int offset = static_cast<int>(out.mesh.vertices.size());
     if (mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) {
-      for (unsigned v = 0; v < mesh->mNumVertices; ++v)
-        out.mesh.vertices.emplace_back(mesh->mVertices[v].x, mesh->mVertices[v].y, mesh->mVertices[v].z);
+      std::vector<int> index(mesh->mNumVertices);
+      for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+        const aiVector3D& p = mesh->mVertices[v];
+        const auto [it, fresh] = weld.try_emplace({p.x, p.y, p.z}, static_cast<int>(out.mesh.vertices.size()));
+        if (fresh) out.mesh.vertices.emplace_back(p.x, p.y, p.z);
+        index[v] = it->second;
+      }
       for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
         const aiFace& face = mesh->mFaces[f];
         if (face.mNumIndices != 3) continue;
-        out.mesh.triangles.emplace_back(offset + static_cast<int>(face.mIndices[0]),
-                                        offset + static_cast<int>(face.mIndices[1]),
-                                        offset + static_cast<int>(face.mIndices[2]));
+        out.mesh.triangles.emplace_back(index[face.mIndices[0]], index[face.mIndices[1]], index[face.mIndices[2]]);
       }
     } else if (mesh->mPrimitiveTypes & aiPrimitiveType_POINT) {
       for (unsigned v = 0; v < mesh->mNumVertices; ++v)
@@ -205,9 +211,12 @@ World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> b
   } else {
     throw fileError(file, "has an unsupported extension '" + ext + "' (use .stl, .obj, .ply or .pcd)");
   }
+  bool solid = true;  // voxel surfaces are closed by construction
   if (loaded.mesh.triangles.empty()) {
     if (loaded.points.empty()) throw fileError(file, "holds no triangles and no points");
     loaded.mesh = voxelSurface(loaded.points, cloud.voxel_size);
+  } else {
+    solid = isWatertight(loaded.mesh);
   }
   for (const auto& v : loaded.mesh.vertices)
     if (!v.allFinite()) throw fileError(file, "has a vertex that is not a finite number");
@@ -216,7 +225,7 @@ World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> b
     const Eigen::AlignedBox3d b = loaded.mesh.bounds();
     box = Eigen::AlignedBox3d(b.min() - Eigen::Vector3d(2, 2, 0), b.max() + Eigen::Vector3d(2, 2, 2));
   }
-  return fromMesh(file.stem().string(), std::move(loaded.mesh), box);
+  return fromMesh(file.stem().string(), std::move(loaded.mesh), box, std::nullopt, solid);
 }
 
 void World::exportMesh(const fs::path& file) const {

@@ -73,6 +73,20 @@ TEST_F(Files, BinaryAndAsciiStlLoad) {
                                         "vertex 0 4 1\nendloop\nendfacet\nendsolid t\n"));
   EXPECT_EQ(a.mesh().triangles.size(), 1u);
   EXPECT_NEAR(*a.raycast(Vector3d(1, 1, 5), -Vector3d::UnitZ(), 10.0), 4.0, 1e-6);
+  // The closed cube has an inside; the lone triangle has none, so nothing under it is solid.
+  EXPECT_TRUE(b.hasSolidInteriors());
+  EXPECT_TRUE(b.insideSolid(Vector3d(1, 1, 1)));
+  EXPECT_TRUE(b.collides(Vector3d(1, 1, 1), 0.2));
+  EXPECT_FALSE(a.hasSolidInteriors());
+  EXPECT_FALSE(a.insideSolid(Vector3d(1, 1, 0.5)));
+  EXPECT_FALSE(a.collides(Vector3d(1, 1, 0.5), 0.2));
+  // A cube with one triangle turned inside out is not consistently oriented.
+  auto cube = sim_world::makeBox({Vector3d(0, 0, 0), Vector3d(2, 2, 2)});
+  std::ostringstream obj;
+  for (const auto& v : cube.vertices) obj << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+  std::swap(cube.triangles[0][1], cube.triangles[0][2]);
+  for (const auto& t : cube.triangles) obj << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+  EXPECT_FALSE(World::fromFile(write("flipped.obj", obj.str())).hasSolidInteriors());
 }
 
 TEST_F(Files, BrokenMissingEmptyAndDirectoryAreRejectedByName) {

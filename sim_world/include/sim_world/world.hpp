@@ -44,14 +44,17 @@ class World {
   /// without faces: every occupied voxel of `cloud.voxel_size` becomes a small solid cube).
   /// Units are metres. Without `box`, the file's bounds with a 2 m margin (floor at the lowest
   /// point). Throws std::runtime_error naming the file when it is missing, empty or broken.
+  /// See hasSolidInteriors() for what an open mesh means.
   static World fromFile(const std::filesystem::path& file,
                         std::optional<Eigen::AlignedBox3d> box = {}, CloudWorldParams cloud = {});
 
-  /// A world of the given triangles (any mesh; closed, outward-oriented shapes also give
-  /// insideSolid() and volumetric ground truth a meaning). Without `box`: the mesh bounds.
+  /// A world of the given triangles. Without `box`: the mesh bounds. `solid_interiors` says
+  /// that the mesh is made of closed, outward-oriented shapes and terrain surfaces (as the
+  /// procedural worlds are), so that crossing parity tells solid from free space; if false,
+  /// insideSolid() is always false and only surfaces count for collisions and ground truth.
   static World fromMesh(std::string name, TriangleMesh mesh,
                         std::optional<Eigen::AlignedBox3d> box = {},
-                        std::optional<Eigen::Vector3d> home = {});
+                        std::optional<Eigen::Vector3d> home = {}, bool solid_interiors = true);
 
   const std::string& name() const;
   const Eigen::AlignedBox3d& box() const;
@@ -71,8 +74,11 @@ class World {
   std::vector<SurfaceCrossing> crossings(const Eigen::Vector3d& origin,
                                          const Eigen::Vector3d& unit_dir, double max_range) const;
   /// Whether `p` lies inside a closed solid or below a terrain surface (crossing parity
-  /// upwards; meaningful for closed, outward-oriented geometry as the procedural worlds are).
+  /// upwards). Always false for a world without solid interiors.
   bool insideSolid(const Eigen::Vector3d& p) const;
+  /// Procedural and point-cloud worlds: true. Mesh files: true when the mesh is watertight and
+  /// consistently oriented (every edge shared by exactly two triangles, in opposite directions).
+  bool hasSolidInteriors() const;
 
   /// Distance from `p` to the nearest surface, or `search_radius` if none is nearer.
   double clearance(const Eigen::Vector3d& p, double search_radius) const;
