@@ -65,6 +65,10 @@ Trajectory Vehicle::fly(const Pose& start, const std::vector<TimedWaypoint>& rou
     const double turn = std::remainder(w.yaw - from.yaw, 2.0 * M_PI);
     const double duration = std::max(start.t + w.t - from.t, legTime(distance, turn));
     if (duration <= 0.0) continue;  // already there, already facing that way
+    constexpr double kLongestLeg = 1e6;  // s: longer is a bad time, not a flight
+    if (duration > kLongestLeg)
+      throw std::invalid_argument("sim_world::Vehicle::fly: waypoint " + std::to_string(i) + " asks for a leg of " +
+                                  std::to_string(duration) + " s");
     const double v = peakSpeed(distance, duration, params_.amax);
     const double turn_time = std::abs(turn) / params_.yaw_rate;
     const auto steps = static_cast<int>(std::ceil(duration / params_.sample_dt));

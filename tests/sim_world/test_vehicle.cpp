@@ -97,4 +97,6 @@ TEST(Vehicle, LocalisationNoiseDriftsWithTheConfiguredSpreadFromZero) {
   const Trajectory again = v.fly({Vector3d::Zero(), 0.0, 0.0}, {{Vector3d::Zero(), 0.0, 2000.0}}, 11);
   EXPECT_TRUE(again.estimatedPose(700.0).position.isApprox(t.estimatedPose(700.0).position));
   EXPECT_THROW(Vehicle(VehicleParams{0.0}), std::invalid_argument);
+  EXPECT_THROW(v.fly({Vector3d::Zero(), 0.0, 0.0}, {{Vector3d::Zero(), 0.0, 1e12}}), std::invalid_argument);
+  EXPECT_THROW(v.fly({Vector3d::Zero(), 0.0, 0.0}, {{Vector3d(NAN, 0, 0), 0.0, 1.0}}), std::invalid_argument);
 }
