@@ -72,11 +72,7 @@ class Flight {
     // The vehicle stands on the ground: its centre is its own radius above home.
     pose_.position = world.homePosition() +
                      Eigen::Vector3d(0, 0, config.vehicle.boundingRadius() + kGroundClearance);
-    // The take-off column is clear (the operator chose it; the worlds guarantee it), though
-    // the map has not seen it yet: a bubble from the ground to the take-off altitude.
-    const double half = 0.5 * config.mission.takeoff_altitude_m;
-    collision_.setFreeBubble(pose_.position + Eigen::Vector3d(0, 0, half),
-                             half + config.loop.free_bubble_radius_m);
+    collision_.setFreeBubble(pose_.position, config.loop.free_bubble_radius_m);
     result_.trajectory.push_back(pose_);
     sampleCoverage(true);
   }
@@ -308,9 +304,14 @@ MissionResult ExplorationMission::run(const MissionProgress& progress) {
   };
 
   const Eigen::Vector3d home = flight.pose().position;
-  const Eigen::Vector3d above_home = home + Eigen::Vector3d(0, 0, mp.takeoff_altitude_m);
+  const double ceiling = box.max().z() - config_.vehicle.boundingRadius() - config_.vehicle.safety_margin;
+  const Eigen::Vector3d above_home(home.x(), home.y(),
+                                   std::min(home.z() + mp.takeoff_altitude_m, ceiling));
+  // The take-off column is clear (the operator chose it; the worlds guarantee it), though the
+  // downward scanner sees it only from above: the climb is not re-validated.
   enter(MissionPhase::TakeOff);
-  flight.fly(straightRoute(flight.pose(), {above_home}, {flight.pose().yaw}, lim), "take-off");
+  flight.fly(straightRoute(flight.pose(), {above_home}, {flight.pose().yaw}, lim), "take-off",
+             /*revalidate=*/false);
   enter(MissionPhase::InitialScan);
   const double yaw0 = flight.pose().yaw;
   flight.fly(straightRoute(flight.pose(), {above_home, above_home, above_home},

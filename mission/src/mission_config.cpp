@@ -13,7 +13,8 @@ void bindConfig(ConfigSection& s, MissionParams& p) {
       .add("reserve_s", p.reserve_s, "flight time kept back beyond the flight home", "s",
            Range::nonNegative())
       .add("takeoff_altitude_m", p.takeoff_altitude_m,
-           "height above home climbed to before the initial scan", "m", Range::positive())
+           "height above home climbed to before the initial scan (capped below the box top)", "m",
+           Range::positive())
       .add("coverage_target", p.coverage_target,
            "fraction of the ground-truth surface seen that ends the mission", "",
            Range::aboveUpTo(0.0, 1.0))
@@ -77,7 +78,7 @@ void bindConfig(ConfigSection& s, LoopParams& p) {
       .add("volume_interval_s", p.volume_interval_s, "volumetric coverage sampled this often", "s",
            Range::positive())
       .add("free_bubble_radius_m", p.free_bubble_radius_m,
-           "unknown space in the take-off column, and this much around it, counts as free", "m",
+           "unknown space this close to home counts as free (the vehicle stands there)", "m",
            Range::nonNegative())
       .add("home_path_factor", p.home_path_factor,
            "the way home is budgeted as this times the straight line", "", Range::atLeast(1.0))

@@ -29,7 +29,7 @@ enum class SensorKind {
 struct MissionParams {
   double flight_time_budget_s = 900.0;  ///< battery: take-off to landing, s (15 min, the paper's)
   double reserve_s = 60.0;              ///< kept back beyond the flight home, s; < budget
-  double takeoff_altitude_m = 5.0;      ///< first climb above home before the initial scan, m
+  double takeoff_altitude_m = 25.0;     ///< climb above home before the initial scan (capped below the box top), m
   double coverage_target = 0.95;        ///< surface coverage that ends the mission, (0, 1]
   double min_gain_threshold = 10.0;     ///< ends when no NBV gains more, particles
   int max_rounds = 100;                 ///< NBV rounds before the mission ends
@@ -44,7 +44,7 @@ struct LoopParams {
   double revalidate_interval_s = 1.0;  ///< the rest of the route is re-checked this often, s
   double coverage_interval_s = 2.0;    ///< surface coverage sampled this often, s
   double volume_interval_s = 10.0;     ///< volumetric coverage sampled this often, s
-  double free_bubble_radius_m = 1.5;   ///< the take-off column counts as free this much wider, m
+  double free_bubble_radius_m = 1.5;   ///< unknown space this close to home counts as free, m
   double home_path_factor = 1.5;       ///< the way home is taken as this times the straight line
   double escape_radius_m = 3.0;        ///< how far the vehicle may move to leave space seen late, m
   int max_empty_rounds = 2;            ///< rounds in a row with nowhere to go that end the mission
