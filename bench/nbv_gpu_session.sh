@@ -2,7 +2,7 @@
 # One GPU-machine session for nbv::core: GPU tests, sanitizers, and the benchmark sweeps whose
 # numbers go to docs/benchmarks.md. Runs from the unpacked gpu-bundle (/tmp/bundle):
 #   tar xzf .gpu/nbv.tgz -C /tmp && /tmp/bundle/nbv_gpu_session.sh PHASE...
-# PHASE: tests | sanitize | bench | morton. Logs and JSON go to $OUT.
+# PHASE: tests | sanitize | bench | morton | half. Logs and JSON go to $OUT.
 set -uo pipefail
 B=/tmp/bundle
 export LD_LIBRARY_PATH=$B/lib
@@ -33,5 +33,8 @@ for phase in "$@"; do
         --colliders 65536,1048576 --steps 100 --json "$out/morton.json" 2>&1 | grep -E "info|error"
       timeout 200 $B/bin/nbv bench --backend cuda --cell-order linear --particles 16384,262144,1048576 \
         --colliders 65536,1048576 --steps 100 --json "$out/linear.json" 2>&1 | grep -E "info|error" ;;
+    half)
+      timeout 200 $B/bin/nbv bench --backend cuda --half --particles 16384,262144,1048576 \
+        --colliders 65536,1048576 --steps 100 --json "$out/half.json" 2>&1 | grep -E "info|error" ;;
   esac
 done

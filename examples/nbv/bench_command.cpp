@@ -27,6 +27,7 @@ struct BenchOptions {
   int steps = 100;
   std::string cell_order = "linear";
   bool to_nbv = false;
+  bool half = false;
   float box = 64.f;
   std::string json;
 };
@@ -110,6 +111,7 @@ int runBench(const BenchOptions& opt) {
   out["box_m"] = opt.box;
   out["steps"] = opt.steps;
   out["cell_order"] = opt.cell_order;
+  out["half_precision_colliders"] = opt.half;
   out["runs"] = nlohmann::json::array();
   const nbv::Box box{Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(opt.box)};
   for (const int particles : opt.particles) {
@@ -117,6 +119,7 @@ int runBench(const BenchOptions& opt) {
       nbv::SimulationParams p;
       p.particle_count = static_cast<std::uint32_t>(particles);
       p.cell_order = opt.cell_order == "morton" ? nbv::CellOrder::Morton : nbv::CellOrder::Linear;
+      p.half_precision_colliders = opt.half;
       auto gen = nbv::NbvGenerator::create(parseBackend(opt.backend), p, box);
       gen->addColliders(terrainCloud(box, std::size_t(colliders), 1.02f * nbv::colliderMinDistance(p), 7));
       out["backend"] = gen->backendName();
@@ -165,6 +168,7 @@ Command addBench(CLI::App& app) {
   app.add_option("--steps", opt->steps, "steps per run")->check(CLI::PositiveNumber);
   app.add_option("--cell-order", opt->cell_order)->check(CLI::IsMember({"linear", "morton"}));
   app.add_option("--box", opt->box, "edge of the cubic box b, m")->check(CLI::PositiveNumber);
+  app.add_flag("--half", opt->half, "store collider positions in binary16");
   app.add_flag("--to-nbv", opt->to_nbv, "also time a whole run() to NBVs from a fresh start");
   app.add_option("--json", opt->json, "write the results to this file");
   return [opt] { return runBench(*opt); };

@@ -20,6 +20,12 @@ struct Geometry {
 
 Geometry makeGeometry(const SimulationParams& params, const Box& box);
 
+/// Origin of binary16 collider positions: the centre of b.
+inline Float3 halfOrigin(const Box& b) {
+  const Eigen::Vector3f c = 0.5f * (b.min + b.max);
+  return Float3{c.x(), c.y(), c.z()};
+}
+
 /// The spatial hash of a point set: `keys` sorted as (cell key << 32 | index) (ties broken by
 /// index, so deterministic), CellStart/CellStop filled for the occupied keys, which are listed
 /// in `occupied` (the next call resets only those, not the whole table). Keys of points

@@ -75,6 +75,10 @@ class CpuGenerator final : public GeneratorBase {
                c_occupied_);
     sorted_colliders_.resize(all.size());
     for (std::size_t i = 0; i < keys.size(); ++i) sorted_colliders_[i] = all[keys[i] & 0xffffffffu];
+    if (params_.half_precision_colliders) {
+      half_colliders_.resize(all.size());
+      for (std::size_t i = 0; i < all.size(); ++i) half_colliders_[i] = toHalf(sorted_colliders_[i], halfOrigin(box_));
+    }
   }
 
   void resetGain() override {
@@ -118,7 +122,9 @@ class CpuGenerator final : public GeneratorBase {
     lap(1);
     
     const Tables t{geo_.hash, spos_.data(), svel_.data(), p_start_.data(), p_stop_.data(),
-                   sorted_colliders_.data(), c_start_.data(), c_stop_.data()};
+                   sorted_colliders_.data(),
+                   params_.half_precision_colliders ? half_colliders_.data() : nullptr,
+                   halfOrigin(box_), c_start_.data(), c_stop_.data()};
     parallelFor(n, threads_, [&](std::uint32_t b, std::uint32_t e) {
       for (std::uint32_t i = b; i < e; ++i) {
         hits_[i] = stepParticle(t, scol_.data(), i, geo_.step, pos_[i], vel_[i], col_[i]);
@@ -138,6 +144,7 @@ class CpuGenerator final : public GeneratorBase {
 
   std::uint32_t threads_;
   std::vector<Float4> pos_, vel_, col_, spos_, svel_, scol_, sorted_colliders_;
+  std::vector<Half4> half_colliders_;
   std::vector<std::uint64_t> keys_;
   std::vector<FloorHit> hits_;
   std::vector<std::uint32_t> p_start_, p_stop_, c_start_, c_stop_, occupied_, c_occupied_;

@@ -284,6 +284,25 @@ TEST_P(Generator, GroundWithOneHoleRanksTheHoleFirst) {
   EXPECT_GT(r.device_bytes, 0u);
 }
 
+TEST_P(Generator, HalfPrecisionCollidersRankTheSameHoleFirst) {
+  const nbv::Box b = box(6, 6, 5);
+  nbv::SimulationParams p = smallParams(400);
+  p.max_steps = 1500;
+  p.half_precision_colliders = true;
+  auto g = make(p, b);
+  g->addColliders(ground(b, 1.f, nbv::colliderMinDistance(p), {Hole{4.f, 2.f, 0.75f}}));
+  const nbv::NbvResult r = g->run(Eigen::Vector3f(1, 5, 4));
+  ASSERT_FALSE(r.viewpoints.empty());
+  EXPECT_LT((r.viewpoints.front().gap.head<2>() - Eigen::Vector2f(4, 2)).norm(), 1.0f);
+}
+
+TEST(HalfPrecision, RoundTripErrorIsWithinBinary16Resolution) {
+  for (float v : {0.f, 0.3f, -1.7f, 12.345f, -31.99f, 31.999f}) {
+    const float back = nbv::halfToFloat(nbv::floatToHalf(v));
+    EXPECT_NEAR(back, v, std::max(1e-4f, std::abs(v) * (1.f / 2048.f))) << v;
+  }
+}
+
 TEST_P(Generator, OfTwoHolesTheWiderGainsMore) {
   const nbv::Box b = box(8, 6, 5);
   nbv::SimulationParams p = smallParams(600);

@@ -30,6 +30,9 @@ struct SimulationParams {
   /// Downsampling distance d: a point closer than d to a kept collider is dropped. Must be
   /// < 2r; 0 means "auto": 2r - 2*max_displacement (the safety margin against tunnelling).
   float collider_min_distance = 0.0f;
+  /// Store collider positions in binary16 relative to b's centre (8 instead of 16 bytes;
+  /// about 1.6 cm resolution for a 64 m box). Measured in docs/benchmarks.md.
+  bool half_precision_colliders = false;
   // --- DEM contact (accelerations per unit mass, so forces scale with the timestep) --------
   float spring = 2000.0f;              ///< normal stiffness, 1/s^2 (per m of overlap)
   float particle_damping = 3.0f;       ///< relative-velocity damping against particles, 1/s

@@ -3,6 +3,7 @@
 // threads and the CUDA kernels call these same functions). Plain float structs only.
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "nbv/grid.hpp"
 #include "nbv/hd.hpp"
@@ -20,11 +21,45 @@ struct Float3 {
   float x, y, z;
 };
 
+/// A collider position in binary16 (the paper's outlook: half the bytes of a Float4), stored
+/// relative to the centre of b, so |value| <= 0.5 * box edge; the error is at most 2^-11 of it.
+struct alignas(8) Half4 {
+  std::uint16_t x, y, z, w;
+};
+
+/// Round-to-nearest float -> binary16; values below 2^-14 flush to zero (sub-0.1 mm here).
+NBV_HD std::uint16_t floatToHalf(float f) {
+  std::uint32_t b;
+  memcpy(&b, &f, sizeof b);
+  const std::uint16_t sign = static_cast<std::uint16_t>((b >> 16) & 0x8000u);
+  const int exp = static_cast<int>((b >> 23) & 0xffu) - 127 + 15;
+  if (exp <= 0) return sign;
+  if (exp >= 31) return static_cast<std::uint16_t>(sign | 0x7bffu);  // clamp to the largest finite
+  std::uint32_t h = (static_cast<std::uint32_t>(exp) << 10) | ((b >> 13) & 0x3ffu);
+  h += ((b >> 12) & 1u);  // round half up on the dropped bits (carry may bump the exponent)
+  return static_cast<std::uint16_t>(sign | (h > 0x7bffu ? 0x7bffu : h));
+}
+
+NBV_HD float halfToFloat(std::uint16_t h) {
+  const std::uint32_t sign = static_cast<std::uint32_t>(h & 0x8000u) << 16;
+  const std::uint32_t exp = (h >> 10) & 0x1fu;
+  if (exp == 0) return 0.f;  // only zero is written (see floatToHalf)
+  const std::uint32_t b = sign | ((exp + 112u) << 23) | (static_cast<std::uint32_t>(h & 0x3ffu) << 13);
+  float f;
+  memcpy(&f, &b, sizeof f);
+  return f;
+}
+
 NBV_HD Float3 operator+(Float3 a, Float3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 NBV_HD Float3 operator-(Float3 a, Float3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 NBV_HD Float3 operator*(float s, Float3 a) { return {s * a.x, s * a.y, s * a.z}; }
 NBV_HD float dot(Float3 a, Float3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 NBV_HD Float3 xyz(const Float4& v) { return {v.x, v.y, v.z}; }
+
+/// The binary16 form of a collider, relative to `origin`.
+NBV_HD Half4 toHalf(const Float4& c, Float3 origin) {
+  return Half4{floatToHalf(c.x - origin.x), floatToHalf(c.y - origin.y), floatToHalf(c.z - origin.z), 0};
+}
 
 /// Everything a step needs, derived once from SimulationParams and the box.
 struct StepConstants {
@@ -140,7 +175,9 @@ struct Tables {
   const Float4* vel;    ///< sorted particle velocities
   const std::uint32_t* p_start;
   const std::uint32_t* p_stop;
-  const Float4* colliders;
+  const Float4* colliders;  ///< float positions, or
+  const Half4* colliders_half;  ///< binary16 positions relative to half_origin (when set)
+  Float3 half_origin;
   const std::uint32_t* c_start;
   const std::uint32_t* c_stop;
 };
@@ -189,7 +226,11 @@ NBV_HD Float3 collide(const Tables& t, std::uint32_t i, const StepConstants& c,
         std::uint32_t b, e;
         keyRange(t.c_start, t.c_stop, k0, k1, b, e);
         for (std::uint32_t j = b; b != Tables::kEmpty && j < e; ++j) {
-          const Float3 rel = xyz(t.colliders[j]) - p;
+          const Float3 q = t.colliders_half
+                               ? t.half_origin + Float3{halfToFloat(t.colliders_half[j].x), halfToFloat(t.colliders_half[j].y),
+                                                        halfToFloat(t.colliders_half[j].z)}
+                               : xyz(t.colliders[j]);
+          const Float3 rel = q - p;
           acc = acc + demAcceleration(rel, minus_v, c.collider_contact, c.spring, c.collider_damping,
                                       c.shear, c.attraction);
           contact.offer(p, rel, c.collider_contact, c.r);

@@ -160,6 +160,11 @@ __global__ void colliderKeysKernel(const Float4* c, std::uint32_t* keys, std::ui
   vals[i] = i;
 }
 
+__global__ void halfCollidersKernel(const Float4* c, Half4* out, Float3 origin, std::uint32_t n) {
+  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) out[i] = toHalf(c[i], origin);
+}
+
 __global__ void compactGainKernel(const std::uint32_t* gain, const float* sums, CellGain* out,
                                   std::uint32_t* count, std::uint32_t cap, std::uint32_t cells) {
   const std::uint32_t c = blockIdx.x * blockDim.x + threadIdx.x;
@@ -348,6 +353,7 @@ class CudaGenerator final : public GeneratorBase {
     }
     raw.swap(coll_raw_);
     coll_sorted_.allocate(capacity, bytes_);
+    coll_half_.allocate(params_.half_precision_colliders ? capacity : 1, bytes_);
     for (auto* a : {&ckeys_in_, &cvals_in_, &ckeys_out_, &cvals_out_}) a->allocate(capacity, bytes_);
     dropGraphs();  // the graphs hold the old pointers
   }
@@ -368,6 +374,10 @@ class CudaGenerator final : public GeneratorBase {
                                                         nullptr, nullptr, coll_sorted_.get(), nullptr, nullptr,
                                                         c_start_.get(), c_stop_.get(), sentinel_, count);
     NBV_CUDA_CHECK(cudaGetLastError());
+    if (params_.half_precision_colliders) {
+      halfCollidersKernel<<<blocks(count), kBlock, 0, stream_>>>(coll_sorted_.get(), coll_half_.get(), halfOrigin(box_), count);
+      NBV_CUDA_CHECK(cudaGetLastError());
+    }
     NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));  // scratch is freed on return
   }
 
@@ -395,7 +405,8 @@ class CudaGenerator final : public GeneratorBase {
         break;
       default: {
         const Tables t{geo_.hash, spos_.get(), svel_.get(), p_start_.get(), p_stop_.get(),
-                       coll_sorted_.get(), c_start_.get(), c_stop_.get()};
+                       coll_sorted_.get(), params_.half_precision_colliders ? coll_half_.get() : nullptr,
+                       halfOrigin(box_), c_start_.get(), c_stop_.get()};
         stepKernel<<<blocks(n), kBlock, 0, stream_>>>(t, scol_.get(), geo_.step, geo_.gain, pos_.get(), vel_.get(),
                                                      col_.get(), gain_.get(), sums_.get(), keys_in_.get(),
                                                      vals_in_.get(), sentinel_, n);
@@ -433,6 +444,7 @@ class CudaGenerator final : public GeneratorBase {
   DeviceArray<std::uint32_t> keys_in_, vals_in_, keys_out_, vals_out_;
   DeviceArray<std::uint32_t> p_start_, p_stop_, c_start_, c_stop_;
   DeviceArray<Float4> coll_raw_, coll_sorted_;
+  DeviceArray<Half4> coll_half_;
   DeviceArray<std::uint32_t> ckeys_in_, cvals_in_, ckeys_out_, cvals_out_;
   DeviceArray<std::uint32_t> gain_;
   DeviceArray<float> sums_;
