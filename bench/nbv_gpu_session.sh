@@ -20,8 +20,8 @@ for phase in "$@"; do
         timeout "$3" compute-sanitizer --tool "$1" --error-exitcode 9 $B/bin/test_nbv --gtest_filter="$2" 2>&1 \
           | tee "$out/$1.log" | grep -E "ERROR SUMMARY|PASSED|FAILED" ; echo "$1 rc=${PIPESTATUS[0]}"
       }
-      run_tool memcheck '*Hole*cuda:*Colliders*cuda:*OneHole*cuda:CudaDevice.*:*GpuStepsMatch*' 200
-      run_tool racecheck '*GpuStepsMatch*:*Colliders*cuda' 150 ;;
+      run_tool memcheck '*Hole*cuda:*Colliders*cuda:*OneHole*cuda:CudaDevice.*:*GpuStepsMatch*' 120
+      run_tool racecheck '*GpuStepsMatch*:*Colliders*cuda' 90 ;;
     bench)
       b() { timeout 200 $B/bin/nbv bench --backend cuda "$@" 2>&1 | grep -E "info|error" ; }
       b --particles 1024,4096,16384,65536,262144,1048576 --colliders 16384 --steps 200 --json "$out/particles.json"
