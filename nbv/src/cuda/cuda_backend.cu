@@ -184,8 +184,14 @@ class CudaGenerator final : public GeneratorBase {
     sort_bits_ = bitsFor(sentinel_);
     requireMemory(estimateMemory(params, box, kInitialColliders).total(), "the simulation tables");
     NBV_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
-    NBV_CUDA_CHECK(cudaFuncSetAttribute(smallSortKernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
-                                        int(sizeof(SmallSort::TempStorage))));
+    // The one-block sort needs 66 KiB of opt-in shared memory (Volta and later have it).
+    int optin = 0;
+    NBV_CUDA_CHECK(cudaDeviceGetAttribute(&optin, cudaDevAttrMaxSharedMemoryPerBlockOptin, 0));
+    small_sort_ = n <= kSmallSort && optin >= int(sizeof(SmallSort::TempStorage));
+    if (small_sort_) {
+      NBV_CUDA_CHECK(cudaFuncSetAttribute(smallSortKernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
+                                          int(sizeof(SmallSort::TempStorage))));
+    }
     for (auto* a : {&pos_, &vel_, &col_, &spos_, &svel_, &scol_}) a->allocate(n, bytes_);
     for (auto* a : {&keys_in_, &vals_in_, &keys_out_, &vals_out_}) a->allocate(n, bytes_);
     p_start_.allocate(sentinel_, bytes_);
@@ -388,7 +394,7 @@ class CudaGenerator final : public GeneratorBase {
         clearRangesKernel<<<blocks(n), kBlock, 0, stream_>>>(keys_out_.get(), p_start_.get(), sentinel_, n);
         break;
       case 1: {
-        if (n <= kSmallSort) {
+        if (small_sort_) {
           smallSortKernel<<<1, kSmallThreads, sizeof(SmallSort::TempStorage), stream_>>>(
               keys_in_.get(), vals_in_.get(), keys_out_.get(), vals_out_.get(), n, sort_bits_);
           break;
@@ -440,6 +446,7 @@ class CudaGenerator final : public GeneratorBase {
   std::uint32_t sentinel_ = 0;
   std::size_t held_colliders_ = 0;
   int sort_bits_ = 0;
+  bool small_sort_ = false;
   DeviceArray<Float4> pos_, vel_, col_, spos_, svel_, scol_;
   DeviceArray<std::uint32_t> keys_in_, vals_in_, keys_out_, vals_out_;
   DeviceArray<std::uint32_t> p_start_, p_stop_, c_start_, c_stop_;
