@@ -2,7 +2,7 @@
 # One GPU-machine session for nbv::core: GPU tests, sanitizers, and the benchmark sweeps whose
 # numbers go to docs/benchmarks.md. Runs from the unpacked gpu-bundle (/tmp/bundle):
 #   tar xzf .gpu/nbv.tgz -C /tmp && /tmp/bundle/nbv_gpu_session.sh PHASE...
-# PHASE: tests | sanitize | bench | morton. Logs and JSON go to $OUT.
+# PHASE: tests | sanitize | bench | morton | half. Logs and JSON go to $OUT.
 set -uo pipefail
 B=/tmp/bundle
 export LD_LIBRARY_PATH=$B/lib
@@ -20,8 +20,8 @@ for phase in "$@"; do
         timeout "$3" compute-sanitizer --tool "$1" --error-exitcode 9 $B/bin/test_nbv --gtest_filter="$2" 2>&1 \
           | tee "$out/$1.log" | grep -E "ERROR SUMMARY|PASSED|FAILED" ; echo "$1 rc=${PIPESTATUS[0]}"
       }
-      run_tool memcheck '*Hole*cuda:*Colliders*cuda:*OneHole*cuda:CudaDevice.*:*GpuStepsMatch*' 200
-      run_tool racecheck '*GpuStepsMatch*:*Colliders*cuda' 150 ;;
+      run_tool memcheck '*Hole*cuda:*Colliders*cuda:*OneHole*cuda:CudaDevice.*:*GpuStepsMatch*' 120
+      run_tool racecheck '*GpuStepsMatch*:*Colliders*cuda' 90 ;;
     bench)
       b() { timeout 200 $B/bin/nbv bench --backend cuda "$@" 2>&1 | grep -E "info|error" ; }
       b --particles 1024,4096,16384,65536,262144,1048576 --colliders 16384 --steps 200 --json "$out/particles.json"
@@ -33,5 +33,8 @@ for phase in "$@"; do
         --colliders 65536,1048576 --steps 100 --json "$out/morton.json" 2>&1 | grep -E "info|error"
       timeout 200 $B/bin/nbv bench --backend cuda --cell-order linear --particles 16384,262144,1048576 \
         --colliders 65536,1048576 --steps 100 --json "$out/linear.json" 2>&1 | grep -E "info|error" ;;
+    half)
+      timeout 200 $B/bin/nbv bench --backend cuda --half --particles 16384,262144,1048576 \
+        --colliders 65536,1048576 --steps 100 --json "$out/half.json" 2>&1 | grep -E "info|error" ;;
   esac
 done
