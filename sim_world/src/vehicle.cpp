@@ -64,7 +64,9 @@ Trajectory Vehicle::fly(const Pose& start, const std::vector<TimedWaypoint>& rou
     const double distance = delta.norm();
     const double turn = std::remainder(w.yaw - from.yaw, 2.0 * M_PI);
     const double duration = std::max(start.t + w.t - from.t, legTime(distance, turn));
-    if (duration <= 0.0) continue;  // already there, already facing that way
+    // Already there, already facing that way (a repeated waypoint; rounding of the times).
+    constexpr double kNoLeg = 1e-9;  // s
+    if (duration <= kNoLeg) continue;
     constexpr double kLongestLeg = 1e6;  // s: longer is a bad time, not a flight
     if (duration > kLongestLeg)
       throw std::invalid_argument("sim_world::Vehicle::fly: waypoint " + std::to_string(i) + " asks for a leg of " +

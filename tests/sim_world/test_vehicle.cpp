@@ -100,3 +100,18 @@ TEST(Vehicle, LocalisationNoiseDriftsWithTheConfiguredSpreadFromZero) {
   EXPECT_THROW(v.fly({Vector3d::Zero(), 0.0, 0.0}, {{Vector3d::Zero(), 0.0, 1e12}}), std::invalid_argument);
   EXPECT_THROW(v.fly({Vector3d::Zero(), 0.0, 0.0}, {{Vector3d(NAN, 0, 0), 0.0, 1.0}}), std::invalid_argument);
 }
+
+TEST(Vehicle, RepeatedWaypointsAtRoundedTimesAddNoLeg) {
+  // A planner's route repeats a waypoint where the vehicle turns in place; the times it gives
+  // are sums of doubles, a few ulps off the vehicle's own clock.
+  const Vehicle v({2.0, 2.0, 1.05, 0.02});
+  const double turn = 2.0 * M_PI / 3.0;
+  const double t_turn = turn / 1.05;
+  const Vector3d p(-28, -28, 25.55);
+  const std::vector<TimedWaypoint> route{
+      {p, 0.0, 0.0}, {p, turn, t_turn}, {p, turn, t_turn}, {p, -turn, 2 * t_turn},
+      {p, -turn, 2 * t_turn}, {p, 0.0, 3 * t_turn}};
+  const Trajectory t = v.fly({p, 0.0, 13.5}, route);
+  EXPECT_NEAR(t.endTime(), 13.5 + 3 * t_turn, 1e-6);
+  EXPECT_NEAR(t.pose(13.5 + t_turn).yaw, turn, 1e-6);
+}
