@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 #include <octomap/OcTree.h>
 
+#include <memory>
 #include <vector>
 
 #include "../tests/mapping/scan_fixtures.hpp"
@@ -33,6 +34,8 @@ mapping::MapParams params(int threads) {
   return p;
 }
 
+// Each iteration inserts the 30 scans into a fresh map (revisit 0) or into a map that has
+// already seen them once (revisit 1: the vehicle flying over known ground).
 // OctoMap's reference: hits and no-return end points in one cloud, cut at maxrange (the
 // no-return points lie beyond it, so they only clear, as in insertScan: the same tree).
 void BM_OctomapInsertPointCloud(benchmark::State& state) {
@@ -44,28 +47,50 @@ void BM_OctomapInsertPointCloud(benchmark::State& state) {
     clouds.push_back(c);
   }
   const mapping::MapParams p = params(1);
-  for (auto _ : state) {
-    octomap::OcTree tree(p.resolution);
+  const bool revisit = state.range(0) != 0;
+  const auto flyOver = [&](octomap::OcTree& tree) {
     for (std::size_t i = 0; i < clouds.size(); ++i) {
       const auto& o = scans()[i].origin;
       tree.insertPointCloud(clouds[i], octomap::point3d(float(o.x()), float(o.y()), float(o.z())), p.max_range);
     }
-    benchmark::DoNotOptimize(tree.size());
+  };
+  for (auto _ : state) {
+    state.PauseTiming();  // building (revisit) and freeing the tree are not insertion
+    auto tree = std::make_unique<octomap::OcTree>(p.resolution);
+    if (revisit) flyOver(*tree);
+    state.ResumeTiming();
+    flyOver(*tree);
+    benchmark::DoNotOptimize(tree->size());
+    state.PauseTiming();
+    tree.reset();
+    state.ResumeTiming();
   }
   state.SetItemsProcessed(state.iterations() * std::int64_t(beams()));
 }
-BENCHMARK(BM_OctomapInsertPointCloud)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OctomapInsertPointCloud)->ArgName("revisit")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_OccupancyMapInsertScan(benchmark::State& state) {
-  const mapping::MapParams p = params(int(state.range(0)));
+  const mapping::MapParams p = params(int(state.range(1)));
+  const bool revisit = state.range(0) != 0;
   for (auto _ : state) {
-    mapping::OccupancyMap map(p);
-    for (const auto& s : scans()) map.insertScan(s);
-    benchmark::DoNotOptimize(map.tree().size());
+    state.PauseTiming();
+    auto map = std::make_unique<mapping::OccupancyMap>(p);
+    if (revisit)
+      for (const auto& s : scans()) map->insertScan(s);
+    state.ResumeTiming();
+    for (const auto& s : scans()) map->insertScan(s);
+    benchmark::DoNotOptimize(map->tree().size());
+    state.PauseTiming();
+    map.reset();
+    state.ResumeTiming();
   }
   state.SetItemsProcessed(state.iterations() * std::int64_t(beams()));
 }
-BENCHMARK(BM_OccupancyMapInsertScan)->ArgName("threads")->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OccupancyMapInsertScan)
+    ->ArgNames({"revisit", "threads"})
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Frontiers of a 64 x 64 x 32 m box at 0.25 m (2.1 M cells) over the flight's map.
 void BM_FindFrontiers(benchmark::State& state) {

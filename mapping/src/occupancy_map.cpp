@@ -210,8 +210,12 @@ class BatchUpdater {
     const unsigned shift = 3 * (kTreeDepth - 1 - depth);
     for (const U* group = begin; group != end;) {
       const unsigned pos = unsigned(group->morton >> shift) & 7u;
-      const U* group_end = group;
-      while (group_end != end && (unsigned(group_end->morton >> shift) & 7u) == pos) ++group_end;
+      // Sorted codes: this child's updates are contiguous; find their end by bisection.
+      const U* group_end = unsigned(end[-1].morton >> shift & 7u) == pos
+                               ? end
+                               : std::partition_point(group, end, [&](const U& u) {
+                                   return (unsigned(u.morton >> shift) & 7u) == pos;
+                                 });
       bool created = false;
       if (!tree_.nodeChildExists(node, pos)) {
         if (!tree_.nodeHasChildren(node) && !just_created) {
