@@ -37,8 +37,9 @@ struct MapParams {
   /// Updates are confined to this axis-aligned box (cells outside are never touched), m.
   Eigen::Vector3d box_min = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
   Eigen::Vector3d box_max = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  /// Worker threads for ray casting; 0: all hardware threads, 1: serial.
-  int threads = 0;
+  /// Threads for ray casting and de-duplication; 0: all hardware threads. 1 by default: on
+  /// the shared 2-core dev machine two threads were slower than one (docs/benchmarks.md).
+  int threads = 1;
   /// Scans with fewer beams are ray-cast on the calling thread (threads do not pay), beams.
   std::size_t min_beams_per_thread = 256;
   /// Leaf changes kept for OccupancyMap::changesSince (oldest dropped first), entries.
