@@ -246,6 +246,11 @@ TEST(CloudIo, CorruptedFilesNeverCrash) {
     mapping::saveCloud(path, pts);
     seeds.push_back({ext, readBytes(path)});
   }
+  seeds.push_back({".pcd", pcdHeader(4, "ascii") + "1 2 3\n4 5 6\n7 8 9\n-1 -2 -3\n"});
+  seeds.push_back({".ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                           "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                           "0 0 0\n1 0 0\n0 1 2.5\n3 0 1 2\n"});
+  seeds.push_back({".csv", "i,x,y,z\n1,2,3,4\n5,6,7,8\n"});
   std::vector<Eigen::Vector3d> dpts;
   for (const auto& p : pts) dpts.push_back(p.cast<double>() + Eigen::Vector3d(100, -200, 10));
   seeds.push_back({".las", lasBytes(4, 6, dpts)});
