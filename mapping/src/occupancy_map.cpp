@@ -35,13 +35,13 @@ class OccupancyMap::Tree : public octomap::OcTree {
   }
 };
 
+namespace {
+
 /// One cell's update of a batch: its Morton code and its log-odds increment.
 struct Update {
   std::uint64_t morton;
   float log_odds;
 };
-
-namespace {
 
 constexpr unsigned kTreeDepth = 16;
 
@@ -98,8 +98,9 @@ Beam makeBeam(const octomap::point3d& o, const octomap::point3d& p, double range
   return {o, p, hit};
 }
 
-Occupancy classify(const octomap::OcTreeNode* node, float occupied_above) {
-  return node->getLogOdds() > occupied_above ? Occupancy::Occupied : Occupancy::Free;
+/// OctoMap's isNodeOccupied: occupied at or above the threshold.
+Occupancy classify(const octomap::OcTreeNode* node, float occupied_from) {
+  return node->getLogOdds() >= occupied_from ? Occupancy::Occupied : Occupancy::Free;
 }
 
 /// Runs fn(0..n-1), one call per thread (the last on the calling thread).
@@ -198,7 +199,7 @@ class BatchUpdater {
         changes_(changes),
         min_(tree.getClampingThresMinLog()),
         max_(tree.getClampingThresMaxLog()),
-        occupied_above_(tree.getOccupancyThresLog()) {}
+        occupied_from_(tree.getOccupancyThresLog()) {}
 
   template <class U>
   void run(octomap::OcTreeNode* node, bool just_created, const U* begin, const U* end,
@@ -245,21 +246,21 @@ class BatchUpdater {
   template <class U>
   void updateLeaf(octomap::OcTreeNode* leaf, bool just_created, const U* u) {
     const float before = leaf->getLogOdds();
-    const Occupancy class_before = just_created ? Occupancy::Unknown : classify(leaf, occupied_above_);
+    const Occupancy class_before = just_created ? Occupancy::Unknown : classify(leaf, occupied_from_);
     // OccupancyOcTreeBase::updateNodeLogOdds: add, then clamp.
     leaf->addValue(u->log_odds);
     if (leaf->getLogOdds() < min_) leaf->setLogOdds(min_);
     if (leaf->getLogOdds() > max_) leaf->setLogOdds(max_);
     if (!just_created && leaf->getLogOdds() == before) return;
     ++value_changes_;
-    const Occupancy class_after = classify(leaf, occupied_above_);
+    const Occupancy class_after = classify(leaf, occupied_from_);
     if (class_after != class_before)
       changes_.push_back({detail::keyOfMorton(u->morton), class_before, class_after});
   }
 
   octomap::OcTree& tree_;
   std::vector<LeafChange>& changes_;
-  float min_, max_, occupied_above_;
+  float min_, max_, occupied_from_;
   std::size_t value_changes_ = 0;
 };
 

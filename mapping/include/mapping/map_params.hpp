@@ -32,7 +32,7 @@ struct MapParams {
   /// Occupancy probability clamping (OctoMap defaults): keeps the map updatable.
   double clamp_min = 0.1192;
   double clamp_max = 0.971;
-  /// A leaf is occupied above this probability, free at or below it.
+  /// A leaf is occupied at or above this probability, free below it (OctoMap's rule).
   double occupancy_threshold = 0.5;
   /// Updates are confined to this axis-aligned box (cells outside are never touched), m.
   Eigen::Vector3d box_min = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
