@@ -18,32 +18,51 @@ FrontierStrategy::FrontierStrategy(FrontierStrategyParams params, planning::Plan
 StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle) {
   StrategyPlan out;
   Stopwatch watch;
-  std::vector<mapping::FrontierCluster> clusters =
+  const std::vector<mapping::FrontierCluster> clusters =
       mapping::findFrontiers(state.map, state.box, params_.frontiers);
   out.compute_ms["frontiers"] = watch.lap();
-  std::sort(clusters.begin(), clusters.end(), [&](const auto& a, const auto& b) {
-    return (a.centroid - vehicle.position).squaredNorm() <
-           (b.centroid - vehicle.position).squaredNorm();
-  });
+
+  // Yamauchi: the nearest frontier the vehicle can reach. Clusters of a growing map are large
+  // and their centroids meaningless, so goals are frontier cells, nearest first, at least
+  // min_goal_distance away (closer ones are what the sensor already sees) and spread apart.
+  struct Candidate {
+    Eigen::Vector3d cell;
+    double distance;
+    std::size_t cluster;
+  };
+  std::vector<Candidate> cells;
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    for (const Eigen::Vector3d& cell : clusters[c].cells) {
+      const double d = (cell - vehicle.position).norm();
+      if (d >= params_.min_goal_distance_m) cells.push_back({cell, d, c});
+    }
+  }
+  std::sort(cells.begin(), cells.end(),
+            [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
 
   const planning::PathPlanner planner(state.collision, planning_);
-  const int tries = std::min<int>(params_.max_candidates, static_cast<int>(clusters.size()));
-  for (int i = 0; i < tries && out.empty(); ++i) {
-    const Eigen::Vector3d& centre = clusters[i].centroid;
+  std::vector<Eigen::Vector3d> tried;
+  for (const Candidate& c : cells) {
+    if (static_cast<int>(tried.size()) >= params_.max_candidates || !out.empty()) break;
+    const bool near_tried = std::any_of(tried.begin(), tried.end(), [&](const Eigen::Vector3d& t) {
+      return (t - c.cell).norm() < params_.goal_radius_m;
+    });
+    if (near_tried) continue;
+    tried.push_back(c.cell);
     for (const Eigen::Vector3d& goal : planning::viewCandidates(
-             planner, centre, centre, params_.goal_radius_m, params_.goal_candidates)) {
+             planner, c.cell, c.cell, params_.goal_radius_m, params_.goal_candidates)) {
       const std::optional<planning::Path> path = planner.plan(vehicle.position, goal);
       if (!path) continue;
-      const Eigen::Vector3d look = centre - goal;
+      const Eigen::Vector3d look = c.cell - goal;
       const double yaw = look.head<2>().norm() > 1e-6 ? std::atan2(look.y(), look.x()) : vehicle.yaw;
       out.route = planning::startRoute(vehicle.position, vehicle.yaw);
       planning::appendLeg(out.route, *path, yaw, std::nullopt, planning_.limits);
-      out.best_gain = static_cast<double>(clusters[i].size());
+      out.best_gain = static_cast<double>(clusters[c.cluster].size());
       nbv::Viewpoint v;
       v.rank = 1;
       v.gain = out.best_gain;
       v.normalized_gain = 1.0;
-      v.gap = centre.cast<float>();
+      v.gap = c.cell.cast<float>();
       v.view_position = goal.cast<float>();
       v.yaw = static_cast<float>(yaw);
       out.viewpoints.push_back(v);
@@ -51,8 +70,10 @@ StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle
     }
   }
   out.compute_ms["paths"] = watch.lap();
-  out.note = out.empty() ? (clusters.empty() ? "no frontier left" : "no frontier reachable")
-                         : "frontier of " + std::to_string(clusters.size()) + " clusters";
+  out.note = out.empty() ? (cells.empty() ? "no frontier left" : "no frontier reachable")
+                         : "frontier cell " + std::to_string(tried.size()) + " of " +
+                               std::to_string(cells.size()) + " in " +
+                               std::to_string(clusters.size()) + " clusters";
   return out;
 }
 

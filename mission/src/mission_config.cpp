@@ -220,10 +220,12 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
 void bindConfig(ConfigSection& s, FrontierStrategyParams& p) {
   s.add("min_cluster_size", p.frontiers.min_cluster_size, "smaller frontier clusters are noise",
         "cells", Range::atLeast(1))
-      .add("max_candidates", p.max_candidates, "clusters tried, nearest first", "",
+      .add("max_candidates", p.max_candidates, "frontier cells tried, nearest first", "",
            Range::atLeast(1))
-      .add("goal_radius_m", p.goal_radius_m, "view positions are searched this far from a cluster",
-           "m", Range::positive())
+      .add("goal_radius_m", p.goal_radius_m,
+           "view positions are searched this far from a frontier cell", "m", Range::positive())
+      .add("min_goal_distance_m", p.min_goal_distance_m,
+           "frontier cells closer to the vehicle are not goals", "m", Range::nonNegative())
       .add("goal_candidates", p.goal_candidates, "view positions tried per cluster", "",
            Range::atLeast(1));
 }

@@ -61,8 +61,9 @@ struct ParticleStrategyParams {
 /// Yamauchi's frontier strategy: fly to the nearest reachable frontier cluster.
 struct FrontierStrategyParams {
   mapping::FrontierParams frontiers;
-  int max_candidates = 8;      ///< clusters tried, nearest first, before giving up
-  double goal_radius_m = 4.0;  ///< free view positions are searched this far from a cluster, m
+  int max_candidates = 8;      ///< frontier cells tried, nearest first, before giving up
+  double goal_radius_m = 4.0;  ///< free view positions are searched this far from a frontier cell, m
+  double min_goal_distance_m = 4.0;  ///< frontier cells closer to the vehicle are not goals, m
   int goal_candidates = 6;     ///< view positions tried per cluster
 };
 
