@@ -1,7 +1,6 @@
 // Planning benchmarks (docs/benchmarks.md, "planning"): FCL state and motion checks, and the
 // issue's goal — paths to and order of 16 NBVs in a 64³ m urban-like map, ≤ 100 ms.
 #include <benchmark/benchmark.h>
-#include <ompl/util/RandomNumbers.h>
 
 #include <random>
 #include <vector>
@@ -94,9 +93,13 @@ BENCHMARK(BM_SegmentCheck5m)->Arg(0)->Arg(1)->ArgName("pessimistic");
 /// The goal: goals, all paths between the vehicle and 16 NBVs (2 threads), the
 /// order and the timed route.
 void BM_PlanRoute16Nbvs(benchmark::State& state) {
-  ompl::RNG::setSeed(1);
   const mapping::CollisionModel model(urban().map, vehicle(), mapping::UnknownPolicy::Pessimistic);
-  const auto pts = freePoints(model, 17, 5);
+  // The vehicle and 16 view positions it can reach (chosen before timing).
+  const planning::PathPlanner planner(model, params());
+  std::vector<Eigen::Vector3d> pts = freePoints(model, 1, 5);
+  for (const Eigen::Vector3d& p : freePoints(model, 200, 6)) {
+    if (pts.size() < 17 && planner.plan(pts[0], p)) pts.push_back(p);
+  }
   std::vector<nbv::Viewpoint> nbvs;
   for (int i = 1; i <= 16; ++i) {
     nbv::Viewpoint v;
@@ -107,13 +110,17 @@ void BM_PlanRoute16Nbvs(benchmark::State& state) {
     v.gap = (pts[i] + 3.0 * Eigen::Vector3d(std::cos(v.yaw), std::sin(v.yaw), -0.5)).cast<float>();
     nbvs.push_back(v);
   }
-  double paths_ms = 0, order_ms = 0, flight = 0, kept = 0;
+  double goals_ms = 0, paths_ms = 0, order_ms = 0, flight = 0, kept = 0;
   for (auto _ : state) {
     const auto plan = planning::planRoute(model, pts[0], 0.0, nbvs, params());
-    paths_ms += plan.timings.paths_ms, order_ms += plan.timings.order_ms;
+    goals_ms += plan.timings.goals_ms, paths_ms += plan.timings.paths_ms, order_ms += plan.timings.order_ms;
     flight += plan.route.flight_time_s, kept += double(plan.order.size());
   }
+  for (const auto& d : planning::planRoute(model, pts[0], 0.0, nbvs, params()).dropped) {
+    state.SetLabel("dropped " + std::to_string(d.rank) + ": " + d.reason);
+  }
   const double n = double(state.iterations());
+  state.counters["goals_ms"] = goals_ms / n;
   state.counters["paths_ms"] = paths_ms / n;
   state.counters["order_ms"] = order_ms / n;
   state.counters["flight_s"] = flight / n;

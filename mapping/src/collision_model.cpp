@@ -12,8 +12,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <shared_mutex>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 namespace mapping {
 
@@ -192,9 +195,17 @@ struct CollisionModel::Impl {
   Vec3 half;                                                   ///< inflated half extents
   Vec3 bubble_centre = Vec3::Zero();
   double bubble_radius = 0.0;
+  /// Memo of "this subtree has no unknown cell", for nodes of 4 cells and more: most of a
+  /// well-scanned map is complete, and one look-up then replaces a walk over its leaves.
+  /// Node addresses change when the tree does, so sync() clears it.
+  mutable std::shared_mutex cache_mutex;
+  mutable std::unordered_map<const octomap::OcTreeNode*, bool> complete_cache;
+  unsigned cache_depth = 14;
 
   void rebuild() {
     tree = &map->tree();
+    cache_depth = tree->getTreeDepth() - 2;
+    clearCache();
     // Alias the map's tree: FCL reads it in place, so map updates are seen without a copy.
     fcl_tree = std::make_shared<fcl::OcTree<double>>(
         std::shared_ptr<const octomap::OcTree>(tree, [](const octomap::OcTree*) {}));
@@ -228,14 +239,38 @@ struct CollisionModel::Impl {
   }
 
   /// Does the sweep overlap unknown space (a missing OcTree node) outside the free bubble?
+  void clearCache() {
+    const std::unique_lock lock(cache_mutex);
+    complete_cache.clear();
+  }
+
+  /// True if no cell under `node` (at `depth`) is unknown.
+  bool complete(const octomap::OcTreeNode* node, unsigned depth) const {
+    if (!tree->nodeHasChildren(node)) return true;
+    if (depth <= cache_depth) {
+      const std::shared_lock lock(cache_mutex);
+      const auto it = complete_cache.find(node);
+      if (it != complete_cache.end()) return it->second;
+    }
+    bool all = true;
+    for (unsigned i = 0; i < 8 && all; ++i) {
+      all = tree->nodeChildExists(node, i) && complete(tree->getNodeChild(node, i), depth + 1);
+    }
+    if (depth <= cache_depth) {
+      const std::unique_lock lock(cache_mutex);
+      complete_cache.emplace(node, all);
+    }
+    return all;
+  }
+
   bool touchesUnknown(const Sweep& sweep) const {
     const Vec3 qlo = sweep.a.cwiseMin(sweep.b) - half, qhi = sweep.a.cwiseMax(sweep.b) + half;
     const double root_half = 0.5 * tree->getNodeSize(0);
-    return walkUnknown(tree->getRoot(), Vec3::Zero(), root_half, sweep, qlo, qhi);
+    return walkUnknown(tree->getRoot(), 0, Vec3::Zero(), root_half, sweep, qlo, qhi);
   }
 
   /// `inside`: the cube is known to lie wholly inside the sweep (no geometry test needed).
-  bool walkUnknown(const octomap::OcTreeNode* node, const Vec3& centre, double h,
+  bool walkUnknown(const octomap::OcTreeNode* node, unsigned depth, const Vec3& centre, double h,
                    const Sweep& sweep, const Vec3& qlo, const Vec3& qhi, bool inside = false) const {
     const Vec3 lo = centre.array() - h, hi = centre.array() + h;
     if (!inside) {
@@ -244,6 +279,7 @@ struct CollisionModel::Impl {
       if (o == Overlap::None) return false;
       inside = o == Overlap::Inside;
     }
+    if (node != nullptr && depth <= cache_depth && complete(node, depth)) return false;
     if (node == nullptr) {
       // Unknown. Near the free bubble, split it down to map cells: only the cells the bubble
       // does not wholly contain count.
@@ -258,7 +294,7 @@ struct CollisionModel::Impl {
       const Vec3 c = centre + Vec3((i & 1) ? ch : -ch, (i & 2) ? ch : -ch, (i & 4) ? ch : -ch);
       const octomap::OcTreeNode* child =
           node != nullptr && tree->nodeChildExists(node, i) ? tree->getNodeChild(node, i) : nullptr;
-      if (walkUnknown(child, c, ch, sweep, qlo, qhi, inside)) return true;
+      if (walkUnknown(child, depth + 1, c, ch, sweep, qlo, qhi, inside)) return true;
     }
     return false;
   }
@@ -305,6 +341,7 @@ void CollisionModel::sync() {
   } else {
     // Same tree, maybe new thresholds: FCL copies the occupancy threshold at construction.
     impl_->fcl_tree->setOccupancyThres(impl_->tree->getOccupancyThres());
+    impl_->clearCache();
   }
 }
 
@@ -323,17 +360,16 @@ bool CollisionModel::isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector
     throw std::invalid_argument("segment check step must be > 0 m, got " + std::to_string(step));
   }
   if (!a.allFinite() || !b.allFinite()) return false;
-  if (impl_->unknown == UnknownPolicy::Pessimistic &&
-      impl_->touchesUnknown(Sweep{impl_->shape.kind, impl_->half, a, b})) {
-    return false;
+  if (impl_->shape.kind == VehicleShape::Kind::Sphere) {
+    if (impl_->capsuleCollides(a, b)) return false;
+  } else {
+    const int n = std::max(1, int(std::ceil((b - a).norm() / step)));
+    for (int i = 0; i <= n; ++i) {
+      if (impl_->collidesOccupiedAt(a + (b - a) * (double(i) / n))) return false;
+    }
   }
-  if (impl_->shape.kind == VehicleShape::Kind::Sphere) return !impl_->capsuleCollides(a, b);
-  const double len = (b - a).norm();
-  const int n = std::max(1, int(std::ceil(len / step)));
-  for (int i = 0; i <= n; ++i) {
-    if (impl_->collidesOccupiedAt(a + (b - a) * (double(i) / n))) return false;
-  }
-  return true;
+  return impl_->unknown == UnknownPolicy::Optimistic ||
+         !impl_->touchesUnknown(Sweep{impl_->shape.kind, impl_->half, a, b});
 }
 
 void CollisionModel::setFreeBubble(const Eigen::Vector3d& centre, double radius) {

@@ -1,10 +1,10 @@
 #include "planning/cost_matrix.hpp"
 
-#include <atomic>
+#include <algorithm>
 #include <limits>
-#include <thread>
 #include <utility>
 
+#include "parallel.hpp"
 #include "planning/trajectory.hpp"
 
 namespace planning {
@@ -28,7 +28,8 @@ Path CostMatrix::path(int i, int j) const {
 }
 
 CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen::Vector3d>& positions,
-                             const std::vector<double>& yaws, int threads) {
+                             const std::vector<double>& yaws, int threads,
+                             const std::vector<Path>* vehicle_paths) {
   CostMatrix m;
   m.positions = positions;
   m.yaws = yaws;
@@ -36,21 +37,20 @@ CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen
   m.paths.assign(n, std::vector<Path>(n));
   std::vector<std::pair<int, int>> pairs;
   for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
-  }
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t k; (k = next++) < pairs.size();) {
-      const auto [i, j] = pairs[k];
-      if (auto p = planner.plan(positions[i], positions[j], pairSeed(planner.params().seed, i, j))) {
-        m.paths[i][j] = std::move(*p);
+    for (int j = i + 1; j < n; ++j) {
+      if (i == 0 && vehicle_paths != nullptr) {
+        m.paths[0][j] = vehicle_paths->at(j);
+      } else {
+        pairs.emplace_back(i, j);
       }
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  }
+  detail::parallelFor(pairs.size(), threads, [&](std::size_t k) {
+    const auto [i, j] = pairs[k];
+    if (auto p = planner.plan(positions[i], positions[j], pairSeed(planner.params().seed, i, j))) {
+      m.paths[i][j] = std::move(*p);
+    }
+  });
 
   // Goals both reachable from the vehicle but not found from each other: via the vehicle.
   for (auto [i, j] : pairs) {

@@ -91,11 +91,17 @@ class ModelMotionValidator : public ob::MotionValidator {
   const PathPlanner& planner_;
 };
 
-ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si,
+ob::PlannerPtr makePlanner(const PlanningParams& p, const ob::SpaceInformationPtr& si,
                            std::uint32_t seed) {
-  if (name == "InformedRRTstar") return std::make_shared<og::InformedRRTstar>(si);
-  if (name == "BITstar") return std::make_shared<og::BITstar>(si, "kBITstar");  // k-nearest BIT*
-  return std::make_shared<SeededRRTConnect>(si, seed);
+  if (p.planner == "InformedRRTstar") {
+    auto planner = std::make_shared<og::InformedRRTstar>(si);
+    planner->setRange(p.range_m);
+    return planner;
+  }
+  if (p.planner == "BITstar") return std::make_shared<og::BITstar>(si, "kBITstar");  // k-nearest BIT*
+  auto planner = std::make_shared<SeededRRTConnect>(si, seed);
+  planner->setRange(p.range_m);
+  return planner;
 }
 
 }  // namespace
@@ -162,7 +168,7 @@ std::optional<Path> PathPlanner::plan(const Eigen::Vector3d& start, const Eigen:
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(s, g);
   pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
-  ob::PlannerPtr planner = makePlanner(params_.planner, si, seed);
+  ob::PlannerPtr planner = makePlanner(params_, si, seed);
   planner->setProblemDefinition(pdef);
   planner->setup();
   const ob::PlannerStatus status = planner->solve(params_.time_budget_s);

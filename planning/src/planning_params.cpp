@@ -30,6 +30,7 @@ void PlanningParams::validate(double map_resolution) const {
   require(motion_resolution_m >= 0.0 && motion_resolution_m <= 0.5 * map_resolution + 1e-12,
           "motion_resolution_m", "in [0, half the map resolution " +
           std::to_string(0.5 * map_resolution) + "] m", motion_resolution_m);
+  require(range_m > 0.0 && std::isfinite(range_m), "range_m", "> 0 m", range_m);
   require(goal_search_radius_m >= 0.0 && std::isfinite(goal_search_radius_m),
           "goal_search_radius_m", ">= 0 m", goal_search_radius_m);
   require(gain_rate_drop_ratio >= 0.0 && std::isfinite(gain_rate_drop_ratio), "gain_rate_drop_ratio",

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "parallel.hpp"
 #include "planning/cost_matrix.hpp"
 #include "planning/tour_order.hpp"
 #include "planning/trajectory.hpp"
@@ -26,8 +27,7 @@ double yawFacing(const Eigen::Vector3d& from, const Eigen::Vector3d& gap, double
   return d.head<2>().norm() > 1e-6 ? std::atan2(d.y(), d.x()) : fallback;
 }
 
-/// A goal that survived fixing: where to fly for one NBV, and the other places it may fall
-/// back to if that one cannot be reached.
+/// Where to fly for one NBV: the reached position first (or all tried when none was reached).
 struct Goal {
   const nbv::Viewpoint* nbv;
   std::vector<Eigen::Vector3d> candidates;
@@ -96,45 +96,65 @@ RoutePlan planRoute(const mapping::CollisionModel& model, const Eigen::Vector3d&
     planner.plan(vehicle, vehicle);
   }
 
-  // 1. Goals: a free view position that sees the gap, or the reason there is none.
-  std::vector<Goal> goals;
-  for (const nbv::Viewpoint& v : nbvs) {
-    const Eigen::Vector3d view = v.view_position.cast<double>(), gap = v.gap.cast<double>();
-    Goal g{&v, viewCandidates(planner, view, gap, params.goal_search_radius_m,
-                              1 + params.goal_alternatives)};
-    if (g.candidates.empty()) {
-      plan.dropped.push_back({v.rank, "no free position within " +
-                                          std::to_string(params.goal_search_radius_m) +
-                                          " m of the view position sees the gap"});
-    } else {
-      goals.push_back(std::move(g));
-    }
-  }
-  plan.timings.goals_ms = msSince(t_start);
-
-  // 2. Paths: vehicle to every goal, trying the alternatives of a goal it cannot reach.
+  // 1+2. Goals and their paths from the vehicle, one NBV per task: the view position if it is
+  // free and sees the gap, else the nearest such position within the search radius; further
+  // candidates are searched only when the vehicle cannot reach the first.
   auto t0 = Clock::now();
+  std::vector<Goal> goals(nbvs.size());
+  std::vector<std::optional<Path>> reach(nbvs.size());
+  detail::parallelFor(nbvs.size(), params.threads, [&](std::size_t k) {
+    const nbv::Viewpoint& v = nbvs[k];
+    const Eigen::Vector3d view = v.view_position.cast<double>(), gap = v.gap.cast<double>();
+    Goal& g = goals[k];
+    g.nbv = &v;
+    g.candidates = viewCandidates(planner, view, gap, params.goal_search_radius_m, 1);
+    for (std::size_t c = 0; c < g.candidates.size(); ++c) {
+      reach[k] = planner.plan(vehicle, g.candidates[c], params.seed + std::uint32_t(97 * k + c));
+      if (reach[k]) {
+        g.candidates = {g.candidates[c]};
+        break;
+      }
+      if (c == 0 && params.goal_alternatives > 0) {
+        const Eigen::Vector3d first = g.candidates[0];
+        std::vector<Eigen::Vector3d> more =
+            viewCandidates(planner, view, gap, params.goal_search_radius_m, 2 + params.goal_alternatives);
+        more.erase(std::remove(more.begin(), more.end(), first), more.end());
+        more.resize(std::min<std::size_t>(more.size(), std::size_t(params.goal_alternatives)));
+        g.candidates.insert(g.candidates.end(), more.begin(), more.end());
+      }
+    }
+  });
+  plan.timings.goals_ms = msSince(t0);
+  t0 = Clock::now();
   std::vector<Eigen::Vector3d> positions{vehicle};
   std::vector<double> yaws{vehicle_yaw};
   std::vector<const nbv::Viewpoint*> node_nbv{nullptr};
-  for (const Goal& g : goals) {
-    for (std::size_t c = 0; c < g.candidates.size(); ++c) {
-      if (planner.plan(vehicle, g.candidates[c], params.seed + std::uint32_t(c))) {
-        positions.push_back(g.candidates[c]);
-        yaws.push_back(c == 0 && g.candidates[c] == g.nbv->view_position.cast<double>()
-                           ? double(g.nbv->yaw)
-                           : yawFacing(g.candidates[c], g.nbv->gap.cast<double>(), g.nbv->yaw));
-        node_nbv.push_back(g.nbv);
-        break;
-      }
-      if (c + 1 == g.candidates.size()) {
-        plan.dropped.push_back({g.nbv->rank, "unreachable: no path from the vehicle within " +
-                                                 std::to_string(params.time_budget_s) + " s (" +
-                                                 std::to_string(c + 1) + " view positions tried)"});
-      }
+  std::vector<Path> vehicle_paths{Path{}};
+  for (std::size_t k = 0; k < goals.size(); ++k) {
+    const Goal& g = goals[k];
+    if (g.candidates.empty()) {
+      plan.dropped.push_back({g.nbv->rank, "no free position within " +
+                                               std::to_string(params.goal_search_radius_m) +
+                                               " m of the view position sees the gap"});
+      continue;
     }
+    if (!reach[k]) {
+      plan.dropped.push_back({g.nbv->rank, "unreachable: no path from the vehicle within " +
+                                               std::to_string(params.time_budget_s) + " s (" +
+                                               std::to_string(g.candidates.size()) +
+                                               " view positions tried)"});
+      continue;
+    }
+    const Eigen::Vector3d& p = g.candidates.front();
+    positions.push_back(p);
+    // The NBV's own heading where its view position stands; re-aimed at the gap where moved.
+    yaws.push_back(p == g.nbv->view_position.cast<double>()
+                       ? double(g.nbv->yaw)
+                       : yawFacing(p, g.nbv->gap.cast<double>(), g.nbv->yaw));
+    node_nbv.push_back(g.nbv);
+    vehicle_paths.push_back(std::move(*reach[k]));
   }
-  const CostMatrix costs = computeCostMatrix(planner, positions, yaws, params.threads);
+  const CostMatrix costs = computeCostMatrix(planner, positions, yaws, params.threads, &vehicle_paths);
   plan.timings.paths_ms = msSince(t0);
 
   // 3. Order.

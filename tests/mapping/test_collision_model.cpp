@@ -132,6 +132,20 @@ TEST(CollisionModel, SeesMapUpdatesAfterSync) {
   EXPECT_FALSE(model.isSegmentFree(p + Eigen::Vector3d(-2, 0, 0), p + Eigen::Vector3d(2, 0, 0), 0.1));
 }
 
+TEST(CollisionModel, PessimisticModelForgetsWhatWasUnknownAfterSync) {
+  const synthetic::World hall{{0, 0, 0}, {8, 8, 3}, {}};
+  mapping::OccupancyMap map = synthetic::scanWorld(hall, {{1.5, 1.5, 1.5}}, 400, 0.25);
+  CollisionModel model(map, VehicleShape{}, UnknownPolicy::Pessimistic);
+  const Eigen::Vector3d far(6.5, 6.5, 1.5);  // sparse beams there leave unknown cells between them
+  const auto brute = [&] { return synthetic::bruteForceCollides(map, model.shape(), UnknownPolicy::Pessimistic, far); };
+  ASSERT_TRUE(brute());
+  EXPECT_FALSE(model.isFree(far));
+  synthetic::scanInto(map, hall, {{6.5, 6.5, 1.5}, {6.0, 6.8, 1.2}}, 4000);
+  model.sync();
+  ASSERT_FALSE(brute());
+  EXPECT_TRUE(model.isFree(far));
+}
+
 TEST(CollisionModel, RejectsBadShapes) {
   const mapping::OccupancyMap map(0.2);
   VehicleShape s;

@@ -60,12 +60,9 @@ inline double castRay(const std::vector<Box>& boxes, const Eigen::Vector3d& o,
 }
 
 /// Scans the world from each origin with `rays` beams spread evenly over the sphere
-/// (Fibonacci lattice; only those with direction z <= max_up) and fuses them into a map of the
-/// given resolution.
-inline mapping::OccupancyMap scanWorld(const World& world,
-                                       const std::vector<Eigen::Vector3d>& origins, int rays,
-                                       double resolution, double max_up = 1.0) {
-  mapping::OccupancyMap map(resolution);
+/// (Fibonacci lattice; only those with direction z <= max_up) and fuses them into `map`.
+inline void scanInto(mapping::OccupancyMap& map, const World& world,
+                     const std::vector<Eigen::Vector3d>& origins, int rays, double max_up = 1.0) {
   const std::vector<Box> boxes = world.allBoxes();
   const double golden = M_PI * (3.0 - std::sqrt(5.0));
   for (const Eigen::Vector3d& o : origins) {
@@ -81,6 +78,14 @@ inline mapping::OccupancyMap scanWorld(const World& world,
     }
     map.insertScan(scan);
   }
+}
+
+/// A new map of the given resolution from scanInto.
+inline mapping::OccupancyMap scanWorld(const World& world,
+                                       const std::vector<Eigen::Vector3d>& origins, int rays,
+                                       double resolution, double max_up = 1.0) {
+  mapping::OccupancyMap map(resolution);
+  scanInto(map, world, origins, rays, max_up);
   return map;
 }
 

@@ -36,7 +36,8 @@ enum class UnknownPolicy {
 /// `fcl::OcTree` that wraps the map's own OcTree (no copy: it is always in step with the
 /// map). A straight sphere motion is one FCL collide of its swept capsule; box and cylinder
 /// motions are sampled. Unknown space (OcTree leaves that do not exist) is found by an exact
-/// walk of the octree against the shape's swept volume. FCL's Box–OcTree *distance* is wrong in
+/// walk of the octree against the shape's swept volume, which skips subtrees memoised as
+/// fully known. FCL's Box–OcTree *distance* is wrong in
 /// FCL 0.7, so nothing here uses distance queries.
 ///
 /// Const methods are thread-safe while the map is not being modified.
@@ -49,8 +50,9 @@ class CollisionModel {
   CollisionModel(CollisionModel&&) noexcept;
   CollisionModel& operator=(CollisionModel&&) noexcept;
 
-  /// Call after the map changed. Cheap (no copy of the tree): re-reads the map's tree and
-  /// thresholds; rebuilds the FCL wrapper only if the map replaced its tree.
+  /// Call after the map changed, before the next check. Cheap (no copy of the tree): re-reads
+  /// the map's tree and thresholds, forgets the memo of fully known subtrees, and rebuilds the
+  /// FCL wrapper only if the map replaced its tree.
   void sync();
 
   /// True if the vehicle centred at `p` touches nothing occupied (nor unknown, if pessimistic).

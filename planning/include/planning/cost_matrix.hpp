@@ -21,9 +21,11 @@ struct CostMatrix {
 };
 
 /// Plans every pair in parallel (`threads`), each query seeded by its pair so the result does
-/// not depend on scheduling. A pair of goals that found no direct path falls back to flying
-/// through the vehicle's position (both legs from node 0 are known to be free).
+/// not depend on scheduling. A pair of goals that found no path falls back to flying through
+/// the vehicle's position (both legs from node 0 are known to be free). `vehicle_paths`, if
+/// given, holds the paths 0→j already planned (entry 0 unused): they are reused, not replanned.
 CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen::Vector3d>& positions,
-                             const std::vector<double>& yaws, int threads);
+                             const std::vector<double>& yaws, int threads,
+                             const std::vector<Path>* vehicle_paths = nullptr);
 
 }  // namespace planning

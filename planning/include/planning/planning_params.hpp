@@ -16,6 +16,9 @@ struct PlanningParams {
   double time_budget_s = 0.05;
   /// Motion-check resolution, m; 0 = half the map resolution. Never coarser than half a cell.
   double motion_resolution_m = 0.0;
+  /// Longest tree edge of RRTConnect / InformedRRT*, m (> 0). Short edges are cheap to check
+  /// and rarely wasted in clutter; OMPL's default (a fifth of the box diagonal) is too long.
+  double range_m = 4.0;
   /// Shortcut and reduce the planner's path (OMPL's PathSimplifier).
   bool simplify = true;
   /// A view position in collision is moved to the nearest free position within this radius

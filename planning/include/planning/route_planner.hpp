@@ -22,6 +22,8 @@ struct RoutePlan {
   Route route;                     ///< timed waypoints, the vehicle's position first
   std::vector<int> order;          ///< NBV ranks in flying order
   std::vector<DroppedNbv> dropped;
+  /// goals: fixing the goals and planning their paths from the vehicle; paths: the paths
+  /// between goals; order: the tour; trajectory: the time parametrisation.
   struct Timings {
     double goals_ms = 0, paths_ms = 0, order_ms = 0, trajectory_ms = 0, total_ms = 0;
   } timings;
