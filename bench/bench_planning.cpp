@@ -126,6 +126,6 @@ void BM_PlanRoute16Nbvs(benchmark::State& state) {
   state.counters["flight_s"] = flight / n;
   state.counters["nbvs_in_route"] = kept / n;
 }
-BENCHMARK(BM_PlanRoute16Nbvs)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlanRoute16Nbvs)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 }  // namespace
