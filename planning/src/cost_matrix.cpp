@@ -16,6 +16,28 @@ std::uint32_t pairSeed(std::uint32_t seed, int i, int j) {
   return seed * 2654435761u + std::uint32_t(i) * 40503u + std::uint32_t(j) * 97u + 1u;
 }
 
+/// screened[i][j]: plan the pair even if its straight leg is blocked — j is among i's nearest
+/// goals by the flight-time lower bound, or i among j's.
+std::vector<std::vector<bool>> screenPairs(const PlanningParams& params,
+                                           const std::vector<Eigen::Vector3d>& positions,
+                                           const std::vector<double>& yaws) {
+  const int n = int(positions.size());
+  const int k = params.screen_neighbours;
+  std::vector<std::vector<bool>> screened(n, std::vector<bool>(n, k == 0));
+  for (int i = 1; i < n && k > 0; ++i) {
+    std::vector<std::pair<double, int>> bound;
+    for (int j = 1; j < n; ++j) {
+      if (j == i) continue;
+      bound.emplace_back(flightTimeLowerBound((positions[j] - positions[i]).norm(), yaws[j] - yaws[i],
+                                              params.limits), j);
+    }
+    const int keep = std::min(k, int(bound.size()));
+    std::partial_sort(bound.begin(), bound.begin() + keep, bound.end());
+    for (int r = 0; r < keep; ++r) screened[i][bound[r].second] = screened[bound[r].second][i] = true;
+  }
+  return screened;
+}
+
 Path reversed(Path p) {
   std::reverse(p.begin(), p.end());
   return p;
@@ -45,9 +67,12 @@ CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen
       }
     }
   }
+  const std::vector<std::vector<bool>> screened = screenPairs(planner.params(), positions, yaws);
   detail::parallelFor(pairs.size(), threads, [&](std::size_t k) {
     const auto [i, j] = pairs[k];
-    if (auto p = planner.plan(positions[i], positions[j], pairSeed(planner.params().seed, i, j))) {
+    if (!screened[i][j]) {
+      if (planner.isMotionValid(positions[i], positions[j])) m.paths[i][j] = {positions[i], positions[j]};
+    } else if (auto p = planner.plan(positions[i], positions[j], pairSeed(planner.params().seed, i, j))) {
       m.paths[i][j] = std::move(*p);
     }
   });

@@ -43,6 +43,7 @@ void PlanningParams::validate(double map_resolution) const {
   require(exact_order_max >= 1 && exact_order_max <= 16, "exact_order_max", "in [1, 16]",
           exact_order_max);
   require(order_restarts >= 0, "order_restarts", ">= 0", order_restarts);
+  require(screen_neighbours >= 0, "screen_neighbours", ">= 0", screen_neighbours);
   require(threads >= 1, "threads", ">= 1", threads);
   for (int k = 0; k < 3; ++k) {
     const std::string axis(1, "xyz"[k]);

@@ -20,9 +20,10 @@ struct CostMatrix {
   Path path(int i, int j) const;
 };
 
-/// Plans every pair in parallel (`threads`), each query seeded by its pair so the result does
-/// not depend on scheduling. A pair of goals that found no path falls back to flying through
-/// the vehicle's position (both legs from node 0 are known to be free). `vehicle_paths`, if
+/// Plans the pairs in parallel (`threads`), each query seeded by its pair so the result does
+/// not depend on scheduling; a blocked straight leg between goals is planned only for the
+/// screened pairs (params().screen_neighbours). A pair of goals without a path falls back to
+/// flying through the vehicle's position (both legs from node 0 are known to be free). `vehicle_paths`, if
 /// given, holds the paths 0→j already planned (entry 0 unused): they are reused, not replanned.
 CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen::Vector3d>& positions,
                              const std::vector<double>& yaws, int threads,

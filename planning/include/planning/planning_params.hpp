@@ -36,6 +36,11 @@ struct PlanningParams {
   int exact_order_max = 12;
   /// Random restarts of the heuristic order (>= 0), on top of nearest neighbour.
   int order_restarts = 8;
+  /// Screening (as FUEL does): a pair of goals whose straight leg is blocked is planned only if
+  /// one is among the other's this many nearest goals by the flight-time lower bound; other
+  /// blocked pairs fly through the vehicle's position (a dear detour the order avoids).
+  /// 0 plans every pair.
+  int screen_neighbours = 6;
   /// Threads for the cost matrix (>= 1).
   int threads = 2;
   /// Seed of every random choice (OMPL samplers, simplifier, restarts): same seed, same route
