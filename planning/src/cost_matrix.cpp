@@ -1,10 +1,10 @@
 #include "planning/cost_matrix.hpp"
 
-#include <atomic>
+#include <algorithm>
 #include <limits>
-#include <thread>
 #include <utility>
 
+#include "parallel.hpp"
 #include "planning/trajectory.hpp"
 
 namespace planning {
@@ -14,6 +14,28 @@ namespace {
 /// The seed of the query between nodes i and j: independent of which thread runs it.
 std::uint32_t pairSeed(std::uint32_t seed, int i, int j) {
   return seed * 2654435761u + std::uint32_t(i) * 40503u + std::uint32_t(j) * 97u + 1u;
+}
+
+/// screened[i][j]: plan the pair even if its straight leg is blocked — j is among i's nearest
+/// goals by the flight-time lower bound, or i among j's.
+std::vector<std::vector<bool>> screenPairs(const PlanningParams& params,
+                                           const std::vector<Eigen::Vector3d>& positions,
+                                           const std::vector<double>& yaws) {
+  const int n = int(positions.size());
+  const int k = params.screen_neighbours;
+  std::vector<std::vector<bool>> screened(n, std::vector<bool>(n, k == 0));
+  for (int i = 1; i < n && k > 0; ++i) {
+    std::vector<std::pair<double, int>> bound;
+    for (int j = 1; j < n; ++j) {
+      if (j == i) continue;
+      bound.emplace_back(flightTimeLowerBound((positions[j] - positions[i]).norm(), yaws[j] - yaws[i],
+                                              params.limits), j);
+    }
+    const int keep = std::min(k, int(bound.size()));
+    std::partial_sort(bound.begin(), bound.begin() + keep, bound.end());
+    for (int r = 0; r < keep; ++r) screened[i][bound[r].second] = screened[bound[r].second][i] = true;
+  }
+  return screened;
 }
 
 Path reversed(Path p) {
@@ -28,7 +50,8 @@ Path CostMatrix::path(int i, int j) const {
 }
 
 CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen::Vector3d>& positions,
-                             const std::vector<double>& yaws, int threads) {
+                             const std::vector<double>& yaws, int threads,
+                             const std::vector<Path>* vehicle_paths) {
   CostMatrix m;
   m.positions = positions;
   m.yaws = yaws;
@@ -36,21 +59,23 @@ CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen
   m.paths.assign(n, std::vector<Path>(n));
   std::vector<std::pair<int, int>> pairs;
   for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
-  }
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t k; (k = next++) < pairs.size();) {
-      const auto [i, j] = pairs[k];
-      if (auto p = planner.plan(positions[i], positions[j], pairSeed(planner.params().seed, i, j))) {
-        m.paths[i][j] = std::move(*p);
+    for (int j = i + 1; j < n; ++j) {
+      if (i == 0 && vehicle_paths != nullptr) {
+        m.paths[0][j] = vehicle_paths->at(j);
+      } else {
+        pairs.emplace_back(i, j);
       }
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  }
+  const std::vector<std::vector<bool>> screened = screenPairs(planner.params(), positions, yaws);
+  detail::parallelFor(pairs.size(), threads, [&](std::size_t k) {
+    const auto [i, j] = pairs[k];
+    if (!screened[i][j]) {
+      if (planner.isMotionValid(positions[i], positions[j])) m.paths[i][j] = {positions[i], positions[j]};
+    } else if (auto p = planner.plan(positions[i], positions[j], pairSeed(planner.params().seed, i, j))) {
+      m.paths[i][j] = std::move(*p);
+    }
+  });
 
   // Goals both reachable from the vehicle but not found from each other: via the vehicle.
   for (auto [i, j] : pairs) {

@@ -16,6 +16,9 @@ struct PlanningParams {
   double time_budget_s = 0.05;
   /// Motion-check resolution, m; 0 = half the map resolution. Never coarser than half a cell.
   double motion_resolution_m = 0.0;
+  /// Longest tree edge of RRTConnect / InformedRRT*, m (> 0). Short edges are cheap to check
+  /// and rarely wasted in clutter; OMPL's default (a fifth of the box diagonal) is too long.
+  double range_m = 4.0;
   /// Shortcut and reduce the planner's path (OMPL's PathSimplifier).
   bool simplify = true;
   /// A view position in collision is moved to the nearest free position within this radius
@@ -33,6 +36,11 @@ struct PlanningParams {
   int exact_order_max = 12;
   /// Random restarts of the heuristic order (>= 0), on top of nearest neighbour.
   int order_restarts = 8;
+  /// Screening (as FUEL does): a pair of goals whose straight leg is blocked is planned only if
+  /// one is among the other's this many nearest goals by the flight-time lower bound; other
+  /// blocked pairs fly through the vehicle's position (a dear detour the order avoids).
+  /// 0 plans every pair.
+  int screen_neighbours = 6;
   /// Threads for the cost matrix (>= 1).
   int threads = 2;
   /// Seed of every random choice (OMPL samplers, simplifier, restarts): same seed, same route
