@@ -312,6 +312,8 @@ MissionResult ExplorationMission::run(const MissionProgress& progress) {
   enter(MissionPhase::TakeOff);
   flight.fly(straightRoute(flight.pose(), {above_home}, {flight.pose().yaw}, lim), "take-off",
              /*revalidate=*/false);
+  // The downward scanner never sees the space the vehicle climbed into: it stays free.
+  flight.collision().setFreeBubble(above_home, config_.loop.free_bubble_radius_m);
   enter(MissionPhase::InitialScan);
   const double yaw0 = flight.pose().yaw;
   flight.fly(straightRoute(flight.pose(), {above_home, above_home, above_home},

@@ -90,7 +90,7 @@ void bindConfig(ConfigSection& s, LoopParams& p) {
 }
 
 void bindConfig(ConfigSection& s, planning::PlanningParams& p) {
-  s.add("planner", p.planner, "OMPL planner: RRTConnect, InformedRRTstar or BITstar")
+  s.add("planner", p.planner, "OMPL planner (RRTConnect, InformedRRTstar or BITstar)")
       .add("time_budget_s", p.time_budget_s, "wall-clock budget per path query", "s",
            Range::positive())
       .add("motion_resolution_m", p.motion_resolution_m,
