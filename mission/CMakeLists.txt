@@ -12,6 +12,7 @@ add_library(nbv_mission
   src/particle_strategy.cpp
   src/frontier_strategy.cpp
   src/nbvp_strategy.cpp
+  src/flight_planning.cpp
 )
 add_library(nbv::mission ALIAS nbv_mission)
 target_include_directories(nbv_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -45,6 +45,7 @@ nbv_add_test(test_mission SOURCES
   mission/test_geodetic.cpp
   mission/test_flight_export.cpp
   mission/test_config.cpp
+  mission/test_flight_planning.cpp
   LIBS nbv::mission nlohmann_json::nlohmann_json)
 nbv_add_test(test_report SOURCES report/test_report.cpp LIBS nbv::mission PkgConfig::NBV_HTTPLIB)
 add_executable(make_report_fixture report/make_report_fixture.cpp)
@@ -59,3 +60,46 @@ set_tests_properties(report.page.chromium PROPERTIES FIXTURES_REQUIRED report_pa
 add_test(NAME report.live.chromium
          COMMAND ${NBV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_live.test.mjs $<TARGET_FILE:make_report_fixture>)
 set_tests_properties(report.live.chromium PROPERTIES TIMEOUT 120)
+
+# `nbv plan` end to end on a committed cloud (a ground plane with one hole) and a small config.
+# Errors: the message and a non-zero exit, both (the echoed exit code follows the log).
+set(NBV_PLAN_DATA ${CMAKE_CURRENT_SOURCE_DIR}/mission/data)
+set(NBV_PLAN_OUT ${CMAKE_CURRENT_BINARY_DIR}/plan_cli)
+set(NBV_PLAN_ARGS plan --cloud ${NBV_PLAN_DATA}/ground_one_hole.xyz --config ${NBV_PLAN_DATA}/plan_small.yaml
+    --backend cpu)
+add_test(NAME plan.cli.flight
+         COMMAND nbv ${NBV_PLAN_ARGS} --bbox 0,0,0,6,6,6 --start 1,5,4 --origin 47.397742,8.545594,488
+                 --out ${NBV_PLAN_OUT})
+set_tests_properties(plan.cli.flight PROPERTIES FIXTURES_SETUP plan_cli TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "NBVs flown.*outputs in")
+foreach(file mission.plan mission.waypoints mission.kml mission.geojson nbvs.json route.json plan_summary.json report.html)
+  add_test(NAME plan.cli.output.${file} COMMAND ${CMAKE_COMMAND} -E cat ${NBV_PLAN_OUT}/${file})
+  set_tests_properties(plan.cli.output.${file} PROPERTIES FIXTURES_REQUIRED plan_cli)
+endforeach()
+set_tests_properties(plan.cli.output.mission.plan PROPERTIES PASS_REGULAR_EXPRESSION "\"fileType\": \"Plan\"")
+set_tests_properties(plan.cli.output.mission.waypoints PROPERTIES PASS_REGULAR_EXPRESSION "^QGC WPL 110")
+set_tests_properties(plan.cli.output.nbvs.json PROPERTIES PASS_REGULAR_EXPRESSION "\"rank\": 1")
+set_tests_properties(plan.cli.output.plan_summary.json PROPERTIES PASS_REGULAR_EXPRESSION "optimistic")
+add_test(NAME plan.cli.no_origin
+         COMMAND nbv ${NBV_PLAN_ARGS} --bbox 0,0,0,6,6,6 --start 1,5,4 --out ${NBV_PLAN_OUT}_bare)
+set_tests_properties(plan.cli.no_origin PROPERTIES TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "no flight-controller missions")
+function(nbv_plan_error name config regex)
+  add_test(NAME plan.cli.error.${name}
+           COMMAND sh -c "\"$0\" \"$@\"; echo \"nbv exit code $?\"" $<TARGET_FILE:nbv> plan
+                   --cloud ${NBV_PLAN_DATA}/ground_one_hole.xyz --config ${NBV_PLAN_DATA}/${config}
+                   --backend cpu --out ${NBV_PLAN_OUT}_error ${ARGN})
+  set_tests_properties(plan.cli.error.${name} PROPERTIES TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "${regex}.*nbv exit code [1-9]")
+endfunction()
+nbv_plan_error(no_point_in_box plan_small.yaml "none of its [0-9]+ points lies in the box" --bbox 20,20,0,30,30,10 --start 25,25,5)
+nbv_plan_error(origin_out_of_range plan_small.yaml "geodetic origin: latitude 91 deg is outside" --bbox 0,0,0,6,6,6 --start 1,5,4 --origin 91,8,400)
+nbv_plan_error(box_inverted plan_small.yaml "inverted or flat" --bbox 6,0,0,0,6,6)
+nbv_plan_error(box_flat plan_small.yaml "inverted or flat" --bbox 0,0,1,6,6,1)
+nbv_plan_error(start_outside_box plan_small.yaml "outside the box" --bbox 0,0,0,6,6,6 --start 9,3,4)
+nbv_plan_error(start_in_obstacle plan_small.yaml "in an obstacle" --bbox 0,0,0,6,6,6 --start 3,3,1.1)
+nbv_plan_error(bbox_malformed plan_small.yaml "--bbox.*is not a finite number" --bbox 0,0,0,6,6,x)
+nbv_plan_error(start_malformed plan_small.yaml "--start.*expected 3" --bbox 0,0,0,6,6,6 --start 1,5)
+nbv_plan_error(budget_too_short plan_short_budget.yaml "too short to reach any NBV"
+               --bbox 0,0,0,6,6,6 --start 1,5,4)
+nbv_plan_error(origin_malformed plan_small.yaml "geodetic origin \"47.3,abc,400\".*\"abc\" is not a number" --origin 47.3,abc,400)

@@ -1,7 +1,11 @@
+#include <spdlog/spdlog.h>
+
 #include <memory>
 #include <string>
 
 #include "commands.hpp"
+#include "mission/flight_planning.hpp"
+#include "mission/mission_config.hpp"
 
 namespace nbv_cli {
 
@@ -11,18 +15,51 @@ struct PlanOptions {
   std::string bbox;
   std::string start;
   std::string origin;
+  std::string config;
+  std::string backend = "auto";
   std::string out = "out/plan";
 };
+
+nbv::Backend parseBackend(const std::string& s) {
+  return s == "cpu" ? nbv::Backend::Cpu : s == "cuda" ? nbv::Backend::Cuda : nbv::Backend::Auto;
+}
 }  // namespace
 
 Command addPlan(CLI::App& app) {
   auto opt = std::make_shared<PlanOptions>();
-  app.add_option("--cloud", opt->cloud, "point cloud (.pcd, .ply, .xyz, .csv)")->required();
-  app.add_option("--bbox", opt->bbox, "xmin,ymin,zmin,xmax,ymax,zmax in m");
-  app.add_option("--start", opt->start, "vehicle start x,y,z in m");
-  app.add_option("--origin", opt->origin, "geodetic origin lat,lon,alt (WGS-84)");
+  app.add_option("--cloud", opt->cloud, "point cloud (.pcd, .ply, .xyz, .txt, .csv, .las), ENU m")->required();
+  app.add_option("--bbox", opt->bbox,
+                 "xmin,ymin,zmin,xmax,ymax,zmax in m (default: the cloud's bounds, 2 m wider "
+                 "and lower, 15 m of headroom)");
+  app.add_option("--start", opt->start,
+                 "route start and end x,y,z in m, in the air above home (default: above the "
+                 "box's minimum corner at mission.takeoff_altitude_m over the ground)");
+  app.add_option("--origin", opt->origin,
+                 "geodetic origin lat,lon,alt (WGS-84) of the cloud's frame; without it no "
+                 "flight-controller missions are written");
+  CLI::Option* backend = app.add_option("--backend", opt->backend, "particle backend")
+                             ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  app.add_option("--config", opt->config, "mission YAML (see `nbv explore --print-config`)");
   app.add_option("--out", opt->out, "output folder");
-  return [opt] { return notAvailableYet("plan"); };
+  return [opt, backend] {
+    mission::PlanRequest request;
+    request.cloud = opt->cloud;
+    request.config = opt->config.empty() ? mission::MissionConfig{} : mission::loadMissionConfig(opt->config);
+    if (backend->count() > 0) request.config.particle.backend = parseBackend(opt->backend);
+    if (!opt->bbox.empty()) request.box = mission::parseBox(opt->bbox);
+    if (!opt->start.empty()) request.start = mission::parsePosition(opt->start);
+    if (!opt->origin.empty()) request.origin = mission::parseGeodeticOrigin(opt->origin);
+
+    const mission::PlannedFlight flight = mission::planFlight(request);
+    mission::writePlanOutputs(opt->out, flight, request);
+    spdlog::info("plan: {} of {} NBVs flown ({} dropped), flight {:.0f} s of a {:.0f} s budget, "
+                 "{:.0f} m; outputs in {}{}",
+                 flight.route.order.size(), flight.nbvs.viewpoints.size(), flight.dropped.size(),
+                 flight.flight_time_s, request.config.mission.flight_time_budget_s,
+                 flight.route.route.length_m, opt->out,
+                 request.origin ? "" : " (no --origin: no flight-controller missions)");
+    return 0;
+  };
 }
 
 }  // namespace nbv_cli
