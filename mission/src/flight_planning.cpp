@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <limits>
 #include <stdexcept>
 
 #include "mapping/cloud_io.hpp"
@@ -60,6 +60,13 @@ std::optional<double> highestPointNear(const std::vector<Eigen::Vector3f>& point
   return top;
 }
 
+/// Where the ground is taken to be under a column without points: the cloud's lowest point.
+double lowestPoint(const std::vector<Eigen::Vector3f>& points) {
+  double low = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3f& p : points) low = std::min(low, static_cast<double>(p.z()));
+  return low;
+}
+
 /// Above the box's minimum corner, inset by the vehicle's footprint, take-off altitude over
 /// the highest point in that column (kept under the ceiling).
 Eigen::Vector3d defaultStart(const std::vector<Eigen::Vector3f>& points, const Eigen::AlignedBox3d& box,
@@ -67,8 +74,7 @@ Eigen::Vector3d defaultStart(const std::vector<Eigen::Vector3f>& points, const E
   const Eigen::Vector3d half = config.vehicle.inflatedHalfExtents();
   const double inset = half.head<2>().maxCoeff() + 0.5;
   const Eigen::Vector2d xy = box.min().head<2>() + Eigen::Vector2d::Constant(inset);
-  const double ground =
-      highestPointNear(points, xy, inset, box.max().z()).value_or(box.min().z());
+  const double ground = highestPointNear(points, xy, inset, box.max().z()).value_or(lowestPoint(points));
   const double z = std::min(ground + config.mission.takeoff_altitude_m, box.max().z() - half.z() - 0.1);
   return {xy.x(), xy.y(), z};
 }
@@ -237,7 +243,7 @@ PlannedFlight planFlight(const PlanRequest& request) {
   const double ground = highestPointNear(cloud.points, out.start.head<2>(),
                                          config.vehicle.inflatedHalfExtents().head<2>().maxCoeff(),
                                          out.start.z())
-                            .value_or(out.box.min().z());
+                            .value_or(std::min(lowestPoint(cloud.points), out.start.z()));
   out.home = {out.start.x(), out.start.y(), ground};
 
   // The budget the route may use.
@@ -295,8 +301,8 @@ PlannedFlight planFlight(const PlanRequest& request) {
   // Geofence and altitude limits (the frame only matters for heights over the ellipsoid).
   out.flight = FlightPlan{out.route.route, out.box, out.home,
                           LocalFrame(request.origin.value_or(GeodeticOrigin{})), limits};
-  out.violations = checkFlightPlan(out.flight, config.flight_export, out.budget_s);
-  requireFlyable(out.flight, config.flight_export, out.budget_s);
+  out.violations = checkFlightPlan(*out.flight, config.flight_export, out.budget_s);
+  requireFlyable(*out.flight, config.flight_export, out.budget_s);
   return out;
 }
 
@@ -354,7 +360,7 @@ void writePlanOutputs(const std::filesystem::path& dir, const PlannedFlight& fli
   const nlohmann::json summary = planSummaryJson(flight, request);
   writeFileAtomically(dir / "plan_summary.json", summary.dump(2) + "\n");
   if (request.origin) {
-    writeFlightExports(dir, flight.flight, request.config.flight_export);
+    writeFlightExports(dir, flight.flight.value(), request.config.flight_export);
   } else {
     spdlog::warn("plan: no --origin: nbvs.json, route.json and the report are written, the "
                  "flight-controller missions (mission.plan, .waypoints, .kml, .geojson) are not");

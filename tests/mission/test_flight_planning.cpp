@@ -3,11 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <set>
 
 #include "mission/flight_planning.hpp"
 
@@ -176,17 +176,18 @@ TEST_F(FlightPlanning, OverBudgetDropsTheLeastValuableNbvsAndSaysWhich) {
 TEST_F(FlightPlanning, DerivesTheBoxAndTheStartFromTheCloud) {
   request_.box.reset();
   request_.start.reset();
-  request_.box_margin_m = 0.5;
+  request_.box_margin_m = 2.0;
   request_.ceiling_m = 6.0;
   const mission::PlannedFlight f = mission::planFlight(request_);
-  EXPECT_TRUE(f.box.min().isApprox(Eigen::Vector3d(-0.5, -0.5, 0.5)));
-  EXPECT_TRUE(f.box.max().isApprox(Eigen::Vector3d(6.5, 6.5, 7.0)));
+  EXPECT_TRUE(f.box.min().isApprox(Eigen::Vector3d(-2, -2, -1)));
+  EXPECT_TRUE(f.box.max().isApprox(Eigen::Vector3d(8, 8, 7)));
   EXPECT_TRUE(f.box.contains(f.start));
-  // Take-off altitude over the ground at the box's corner, and home on that ground.
-  EXPECT_NEAR(f.start.z(), 1.0 + request_.config.mission.takeoff_altitude_m, 1e-6);
+  // Near the box's minimum corner, outside the cloud's footprint: the ground there is taken
+  // at the cloud's lowest point, home on it, the start take-off altitude above.
+  EXPECT_LT(f.start.x(), 0.0);
+  EXPECT_LT(f.start.y(), 0.0);
   EXPECT_NEAR(f.home.z(), 1.0, 1e-6);
-  EXPECT_LT(f.start.x(), 1.5);
-  EXPECT_LT(f.start.y(), 1.5);
+  EXPECT_NEAR(f.start.z(), 1.0 + request_.config.mission.takeoff_altitude_m, 1e-6);
   EXPECT_FALSE(f.route.order.empty());
 }
 

@@ -31,8 +31,8 @@ struct PlanRequest {
   double ceiling_m = 15.0;    ///< derived box: headroom above the highest point, m (> 0)
   /// Where the route starts and ends (in the air, after take-off); none: above the box's
   /// minimum corner (inset by the vehicle's size), `mission.takeoff_altitude_m` over the
-  /// highest point in that column. Home is the ground (highest point, else the box floor)
-  /// under it.
+  /// highest point in that column (the cloud's lowest point where the column has none),
+  /// kept under the ceiling. Home is the ground under the start, found the same way.
   std::optional<Eigen::Vector3d> start;
   std::optional<GeodeticOrigin> origin;  ///< where ENU lies on the earth; none: no exports
   MissionConfig config;                  ///< every module's parameters (the mission YAML)
@@ -63,7 +63,9 @@ struct PlannedFlight {
   double landing_s = 0.0;          ///< descent from the start to home, s
   double flight_time_s = 0.0;      ///< take-off + route (with NBV holds) + landing, s
   std::vector<Violation> violations;  ///< checkFlightPlan's findings (empty: flyable)
-  FlightPlan flight;                  ///< for the exports (frame: the origin, or 0,0,0)
+  /// The exports' input (always set by planFlight; its frame is the origin, or 0,0,0 for the
+  /// altitude checks when there is none).
+  std::optional<FlightPlan> flight;
 };
 
 /// Runs the pipeline. Throws std::invalid_argument naming the value for a bad request: a box
