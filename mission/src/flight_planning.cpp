@@ -113,44 +113,93 @@ const nbv::Viewpoint& leastValuable(const std::vector<nbv::Viewpoint>& views, co
   return *worst;
 }
 
+std::string seconds(double s) { return formatNumber(std::round(s * 10.0) / 10.0) + " s"; }
+
+/// Routes NBVs from the start and back to it, with their flight time (NBV holds included).
+class RoundTrips {
+ public:
+  RoundTrips(const mapping::CollisionModel& model, const Eigen::Vector3d& start, const MissionConfig& config)
+      : model_(model), start_(start), config_(config), planner_(model, config.planning) {}
+
+  struct Trip {
+    planning::RoutePlan plan;
+    double time = 0.0;  ///< route + holds, s
+  };
+
+  /// An empty order: none of `views` can be reached.
+  Trip plan(const std::vector<nbv::Viewpoint>& views) const {
+    Trip trip{planning::planRoute(model_, start_, 0.0, views, config_.planning), 0.0};
+    if (trip.plan.order.empty()) return trip;
+    appendLegHome(trip.plan, planner_, start_, 0.0);
+    trip.time = trip.plan.route.flight_time_s + holdsTime(trip.plan.route, config_.flight_export.nbv_hold_s);
+    return trip;
+  }
+
+ private:
+  const mapping::CollisionModel& model_;
+  Eigen::Vector3d start_;
+  const MissionConfig& config_;
+  planning::PathPlanner planner_;
+};
+
+void recordPlanningDrops(const RoundTrips::Trip& trip, const std::vector<nbv::Viewpoint>& views,
+                         std::vector<DroppedView>& dropped) {
+  for (const planning::DroppedNbv& d : trip.plan.dropped) {
+    const auto v = std::find_if(views.begin(), views.end(), [&](const nbv::Viewpoint& x) { return x.rank == d.rank; });
+    dropped.push_back({d.rank, v == views.end() ? 0.0 : v->gain, d.reason});
+  }
+}
+
+/// When even the most valuable NBV alone is over the budget: the most valuable of the others
+/// that fits alone, else the error that the budget reaches none.
+planning::RoutePlan bestSingleUnderBudget(const RoundTrips& trips, const RoundTrips::Trip& over,
+                                          std::vector<nbv::Viewpoint> all, const MissionConfig& config,
+                                          double budget_s, std::vector<DroppedView>& dropped) {
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.gain > b.gain; });
+  double cheapest = over.time;
+  for (const nbv::Viewpoint& v : all) {
+    if (v.rank == over.plan.order.front()) continue;
+    const RoundTrips::Trip trip = trips.plan({v});
+    if (trip.plan.order.empty()) continue;
+    cheapest = std::min(cheapest, trip.time);
+    if (trip.time > budget_s) continue;
+    dropped.erase(std::remove_if(dropped.begin(), dropped.end(), [&](const DroppedView& d) { return d.rank == v.rank; }),
+                  dropped.end());
+    const auto first = std::find_if(all.begin(), all.end(), [&](const auto& x) { return x.rank == over.plan.order.front(); });
+    dropped.push_back({first->rank, first->gain, "over budget: alone it takes " + seconds(over.time) + " of the " +
+                                                     seconds(budget_s) + " allowed"});
+    return trip.plan;
+  }
+  throw std::invalid_argument("mission.flight_time_budget_s " + formatNumber(config.mission.flight_time_budget_s) +
+                              " s is too short to reach any NBV: the cheapest flight to one and back takes " +
+                              seconds(cheapest) + " of route, but only " + seconds(budget_s) +
+                              " remain after mission.reserve_s, take-off and landing");
+}
+
 /// Routes the NBVs from the start and back; drops the least valuable while the route is over
-/// the budget. The result's `dropped` holds planning's reasons and the budget's.
+/// the budget. `dropped` gets planning's reasons and the budget's.
 planning::RoutePlan routeUnderBudget(const mapping::CollisionModel& model, const Eigen::Vector3d& start,
-                                     std::vector<nbv::Viewpoint> views, const MissionConfig& config,
+                                     const std::vector<nbv::Viewpoint>& all, const MissionConfig& config,
                                      double budget_s, std::vector<DroppedView>& dropped) {
-  const planning::PathPlanner planner(model, config.planning);
-  const double hold = config.flight_export.nbv_hold_s;
+  const RoundTrips trips(model, start, config);
+  std::vector<nbv::Viewpoint> views = all;
   for (;;) {
-    planning::RoutePlan plan = planning::planRoute(model, start, 0.0, views, config.planning);
-    if (plan.order.empty()) {
+    RoundTrips::Trip trip = trips.plan(views);
+    if (trip.plan.order.empty()) {
       std::string reasons;
-      for (const planning::DroppedNbv& d : plan.dropped) reasons += "; NBV " + std::to_string(d.rank) + ": " + d.reason;
+      for (const planning::DroppedNbv& d : trip.plan.dropped) reasons += "; NBV " + std::to_string(d.rank) + ": " + d.reason;
       throw std::runtime_error("no NBV can be reached from the start " + describe(start) + reasons);
     }
-    appendLegHome(plan, planner, start, 0.0);
-    const double time = plan.route.flight_time_s + holdsTime(plan.route, hold);
-    if (time <= budget_s) {
-      for (const planning::DroppedNbv& d : plan.dropped) {
-        const auto v = std::find_if(views.begin(), views.end(), [&](const nbv::Viewpoint& x) { return x.rank == d.rank; });
-        dropped.push_back({d.rank, v == views.end() ? 0.0 : v->gain, d.reason});
-      }
-      return plan;
+    if (trip.time <= budget_s) {
+      recordPlanningDrops(trip, views, dropped);
+      return std::move(trip.plan);
     }
-    if (plan.order.size() == 1) {
-      throw std::invalid_argument(
-          "mission.flight_time_budget_s " + formatNumber(config.mission.flight_time_budget_s) +
-          " s is too short to reach any NBV: the cheapest flight there and back takes " +
-          formatNumber(std::round(time * 10.0) / 10.0) + " s of route, but only " +
-          formatNumber(std::round(budget_s * 10.0) / 10.0) +
-          " s remain after mission.reserve_s, take-off and landing");
-    }
-    const nbv::Viewpoint worst = leastValuable(views, plan.order);
+    if (trip.plan.order.size() == 1) return bestSingleUnderBudget(trips, trip, all, config, budget_s, dropped);
+    const nbv::Viewpoint worst = leastValuable(views, trip.plan.order);
     dropped.push_back({worst.rank, worst.gain,
-                       "over budget: the route of " + std::to_string(plan.order.size()) +
-                           " NBVs takes " + formatNumber(std::round(time * 10.0) / 10.0) +
-                           " s of the " + formatNumber(std::round(budget_s * 10.0) / 10.0) +
-                           " s allowed; this one gains least"});
-    spdlog::info("plan: {}", "dropping NBV " + std::to_string(worst.rank) + " (" + dropped.back().reason + ")");
+                       "over budget: the route of " + std::to_string(trip.plan.order.size()) + " NBVs takes " +
+                           seconds(trip.time) + " of the " + seconds(budget_s) + " allowed; this one gains least"});
+    spdlog::info("plan: dropping NBV {} ({})", worst.rank, dropped.back().reason);
     views.erase(std::remove_if(views.begin(), views.end(), [&](const nbv::Viewpoint& v) { return v.rank == worst.rank; }),
                 views.end());
   }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "mission/flight_planning.hpp"
 
@@ -233,16 +234,39 @@ TEST_F(FlightPlanning, AStartOutsideTheBoxOrInAnObstacleIsAnError) {
 }
 
 TEST_F(FlightPlanning, ABudgetTooShortForAnyNbvIsAnError) {
-  // Take-off and landing fit, the flight to the gap and back does not.
-  request_.config.mission.flight_time_budget_s = 8.0;
+  // Take-off and landing (2.5 s each) fit, the flight to any gap and back does not.
+  request_.config.mission.flight_time_budget_s = 6.0;
   request_.config.mission.reserve_s = 0.0;
+  std::string message;
   try {
     mission::planFlight(request_);
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("too short to reach any NBV"));
-    EXPECT_THAT(e.what(), HasSubstr("flight_time_budget_s"));
+    message = e.what();
   }
+  EXPECT_THAT(message, HasSubstr("too short to reach any NBV"));
+  EXPECT_THAT(message, HasSubstr("flight_time_budget_s"));
+  std::smatch cheapest;
+  ASSERT_TRUE(std::regex_search(message, cheapest, std::regex("takes ([0-9.]+) s of route"))) << message;
+
+  // The cheapest round trip the message names is flown once the budget allows it, even where
+  // it is not the most valuable NBV; the others are dropped as over budget.
+  request_.config.mission.flight_time_budget_s = 5.0 + std::stod(cheapest[1]) + 0.1;
+  const mission::PlannedFlight one = mission::planFlight(request_);
+  ASSERT_EQ(one.route.order.size(), 1U);
+  EXPECT_LE(one.route.route.flight_time_s, one.budget_s);
+  const auto over = std::count_if(one.dropped.begin(), one.dropped.end(), [](const mission::DroppedView& d) {
+    return d.reason.find("over budget") != std::string::npos;
+  });
+  EXPECT_GE(over, 1);
+  // Here the cheapest is not NBV 1 (the gap is 4 m away, rim cells are nearer): it was found
+  // by trying each NBV alone, and NBV 1 says so.
+  EXPECT_NE(one.route.order.front(), 1);
+  const auto first = std::find_if(one.dropped.begin(), one.dropped.end(), [](const auto& d) { return d.rank == 1; });
+  ASSERT_NE(first, one.dropped.end());
+  EXPECT_THAT(first->reason, HasSubstr("alone it takes"));
+  EXPECT_EQ(one.dropped.size() + 1U, one.nbvs.viewpoints.size());
+
   request_.config.mission.flight_time_budget_s = 4.0;  // not even take-off and landing
   EXPECT_THROW(mission::planFlight(request_), std::invalid_argument);
 }

@@ -1,6 +1,6 @@
 # nbv plan tests: a budget too short for any NBV (take-off and landing fit) over tests/mission/data/ground_one_hole.xyz
 mission:
-  flight_time_budget_s: 8
+  flight_time_budget_s: 6
   reserve_s: 0
   min_gain_threshold: 3
 vehicle:
