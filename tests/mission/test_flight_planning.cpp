@@ -44,6 +44,7 @@ mission::MissionConfig smallConfig() {
   c.mission.flight_time_budget_s = 300.0;
   c.mission.reserve_s = 30.0;
   c.mission.min_gain_threshold = 3.0;
+  c.mission.takeoff_altitude_m = 5.0;
   c.vehicle.size = {0.3, 0.3, 0.3};
   c.vehicle.safety_margin = 0.2;
   c.flight_export.min_altitude_m = 1.0;

@@ -3,6 +3,7 @@ mission:
   flight_time_budget_s: 6
   reserve_s: 0
   min_gain_threshold: 3
+  takeoff_altitude_m: 5
 vehicle:
   size: [0.3, 0.3, 0.3]
   safety_margin: 0.2
