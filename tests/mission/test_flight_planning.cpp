@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 
 #include "mission/flight_planning.hpp"
 
@@ -247,12 +246,14 @@ TEST_F(FlightPlanning, ABudgetTooShortForAnyNbvIsAnError) {
   }
   EXPECT_THAT(message, HasSubstr("too short to reach any NBV"));
   EXPECT_THAT(message, HasSubstr("flight_time_budget_s"));
-  std::smatch cheapest;
-  ASSERT_TRUE(std::regex_search(message, cheapest, std::regex("takes ([0-9.]+) s of route"))) << message;
+  const std::string takes = "and back takes ";
+  const std::size_t at = message.find(takes);
+  ASSERT_NE(at, std::string::npos) << message;
+  const double cheapest = std::stod(message.substr(at + takes.size()));
 
   // The cheapest round trip the message names is flown once the budget allows it, even where
   // it is not the most valuable NBV; the others are dropped as over budget.
-  request_.config.mission.flight_time_budget_s = 5.0 + std::stod(cheapest[1]) + 0.1;
+  request_.config.mission.flight_time_budget_s = 5.0 + cheapest + 0.1;
   const mission::PlannedFlight one = mission::planFlight(request_);
   ASSERT_EQ(one.route.order.size(), 1U);
   EXPECT_LE(one.route.route.flight_time_s, one.budget_s);
