@@ -212,6 +212,69 @@ std::string unknownPolicyNote(const mapping::VehicleShape& vehicle) {
          "unknown space counts as free and the vehicle's safety margin of " +
          formatNumber(vehicle.safety_margin) + " m keeps the clearance from the points";
 }
+/// The cloud's points in the box; the box given, or derived from the cloud.
+std::vector<Eigen::Vector3f> loadBoxedCloud(const PlanRequest& request, Eigen::AlignedBox3d& box) {
+  if (request.box) {
+    requireSolidBox(*request.box);
+    box = *request.box;
+    return mapping::loadCloud(request.cloud, box).points;
+  }
+  std::vector<Eigen::Vector3f> points = mapping::loadCloud(request.cloud).points;
+  box = derivedBox(points, request.box_margin_m, request.ceiling_m);
+  return points;
+}
+
+/// The start (given or the default), checked against the box and the map, and home under it.
+void placeStartAndHome(const PlanRequest& request, const MissionConfig& config,
+                       const mapping::CollisionModel& model, const std::vector<Eigen::Vector3f>& points,
+                       PlannedFlight& out) {
+  out.start = request.start ? *request.start : defaultStart(points, out.box, config);
+  const std::string name = request.start ? "the start" : "the default start (pass --start)";
+  if (!out.box.contains(out.start)) {
+    throw std::invalid_argument(name + " " + describe(out.start) + " is outside the box " + describe(out.box));
+  }
+  if (!model.isFree(out.start)) {
+    throw std::invalid_argument(name + " " + describe(out.start) +
+                                " is in an obstacle: the vehicle (with its safety margin) touches the cloud there");
+  }
+  const double footprint = config.vehicle.inflatedHalfExtents().head<2>().maxCoeff();
+  const double ground = highestPointNear(points, out.start.head<2>(), footprint, out.start.z())
+                            .value_or(std::min(lowestPoint(points), out.start.z()));
+  out.home = {out.start.x(), out.start.y(), ground};
+}
+
+/// Pours the particles over the cloud's colliders from the start; returns the NBVs worth a
+/// flight (gain >= mission.min_gain_threshold), the others go to `out.dropped`.
+std::vector<nbv::Viewpoint> findNbvs(const PlanRequest& request, const MissionConfig& config, PlannedFlight& out) {
+  mapping::FusedCloud fused(config.map);
+  fused.insert(out.cloud);
+  auto generator = nbv::NbvGenerator::create(config.particle.backend, config.particle.simulation,
+                                             nbv::Box{out.box.min().cast<float>(), out.box.max().cast<float>()});
+  generator->addColliders(fused.takeNewColliderPoints());
+  out.nbvs = generator->run(out.start.cast<float>());
+  out.colliders = fused.colliderPoints();
+  out.gain_cells = generator->gainCells();
+  out.gain_cell_size = config.particle.simulation.gain_cell_horizontal;
+  spdlog::info("plan: {} NBVs after {} steps on {} ({:.0f} ms)", out.nbvs.viewpoints.size(), out.nbvs.steps,
+               out.nbvs.backend, out.nbvs.compute_ms);
+
+  const double threshold = config.mission.min_gain_threshold;
+  std::vector<nbv::Viewpoint> worth;
+  for (const nbv::Viewpoint& v : out.nbvs.viewpoints) {
+    if (v.gain >= threshold) {
+      worth.push_back(v);
+    } else {
+      out.dropped.push_back({v.rank, v.gain, "gain " + formatNumber(v.gain) + " below mission.min_gain_threshold " +
+                                                 formatNumber(threshold)});
+    }
+  }
+  if (worth.empty()) {
+    const double best = out.nbvs.viewpoints.empty() ? 0.0 : out.nbvs.viewpoints.front().gain;
+    throw std::runtime_error(request.cloud + ": no gap worth a flight: the best NBV gains " + formatNumber(best) +
+                             " particles, below mission.min_gain_threshold " + formatNumber(threshold));
+  }
+  return worth;
+}
 }  // namespace
 
 std::vector<double> parseNumberList(std::string_view text, std::size_t count, const char* what) {
@@ -254,48 +317,20 @@ Eigen::Vector3d parsePosition(std::string_view text) {
 PlannedFlight planFlight(const PlanRequest& request) {
   MissionConfig config = request.config;
   PlannedFlight out;
-
-  // The cloud and its box.
-  mapping::LoadedCloud cloud;
-  if (request.box) {
-    requireSolidBox(*request.box);
-    cloud = mapping::loadCloud(request.cloud, *request.box);
-    out.box = *request.box;
-  } else {
-    cloud = mapping::loadCloud(request.cloud);
-    out.box = derivedBox(cloud.points, request.box_margin_m, request.ceiling_m);
-  }
-  out.cloud_points = cloud.points.size();
-  spdlog::info("plan: {} points of {} in the box {}", cloud.points.size(), request.cloud, describe(out.box));
-  config.planning.box_min = out.box.min();
-  config.planning.box_max = out.box.max();
-  config.map.box_min = out.box.min();
-  config.map.box_max = out.box.max();
+  out.cloud = loadBoxedCloud(request, out.box);
+  out.cloud_points = out.cloud.size();
+  spdlog::info("plan: {} points of {} in the box {}", out.cloud.size(), request.cloud, describe(out.box));
+  config.planning.box_min = config.map.box_min = out.box.min();
+  config.planning.box_max = config.map.box_max = out.box.max();
 
   // The map: occupied cells only (see unknownPolicyNote).
   mapping::OccupancyMap map(config.map);
-  map.insertOccupiedOnly(cloud.points);
+  map.insertOccupiedOnly(out.cloud);
   const mapping::CollisionModel model(map, config.vehicle, mapping::UnknownPolicy::Optimistic);
   spdlog::info("plan: unknown space {}", unknownPolicyNote(config.vehicle));
+  placeStartAndHome(request, config, model, out.cloud, out);
 
-  // Start and home.
-  out.start = request.start ? *request.start : defaultStart(cloud.points, out.box, config);
-  const char* start_name = request.start ? "the start" : "the default start (pass --start)";
-  if (!out.box.contains(out.start)) {
-    throw std::invalid_argument(std::string(start_name) + " " + describe(out.start) +
-                                " is outside the box " + describe(out.box));
-  }
-  if (!model.isFree(out.start)) {
-    throw std::invalid_argument(std::string(start_name) + " " + describe(out.start) +
-                                " is in an obstacle: the vehicle (with its safety margin) touches the cloud there");
-  }
-  const double ground = highestPointNear(cloud.points, out.start.head<2>(),
-                                         config.vehicle.inflatedHalfExtents().head<2>().maxCoeff(),
-                                         out.start.z())
-                            .value_or(std::min(lowestPoint(cloud.points), out.start.z()));
-  out.home = {out.start.x(), out.start.y(), ground};
-
-  // The budget the route may use.
+  // The budget the route may use: take-off climbs straight to the start, landing descends.
   const planning::FlightLimits& limits = config.planning.limits;
   out.takeoff_s = verticalTime(out.start, out.home, limits);
   out.landing_s = out.takeoff_s;
@@ -305,38 +340,8 @@ PlannedFlight planFlight(const PlanRequest& request) {
                                 " s is too short to reach any NBV: reserve, take-off and landing take it all");
   }
 
-  // The particles.
-  mapping::FusedCloud fused(config.map);
-  fused.insert(cloud.points);
-  auto generator = nbv::NbvGenerator::create(
-      config.particle.backend, config.particle.simulation,
-      nbv::Box{out.box.min().cast<float>(), out.box.max().cast<float>()});
-  generator->addColliders(fused.takeNewColliderPoints());
-  out.nbvs = generator->run(out.start.cast<float>());
-  out.colliders = fused.colliderPoints();
-  out.gain_cells = generator->gainCells();
-  out.gain_cell_size = config.particle.simulation.gain_cell_horizontal;
-  out.cloud = std::move(cloud.points);
-  spdlog::info("plan: {} NBVs after {} steps on {} ({:.0f} ms)", out.nbvs.viewpoints.size(), out.nbvs.steps,
-               out.nbvs.backend, out.nbvs.compute_ms);
-
-  std::vector<nbv::Viewpoint> worth;
-  for (const nbv::Viewpoint& v : out.nbvs.viewpoints) {
-    if (v.gain >= config.mission.min_gain_threshold) {
-      worth.push_back(v);
-    } else {
-      out.dropped.push_back({v.rank, v.gain, "gain " + formatNumber(v.gain) + " below mission.min_gain_threshold " +
-                                                 formatNumber(config.mission.min_gain_threshold)});
-    }
-  }
-  if (worth.empty()) {
-    const double best = out.nbvs.viewpoints.empty() ? 0.0 : out.nbvs.viewpoints.front().gain;
-    throw std::runtime_error(request.cloud + ": no gap worth a flight: the best NBV gains " + formatNumber(best) +
-                             " particles, below mission.min_gain_threshold " +
-                             formatNumber(config.mission.min_gain_threshold));
-  }
-
   // The route, under the budget, back to the start; checked once more against the map.
+  const std::vector<nbv::Viewpoint> worth = findNbvs(request, config, out);
   out.route = routeUnderBudget(model, out.start, worth, config, out.budget_s, out.dropped);
   const planning::RouteValidator validator(model, config.planning.motionResolution(map.resolution()));
   if (const auto blocked = validator.firstBlocked(out.route.route)) {
