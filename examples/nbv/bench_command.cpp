@@ -5,7 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "mission/atomic_file.hpp"
+#include "mission/report.hpp"
 #include "nbv/cuda_device.hpp"
 #include "nbv/generator.hpp"
 #include "nbv/physics.hpp"
@@ -88,21 +90,6 @@ double minimalBytesPerParticleStep() {
   return clear + sort + reorder + step;
 }
 
-void writeAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("nbv bench: cannot write " + tmp);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("nbv bench: cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("nbv bench: cannot rename " + tmp + " to " + path);
-}
-
-nbv::Backend parseBackend(const std::string& s) {
-  return s == "cpu" ? nbv::Backend::Cpu : s == "cuda" ? nbv::Backend::Cuda : nbv::Backend::Auto;
-}
-
 int runBench(const BenchOptions& opt) {
   nlohmann::json out;
   const auto dev = nbv::queryCudaDevice();
@@ -153,9 +140,19 @@ int runBench(const BenchOptions& opt) {
   const std::string text = out.dump(2);
   if (opt.json.empty()) {
     std::puts(text.c_str());
-  } else {
-    writeAtomically(opt.json, text + "\n");
+    return 0;
   }
+  mission::writeFileAtomically(opt.json, text + "\n");
+  // The paper's Fig. 8 of this run, beside the JSON.
+  mission::ReportData report;
+  report.title = "nbv bench · " + out["backend"].get<std::string>() + " · " +
+                 out["device"].get<std::string>();
+  report.run = {{"device", out["device"]}, {"backend", out["backend"]}, {"steps", opt.steps}};
+  report.bench = nlohmann::json::array({out});
+  std::filesystem::path dir = std::filesystem::path(opt.json).parent_path();
+  if (dir.empty()) dir = ".";
+  const std::filesystem::path page = mission::writeReport(dir, report);
+  spdlog::info("bench: {} and {}", opt.json, page.string());
   return 0;
 }
 }  // namespace
@@ -170,7 +167,7 @@ Command addBench(CLI::App& app) {
   app.add_option("--box", opt->box, "edge of the cubic box b, m")->check(CLI::PositiveNumber);
   app.add_flag("--half", opt->half, "store collider positions in binary16");
   app.add_flag("--to-nbv", opt->to_nbv, "also time a whole run() to NBVs from a fresh start");
-  app.add_option("--json", opt->json, "write the results to this file");
+  app.add_option("--json", opt->json, "write the results to this file, and the Fig. 8 page report.html beside it");
   return [opt] { return runBench(*opt); };
 }
 

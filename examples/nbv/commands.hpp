@@ -2,6 +2,9 @@
 // Each subcommand registers its options on the parser and returns the function to run.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
+
+#include "nbv/params.hpp"
 
 namespace nbv_cli {
 
@@ -13,7 +16,7 @@ Command addPlan(CLI::App& app);
 Command addBench(CLI::App& app);
 Command addWorlds(CLI::App& app);
 
-/// Exit code of a subcommand whose work is not built yet.
-int notAvailableYet(const char* subcommand);
+/// The particle backend named by `--backend` (auto, cpu, cuda: checked by the parser).
+nbv::Backend parseBackend(const std::string& name);
 
 }  // namespace nbv_cli

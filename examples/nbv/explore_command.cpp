@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "mission/exploration_mission.hpp"
 #include "mission/explore_outputs.hpp"
+#include "mission/live_view.hpp"
 #include "mission/mission_config.hpp"
 #include "mission/progress.hpp"
 #include "sim_world/catalog.hpp"
@@ -22,7 +23,12 @@ struct ExploreOptions {
   std::string config;
   std::string out = "out/explore";
   bool print_config = false;
+  bool view = false;
+  int view_port = 8765;
 };
+
+/// Mission time between live-view updates, s.
+constexpr double kLiveViewInterval = 5.0;
 
 /// An embedded world by name, else a world file.
 sim_world::World loadWorld(const std::string& name_or_file, std::uint64_t seed) {
@@ -33,9 +39,6 @@ sim_world::World loadWorld(const std::string& name_or_file, std::uint64_t seed) 
   return sim_world::World::fromFile(name);
 }
 
-nbv::Backend parseBackend(const std::string& s) {
-  return s == "cpu" ? nbv::Backend::Cpu : s == "cuda" ? nbv::Backend::Cuda : nbv::Backend::Auto;
-}
 }  // namespace
 
 Command addExplore(CLI::App& app) {
@@ -49,6 +52,9 @@ Command addExplore(CLI::App& app) {
                              ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   app.add_option("--config", opt->config, "mission YAML (see --print-config)");
   app.add_option("--out", opt->out, "output folder");
+  app.add_flag("--view", opt->view, "serve the report page on 127.0.0.1 and update it as the run goes");
+  app.add_option("--view-port", opt->view_port, "port of the live view on 127.0.0.1")
+      ->check(CLI::Range(1, 65535));
   app.add_flag("--print-config", opt->print_config,
                "print the mission YAML with every key, its documentation and value, and exit");
   return [opt, seed, backend] {
@@ -65,14 +71,25 @@ Command addExplore(CLI::App& app) {
                  config.mission.seed);
 
     mission::ExplorationMission run(config, world, opt->planner);
+    std::unique_ptr<mission::LiveView> view;
+    if (opt->view) {
+      view = std::make_unique<mission::LiveView>(mission::LiveView::Options{opt->view_port, {}});
+      view->start();
+      spdlog::info("explore: live view at {}", view->url());
+    }
     mission::ProgressBar bar("explore", config.mission.flight_time_budget_s);
-    const mission::MissionResult result =
-        run.run([&](double t, const mission::CoverageSample& c, int round) {
-          char note[96];
-          std::snprintf(note, sizeof note, "round %d  surface %.1f%%  volume %.1f%%", round,
-                        100.0 * c.surface, 100.0 * c.volume);
-          bar.update(t, note);
-        });
+    double next_view_t = 0.0;
+    const mission::MissionResult result = run.run([&](const mission::MissionResult& so_far) {
+      const mission::CoverageSample c = so_far.coverage.last();
+      char note[96];
+      std::snprintf(note, sizeof note, "round %d  surface %.1f%%  volume %.1f%%", so_far.rounds,
+                    100.0 * c.surface, 100.0 * c.volume);
+      bar.update(c.t, note);
+      if (view && c.t >= next_view_t) {
+        next_view_t = c.t + kLiveViewInterval;
+        view->update(mission::exploreReportData(so_far, run, world));
+      }
+    });
     bar.finish();
     mission::writeExploreOutputs(opt->out, result, run, world);
     spdlog::info("explore: {} after {:.0f} s of flight, surface coverage {:.1f}%, {} rounds, "

@@ -7,9 +7,8 @@
 #include "commands.hpp"
 
 namespace nbv_cli {
-int notAvailableYet(const char* subcommand) {
-  spdlog::error("`nbv {}` is not available yet in this build", subcommand);
-  return 2;
+nbv::Backend parseBackend(const std::string& name) {
+  return name == "cpu" ? nbv::Backend::Cpu : name == "cuda" ? nbv::Backend::Cuda : nbv::Backend::Auto;
 }
 }  // namespace nbv_cli
 

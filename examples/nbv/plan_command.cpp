@@ -20,9 +20,6 @@ struct PlanOptions {
   std::string out = "out/plan";
 };
 
-nbv::Backend parseBackend(const std::string& s) {
-  return s == "cpu" ? nbv::Backend::Cpu : s == "cuda" ? nbv::Backend::Cuda : nbv::Backend::Auto;
-}
 }  // namespace
 
 Command addPlan(CLI::App& app) {

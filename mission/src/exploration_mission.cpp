@@ -213,7 +213,7 @@ class Flight {
     }
     const CoverageSample sample{pose_.t, coverage_.surface(), volume_};
     result_.coverage.add(sample);
-    if (progress_) progress_(pose_.t, sample, result_.rounds);
+    if (progress_) progress_(result_);
   }
 
   const MissionConfig& config_;

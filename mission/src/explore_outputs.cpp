@@ -93,6 +93,13 @@ void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& 
   mapping::saveCloud((dir / "cloud.pcd").string(), mission.cloud().points());
   writeFileAtomically(dir / "trajectory.csv", trajectoryCsv(result.trajectory));
 
+  const std::filesystem::path page = writeReport(dir, exploreReportData(result, mission, world));
+  writeReportPng(page, dir / "report.png");
+}
+
+ReportData exploreReportData(const MissionResult& result, const ExplorationMission& mission,
+                             const sim_world::World& world) {
+  const nlohmann::json summary = summaryJson(result);
   ReportData report;
   report.title = "explore · " + result.world + " · " + result.planner + " · seed " +
                  std::to_string(result.seed);
@@ -109,7 +116,7 @@ void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& 
   for (const Eigen::Vector3d& v : world.mesh().vertices) report.truthVertices.push_back(v.cast<float>());
   for (const Eigen::Vector3i& t : world.mesh().triangles) report.truthTriangles.push_back(t);
   report.coverage = nlohmann::json::array({{{"planner", result.planner}, {"points", summary["coverage"]}}});
-  writeReport(dir, report);
+  return report;
 }
 
 }  // namespace mission

@@ -41,8 +41,8 @@ struct MissionResult {
   planning::Route last_route;
 };
 
-/// Progress on the way: mission time, coverage, round.
-using MissionProgress = std::function<void(double t, const CoverageSample& coverage, int round)>;
+/// Progress on the way: the result so far, at every coverage sample.
+using MissionProgress = std::function<void(const MissionResult& so_far)>;
 
 /// The closed exploration loop in a simulated world: take off, scan, then repeat {fuse scans,
 /// plan with the strategy, fly while scanning, re-validate the rest of the route when the map

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mission/exploration_mission.hpp"
+#include "mission/report.hpp"
 
 namespace mission {
 
@@ -12,8 +13,13 @@ nlohmann::json summaryJson(const MissionResult& result);
 /// NBVs in nbvs.json's shape: [{"rank", "gain", "normalized_gain", "gap", "view"}, ...].
 nlohmann::json viewpointsJson(const std::vector<nbv::Viewpoint>& viewpoints);
 
+/// What the report page shows of a run (the live view shows it while the run goes on).
+ReportData exploreReportData(const MissionResult& result, const ExplorationMission& mission,
+                             const sim_world::World& world);
+
 /// Writes every output of `nbv explore` into `dir` (created), each file atomically:
-/// summary.json, map.bt, cloud.pcd, trajectory.csv and report.html.
+/// summary.json, map.bt, cloud.pcd, trajectory.csv, report.html and, where Chromium is
+/// installed, report.png (the key figures).
 void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& result,
                          const ExplorationMission& mission, const sim_world::World& world);
 
