@@ -264,13 +264,23 @@ void returnHome(Flight& flight, const MissionConfig& config, const Eigen::Vector
     planning::appendLeg(route, *path, flight.pose().yaw, std::nullopt, lim);
     if (flight.fly(route, "return home")) return;
   }
+  // Retrace the flown trajectory until a planned path home starts from it.
   spdlog::warn("[{:7.1f} s] retracing the flown trajectory home", flight.t());
-  planning::Route route = planning::startRoute(flight.pose().position, flight.pose().yaw);
   planning::Path path{flight.pose().position};
-  for (auto it = result.trajectory.rbegin(); it != result.trajectory.rend(); ++it) {
-    if ((it->position - path.back()).norm() >= 1.0) path.push_back(it->position);
+  std::optional<planning::Path> onward;
+  const planning::PathPlanner planner(flight.collision(), config.planning);
+  const bool home_valid = planner.isValid(above_home);
+  for (auto it = result.trajectory.rbegin(); it != result.trajectory.rend() && !onward; ++it) {
+    if ((it->position - path.back()).norm() < config.loop.retrace_step_m) continue;
+    path.push_back(it->position);
+    if (home_valid && planner.isValid(path.back())) onward = planner.plan(path.back(), above_home);
   }
-  path.push_back(above_home);
+  if (onward) {
+    path.insert(path.end(), onward->begin() + 1, onward->end());
+  } else {
+    path.push_back(above_home);
+  }
+  planning::Route route = planning::startRoute(flight.pose().position, flight.pose().yaw);
   planning::appendLeg(route, path, flight.pose().yaw, std::nullopt, lim);
   flight.fly(route, "return home", /*revalidate=*/false);
 }

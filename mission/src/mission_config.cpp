@@ -80,6 +80,9 @@ void bindConfig(ConfigSection& s, LoopParams& p) {
       .add("free_bubble_radius_m", p.free_bubble_radius_m,
            "unknown space this close to home counts as free (the vehicle stands there)", "m",
            Range::nonNegative())
+      .add("retrace_step_m", p.retrace_step_m,
+           "when no path home is found, the flown trajectory is retraced and a path tried this often",
+           "m", Range::positive())
       .add("home_path_factor", p.home_path_factor,
            "the way home is budgeted as this times the straight line", "", Range::atLeast(1.0))
       .add("escape_radius_m", p.escape_radius_m,
