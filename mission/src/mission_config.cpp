@@ -28,7 +28,6 @@ void bindConfig(ConfigSection& s, MissionParams& p) {
                   {"depth_camera", SensorKind::DepthCamera}},
                  "simulated scanner on the vehicle")
       .add("seed", p.seed, "seed of every random choice of the run")
-      .add("home", p.home, "take-off and landing point, ENU", "m")
       .check([&p] {
         if (p.reserve_s >= p.flight_time_budget_s) {
           throw std::invalid_argument("reserve_s (" + detail::formatNumber(p.reserve_s) +

@@ -53,7 +53,7 @@ void expectDefaults(const mission::MissionConfig& c) {
   EXPECT_EQ(c.mission.max_rounds, d.mission.max_rounds);
   EXPECT_EQ(c.mission.sensor, d.mission.sensor);
   EXPECT_EQ(c.mission.seed, d.mission.seed);
-  EXPECT_EQ(c.mission.home, d.mission.home);
+  EXPECT_EQ(c.vehicle.size, d.vehicle.size);
   EXPECT_EQ(c.planning.limits.vmax, d.planning.limits.vmax);
   EXPECT_EQ(c.planning.limits.amax, d.planning.limits.amax);
   EXPECT_EQ(c.planning.limits.yaw_rate, d.planning.limits.yaw_rate);
@@ -106,11 +106,11 @@ TEST_F(ConfigFile, EmptyAndCommentOnlyFilesGiveTheDefaults) {
 TEST_F(ConfigFile, ValuesOverrideOnlyTheirKeys) {
   const mission::MissionConfig c = mission::loadMissionConfig(
       write("mission:\n  flight_time_budget_s: 600\n  sensor: lidar3d\n  seed: 42\n"
-            "  home: [1.5, -2, 0.5]\nplanning:\n  flight:\n    vmax: 3.5\n"));
+            "vehicle:\n  size: [1.5, 2, 0.5]\nplanning:\n  flight:\n    vmax: 3.5\n"));
   EXPECT_EQ(c.mission.flight_time_budget_s, 600.0);
   EXPECT_EQ(c.mission.sensor, mission::SensorKind::Lidar3D);
   EXPECT_EQ(c.mission.seed, 42u);
-  EXPECT_EQ(c.mission.home, Eigen::Vector3d(1.5, -2.0, 0.5));
+  EXPECT_EQ(c.vehicle.size, Eigen::Vector3d(1.5, 2.0, 0.5));
   EXPECT_EQ(c.planning.limits.vmax, 3.5);
   EXPECT_EQ(c.planning.limits.amax, mission::MissionConfig{}.planning.limits.amax);  // untouched
   EXPECT_EQ(c.mission.coverage_target, 0.95);
@@ -141,10 +141,10 @@ TEST_F(ConfigFile, WrongTypesAreRejectedWithTheKeyPath) {
                       "\"laser\""),
             std::string::npos);
   EXPECT_NE(
-      rejection("mission:\n  home: [1, 2]\n").find("mission.home: expected a list of 3 numbers"),
+      rejection("vehicle:\n  size: [1, 2]\n").find("vehicle.size: expected a list of 3 numbers"),
       std::string::npos);
-  EXPECT_NE(rejection("mission:\n  home: [1, x, 2]\n")
-                .find("mission.home[1]: expected a number, got \"x\""),
+  EXPECT_NE(rejection("vehicle:\n  size: [1, x, 2]\n")
+                .find("vehicle.size[1]: expected a number, got \"x\""),
             std::string::npos);
   EXPECT_NE(rejection("planning: 3\n").find("planning: expected a map of settings, got \"3\""),
             std::string::npos);
@@ -242,7 +242,7 @@ TEST_F(ConfigFile, DumpOfChangedValuesLoadsBackToThem) {
   mission::MissionConfig changed;
   changed.mission.sensor = mission::SensorKind::DepthCamera;
   changed.mission.seed = 1234567890123ull;
-  changed.mission.home = {0.1, -7.25, 3.0};
+  changed.vehicle.size = {0.1, 7.25, 3.0};
   changed.mission.coverage_target = 0.8;
   changed.planning.limits.yaw_rate = 0.7;
   changed.flight_export.autopilot = mission::Autopilot::ArduPilot;
@@ -251,7 +251,7 @@ TEST_F(ConfigFile, DumpOfChangedValuesLoadsBackToThem) {
   const mission::MissionConfig loaded = mission::loadMissionConfig(file);
   EXPECT_EQ(loaded.mission.sensor, mission::SensorKind::DepthCamera);
   EXPECT_EQ(loaded.mission.seed, 1234567890123ull);
-  EXPECT_EQ(loaded.mission.home, changed.mission.home);
+  EXPECT_EQ(loaded.vehicle.size, changed.vehicle.size);
   EXPECT_EQ(loaded.mission.coverage_target, 0.8);
   EXPECT_EQ(loaded.planning.limits.yaw_rate, 0.7);
   EXPECT_EQ(loaded.flight_export.autopilot, mission::Autopilot::ArduPilot);

@@ -35,7 +35,6 @@ struct MissionParams {
   int max_rounds = 100;                 ///< NBV rounds before the mission ends
   SensorKind sensor = SensorKind::Hokuyo2D;
   std::uint64_t seed = 1;  ///< every random choice of the run derives from it
-  Eigen::Vector3d home = Eigen::Vector3d::Zero();  ///< `nbv plan`'s take-off point, ENU m
 };
 
 /// How the closed loop simulates and checks (section `loop`).
