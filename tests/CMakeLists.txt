@@ -46,6 +46,7 @@ nbv_add_test(test_mission SOURCES
   mission/test_flight_export.cpp
   mission/test_config.cpp
   mission/test_planning_in_world.cpp
+  mission/test_exploration_mission.cpp
   mission/test_flight_planning.cpp
   LIBS nbv::mission nlohmann_json::nlohmann_json)
 nbv_add_test(test_report SOURCES report/test_report.cpp LIBS nbv::mission PkgConfig::NBV_HTTPLIB)

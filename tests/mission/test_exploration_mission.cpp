@@ -1,0 +1,105 @@
+// The closed loop end to end in a small world: it explores, never touches the ground truth,
+// ends for a stated reason and lands at home; each termination rule fires when it should.
+#include <gtest/gtest.h>
+
+#include "mission/exploration_mission.hpp"
+#include "mission/explore_outputs.hpp"
+#include "sim_world/mesh.hpp"
+
+namespace {
+
+using Eigen::AlignedBox3d;
+using Eigen::Vector3d;
+
+/// A 24 x 24 x 12 m box: a ground slab and two blocks; home in a free corner.
+sim_world::World smallWorld() {
+  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
+  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(2, -4, 0), Vector3d(6, 4, 5))));
+  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(-6, 3, 0), Vector3d(-2, 7, 3))));
+  return sim_world::World::fromMesh("small", mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)),
+                                    Vector3d(-9, -9, 0));
+}
+
+mission::MissionConfig smallConfig() {
+  mission::MissionConfig c;
+  c.mission.flight_time_budget_s = 150.0;
+  c.mission.reserve_s = 10.0;
+  c.mission.takeoff_altitude_m = 8.0;
+  c.mission.max_rounds = 12;
+  c.hokuyo.beams = 271;  // 1 deg steps: a lighter sensor for a test
+  c.hokuyo.rate_hz = 20.0;
+  c.particle.backend = nbv::Backend::Cpu;
+  c.particle.simulation.particle_count = 2048;
+  c.particle.simulation.max_steps = 600;
+  c.particle.simulation.merge_radius = 3.0f;
+  c.coverage.samples_per_m2 = 2.0;
+  c.coverage.voxel_size = 1.0;
+  return c;
+}
+
+void expectSafeAndHome(const mission::MissionResult& r) {
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_TRUE(r.landed_home) << r.termination;
+  EXPECT_FALSE(r.termination.empty());
+  EXPECT_GT(r.coverage.last().surface, 0.2) << r.termination;
+  EXPECT_GE(r.flight_time_s, r.coverage.last().t);
+  EXPECT_GT(r.path_length_m, 0.0);
+}
+
+class Planners : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Planners, ExploresSafelyAndLandsHome) {
+  mission::ExplorationMission run(smallConfig(), smallWorld(), GetParam());
+  const mission::MissionResult r = run.run();
+  expectSafeAndHome(r);
+  EXPECT_GE(r.rounds, 1);
+  const nlohmann::json summary = mission::summaryJson(r);
+  for (const char* key : {"planner", "world", "seed", "coverage", "t50_s", "t80_s", "t95_s",
+                          "flight_time_s", "path_length_m", "rounds", "compute_ms",
+                          "collisions", "termination"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["planner"], GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(All, Planners, ::testing::Values("particle", "frontier", "nbvp"));
+
+TEST(Termination, CoverageTargetEndsTheMission) {
+  mission::MissionConfig c = smallConfig();
+  c.mission.coverage_target = 0.05;
+  mission::ExplorationMission run(c, smallWorld(), "frontier");
+  const mission::MissionResult r = run.run();
+  EXPECT_EQ(r.termination, "coverage target reached");
+  EXPECT_TRUE(r.landed_home);
+}
+
+TEST(Termination, RoundLimitEndsTheMission) {
+  mission::MissionConfig c = smallConfig();
+  c.mission.max_rounds = 1;
+  mission::ExplorationMission run(c, smallWorld(), "frontier");
+  const mission::MissionResult r = run.run();
+  EXPECT_EQ(r.rounds, 1);
+  EXPECT_EQ(r.termination, "round limit");
+}
+
+TEST(Termination, BudgetEndsTheMissionWithTheReserveKept) {
+  mission::MissionConfig c = smallConfig();
+  c.mission.flight_time_budget_s = 40.0;
+  c.mission.reserve_s = 5.0;
+  mission::ExplorationMission run(c, smallWorld(), "frontier");
+  const mission::MissionResult r = run.run();
+  EXPECT_EQ(r.termination, "flight-time budget");
+  EXPECT_TRUE(r.landed_home);
+}
+
+TEST(Termination, UnknownPlannerIsAClearError) {
+  mission::ExplorationMission run(smallConfig(), smallWorld(), "greedy");
+  try {
+    run.run();
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("greedy"), std::string::npos);
+  }
+}
+
+}  // namespace
