@@ -258,12 +258,21 @@ void bindMount(ConfigSection& s, sim_world::MountPose& m) {
 }
 }  // namespace
 
+namespace {
+/// What every simulated sensor has: its ranges, rate, noise and mounting pose.
+template <class SensorParams>
+void bindSensorCommon(ConfigSection& s, SensorParams& p, const char* rate_doc) {
+  s.add("min_range", p.min_range, "closer echoes are dropped", "m", Range::nonNegative())
+      .add("max_range", p.max_range, "no return beyond", "m", Range::positive())
+      .add("rate_hz", p.rate_hz, rate_doc, "Hz", Range::positive());
+  bindConfig(s.section("noise", "range noise and dropouts"), p.noise);
+  bindMount(s.section("mount", "pose on the vehicle (body frame: x forward, y left, z up)"), p.mount);
+}
+}  // namespace
+
 void bindConfig(ConfigSection& s, sim_world::Hokuyo2DParams& p) {
   s.add("fov_deg", p.fov_deg, "fan opening", "deg", Range::aboveUpTo(0.0, 360.0))
       .add("beams", p.beams, "beams per sweep", "", Range::atLeast(1))
-      .add("min_range", p.min_range, "closer echoes are dropped", "m", Range::nonNegative())
-      .add("max_range", p.max_range, "no return beyond", "m", Range::positive())
-      .add("rate_hz", p.rate_hz, "sweeps per second", "Hz", Range::positive())
       .addChoice("motion", p.motion,
                  {{"fixed", sim_world::Hokuyo2DParams::Motion::Fixed},
                   {"rotating", sim_world::Hokuyo2DParams::Motion::Rotating},
@@ -272,32 +281,23 @@ void bindConfig(ConfigSection& s, sim_world::Hokuyo2DParams& p) {
       .add("motion_rate_hz", p.motion_rate_hz, "turns or nods per second", "Hz", Range::positive())
       .add("nod_amplitude_deg", p.nod_amplitude_deg, "nodding tilt either way", "deg",
            Range::nonNegative());
-  bindConfig(s.section("noise", "range noise and dropouts"), p.noise);
-  bindMount(s.section("mount", "pose on the vehicle (body frame: x forward, z up)"), p.mount);
+  bindSensorCommon(s, p, "sweeps per second");
 }
 
 void bindConfig(ConfigSection& s, sim_world::SpinningLidarParams& p) {
   s.add("channels", p.channels, "beams in elevation", "", Range::atLeast(1))
       .add("elevation_min_deg", p.elevation_min_deg, "lowest beam", "deg")
       .add("elevation_max_deg", p.elevation_max_deg, "highest beam", "deg")
-      .add("azimuth_step_deg", p.azimuth_step_deg, "azimuth resolution", "deg", Range::positive())
-      .add("min_range", p.min_range, "closer echoes are dropped", "m", Range::nonNegative())
-      .add("max_range", p.max_range, "no return beyond", "m", Range::positive())
-      .add("rate_hz", p.rate_hz, "turns per second", "Hz", Range::positive());
-  bindConfig(s.section("noise", "range noise and dropouts"), p.noise);
-  bindMount(s.section("mount", "pose on the vehicle"), p.mount);
+      .add("azimuth_step_deg", p.azimuth_step_deg, "azimuth resolution", "deg", Range::positive());
+  bindSensorCommon(s, p, "turns per second");
 }
 
 void bindConfig(ConfigSection& s, sim_world::DepthCameraParams& p) {
   s.add("hfov_deg", p.hfov_deg, "horizontal field of view", "deg", Range::aboveUpTo(0.0, 179.0))
       .add("vfov_deg", p.vfov_deg, "vertical field of view", "deg", Range::aboveUpTo(0.0, 179.0))
       .add("width", p.width, "pixels per row", "", Range::atLeast(1))
-      .add("height", p.height, "pixel rows", "", Range::atLeast(1))
-      .add("min_range", p.min_range, "closer pixels are dropped", "m", Range::nonNegative())
-      .add("max_range", p.max_range, "no return beyond", "m", Range::positive())
-      .add("rate_hz", p.rate_hz, "frames per second", "Hz", Range::positive());
-  bindConfig(s.section("noise", "range noise and dropouts"), p.noise);
-  bindMount(s.section("mount", "pose on the vehicle"), p.mount);
+      .add("height", p.height, "pixel rows", "", Range::atLeast(1));
+  bindSensorCommon(s, p, "frames per second");
 }
 
 void bindConfig(ConfigSection& s, sim_world::VehicleParams& p) {
