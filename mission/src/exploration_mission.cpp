@@ -192,7 +192,9 @@ class Flight {
   void moveTo(const sim_world::Pose& next) {
     result_.path_length_m += (next.position - pose_.position).norm();
     pose_ = next;
-    if (result_.trajectory.empty() || pose_.t - result_.trajectory.back().t >= 0.5) {
+    // Every pose at the sensor rate: retracing home follows these chords, so they must be
+    // what was flown (a few cm apart), not a thinned sketch of it.
+    if (result_.trajectory.empty() || pose_.t > result_.trajectory.back().t) {
       result_.trajectory.push_back(pose_);
     }
     const bool touching = world_.collides(pose_.position, config_.vehicle.boundingRadius());
@@ -244,6 +246,34 @@ planning::Route straightRoute(const sim_world::Pose& from, const std::vector<Eig
   return route;
 }
 
+/// How far a retraced path may deviate from the flown poses, m (well inside the safety margin).
+constexpr double kRetraceTolerance = 0.02;
+
+/// The polyline through `points` with a vertex only where it turns: each straight run keeps
+/// every point within `tolerance` of its chord (so the vehicle does not stop every few cm).
+planning::Path straightRuns(const planning::Path& points, double tolerance) {
+  if (points.size() < 3) return points;
+  planning::Path out{points.front()};
+  std::size_t anchor = 0;
+  auto chordHolds = [&](std::size_t end) {
+    const Eigen::Vector3d a = points[anchor], d = points[end] - a;
+    const double len2 = d.squaredNorm();
+    for (std::size_t k = anchor + 1; k < end; ++k) {
+      const double u = len2 > 0 ? std::clamp((points[k] - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+      if ((points[k] - (a + u * d)).norm() > tolerance) return false;
+    }
+    return true;
+  };
+  for (std::size_t i = 2; i < points.size(); ++i) {
+    if (!chordHolds(i)) {
+      anchor = i - 1;
+      out.push_back(points[anchor]);
+    }
+  }
+  out.push_back(points.back());
+  return out;
+}
+
 /// Flies to `above_home` on a planned path; if none is found, retraces the flown trajectory,
 /// every pose of which the vehicle has already flown without collision.
 void returnHome(Flight& flight, const MissionConfig& config, const Eigen::Vector3d& above_home,
@@ -266,15 +296,19 @@ void returnHome(Flight& flight, const MissionConfig& config, const Eigen::Vector
   }
   // Retrace the flown trajectory until a planned path home starts from it.
   spdlog::warn("[{:7.1f} s] retracing the flown trajectory home", flight.t());
-  planning::Path path{flight.pose().position};
+  planning::Path flown{flight.pose().position};
   std::optional<planning::Path> onward;
   const planning::PathPlanner planner(flight.collision(), config.planning);
   const bool home_valid = planner.isValid(above_home);
+  double since_try = 0.0;
   for (auto it = result.trajectory.rbegin(); it != result.trajectory.rend() && !onward; ++it) {
-    if ((it->position - path.back()).norm() < config.loop.retrace_step_m) continue;
-    path.push_back(it->position);
-    if (home_valid && planner.isValid(path.back())) onward = planner.plan(path.back(), above_home);
+    since_try += (it->position - flown.back()).norm();
+    flown.push_back(it->position);
+    if (since_try < config.loop.retrace_step_m) continue;
+    since_try = 0.0;
+    if (home_valid && planner.isValid(flown.back())) onward = planner.plan(flown.back(), above_home);
   }
+  planning::Path path = straightRuns(flown, kRetraceTolerance);
   if (onward) {
     path.insert(path.end(), onward->begin() + 1, onward->end());
   } else {
