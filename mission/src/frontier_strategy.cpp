@@ -51,6 +51,8 @@ StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle
     tried.push_back(c.cell);
     for (const Eigen::Vector3d& goal : planning::viewCandidates(
              planner, c.cell, c.cell, params_.goal_radius_m, params_.goal_candidates)) {
+      // A view position where the vehicle already is shows nothing new.
+      if ((goal - vehicle.position).norm() < params_.min_goal_distance_m / 2) continue;
       const std::optional<planning::Path> path = planner.plan(vehicle.position, goal);
       if (!path) continue;
       const Eigen::Vector3d look = c.cell - goal;

@@ -32,7 +32,7 @@ struct MissionParams {
   double takeoff_altitude_m = 25.0;     ///< climb above home before the initial scan (capped below the box top), m
   double coverage_target = 0.95;        ///< surface coverage that ends the mission, (0, 1]
   double min_gain_threshold = 10.0;     ///< ends when no NBV gains more, particles
-  int max_rounds = 100;                 ///< NBV rounds before the mission ends
+  int max_rounds = 1000;                ///< planning rounds before the mission ends (the budget ends most)
   SensorKind sensor = SensorKind::Hokuyo2D;
   std::uint64_t seed = 1;  ///< every random choice of the run derives from it
 };
