@@ -6,6 +6,7 @@
 #include "mapping/cloud_io.hpp"
 #include "mission/atomic_file.hpp"
 #include "mission/report.hpp"
+#include "planning/route_json.hpp"
 
 namespace mission {
 
@@ -14,19 +15,7 @@ nlohmann::json optionalSeconds(const std::optional<double>& t) {
   return t ? nlohmann::json(*t) : nlohmann::json(nullptr);
 }
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 nlohmann::json vec(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
-
-nlohmann::json routeJson(const planning::Route& route) {
-  nlohmann::json waypoints = nlohmann::json::array();
-  for (const planning::Waypoint& w : route.waypoints) {
-    waypoints.push_back({{"position", vec(w.position)},
-                         {"yaw", w.yaw},
-                         {"t", w.t},
-                         {"nbv", w.nbv_rank ? nlohmann::json(*w.nbv_rank) : nlohmann::json(nullptr)}});
-  }
-  return {{"waypoints", waypoints}, {"flight_time_s", route.flight_time_s}, {"length_m", route.length_m}};
-}
 
 std::string trajectoryCsv(const std::vector<sim_world::Pose>& poses) {
   std::ostringstream out;
@@ -108,7 +97,9 @@ ReportData exploreReportData(const MissionResult& result, const ExplorationMissi
   report.cloud = mission.cloud().points();
   report.colliders = mission.cloud().colliderPoints();
   report.nbvs = viewpointsJson(result.last_viewpoints);
-  report.route = routeJson(result.last_route);
+  planning::RoutePlan last;
+  last.route = result.last_route;
+  report.route = nlohmann::json::parse(planning::routeToJson(last, mission.config().vehicle));
   for (const sim_world::Pose& p : result.trajectory) {
     report.trajectory.emplace_back(float(p.t), float(p.position.x()), float(p.position.y()),
                                    float(p.position.z()));

@@ -57,6 +57,7 @@ class ExplorationMission {
   /// The vehicle's map and fused cloud after run() (map.bt, cloud.pcd).
   const mapping::OccupancyMap& map() const { return map_; }
   const mapping::FusedCloud& cloud() const { return cloud_; }
+  const MissionConfig& config() const { return config_; }
 
  private:
   MissionConfig config_;
