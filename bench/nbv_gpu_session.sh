@@ -15,19 +15,26 @@ for phase in "$@"; do
       timeout 300 $B/bin/test_nbv --gtest_brief=1 2>&1 | tee "$out/tests.log" | tail -25 ;;
     sanitize)
       # memcheck over the GPU tests of few steps; racecheck (shared-memory hazards: the
-      # one-block sort) over the step-by-step comparison, which runs both sort paths.
+      # one-block sort) and synccheck over the step-by-step comparison, which runs every GPU
+      # path (one-block sort, device sort, cell lists).
       run_tool() {
         timeout "$3" compute-sanitizer --tool "$1" --error-exitcode 9 $B/bin/test_nbv --gtest_filter="$2" 2>&1 \
-          | tee "$out/$1.log" | grep -E "ERROR SUMMARY|PASSED|FAILED" ; echo "$1 rc=${PIPESTATUS[0]}"
+          | tee "$out/$1.log" | grep -E "ERROR SUMMARY|RACECHECK SUMMARY|PASSED|FAILED" ; echo "$1 rc=${PIPESTATUS[0]}"
       }
-      run_tool memcheck '*Hole*cuda:*Colliders*cuda:*OneHole*cuda:CudaDevice.*:*GpuStepsMatch*' 120
-      run_tool racecheck '*GpuStepsMatch*:*Colliders*cuda' 90 ;;
+      run_tool memcheck '*cuda:CudaDevice.*:*GpuStepsMatch*:*FreeFall*' 200
+      run_tool racecheck '*GpuStepsMatch*' 240
+      run_tool synccheck '*GpuStepsMatch*' 120 ;;
     bench)
       b() { timeout 200 $B/bin/nbv bench --backend cuda "$@" 2>&1 | grep -E "info|error" ; }
       b --particles 1024,4096,16384,65536,262144,1048576 --colliders 16384 --steps 200 --json "$out/particles.json"
+      b --particles 1024,4096,16384,65536,262144,1048576 --colliders 16384 --steps 200 --cell-lists 0 --json "$out/particles_sort.json"
       b --particles 16384 --colliders 65536 --steps 200 --to-nbv --json "$out/headline.json"
-      b --particles 16384 --colliders 65536 --steps 200 --to-nbv --cell-order morton --json "$out/headline_morton.json"
-      b --particles 16384,1048576 --colliders 262144,1048576,4194304 --steps 100 --json "$out/colliders.json" ;;
+      b --particles 16384 --colliders 65536 --steps 200 --to-nbv --whole-fall --json "$out/headline_whole_fall.json"
+      b --particles 16384 --colliders 65536 --steps 200 --to-nbv --cell-lists 0 --json "$out/headline_sort.json"
+      b --particles 16384 --colliders 65536 --steps 200 --to-nbv --cell-lists 0 --whole-fall --json "$out/headline_paper.json"
+      b --particles 16384,1048576 --colliders 262144,1048576 --steps 100 --json "$out/colliders.json"
+      # 4M colliders kept after downsampling need a bigger box (64^3 m holds ~1.8M on surfaces)
+      b --particles 16384,1048576 --colliders 4194304 --box 128 --steps 100 --json "$out/colliders_4m.json" ;;
     morton)
       timeout 200 $B/bin/nbv bench --backend cuda --cell-order morton --particles 16384,262144,1048576 \
         --colliders 65536,1048576 --steps 100 --json "$out/morton.json" 2>&1 | grep -E "info|error"

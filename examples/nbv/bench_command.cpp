@@ -30,6 +30,8 @@ struct BenchOptions {
   std::string cell_order = "linear";
   bool to_nbv = false;
   bool half = false;
+  bool whole_fall = false;
+  std::uint32_t cell_lists = nbv::SimulationParams{}.cell_list_max_particles;
   float box = 64.f;
   std::string json;
 };
@@ -63,18 +65,23 @@ std::vector<Eigen::Vector3f> terrainCloud(const nbv::Box& box, std::size_t count
       if (!hole) pts.emplace_back(x, y, terrain(x, y));
     }
   }
+  // Walls with windows hold fewer points than ny * nz: add walls until the count is met.
+  const std::vector<Eigen::Vector3f> ground = pts;
   const std::size_t per_wall = ny * nz;
-  const std::size_t walls = (count - pts.size() + per_wall - 1) / per_wall;
-  for (std::size_t w = 0; w < walls && pts.size() < count; ++w) {
-    const float x = box.min.x() + ext.x() * (float(w) + 0.5f) / float(walls) + 0.01f;
-    for (std::size_t k = 0; k < nz && pts.size() < count; ++k) {
-      for (std::size_t j = 0; j < ny && pts.size() < count; ++j) {
-        const float y = box.min.y() + (float(j) + 0.5f) * spacing;
-        const float z = terrain(x, y) + 1.f + float(k) * spacing;
-        const bool window = (j / 8) % 3 == 1 && (k / 6) % 2 == 1;
-        if (!window && z < box.max.z() - 1.f) pts.emplace_back(x, y, z);
+  for (std::size_t walls = (count - std::min(count, pts.size()) + per_wall - 1) / per_wall; pts.size() < count; ++walls) {
+    pts = ground;
+    for (std::size_t w = 0; w < walls && pts.size() < count; ++w) {
+      const float x = box.min.x() + ext.x() * (float(w) + 0.5f) / float(walls) + 0.01f;
+      for (std::size_t k = 0; k < nz && pts.size() < count; ++k) {
+        for (std::size_t j = 0; j < ny && pts.size() < count; ++j) {
+          const float y = box.min.y() + (float(j) + 0.5f) * spacing;
+          const float z = terrain(x, y) + 1.f + float(k) * spacing;
+          const bool window = (j / 8) % 3 == 1 && (k / 6) % 2 == 1;
+          if (!window && z < box.max.z() - 1.f) pts.emplace_back(x, y, z);
+        }
       }
     }
+    if (ext.x() / float(walls + 1) < spacing) break;  // no room for another wall
   }
   return pts;
 }
@@ -99,6 +106,8 @@ int runBench(const BenchOptions& opt) {
   out["steps"] = opt.steps;
   out["cell_order"] = opt.cell_order;
   out["half_precision_colliders"] = opt.half;
+  out["skip_free_fall"] = !opt.whole_fall;
+  out["cell_list_max_particles"] = opt.cell_lists;
   out["runs"] = nlohmann::json::array();
   const nbv::Box box{Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(opt.box)};
   for (const int particles : opt.particles) {
@@ -107,6 +116,8 @@ int runBench(const BenchOptions& opt) {
       p.particle_count = static_cast<std::uint32_t>(particles);
       p.cell_order = opt.cell_order == "morton" ? nbv::CellOrder::Morton : nbv::CellOrder::Linear;
       p.half_precision_colliders = opt.half;
+      p.skip_free_fall = !opt.whole_fall;
+      p.cell_list_max_particles = opt.cell_lists;
       auto gen = nbv::NbvGenerator::create(parseBackend(opt.backend), p, box);
       gen->addColliders(terrainCloud(box, std::size_t(colliders), 1.02f * nbv::colliderMinDistance(p), 7));
       out["backend"] = gen->backendName();
@@ -131,7 +142,8 @@ int runBench(const BenchOptions& opt) {
         fresh->addColliders(terrainCloud(box, std::size_t(colliders), 1.02f * nbv::colliderMinDistance(p), 7));
         const nbv::NbvResult r = fresh->run(Eigen::Vector3f(opt.box / 2, opt.box / 2, opt.box * 0.9f));
         run["to_nbv"] = {{"ms", r.compute_ms}, {"steps", r.steps}, {"converged", r.converged},
-                         {"viewpoints", r.viewpoints.size()}, {"gain_events", r.gain_events}};
+                         {"viewpoints", r.viewpoints.size()}, {"gain_events", r.gain_events},
+                         {"cell_list_overflows", r.cell_list_overflows}};
       }
       spdlog::info("{} particles, {} colliders: {:.4f} ms/step", particles, gen->colliderCount(), total);
       out["runs"].push_back(run);
@@ -166,6 +178,9 @@ Command addBench(CLI::App& app) {
   app.add_option("--cell-order", opt->cell_order)->check(CLI::IsMember({"linear", "morton"}));
   app.add_option("--box", opt->box, "edge of the cubic box b, m")->check(CLI::PositiveNumber);
   app.add_flag("--half", opt->half, "store collider positions in binary16");
+  app.add_option("--cell-lists", opt->cell_lists,
+                 "GPU cell lists up to this many particles, a sort above; 0 = always sort");
+  app.add_flag("--whole-fall", opt->whole_fall, "simulate the paper's whole fall from b's top to its floor");
   app.add_flag("--to-nbv", opt->to_nbv, "also time a whole run() to NBVs from a fresh start");
   app.add_option("--json", opt->json, "write the results to this file, and the Fig. 8 page report.html beside it");
   return [opt] { return runBench(*opt); };

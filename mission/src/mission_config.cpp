@@ -176,11 +176,20 @@ void bindConfig(ConfigSection& s, nbv::SimulationParams& p) {
       .add("max_displacement_fraction", p.max_displacement_fraction,
            "largest move per step, as a fraction of r (no tunnelling)", "",
            Range::aboveUpTo(0.0, 1.0))
+      .add("skip_free_fall", p.skip_free_fall,
+           "place particles just above the colliders and count them once below (false: the paper's whole fall)")
+      .add("free_fall_clearance", p.free_fall_clearance,
+           "height kept above the highest and below the lowest collider near a column (>= 2r)", "m",
+           Range::nonNegative())
+      .add("free_fall_reach", p.free_fall_reach, "horizontal radius of a column's colliders", "m",
+           Range::nonNegative())
       .add("hash_cell_size", p.hash_cell_size, "spatial-hash cell edge (>= 2r); 0 = 2r", "m",
            Range::nonNegative())
       .addChoice("cell_order", p.cell_order,
                  {{"linear", nbv::CellOrder::Linear}, {"morton", nbv::CellOrder::Morton}},
                  "order of the spatial-hash cells")
+      .add("cell_list_max_particles", p.cell_list_max_particles,
+           "up to this many particles the GPU uses cell lists instead of a sort; 0 = always sort")
       .add("gain_cell_horizontal", p.gain_cell_horizontal, "information-gain cell in x and y", "m",
            Range::positive())
       .add("gain_cell_vertical", p.gain_cell_vertical, "information-gain cell in z", "m",

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -75,6 +76,11 @@ void validate(const SimulationParams& p, const Box& box) {
   if (!(d > 0.f) || d >= 2.f * p.particle_radius) {
     badField("collider_min_distance", d, "must be in (0, 2 * particle_radius): wider spacing lets particles through");
   }
+  requireNonNegative("free_fall_clearance", p.free_fall_clearance);
+  if (p.skip_free_fall && p.free_fall_clearance < 2.f * p.particle_radius) {
+    badField("free_fall_clearance", p.free_fall_clearance, "must be >= 2 * particle_radius: a particle placed closer would start in contact");
+  }
+  requireNonNegative("free_fall_reach", p.free_fall_reach);
   requireNonNegative("hash_cell_size", p.hash_cell_size);
   const float need = std::max(2.f * p.particle_radius, p.particle_radius + p.collider_radius);
   if (p.hash_cell_size > 0.f && p.hash_cell_size < need) {
@@ -214,6 +220,60 @@ bool ColliderSet::anyWithin(const Float3& p, float radius) const {
 
 bool ColliderSet::isFree(const Float3& p, float radius) const { return !anyWithin(p, radius); }
 
+// ---- free fall ---------------------------------------------------------------------------
+
+namespace {
+
+/// Running max (or min, with `better`) over a window of +-reach along one axis of a 2-D grid.
+template <class Better>
+void dilate(std::vector<float>& v, int nx, int ny, int reach, bool along_x, Better better) {
+  const std::vector<float> in = v;
+  for (int y = 0; y < ny; ++y) {
+    for (int x = 0; x < nx; ++x) {
+      float best = in[std::size_t(y) * nx + x];
+      for (int k = -reach; k <= reach; ++k) {
+        const int xx = along_x ? x + k : x, yy = along_x ? y : y + k;
+        if (xx < 0 || yy < 0 || xx >= nx || yy >= ny) continue;
+        const float o = in[std::size_t(yy) * nx + xx];
+        if (better(o, best)) best = o;
+      }
+      v[std::size_t(y) * nx + x] = best;
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<ColumnSpan> columnSpans(const HashGrid& grid, const std::vector<Float4>& colliders,
+                                    const SimulationParams& p, const Box& box) {
+  const GridGeometry& g = grid.geom;
+  const int nx = g.dims[0], ny = g.dims[1];
+  const float none_high = -std::numeric_limits<float>::infinity();
+  const float none_low = std::numeric_limits<float>::infinity();
+  std::vector<float> high(std::size_t(nx) * ny, none_high), low(high.size(), none_low);
+  for (const Float4& q : colliders) {
+    const Cell c = g.cellOf(q.x, q.y, q.z);
+    if (c.x < 0 || c.y < 0 || c.x >= nx || c.y >= ny) continue;
+    const std::size_t k = std::size_t(c.y) * nx + c.x;
+    high[k] = std::max(high[k], q.z);
+    low[k] = std::min(low[k], q.z);
+  }
+  const int reach = static_cast<int>(std::ceil(p.free_fall_reach / g.cell[0]));
+  const auto greater = [](float a, float b) { return a > b; };
+  const auto less = [](float a, float b) { return a < b; };
+  for (bool along_x : {true, false}) {
+    dilate(high, nx, ny, reach, along_x, greater);
+    dilate(low, nx, ny, reach, along_x, less);
+  }
+  std::vector<ColumnSpan> spans(high.size());
+  for (std::size_t k = 0; k < spans.size(); ++k) {
+    const bool near = low[k] < none_low;
+    spans[k].top = near ? std::min(box.max.z() - p.particle_radius, high[k] + p.free_fall_clearance) : box.max.z();
+    spans[k].bottom = near ? low[k] - p.free_fall_clearance : none_low;
+  }
+  return spans;
+}
+
 // ---- NBV extraction ----------------------------------------------------------------------
 
 namespace {
@@ -314,11 +374,14 @@ bool ConvergenceTracker::update(const std::vector<Viewpoint>& ranking, std::uint
 
 GeneratorBase::GeneratorBase(const SimulationParams& params, const Box& box)
     : params_(params), box_(box), geo_(makeGeometry(params, box)),
-      colliders_(geo_.hash, colliderMinDistance(params)) {}
+      colliders_(geo_.hash, colliderMinDistance(params)),
+      columns_(columnSpans(geo_.hash, {}, params, box)) {}
 
 void GeneratorBase::addColliders(const std::vector<Eigen::Vector3f>& points) {
   const std::vector<Float4> added = colliders_.add(points);
-  if (!added.empty()) uploadColliders(added);
+  if (added.empty()) return;
+  if (params_.skip_free_fall) columns_ = columnSpans(geo_.hash, colliders_.points(), params_, box_);
+  uploadColliders(added);
 }
 
 NbvResult GeneratorBase::run(const Eigen::Vector3f& vehicle_position) {
@@ -351,6 +414,7 @@ NbvResult GeneratorBase::run(const Eigen::Vector3f& vehicle_position) {
   result.compute_ms = elapsedMs();
   result.device_bytes = deviceBytes();
   result.colliders = colliders_.size();
+  result.cell_list_overflows = cellListOverflows();
   return result;
 }
 
@@ -363,6 +427,16 @@ std::vector<GainCell> GeneratorBase::gainCells() const {
                                            geo_.gain.origin[1] + (y + 0.5f) * geo_.gain.cell[1],
                                            geo_.gain.origin[2] + (z + 0.5f) * geo_.gain.cell[2]),
                            c.count});
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3f> sampleById(std::vector<Float4> particles, std::size_t max_count) {
+  std::sort(particles.begin(), particles.end(), [](const Float4& a, const Float4& b) { return a.w < b.w; });
+  std::vector<Eigen::Vector3f> out;
+  const std::size_t stride = std::max<std::size_t>(1, particles.size() / std::max<std::size_t>(1, max_count));
+  for (std::size_t i = 0; i < particles.size() && out.size() < max_count; i += stride) {
+    out.emplace_back(particles[i].x, particles[i].y, particles[i].z);
   }
   return out;
 }
@@ -386,16 +460,20 @@ void parallelFor(std::uint32_t n, std::uint32_t threads,
 
 }  // namespace detail
 
-MemoryEstimate estimateMemory(const SimulationParams& p, const Box& box, std::size_t colliders) {
+MemoryEstimate estimateMemory(const SimulationParams& p, const Box& box, std::size_t colliders, Backend backend) {
   const detail::Geometry g = detail::makeGeometry(p, box);
   MemoryEstimate m;
   const std::size_t n = p.particle_count;
   m.particles = n * (2 * 3 * sizeof(Float4) + 4 * sizeof(std::uint32_t));
-  m.colliders = colliders * (sizeof(Float4) + 4 * sizeof(std::uint32_t));
+  m.colliders = colliders * (sizeof(Float4) + 4 * sizeof(std::uint32_t)) +
+                std::size_t(g.hash.geom.dims[0]) * g.hash.geom.dims[1] * sizeof(ColumnSpan);
   m.hash_tables = std::size_t(g.hash.keyCount()) * 4 * sizeof(std::uint32_t);
   m.gain_grid = std::size_t(g.gain.cellCount()) * (sizeof(std::uint32_t) + 3 * sizeof(float));
   m.scratch = n * 2 * sizeof(std::uint32_t) + colliders * 2 * sizeof(std::uint32_t) +
               std::size_t(1 << 16) * sizeof(detail::CellGain) + (1 << 20);
+  if (backend == Backend::Cuda && p.particle_count <= p.cell_list_max_particles) {
+    m.cell_lists = std::size_t(g.hash.keyCount()) * (kCellListCapacity + 1) * sizeof(std::uint32_t);
+  }
   return m;
 }
 

@@ -61,6 +61,12 @@ class ColliderSet {
   std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> cells_;  // linear cell -> points
 };
 
+/// The free-fall span of every hash column (x fastest) for these colliders: the highest
+/// collider within free_fall_reach plus free_fall_clearance (at most b's top) and the lowest
+/// minus it; bottom = +inf where no collider is near.
+std::vector<ColumnSpan> columnSpans(const HashGrid& grid, const std::vector<Float4>& colliders,
+                                    const SimulationParams& params, const Box& box);
+
 /// Ranked, merged viewpoints from the gain cells (top-k without sorting the whole grid).
 std::vector<Viewpoint> extractViewpoints(std::vector<CellGain> cells, const SimulationParams& params,
                                          const Box& box, const ColliderSet& colliders,
@@ -95,11 +101,20 @@ class GeneratorBase : public NbvGenerator {
   virtual void simulate(std::uint32_t steps) = 0;
   virtual std::vector<CellGain> readGain() const = 0;
 
+  /// Overflows of the GPU cell lists (see NbvResult); the sort path has none.
+  virtual std::uint64_t cellListOverflows() const { return 0; }
+  /// The spans the step reads, or nullptr when skip_free_fall is off.
+  const ColumnSpan* columnsOrNull() const { return params_.skip_free_fall ? columns_.data() : nullptr; }
+
   SimulationParams params_;
   Box box_;
   Geometry geo_;
   ColliderSet colliders_;
+  std::vector<ColumnSpan> columns_;  ///< of colliders_, updated before uploadColliders()
 };
+
+/// Up to max_count positions of `particles` (P_pos, id in w), strided, in id order.
+std::vector<Eigen::Vector3f> sampleById(std::vector<Float4> particles, std::size_t max_count);
 
 /// Splits [0, n) over `threads` std::threads (the calling thread takes the first chunk).
 void parallelFor(std::uint32_t n, std::uint32_t threads,

@@ -58,12 +58,7 @@ class CpuGenerator final : public GeneratorBase {
   }
 
   std::vector<Eigen::Vector3f> particleSample(std::size_t max_count) const override {
-    std::vector<Eigen::Vector3f> out;
-    const std::size_t stride = std::max<std::size_t>(1, pos_.size() / std::max<std::size_t>(1, max_count));
-    for (std::size_t i = 0; i < pos_.size() && out.size() < max_count; i += stride) {
-      out.emplace_back(pos_[i].x, pos_[i].y, pos_[i].z);
-    }
-    return out;
+    return sampleById(pos_, max_count);
   }
 
  protected:
@@ -124,7 +119,8 @@ class CpuGenerator final : public GeneratorBase {
     const Tables t{geo_.hash, spos_.data(), svel_.data(), p_start_.data(), p_stop_.data(),
                    sorted_colliders_.data(),
                    params_.half_precision_colliders ? half_colliders_.data() : nullptr,
-                   halfOrigin(box_), c_start_.data(), c_stop_.data()};
+                   halfOrigin(box_), c_start_.data(), c_stop_.data(), columnsOrNull(),
+                   nullptr, nullptr, 0};
     parallelFor(n, threads_, [&](std::uint32_t b, std::uint32_t e) {
       for (std::uint32_t i = b; i < e; ++i) {
         hits_[i] = stepParticle(t, scol_.data(), i, geo_.step, pos_[i], vel_[i], col_[i]);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 #include <stdexcept>
@@ -282,6 +283,25 @@ TEST_P(Generator, GroundWithOneHoleRanksTheHoleFirst) {
   EXPECT_NEAR(std::atan2(look.y(), look.x()), top.yaw, 1e-3f);
   EXPECT_GT(r.steps, 0);
   EXPECT_GT(r.device_bytes, 0u);
+  EXPECT_EQ(r.cell_list_overflows, 0u);
+}
+
+TEST_P(Generator, SkippingTheFreeFallFindsTheSameHoleInFewerSteps) {
+  // A tall box: the paper's fall from b's top to its floor is mostly through empty space.
+  const nbv::Box b = box(6, 6, 40);
+  std::vector<nbv::NbvResult> results;
+  for (bool skip : {false, true}) {
+    nbv::SimulationParams p = smallParams(400);
+    p.max_steps = 6000;
+    p.skip_free_fall = skip;
+    auto g = make(p, b);
+    g->addColliders(ground(b, 10.f, nbv::colliderMinDistance(p), {Hole{4.f, 2.f, 0.75f}}));
+    results.push_back(g->run(Eigen::Vector3f(1, 5, 30)));
+    ASSERT_FALSE(results.back().viewpoints.empty()) << "skip " << skip;
+    EXPECT_LT((results.back().viewpoints.front().gap.head<2>() - Eigen::Vector2f(4, 2)).norm(), 1.0f) << "skip " << skip;
+    EXPECT_TRUE(results.back().converged) << "skip " << skip;
+  }
+  EXPECT_LT(results[1].steps, 0.7 * results[0].steps);
 }
 
 TEST_P(Generator, HalfPrecisionCollidersRankTheSameHoleFirst) {
@@ -294,6 +314,31 @@ TEST_P(Generator, HalfPrecisionCollidersRankTheSameHoleFirst) {
   const nbv::NbvResult r = g->run(Eigen::Vector3f(1, 5, 4));
   ASSERT_FALSE(r.viewpoints.empty());
   EXPECT_LT((r.viewpoints.front().gap.head<2>() - Eigen::Vector2f(4, 2)).norm(), 1.0f);
+}
+
+TEST(FreeFall, ColumnSpansReachAroundTheCollidersAndDrainEmptyColumns) {
+  nbv::SimulationParams p;
+  p.free_fall_clearance = 1.f;
+  p.free_fall_reach = 1.f;  // two columns of 0.5 m
+  const nbv::Box b = box(10, 10, 20);
+  const nbv::detail::Geometry g = nbv::detail::makeGeometry(p, b);
+  const std::vector<nbv::Float4> colliders = {{2.2f, 2.2f, 5.f, 0.f}, {2.3f, 2.4f, 7.f, 0.f}};
+  const auto spans = nbv::detail::columnSpans(g.hash, colliders, p, b);
+  const int nx = g.hash.geom.dims[0];
+  const auto at = [&](int x, int y) { return spans[std::size_t(y) * nx + x]; };
+  EXPECT_FLOAT_EQ(at(4, 4).top, 8.f);     // the collider's own column: highest 7 + 1
+  EXPECT_FLOAT_EQ(at(4, 4).bottom, 4.f);  // lowest 5 - 1
+  EXPECT_FLOAT_EQ(at(6, 2).top, 8.f);     // two columns away in x and y: still near
+  EXPECT_EQ(at(7, 4).bottom, std::numeric_limits<float>::infinity());  // three away: drains
+  // A particle above the span is placed at its top; one below it drains.
+  const nbv::Tables t{g.hash, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, {}, nullptr, nullptr,
+                      spans.data(), nullptr, nullptr, 0};
+  nbv::Float4 high{2.2f, 2.2f, 15.f, 0.f}, low{2.2f, 2.2f, 3.f, 0.f}, between{2.2f, 2.2f, 6.f, 0.f};
+  EXPECT_FALSE(nbv::skipFreeFall(t, high));
+  EXPECT_FLOAT_EQ(high.z, 8.f);
+  EXPECT_TRUE(nbv::skipFreeFall(t, low));
+  EXPECT_FALSE(nbv::skipFreeFall(t, between));
+  EXPECT_FLOAT_EQ(between.z, 6.f);
 }
 
 TEST(HalfPrecision, RoundTripErrorIsWithinBinary16Resolution) {
@@ -355,12 +400,14 @@ TEST(Backends, AutoChoosesCudaOnlyWhereADeviceAnswers) {
 }
 
 TEST(Backends, GpuStepsMatchCpuSteps) {
-  // The same lattice, physics and stable sort: after a few steps the states agree to float
-  // rounding (summation order differs), particle by particle, in the same sorted order.
+  // The same lattice and physics: after a few steps the states agree to float rounding
+  // (summation order differs), particle by particle in id order, on every GPU path.
   if (!nbv::queryCudaDevice()) GTEST_SKIP() << "no CUDA device answers";
   const nbv::Box b = box(40, 40, 6);
   for (std::uint32_t n : {3000u, 40000u}) {  // the one-block sort and the device sort
+   for (std::uint32_t lists : {0u, n}) {      // sorted ranges, then cell lists
     nbv::SimulationParams p = smallParams(n);
+    p.cell_list_max_particles = lists;
     std::vector<std::vector<Eigen::Vector3f>> states;
     for (Backend be : {Backend::Cpu, Backend::Cuda}) {
       auto g = nbv::NbvGenerator::create(be, p, b);
@@ -371,7 +418,8 @@ TEST(Backends, GpuStepsMatchCpuSteps) {
     ASSERT_EQ(states[0].size(), states[1].size());
     float worst = 0;
     for (std::size_t i = 0; i < states[0].size(); ++i) worst = std::max(worst, (states[0][i] - states[1][i]).norm());
-    EXPECT_LT(worst, 1e-3f) << n << " particles";
+    EXPECT_LT(worst, 1e-3f) << n << " particles, cell lists up to " << lists;
+   }
   }
 }
 

@@ -25,6 +25,9 @@ struct NbvResult {
   std::size_t device_bytes = 0;       ///< memory the simulation holds (device or host)
   std::size_t colliders = 0;          ///< colliders after downsampling
   std::uint64_t gain_events = 0;      ///< floor hits that raised a gain cell, in total
+  /// Particles that found their cell list full since the generator was made (GPU cell lists
+  /// only): their neighbours missed them for that step. 0 is expected (see kCellListCapacity).
+  std::uint64_t cell_list_overflows = 0;
 };
 
 /// One cell of G_IG with gain > 0 (read-back for the report page).
@@ -40,11 +43,12 @@ struct MemoryEstimate {
   std::size_t hash_tables = 0;  ///< CellStart/CellStop for particles and colliders
   std::size_t gain_grid = 0;  ///< G_IG counts and contact sums
   std::size_t scratch = 0;    ///< sort scratch and read-back buffers
-  std::size_t total() const { return particles + colliders + hash_tables + gain_grid + scratch; }
+  std::size_t cell_lists = 0;  ///< the CUDA backend's cell lists (small particle counts)
+  std::size_t total() const { return particles + colliders + hash_tables + gain_grid + scratch + cell_lists; }
 };
 
 MemoryEstimate estimateMemory(const SimulationParams& params, const Box& box,
-                              std::size_t colliders);
+                              std::size_t colliders, Backend backend = Backend::Cpu);
 
 class NbvGenerator {
  public:
@@ -70,7 +74,7 @@ class NbvGenerator {
 
   /// G_IG's cells with gain > 0 of the last round.
   virtual std::vector<GainCell> gainCells() const = 0;
-  /// Up to max_count particle positions, evenly strided over the particles.
+  /// Up to max_count particle positions, evenly strided over the particles in id order.
   virtual std::vector<Eigen::Vector3f> particleSample(std::size_t max_count) const = 0;
 };
 

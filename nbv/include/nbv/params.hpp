@@ -46,9 +46,21 @@ struct SimulationParams {
   float wall_restitution = 0.5f;       ///< fraction of velocity kept (reversed) at box walls
   /// Largest displacement per step as a fraction of r: no particle tunnels through colliders.
   float max_displacement_fraction = 0.25f;
+  // --- free fall (the paper pours from the top of b and counts at its floor; where no
+  // collider is near, a fall changes no contact, so it is skipped) --------------------------
+  /// A particle above every collider within free_fall_reach of its column is placed at once
+  /// free_fall_clearance above the highest of them; one below them all (or with none near)
+  /// has passed the cloud and counts as reaching the floor. false: the paper's whole fall.
+  bool skip_free_fall = true;
+  float free_fall_clearance = 2.0f;    ///< height kept above (below) the highest (lowest) collider, m
+  float free_fall_reach = 2.0f;        ///< horizontal radius over which a column's colliders count, m
   // --- grids ------------------------------------------------------------------------------
   float hash_cell_size = 0.0f;         ///< spatial-hash cell edge, m; >= 2r; 0 = 2r
   CellOrder cell_order = CellOrder::Linear;
+  /// Up to this many particles the CUDA backend finds neighbours through fixed-capacity cell
+  /// lists filled by atomics instead of sorting every step (a sort of few keys costs more
+  /// in passes than in work; measured in docs/benchmarks.md); 0 = always sort. The CPU sorts.
+  std::uint32_t cell_list_max_particles = 65536;
   float gain_cell_horizontal = 0.5f;   ///< information-gain cell edge in x and y, m
   float gain_cell_vertical = 1.0f;     ///< information-gain cell edge in z, m
   // --- termination (paper Fig. 7: the normalised ranking is stable between 700 and 1000) ---

@@ -2,6 +2,7 @@
 // The per-particle physics of one simulation step, written once for both backends (the CPU
 // threads and the CUDA kernels call these same functions). Plain float structs only.
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -166,6 +167,13 @@ struct ContactTracker {
   }
 };
 
+/// The free-fall bounds of one column (x, y) of the spatial hash: no collider within
+/// free_fall_reach lies above `top` - clearance or below `bottom` + clearance. A column with
+/// none near has bottom = +inf: whatever is there has left the cloud.
+struct ColumnSpan {
+  float top, bottom;
+};
+
 /// Read-only views of the sorted tables (Table I) for the collide stage. Collider positions
 /// are C_pos sorted by cell; CellStart holds kEmpty for an empty cell, CellStop is one past.
 struct Tables {
@@ -180,7 +188,18 @@ struct Tables {
   Float3 half_origin;
   const std::uint32_t* c_start;
   const std::uint32_t* c_stop;
+  const ColumnSpan* columns;  ///< per hash column, x fastest; nullptr: skip_free_fall off
+  /// Cell lists instead of sorted ranges (the GPU path for small particle counts): cell key
+  /// k holds min(p_count[k], cell_list_capacity) particle indices at p_list[k * capacity].
+  /// nullptr: particles are found through p_start/p_stop in sorted order.
+  const std::uint32_t* p_list;
+  const std::uint32_t* p_count;
+  std::uint32_t cell_list_capacity;
 };
+
+/// Fixed slots per cell of the cell lists. A cell's edge is >= 2r, so particles whose
+/// overlap stays under 13 % of 2r cannot crowd more than 8 centres into it (one per octant).
+constexpr std::uint32_t kCellListCapacity = 8;
 
 /// The sorted entries of the cells with keys [k0, k1]: contiguous, because the keys are
 /// consecutive (a row of x-neighbours in linear order, or a single cell).
@@ -235,12 +254,20 @@ NBV_HD Float3 collide(const Tables& t, std::uint32_t i, const StepConstants& c,
                                       c.shear, c.attraction);
           contact.offer(p, rel, c.collider_contact, c.r);
         }
-        keyRange(t.p_start, t.p_stop, k0, k1, b, e);
-        for (std::uint32_t j = b; b != Tables::kEmpty && j < e; ++j) {
-          if (j == i) continue;
+        const auto touch = [&](std::uint32_t j) {
+          if (j == i) return;
           acc = acc + demAcceleration(xyz(t.pos[j]) - p, xyz(t.vel[j]) - v, c.particle_contact,
                                       c.spring, c.particle_damping, c.shear, c.attraction);
+        };
+        if (t.p_list) {
+          for (std::uint32_t k = k0; k <= k1; ++k) {
+            const std::uint32_t count = t.p_count[k] < t.cell_list_capacity ? t.p_count[k] : t.cell_list_capacity;
+            for (std::uint32_t s = 0; s < count; ++s) touch(t.p_list[std::size_t(k) * t.cell_list_capacity + s]);
+          }
+          continue;
         }
+        keyRange(t.p_start, t.p_stop, k0, k1, b, e);
+        for (std::uint32_t j = b; b != Tables::kEmpty && j < e; ++j) touch(j);
       }
     }
   }
@@ -278,6 +305,21 @@ NBV_HD bool integrate(const StepConstants& c, Float3 dv, Float4& pos, Float4& ve
   return p[2] < c.lo[2] + c.r;
 }
 
+/// The free-fall shortcut: above its column's span a particle falls through empty space, so
+/// it is placed at the span's top at once (its velocity kept); below the span it has passed
+/// the cloud, and true says it counts as reaching the floor.
+NBV_HD bool skipFreeFall(const Tables& t, Float4& pos) {
+  if (!t.columns) return false;
+  const GridGeometry& g = t.grid.geom;
+  const Cell cell = g.cellOf(pos.x, pos.y, pos.z);
+  const int x = cell.x < 0 ? 0 : (cell.x >= g.dims[0] ? g.dims[0] - 1 : cell.x);
+  const int y = cell.y < 0 ? 0 : (cell.y >= g.dims[1] ? g.dims[1] - 1 : cell.y);
+  const ColumnSpan span = t.columns[y * g.dims[0] + x];
+  if (pos.z < span.bottom) return true;
+  if (pos.z > span.top) pos.z = span.top;
+  return false;
+}
+
 /// What a floor hit contributes to G_IG: the cell of the last contact point and the point.
 struct FloorHit {
   bool counted = false;  ///< false: the particle fell without touching a collider
@@ -295,7 +337,7 @@ NBV_HD FloorHit stepParticle(const Tables& t, const Float4* col_in, std::uint32_
   Float4 pos = t.pos[i], vel = t.vel[i], col = col_in[i];
   if (contact.best < 1e30f) col = Float4{contact.point.x, contact.point.y, contact.point.z, 1.f};
   FloorHit hit;
-  if (integrate(c, dv, pos, vel)) {
+  if (integrate(c, dv, pos, vel) || skipFreeFall(t, pos)) {
     hit.counted = col.w > 0.f;
     hit.point = xyz(col);
     spawnParticle(c, particleId(pos), spawnCount(vel) + 1, pos, vel, col);

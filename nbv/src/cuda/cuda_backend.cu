@@ -124,6 +124,24 @@ __global__ void reorderKernel(const std::uint32_t* keys, const std::uint32_t* va
   if (i + 1 == n || keys[i + 1] != key) stop[key] = i + 1;
 }
 
+/// Cell lists: each particle takes a slot of its cell (slots past the capacity are counted
+/// as overflows, which the step then misses).
+__global__ void insertKernel(const std::uint32_t* keys, std::uint32_t* count, std::uint32_t* list,
+                             std::uint32_t* overflows, std::uint32_t sentinel, std::uint32_t n) {
+  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n || keys[i] >= sentinel) return;
+  const std::uint32_t slot = atomicAdd(&count[keys[i]], 1u);
+  if (slot < kCellListCapacity) list[std::size_t(keys[i]) * kCellListCapacity + slot] = i;
+  else atomicAdd(overflows, 1u);
+}
+
+/// Empties the cell-list counts the last insert filled (cheaper than clearing the table).
+__global__ void clearCountsKernel(const std::uint32_t* keys, std::uint32_t* count, std::uint32_t sentinel,
+                                  std::uint32_t n) {
+  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n && keys[i] < sentinel) count[keys[i]] = 0;
+}
+
 /// Collide, integrate, floor test (atomic gain of the contact cell), respawn, and the hash of
 /// the new position for the next step's sort.
 __global__ void stepKernel(Tables t, const Float4* scol, StepConstants c, GridGeometry gain_grid,
@@ -148,7 +166,7 @@ __global__ void stepKernel(Tables t, const Float4* scol, StepConstants c, GridGe
   }
   const std::uint32_t key = t.grid.keyOf(p.x, p.y, p.z);
   keys[i] = key == GridGeometry::kOutside ? sentinel : key;
-  vals[i] = i;
+  if (vals) vals[i] = i;
 }
 
 __global__ void colliderKeysKernel(const Float4* c, std::uint32_t* keys, std::uint32_t* vals,
@@ -182,7 +200,10 @@ class CudaGenerator final : public GeneratorBase {
     const std::uint32_t n = params.particle_count;
     sentinel_ = geo_.hash.keyCount();
     sort_bits_ = bitsFor(sentinel_);
-    requireMemory(estimateMemory(params, box, kInitialColliders).total(), "the simulation tables");
+    cell_lists_ = n <= params.cell_list_max_particles;
+    stage_names_ = cell_lists_ ? std::vector<std::string>{"insert", "collide_integrate", "clear"}
+                               : std::vector<std::string>{"clear", "sort", "reorder", "collide_integrate"};
+    requireMemory(estimateMemory(params, box, kInitialColliders, Backend::Cuda).total(), "the simulation tables");
     NBV_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
     // The one-block sort needs 66 KiB of opt-in shared memory (Volta and later have it).
     int optin = 0;
@@ -202,6 +223,13 @@ class CudaGenerator final : public GeneratorBase {
     sums_.allocate(std::size_t(geo_.gain.cellCount()) * 3, bytes_);
     compact_.allocate(kCompactCap, bytes_);
     compact_count_.allocate(1, bytes_);
+    columns_d_.allocate(columns_.size(), bytes_);
+    uploadColumns();
+    list_count_.allocate(cell_lists_ ? sentinel_ : 1, bytes_);
+    list_.allocate(cell_lists_ ? std::size_t(sentinel_) * kCellListCapacity : 1, bytes_);
+    overflows_.allocate(1, bytes_);
+    NBV_CUDA_CHECK(cudaMemsetAsync(list_count_.get(), 0, list_count_.bytes(), stream_));
+    NBV_CUDA_CHECK(cudaMemsetAsync(overflows_.get(), 0, overflows_.bytes(), stream_));
     std::size_t temp = 0;
     NBV_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(nullptr, temp, keys_in_.get(), keys_out_.get(),
                                                    vals_in_.get(), vals_out_.get(), n, 0, sort_bits_, stream_));
@@ -230,17 +258,18 @@ class CudaGenerator final : public GeneratorBase {
     // than "total"), the rest as graph replays, which give "total".
     const int staged = std::min(steps / 2, 20);
     const int replayed = steps - staged;
-    std::vector<cudaEvent_t> ev(kStages + 1);
+    const int stages = static_cast<int>(stage_names_.size());
+    std::vector<cudaEvent_t> ev(stages + 1);
     for (auto& e : ev) NBV_CUDA_CHECK(cudaEventCreate(&e));
-    double stage_ms[kStages] = {};
+    std::vector<double> stage_ms(stages, 0.0);
     for (int s = 0; s < staged; ++s) {
       NBV_CUDA_CHECK(cudaEventRecord(ev[0], stream_));
-      for (int k = 0; k < kStages; ++k) {
+      for (int k = 0; k < stages; ++k) {
         launchStage(k);
         NBV_CUDA_CHECK(cudaEventRecord(ev[k + 1], stream_));
       }
-      NBV_CUDA_CHECK(cudaEventSynchronize(ev[kStages]));
-      for (int k = 0; k < kStages; ++k) {
+      NBV_CUDA_CHECK(cudaEventSynchronize(ev[stages]));
+      for (int k = 0; k < stages; ++k) {
         float ms = 0;
         NBV_CUDA_CHECK(cudaEventElapsedTime(&ms, ev[k], ev[k + 1]));
         stage_ms[k] += ms;
@@ -254,7 +283,7 @@ class CudaGenerator final : public GeneratorBase {
     float total = 0;
     NBV_CUDA_CHECK(cudaEventElapsedTime(&total, ev[0], ev[1]));
     std::vector<std::pair<std::string, double>> out;
-    for (int k = 0; k < kStages; ++k) out.emplace_back(kStageNames[k], staged ? stage_ms[k] / staged : 0.0);
+    for (int k = 0; k < stages; ++k) out.emplace_back(stage_names_[k], staged ? stage_ms[k] / staged : 0.0);
     out.emplace_back("total", replayed ? total / replayed : 0.0);
     for (auto& e : ev) cudaEventDestroy(e);
     return out;
@@ -262,14 +291,16 @@ class CudaGenerator final : public GeneratorBase {
 
   std::vector<Eigen::Vector3f> particleSample(std::size_t max_count) const override {
     std::vector<Float4> host(pos_.size());
-    NBV_CUDA_CHECK(cudaMemcpyAsync(host.data(), pos_.get(), pos_.bytes(), cudaMemcpyDeviceToHost, stream_));
+    NBV_CUDA_CHECK(cudaMemcpyAsync(host.data(), state(parity_).pos, pos_.bytes(), cudaMemcpyDeviceToHost, stream_));
     NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
-    std::vector<Eigen::Vector3f> out;
-    const std::size_t stride = std::max<std::size_t>(1, host.size() / std::max<std::size_t>(1, max_count));
-    for (std::size_t i = 0; i < host.size() && out.size() < max_count; i += stride) {
-      out.emplace_back(host[i].x, host[i].y, host[i].z);
-    }
-    return out;
+    return sampleById(std::move(host), max_count);
+  }
+
+  std::uint64_t cellListOverflows() const override {
+    std::uint32_t count = 0;
+    NBV_CUDA_CHECK(cudaMemcpyAsync(&count, overflows_.get(), sizeof(count), cudaMemcpyDeviceToHost, stream_));
+    NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    return count;
   }
 
  protected:
@@ -281,6 +312,12 @@ class CudaGenerator final : public GeneratorBase {
                                    added.size() * sizeof(Float4), cudaMemcpyHostToDevice, stream_));
     held_colliders_ = total;
     rebuildColliderHash(static_cast<std::uint32_t>(total));
+    uploadColumns();
+  }
+
+  void uploadColumns() {
+    NBV_CUDA_CHECK(cudaMemcpyAsync(columns_d_.get(), columns_.data(), columns_d_.bytes(), cudaMemcpyHostToDevice, stream_));
+    NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));  // columns_ may change before the next step
   }
 
   void resetGain() override {
@@ -288,17 +325,24 @@ class CudaGenerator final : public GeneratorBase {
     NBV_CUDA_CHECK(cudaMemsetAsync(sums_.get(), 0, sums_.bytes(), stream_));
   }
 
+  /// A batch (an even number of steps, so cell lists end in the buffer they began in) and
+  /// one single step from each buffer.
   void ensureGraphs() {
-    if (!batch_graph_) {
-      batch_graph_ = capture(kBatch);
-      single_graph_ = capture(1);
-    }
+    if (batch_graph_) return;
+    const int start = parity_;
+    batch_graph_ = capture(kBatch);
+    single_graph_[start] = capture(1);
+    single_graph_[start ^ 1] = capture(1);
+    parity_ = start;
   }
 
   void simulate(std::uint32_t steps) override {
     ensureGraphs();
     for (std::uint32_t s = 0; s + kBatch <= steps; s += kBatch) NBV_CUDA_CHECK(cudaGraphLaunch(batch_graph_, stream_));
-    for (std::uint32_t s = 0; s < steps % kBatch; ++s) NBV_CUDA_CHECK(cudaGraphLaunch(single_graph_, stream_));
+    for (std::uint32_t s = 0; s < steps % kBatch; ++s) {
+      NBV_CUDA_CHECK(cudaGraphLaunch(single_graph_[parity_], stream_));
+      if (cell_lists_) parity_ ^= 1;
+    }
   }
 
   std::vector<CellGain> readGain() const override {
@@ -331,8 +375,18 @@ class CudaGenerator final : public GeneratorBase {
 
  private:
   static constexpr std::size_t kInitialColliders = 1 << 16;
-  static constexpr int kStages = 4;
-  static constexpr const char* kStageNames[kStages] = {"clear", "sort", "reorder", "collide_integrate"};
+  static_assert(kBatch % 2 == 0, "a batch must end in the cell-list buffer it began in");
+
+  /// Particle state and its cell keys; cell lists alternate two of them (the step reads one
+  /// while writing the other), the sort path keeps its state in the first.
+  struct State {
+    Float4 *pos, *vel, *col;
+    std::uint32_t* keys;
+  };
+  State state(int which) const {
+    return which == 0 ? State{pos_.get(), vel_.get(), col_.get(), keys_in_.get()}
+                      : State{spos_.get(), svel_.get(), scol_.get(), keys_out_.get()};
+  }
 
   void requireMemory(std::size_t need, const char* what) const {
     std::size_t free = 0, total = 0;
@@ -388,6 +442,40 @@ class CudaGenerator final : public GeneratorBase {
   }
 
   void launchStage(int stage) {
+    if (cell_lists_) launchCellListStage(stage);
+    else launchSortStage(stage);
+    NBV_CUDA_CHECK(cudaGetLastError());
+  }
+
+  Tables tables(const Float4* pos, const Float4* vel) const {
+    return Tables{geo_.hash, pos, vel, p_start_.get(), p_stop_.get(), coll_sorted_.get(),
+                  params_.half_precision_colliders ? coll_half_.get() : nullptr, halfOrigin(box_),
+                  c_start_.get(), c_stop_.get(), params_.skip_free_fall ? columns_d_.get() : nullptr,
+                  cell_lists_ ? list_.get() : nullptr, list_count_.get(), kCellListCapacity};
+  }
+
+  /// insert -> collide and integrate (from one buffer into the other) -> clear the counts.
+  void launchCellListStage(int stage) {
+    const std::uint32_t n = params_.particle_count;
+    const State cur = state(parity_), next = state(parity_ ^ 1);
+    switch (stage) {
+      case 0:
+        insertKernel<<<blocks(n), kBlock, 0, stream_>>>(cur.keys, list_count_.get(), list_.get(), overflows_.get(),
+                                                       sentinel_, n);
+        break;
+      case 1:
+        stepKernel<<<blocks(n), kBlock, 0, stream_>>>(tables(cur.pos, cur.vel), cur.col, geo_.step, geo_.gain, next.pos,
+                                                     next.vel, next.col, gain_.get(), sums_.get(), next.keys, nullptr,
+                                                     sentinel_, n);
+        break;
+      default:
+        clearCountsKernel<<<blocks(n), kBlock, 0, stream_>>>(cur.keys, list_count_.get(), sentinel_, n);
+        parity_ ^= 1;
+    }
+  }
+
+  /// clear the ranges -> radix sort -> reorder with cell ranges -> collide and integrate.
+  void launchSortStage(int stage) {
     const std::uint32_t n = params_.particle_count;
     switch (stage) {
       case 0:
@@ -409,23 +497,18 @@ class CudaGenerator final : public GeneratorBase {
                                                         col_.get(), spos_.get(), svel_.get(), scol_.get(),
                                                         p_start_.get(), p_stop_.get(), sentinel_, n);
         break;
-      default: {
-        const Tables t{geo_.hash, spos_.get(), svel_.get(), p_start_.get(), p_stop_.get(),
-                       coll_sorted_.get(), params_.half_precision_colliders ? coll_half_.get() : nullptr,
-                       halfOrigin(box_), c_start_.get(), c_stop_.get()};
-        stepKernel<<<blocks(n), kBlock, 0, stream_>>>(t, scol_.get(), geo_.step, geo_.gain, pos_.get(), vel_.get(),
-                                                     col_.get(), gain_.get(), sums_.get(), keys_in_.get(),
-                                                     vals_in_.get(), sentinel_, n);
-      }
+      default:
+        stepKernel<<<blocks(n), kBlock, 0, stream_>>>(tables(spos_.get(), svel_.get()), scol_.get(), geo_.step, geo_.gain,
+                                                     pos_.get(), vel_.get(), col_.get(), gain_.get(), sums_.get(),
+                                                     keys_in_.get(), vals_in_.get(), sentinel_, n);
     }
-    NBV_CUDA_CHECK(cudaGetLastError());
   }
 
   cudaGraphExec_t capture(std::uint32_t steps) {
     cudaGraph_t graph;
     NBV_CUDA_CHECK(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
     for (std::uint32_t s = 0; s < steps; ++s) {
-      for (int k = 0; k < kStages; ++k) launchStage(k);
+      for (int k = 0; k < static_cast<int>(stage_names_.size()); ++k) launchStage(k);
     }
     NBV_CUDA_CHECK(cudaStreamEndCapture(stream_, &graph));
     cudaGraphExec_t exec;
@@ -435,9 +518,10 @@ class CudaGenerator final : public GeneratorBase {
   }
 
   void dropGraphs() {
-    if (batch_graph_) cudaGraphExecDestroy(batch_graph_);
-    if (single_graph_) cudaGraphExecDestroy(single_graph_);
-    batch_graph_ = single_graph_ = nullptr;
+    for (cudaGraphExec_t* g : {&batch_graph_, &single_graph_[0], &single_graph_[1]}) {
+      if (*g) cudaGraphExecDestroy(*g);
+      *g = nullptr;
+    }
   }
 
   std::string name_;
@@ -447,6 +531,9 @@ class CudaGenerator final : public GeneratorBase {
   std::size_t held_colliders_ = 0;
   int sort_bits_ = 0;
   bool small_sort_ = false;
+  bool cell_lists_ = false;
+  int parity_ = 0;  ///< which State holds the particles (cell lists alternate)
+  std::vector<std::string> stage_names_;
   DeviceArray<Float4> pos_, vel_, col_, spos_, svel_, scol_;
   DeviceArray<std::uint32_t> keys_in_, vals_in_, keys_out_, vals_out_;
   DeviceArray<std::uint32_t> p_start_, p_stop_, c_start_, c_stop_;
@@ -455,10 +542,12 @@ class CudaGenerator final : public GeneratorBase {
   DeviceArray<std::uint32_t> ckeys_in_, cvals_in_, ckeys_out_, cvals_out_;
   DeviceArray<std::uint32_t> gain_;
   DeviceArray<float> sums_;
+  DeviceArray<ColumnSpan> columns_d_;
+  DeviceArray<std::uint32_t> list_, list_count_, overflows_;
   DeviceArray<CellGain> compact_;
   DeviceArray<std::uint32_t> compact_count_;
   DeviceArray<unsigned char> sort_temp_;
-  cudaGraphExec_t batch_graph_ = nullptr, single_graph_ = nullptr;
+  cudaGraphExec_t batch_graph_ = nullptr, single_graph_[2] = {nullptr, nullptr};
 };
 
 }  // namespace
