@@ -82,8 +82,14 @@ class Flight {
   mapping::CollisionModel& collision() { return collision_; }
   const sim_world::Coverage& coverage() const { return coverage_; }
 
+  /// Called at every re-validation with the vehicle's position and the mission time: true
+  /// stops the route there (the time left is what it takes to get home).
+  using TurnBack = std::function<bool(const Eigen::Vector3d& position, double t)>;
+  void setTurnBack(TurnBack turn_back) { turn_back_ = std::move(turn_back); }
+
   /// Flies `route` (its first waypoint is where the vehicle is) while scanning. Returns false
-  /// when re-validation found the rest of the route blocked and the vehicle stopped.
+  /// when re-validation found the rest of the route blocked, or the turn-back rule fired,
+  /// and the vehicle stopped.
   bool fly(const planning::Route& route, const char* phase, bool revalidate = true) {
     std::vector<sim_world::TimedWaypoint> legs;
     for (std::size_t i = 1; i < route.waypoints.size(); ++i) {
@@ -102,6 +108,11 @@ class Flight {
       sense(traj, ts);
       if (revalidate && ts >= next_check) {
         next_check += config_.loop.revalidate_interval_s;
+        if (turn_back_ && turn_back_(traj.estimatedPose(ts).position, ts)) {
+          spdlog::info("[{:7.1f} s] time left only to get home: route cut short", ts);
+          completed = false;
+          break;
+        }
         fuse();
         const auto blocked = validator.firstBlocked(route, ts - t0, traj.estimatedPose(ts).position);
         if (blocked) {
@@ -234,6 +245,7 @@ class Flight {
   double batch_start_ = 0.0;
   double last_coverage_t_ = 0.0, last_volume_t_ = 0.0, volume_ = 0.0;
   bool touching_ = false;
+  TurnBack turn_back_;
 };
 
 /// A route of one straight leg (take-off, landing) or turns in place (the initial scan).
@@ -369,9 +381,11 @@ MissionResult ExplorationMission::run(const MissionProgress& progress) {
     return planning::segmentFlightTime((p - above_home).norm() * config_.loop.home_path_factor, lim) +
            planning::segmentFlightTime(mp.takeoff_altitude_m, lim);
   };
+  const auto timeLeft = [&](double t) { return mp.flight_time_budget_s - mp.reserve_s - t; };
+  flight.setTurnBack([&](const Eigen::Vector3d& p, double t) { return timeLeft(t) <= timeHome(p); });
   int failures = 0;
   while (result.termination.empty()) {
-    const double left = mp.flight_time_budget_s - mp.reserve_s - flight.t();
+    const double left = timeLeft(flight.t());
     if (result.coverage.last().surface >= mp.coverage_target) {
       result.termination = "coverage target reached";
     } else if (left <= timeHome(flight.pose().position)) {
@@ -409,11 +423,14 @@ MissionResult ExplorationMission::run(const MissionProgress& progress) {
     failures = 0;
     result.last_route = plan.route;
     enter(MissionPhase::Fly);
-    if (!flight.fly(plan.route, "flying")) ++result.replans;
+    if (!flight.fly(plan.route, "flying") && timeLeft(flight.t()) > timeHome(flight.pose().position)) {
+      ++result.replans;  // blocked, not cut short by the budget
+    }
   }
   spdlog::info("[{:7.1f} s] exploration ends: {}", flight.t(), result.termination);
 
   enter(MissionPhase::ReturnHome);
+  flight.setTurnBack({});  // the way home is what the reserve is kept for
   flight.escapeToFreeSpace(config_.loop.escape_radius_m);
   returnHome(flight, config_, above_home, result);
   enter(MissionPhase::Land);

@@ -220,6 +220,9 @@ void bindConfig(ConfigSection& s, nbv::SimulationParams& p) {
 }
 
 void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
+  s.add("inject_backend_failure_round", p.inject_backend_failure_round,
+        "fault injection: the backend fails at this round and the CPU takes over; 0 = never", "",
+        Range::atLeast(0));
   s.addChoice("backend", p.backend,
               {{"auto", nbv::Backend::Auto}, {"cpu", nbv::Backend::Cpu}, {"cuda", nbv::Backend::Cuda}},
               "where particles run: auto picks CUDA when a device answers")

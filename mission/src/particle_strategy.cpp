@@ -1,4 +1,7 @@
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
+#include <stdexcept>
 
 #include "frontier_strategy.hpp"
 #include "nbv/generator.hpp"
@@ -17,19 +20,28 @@ class ParticleStrategy : public ExplorationStrategy {
         min_gain_(config.mission.min_gain_threshold),
         planning_(config.planning),
         fallback_(config.frontier, planning_),
-        generator_(nbv::NbvGenerator::create(
-            params_.backend, params_.simulation,
-            nbv::Box{box.min().cast<float>(), box.max().cast<float>()})) {}
+        box_{box.min().cast<float>(), box.max().cast<float>()},
+        generator_(nbv::NbvGenerator::create(params_.backend, params_.simulation, box_)) {}
 
   std::string name() const override { return "particle"; }
-  std::string backend() const override { return generator_->backendName(); }
+  std::string backend() const override { return generator_->backendName() + fell_back_; }
 
   StrategyPlan plan(MapState& state, const VehicleState& vehicle) override {
     StrategyPlan out;
     Stopwatch watch;
-    generator_->addColliders(state.cloud.takeNewColliderPoints());
-    out.compute_ms["colliders"] = watch.lap();
-    const nbv::NbvResult result = generator_->run(vehicle.position.cast<float>());
+    ++round_;
+    nbv::NbvResult result;
+    try {
+      if (round_ == params_.inject_backend_failure_round) {
+        throw std::runtime_error("injected backend failure (particle.inject_backend_failure_round)");
+      }
+      generator_->addColliders(state.cloud.takeNewColliderPoints());
+      out.compute_ms["colliders"] = watch.lap();
+      result = generator_->run(vehicle.position.cast<float>());
+    } catch (const std::runtime_error& e) {
+      fallBackToCpu(state, e.what());
+      result = generator_->run(vehicle.position.cast<float>());
+    }
     out.compute_ms["nbv"] = watch.lap();
 
     std::vector<nbv::Viewpoint> worth;
@@ -62,11 +74,25 @@ class ParticleStrategy : public ExplorationStrategy {
   }
 
  private:
+  /// A backend that failed (a GPU lost mid-run) is replaced by the CPU backend, given every
+  /// collider point the cloud holds; the particles start afresh.
+  void fallBackToCpu(MapState& state, const std::string& why) {
+    const std::string failed = generator_->backendName();
+    spdlog::error("round {}: backend {} failed ({}); carrying on with the CPU backend", round_, failed, why);
+    generator_ = nbv::NbvGenerator::create(nbv::Backend::Cpu, params_.simulation, box_);
+    state.cloud.takeNewColliderPoints();
+    generator_->addColliders(state.cloud.colliderPoints());
+    fell_back_ = " (after " + failed + " failed at round " + std::to_string(round_) + ")";
+  }
+
   ParticleStrategyParams params_;
   double min_gain_;
   planning::PlanningParams planning_;
   FrontierStrategy fallback_;
+  nbv::Box box_;
   std::unique_ptr<nbv::NbvGenerator> generator_;
+  int round_ = 0;
+  std::string fell_back_;  ///< said in backend() once the CPU took over
 };
 
 }  // namespace

@@ -2,6 +2,8 @@
 // ends for a stated reason and lands at home; each termination rule fires when it should.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "mission/exploration_mission.hpp"
 #include "mission/explore_outputs.hpp"
 #include "sim_world/mesh.hpp"
@@ -90,6 +92,53 @@ TEST(Termination, BudgetEndsTheMissionWithTheReserveKept) {
   const mission::MissionResult r = run.run();
   EXPECT_EQ(r.termination, "flight-time budget");
   EXPECT_TRUE(r.landed_home);
+  // Checked along the route, not only between rounds: the battery is never overdrawn.
+  EXPECT_LE(r.flight_time_s, c.mission.flight_time_budget_s);
+}
+
+TEST(Termination, ASealedPocketEndsWithAReasonNotAHang) {
+  // A closed hollow box: its inside stays unknown and unreachable for good.
+  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
+  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(-3, -3, 0), Vector3d(3, 3, 4))));
+  const auto world = sim_world::World::fromMesh("pocket", mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)),
+                                                Vector3d(-9, -9, 0));
+  mission::MissionConfig c = smallConfig();
+  c.mission.max_rounds = 1000;
+  c.mission.flight_time_budget_s = 900.0;
+  for (const char* planner : {"particle", "frontier"}) {
+    mission::ExplorationMission run(c, world, planner);
+    const mission::MissionResult r = run.run();
+    EXPECT_EQ(r.collisions, 0) << planner;
+    EXPECT_TRUE(r.landed_home) << planner;
+    EXPECT_NE(r.termination, "round limit") << planner;
+  }
+}
+
+// ---- fault injection: the mission carries on, or ends safely at home ------------------------
+
+TEST(Faults, NoisySensingAndABackendLostMidRunStillExploreSafely) {
+  mission::MissionConfig c = smallConfig();
+  c.hokuyo.noise = {0.05, 0.3};               // 5 cm range noise, 30 % of the beams dropped
+  c.localisation.position_noise = 0.05;       // 5 cm
+  c.localisation.yaw_noise = M_PI / 180.0;    // 1 degree
+  c.particle.inject_backend_failure_round = 2;
+  mission::ExplorationMission run(c, smallWorld(), "particle");
+  const mission::MissionResult r = run.run();
+  expectSafeAndHome(r);
+  EXPECT_GE(r.rounds, 3);  // it carried on after the failure
+  EXPECT_NE(r.backend.find("failed at round 2"), std::string::npos) << r.backend;
+}
+
+TEST(Faults, PlannerTimeOutsEndTheMissionSafelyAtHome) {
+  mission::MissionConfig c = smallConfig();
+  c.planning.time_budget_s = 1e-4;  // OMPL gives up on nearly every query
+  for (const char* planner : {"particle", "frontier"}) {
+    mission::ExplorationMission run(c, smallWorld(), planner);
+    const mission::MissionResult r = run.run();
+    EXPECT_EQ(r.collisions, 0) << planner;
+    EXPECT_TRUE(r.landed_home) << planner << ": " << r.termination;
+    EXPECT_FALSE(r.termination.empty()) << planner;
+  }
 }
 
 TEST(Termination, UnknownPlannerIsAClearError) {

@@ -56,6 +56,9 @@ struct ParticleStrategyParams {
   nbv::Backend backend = nbv::Backend::Auto;
   nbv::SimulationParams simulation;
   bool frontier_fallback = true;  ///< fly to frontiers when no NBV is worth it
+  /// Fault injection: at this round (1 = the first) the backend fails as a GPU that drops out
+  /// mid-run would; the strategy falls back to the CPU backend and carries on. 0 = never.
+  int inject_backend_failure_round = 0;
 };
 
 /// Yamauchi's frontier strategy: fly to the nearest reachable frontier cluster.
