@@ -7,6 +7,7 @@ add_library(nbv_mission
   src/config.cpp
   src/mission_config.cpp
   src/exploration_mission.cpp
+  src/checkpoint.cpp
   src/explore_outputs.cpp
   src/strategies.cpp
   src/particle_strategy.cpp

@@ -1,10 +1,13 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
+#include "mission/checkpoint.hpp"
 #include "mission/exploration_mission.hpp"
 #include "mission/explore_outputs.hpp"
 #include "mission/live_view.hpp"
@@ -22,6 +25,7 @@ struct ExploreOptions {
   std::string backend = "auto";
   std::string config;
   std::string out = "out/explore";
+  std::string resume;
   bool print_config = false;
   bool view = false;
   int view_port = 8765;
@@ -55,11 +59,23 @@ Command addExplore(CLI::App& app) {
   app.add_flag("--view", opt->view, "serve the report page on 127.0.0.1 and update it as the run goes");
   app.add_option("--view-port", opt->view_port, "port of the live view on 127.0.0.1")
       ->check(CLI::Range(1, 65535));
+  CLI::Option* resume = app.add_option("--resume", opt->resume,
+                 "go on from the last checkpoint of an earlier run's output folder (its world, planner, "
+                 "seed and configuration; outputs stay there)");
+  for (const char* other : {"--world", "--planner", "--seed", "--config", "--out"}) resume->excludes(other);
   app.add_flag("--print-config", opt->print_config,
                "print the mission YAML with every key, its documentation and value, and exit");
   return [opt, seed, backend] {
-    mission::MissionConfig config =
-        opt->config.empty() ? mission::MissionConfig{} : mission::loadMissionConfig(opt->config);
+    std::optional<mission::LoadedCheckpoint> resumed;
+    if (!opt->resume.empty()) {
+      resumed = mission::loadCheckpoint(opt->resume);
+      opt->out = opt->resume;
+      opt->world = resumed->run.world;
+      opt->planner = resumed->run.planner;
+    }
+    mission::MissionConfig config = resumed ? resumed->config
+                                    : opt->config.empty() ? mission::MissionConfig{}
+                                                          : mission::loadMissionConfig(opt->config);
     if (opt->print_config) {
       std::fputs(mission::missionConfigSection(config).dump("nbv mission configuration").c_str(), stdout);
       return 0;
@@ -70,7 +86,23 @@ Command addExplore(CLI::App& app) {
     spdlog::info("explore: world {}, planner {}, seed {}", world.name(), opt->planner,
                  config.mission.seed);
 
+    mission::removeInterruptedWrites(opt->out);
     mission::ExplorationMission run(config, world, opt->planner);
+    if (resumed) {
+      spdlog::info("explore: resuming {} from its checkpoint after round {}", opt->resume,
+                   resumed->snapshot.result.rounds);
+      run.resumeFrom(std::move(resumed->snapshot), std::move(resumed->map), resumed->cloud);
+    }
+    // A world file is kept by its absolute path, so --resume works from any folder.
+    const bool world_file = !opt->world.empty() && std::filesystem::exists(opt->world);
+    const mission::RunIdentity identity{world_file ? std::filesystem::absolute(opt->world).string() : opt->world,
+                                        opt->planner};
+    const auto checkpoint = [&](const mission::MissionSnapshot& snapshot) {
+      mission::saveCheckpoint(opt->out, identity, snapshot, run);
+      mission::MissionResult so_far = snapshot.result;
+      so_far.termination = "running (checkpoint after round " + std::to_string(so_far.rounds) + ")";
+      mission::writeExploreOutputs(opt->out, so_far, run, world, /*png=*/false);
+    };
     std::unique_ptr<mission::LiveView> view;
     if (opt->view) {
       view = std::make_unique<mission::LiveView>(mission::LiveView::Options{opt->view_port, {}});
@@ -89,9 +121,10 @@ Command addExplore(CLI::App& app) {
         next_view_t = c.t + kLiveViewInterval;
         view->update(mission::exploreReportData(so_far, run, world));
       }
-    });
+    }, checkpoint);
     bar.finish();
     mission::writeExploreOutputs(opt->out, result, run, world);
+    mission::removeCheckpoints(opt->out);  // a finished run has nothing to resume
     spdlog::info("explore: {} after {:.0f} s of flight, surface coverage {:.1f}%, {} rounds, "
                  "{} collisions; outputs in {}",
                  result.termination, result.flight_time_s, 100.0 * result.coverage.last().surface,

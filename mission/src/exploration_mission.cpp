@@ -77,6 +77,17 @@ class Flight {
     sampleCoverage(true);
   }
 
+  /// Puts the vehicle where a snapshot left it, hovering, with the coverage it had seen.
+  void resume(const MissionSnapshot& snapshot) {
+    pose_ = snapshot.result.trajectory.back();
+    coverage_.markCovered(snapshot.covered);
+    collision_.sync();
+    rng_.seed(static_cast<std::mt19937::result_type>(config_.mission.seed * 7919u + snapshot.result.rounds));
+    batch_start_ = last_coverage_t_ = last_volume_t_ = pose_.t;
+    volume_ = snapshot.result.coverage.last().volume;
+    touching_ = false;
+  }
+
   double t() const { return pose_.t; }
   const sim_world::Pose& pose() const { return pose_; }
   mapping::CollisionModel& collision() { return collision_; }
@@ -344,7 +355,16 @@ ExplorationMission::ExplorationMission(MissionConfig config, sim_world::World wo
   config_.planning.box_max = world_.box().max();
 }
 
-MissionResult ExplorationMission::run(const MissionProgress& progress) {
+void ExplorationMission::resumeFrom(MissionSnapshot snapshot, mapping::OccupancyMap map,
+                                    const std::vector<Eigen::Vector3f>& cloud) {
+  if (snapshot.result.trajectory.empty()) throw std::invalid_argument("a snapshot without a trajectory cannot be resumed");
+  map_ = std::move(map);
+  cloud_ = mapping::FusedCloud(config_.map);
+  cloud_.insert(cloud);
+  resume_ = std::move(snapshot);
+}
+
+MissionResult ExplorationMission::run(const MissionProgress& progress, const CheckpointSink& checkpoint) {
   MissionResult result;
   result.planner = planner_;
   result.world = world_.name();
@@ -363,18 +383,26 @@ MissionResult ExplorationMission::run(const MissionProgress& progress) {
   const double ceiling = box.max().z() - config_.vehicle.boundingRadius() - config_.vehicle.safety_margin;
   const Eigen::Vector3d above_home(home.x(), home.y(),
                                    std::min(home.z() + mp.takeoff_altitude_m, ceiling));
-  // The take-off column is clear (the operator chose it; the worlds guarantee it), though the
-  // downward scanner sees it only from above: the climb is not re-validated.
-  enter(MissionPhase::TakeOff);
-  flight.fly(straightRoute(flight.pose(), {above_home}, {flight.pose().yaw}, lim), "take-off",
-             /*revalidate=*/false);
-  // The downward scanner never sees the space the vehicle climbed into: it stays free.
-  flight.collision().setFreeBubble(above_home, config_.loop.free_bubble_radius_m);
-  enter(MissionPhase::InitialScan);
-  const double yaw0 = flight.pose().yaw;
-  flight.fly(straightRoute(flight.pose(), {above_home, above_home, above_home},
-                           {yaw0 + 2.0 * M_PI / 3, yaw0 + 4.0 * M_PI / 3, yaw0}, lim),
-             "initial scan");
+  if (resume_) {
+    result = resume_->result;
+    flight.resume(*resume_);
+    flight.collision().setFreeBubble(above_home, config_.loop.free_bubble_radius_m);
+    spdlog::info("[{:7.1f} s] resumed after round {} (surface coverage {:.1f}%)", flight.t(), result.rounds,
+                 100.0 * result.coverage.last().surface);
+  } else {
+    // The take-off column is clear (the operator chose it; the worlds guarantee it), though the
+    // downward scanner sees it only from above: the climb is not re-validated.
+    enter(MissionPhase::TakeOff);
+    flight.fly(straightRoute(flight.pose(), {above_home}, {flight.pose().yaw}, lim), "take-off",
+               /*revalidate=*/false);
+    // The downward scanner never sees the space the vehicle climbed into: it stays free.
+    flight.collision().setFreeBubble(above_home, config_.loop.free_bubble_radius_m);
+    enter(MissionPhase::InitialScan);
+    const double yaw0 = flight.pose().yaw;
+    flight.fly(straightRoute(flight.pose(), {above_home, above_home, above_home},
+                             {yaw0 + 2.0 * M_PI / 3, yaw0 + 4.0 * M_PI / 3, yaw0}, lim),
+               "initial scan");
+  }
 
   // Time to get home from p and land, with the straight line as a lower bound of the path.
   auto timeHome = [&](const Eigen::Vector3d& p) {
@@ -383,7 +411,8 @@ MissionResult ExplorationMission::run(const MissionProgress& progress) {
   };
   const auto timeLeft = [&](double t) { return mp.flight_time_budget_s - mp.reserve_s - t; };
   flight.setTurnBack([&](const Eigen::Vector3d& p, double t) { return timeLeft(t) <= timeHome(p); });
-  int failures = 0;
+  int failures = resume_ ? resume_->empty_rounds : 0;
+  double next_checkpoint_t = flight.t() + config_.loop.checkpoint_interval_s;
   while (result.termination.empty()) {
     const double left = timeLeft(flight.t());
     if (result.coverage.last().surface >= mp.coverage_target) {
@@ -394,6 +423,12 @@ MissionResult ExplorationMission::run(const MissionProgress& progress) {
       result.termination = "round limit";
     }
     if (!result.termination.empty()) break;
+    if (checkpoint && config_.loop.checkpoint_interval_s > 0 && flight.t() >= next_checkpoint_t) {
+      next_checkpoint_t = flight.t() + config_.loop.checkpoint_interval_s;
+      MissionSnapshot snapshot{result, flight.coverage().coveredSamples(), failures};
+      snapshot.result.flight_time_s = flight.t();
+      checkpoint(snapshot);
+    }
 
     enter(MissionPhase::Plan);
     if (!flight.escapeToFreeSpace(config_.loop.escape_radius_m)) {

@@ -74,7 +74,7 @@ nlohmann::json summaryJson(const MissionResult& r) {
 }
 
 void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& result,
-                         const ExplorationMission& mission, const sim_world::World& world) {
+                         const ExplorationMission& mission, const sim_world::World& world, bool png) {
   std::filesystem::create_directories(dir);
   const nlohmann::json summary = summaryJson(result);
   writeFileAtomically(dir / "summary.json", summary.dump(2) + "\n");
@@ -83,7 +83,7 @@ void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& 
   writeFileAtomically(dir / "trajectory.csv", trajectoryCsv(result.trajectory));
 
   const std::filesystem::path page = writeReport(dir, exploreReportData(result, mission, world));
-  writeReportPng(page, dir / "report.png");
+  if (png) writeReportPng(page, dir / "report.png");
 }
 
 ReportData exploreReportData(const MissionResult& result, const ExplorationMission& mission,

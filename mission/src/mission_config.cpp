@@ -88,7 +88,10 @@ void bindConfig(ConfigSection& s, LoopParams& p) {
            "how far the vehicle may move to leave space that scans showed to be blocked", "m",
            Range::nonNegative())
       .add("max_empty_rounds", p.max_empty_rounds,
-           "rounds in a row with nowhere to go that end exploration", "", Range::atLeast(1));
+           "rounds in a row with nowhere to go that end exploration", "", Range::atLeast(1))
+      .add("checkpoint_interval_s", p.checkpoint_interval_s,
+           "mission time between checkpoints that `nbv explore --resume` goes on from; 0 = none", "s",
+           Range::nonNegative());
 }
 
 void bindConfig(ConfigSection& s, planning::PlanningParams& p) {

@@ -122,6 +122,25 @@ void Coverage::reset() {
   covered_count_ = 0;
 }
 
+std::vector<std::uint32_t> Coverage::coveredSamples() const {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t s = 0; s < covered_.size(); ++s) {
+    if (covered_[s]) out.push_back(s);
+  }
+  return out;
+}
+
+void Coverage::markCovered(const std::vector<std::uint32_t>& indices) {
+  for (std::uint32_t s : indices) {
+    if (s >= covered_.size()) {
+      throw std::invalid_argument("coverage sample " + std::to_string(s) + " does not exist (" +
+                                  std::to_string(covered_.size()) + " samples)");
+    }
+    if (!covered_[s]) ++covered_count_;
+    covered_[s] = 1;
+  }
+}
+
 double Coverage::surface() const {
   return samples_.empty() ? 0.0 : static_cast<double>(covered_count_) / samples_.size();
 }

@@ -1,6 +1,7 @@
 #pragma once
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,17 @@ struct MissionResult {
 /// Progress on the way: the result so far, at every coverage sample.
 using MissionProgress = std::function<void(const MissionResult& so_far)>;
 
+/// Where a run stands at the top of an exploration round, the vehicle hovering: with the map
+/// and the cloud, what it needs to go on from there (mission/checkpoint.hpp keeps it).
+struct MissionSnapshot {
+  MissionResult result;                ///< so far; the trajectory's last pose is the vehicle's
+  std::vector<std::uint32_t> covered;  ///< coverage samples observed (Coverage::coveredSamples)
+  int empty_rounds = 0;                ///< rounds in a row with nowhere to go
+};
+
+/// Called with a snapshot every loop.checkpoint_interval_s of mission time.
+using CheckpointSink = std::function<void(const MissionSnapshot& snapshot)>;
+
 /// The closed exploration loop in a simulated world: take off, scan, then repeat {fuse scans,
 /// plan with the strategy, fly while scanning, re-validate the rest of the route when the map
 /// changes, replan when it is blocked} until the coverage target, no gain, or the flight-time
@@ -52,7 +64,13 @@ using MissionProgress = std::function<void(const MissionResult& so_far)>;
 class ExplorationMission {
  public:
   ExplorationMission(MissionConfig config, sim_world::World world, std::string planner);
-  MissionResult run(const MissionProgress& progress = {});
+  MissionResult run(const MissionProgress& progress = {}, const CheckpointSink& checkpoint = {});
+
+  /// Makes run() go on from a snapshot instead of taking off, with the map and the fused
+  /// cloud as they were. The strategy starts afresh (particles are poured again) and the
+  /// simulation's random draws are seeded anew from the seed and the round.
+  void resumeFrom(MissionSnapshot snapshot, mapping::OccupancyMap map,
+                  const std::vector<Eigen::Vector3f>& cloud);
 
   /// The vehicle's map and fused cloud after run() (map.bt, cloud.pcd).
   const mapping::OccupancyMap& map() const { return map_; }
@@ -65,6 +83,7 @@ class ExplorationMission {
   std::string planner_;
   mapping::OccupancyMap map_;
   mapping::FusedCloud cloud_;
+  std::optional<MissionSnapshot> resume_;
 };
 
 }  // namespace mission

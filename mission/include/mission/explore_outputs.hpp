@@ -19,8 +19,8 @@ ReportData exploreReportData(const MissionResult& result, const ExplorationMissi
 
 /// Writes every output of `nbv explore` into `dir` (created), each file atomically:
 /// summary.json, map.bt, cloud.pcd, trajectory.csv, report.html and, where Chromium is
-/// installed, report.png (the key figures).
+/// installed and `png` is set, report.png (the key figures).
 void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& result,
-                         const ExplorationMission& mission, const sim_world::World& world);
+                         const ExplorationMission& mission, const sim_world::World& world, bool png = true);
 
 }  // namespace mission

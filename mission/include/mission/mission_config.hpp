@@ -48,6 +48,7 @@ struct LoopParams {
   double home_path_factor = 1.5;       ///< the way home is taken as this times the straight line
   double escape_radius_m = 3.0;        ///< how far the vehicle may move to leave space seen late, m
   int max_empty_rounds = 2;            ///< rounds in a row with nowhere to go that end the mission
+  double checkpoint_interval_s = 30.0; ///< mission time between checkpoints (`nbv explore --resume`), s; 0 = none
 };
 
 /// The particle NBVs of Adler et al., with the frontier strategy as a fallback for regions

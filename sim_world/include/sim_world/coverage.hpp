@@ -34,6 +34,11 @@ class Coverage {
   void observe(const SensorScan& scan);
   /// Forgets what was observed.
   void reset();
+  /// Indices (into samples()) of the covered samples: what a checkpoint keeps.
+  std::vector<std::uint32_t> coveredSamples() const;
+  /// Marks these samples covered (a resumed run); throws std::invalid_argument on an index
+  /// past samples().
+  void markCovered(const std::vector<std::uint32_t>& indices);
 
   double surface() const;  ///< in [0, 1]
   double volumetric(const std::function<bool(const Eigen::Vector3d&)>& map_knows) const;  ///< in [0, 1]
