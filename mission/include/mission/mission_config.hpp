@@ -55,7 +55,13 @@ struct LoopParams {
 /// the cloud has no points of yet (particles can only find gaps in what was scanned).
 struct ParticleStrategyParams {
   nbv::Backend backend = nbv::Backend::Auto;
-  nbv::SimulationParams simulation;
+  /// nbv's defaults, but a round's simulation ends after 1 s of wall time with the ranking
+  /// it has (the vehicle hovers while it computes; the GPU converges long before).
+  nbv::SimulationParams simulation = [] {
+    nbv::SimulationParams p;
+    p.max_time_ms = 1000.0;
+    return p;
+  }();
   bool frontier_fallback = true;  ///< fly to frontiers when no NBV is worth it
   /// Fault injection: at this round (1 = the first) the backend fails as a GPU that drops out
   /// mid-run would; the strategy falls back to the CPU backend and carries on. 0 = never.

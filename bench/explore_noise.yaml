@@ -1,0 +1,22 @@
+# The safety figure of issue 10:
+#   JOBS=N scripts/explore-bench.sh OUT WORLDS 1,2,3,4,5,6,7,8,9,10 particle -- --config bench/explore_noise.yaml
+# The default mission with faults on: 30 % of the scanner's beams dropped, 5 cm range noise,
+# 5 cm / 1 degree localisation noise. Lighter than the default sensor (271 beams at 20 Hz
+# instead of 1081 at 40 Hz) and coverage sampling, so that 50 full 15-minute flights fit the
+# machines we have; what is flown is unchanged.
+sensors:
+  hokuyo2d:
+    beams: 271
+    rate_hz: 20
+    noise:
+      range_sigma: 0.05
+      dropout: 0.3
+localisation:
+  position_noise: 0.05
+  yaw_noise: 0.0174533
+particle:
+  simulation:
+    cpu_threads: 1
+coverage:
+  samples_per_m2: 2
+  voxel_size: 1
