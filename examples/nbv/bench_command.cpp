@@ -144,6 +144,9 @@ int runBench(const BenchOptions& opt) {
         run["to_nbv"] = {{"ms", r.compute_ms}, {"steps", r.steps}, {"converged", r.converged},
                          {"viewpoints", r.viewpoints.size()}, {"gain_events", r.gain_events},
                          {"cell_list_overflows", r.cell_list_overflows}};
+        for (const nbv::Viewpoint& v : r.viewpoints) {  // where the gaps are, to compare variants
+          run["to_nbv"]["gaps"].push_back({v.gap.x(), v.gap.y(), v.gap.z(), v.normalized_gain});
+        }
       }
       spdlog::info("{} particles, {} colliders: {:.4f} ms/step", particles, gen->colliderCount(), total);
       out["runs"].push_back(run);
