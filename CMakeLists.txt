@@ -35,3 +35,4 @@ endif()
 if(NBV_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(fuzz)  # fuzz.replay.* tests, and the libFuzzer targets with NBV_FUZZ=ON

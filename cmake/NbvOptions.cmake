@@ -20,3 +20,16 @@ function(nbv_target_warnings target)
   target_compile_options(${target} PRIVATE
     $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wno-unused-parameter>)
 endfunction()
+
+# libFuzzer targets (fuzz/): every target is instrumented for coverage and built with
+# ASan + UBSan; only the fuzz executables link libFuzzer's main. Use a build folder of its own.
+option(NBV_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(NBV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "NBV_FUZZ needs clang (e.g. CC=clang-14 CXX=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options($<$<COMPILE_LANGUAGE:C,CXX>:-fsanitize=fuzzer-no-link,address,undefined>
+                      $<$<COMPILE_LANGUAGE:C,CXX>:-fno-sanitize-recover=undefined>
+                      $<$<COMPILE_LANGUAGE:C,CXX>:-fno-omit-frame-pointer>)
+  add_link_options(-fsanitize=address,undefined)
+endif()

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -160,9 +161,9 @@ int runBench(const BenchOptions& opt) {
 Command addBench(CLI::App& app) {
   auto opt = std::make_shared<BenchOptions>();
   app.add_option("--backend", opt->backend)->check(CLI::IsMember({"auto", "cpu", "cuda"}));
-  app.add_option("--particles", opt->particles, "particle counts")->delimiter(',');
-  app.add_option("--colliders", opt->colliders, "collider counts")->delimiter(',');
-  app.add_option("--steps", opt->steps, "steps per run")->check(CLI::PositiveNumber);
+  app.add_option("--particles", opt->particles, "particle counts")->delimiter(',')->check(CLI::Range(1, 1 << 24));
+  app.add_option("--colliders", opt->colliders, "collider counts")->delimiter(',')->check(CLI::Range(0, std::numeric_limits<int>::max()));
+  app.add_option("--steps", opt->steps, "steps per run")->check(CLI::Range(1, std::numeric_limits<int>::max()));
   app.add_option("--cell-order", opt->cell_order)->check(CLI::IsMember({"linear", "morton"}));
   app.add_option("--box", opt->box, "edge of the cubic box b, m")->check(CLI::PositiveNumber);
   app.add_flag("--half", opt->half, "store collider positions in binary16");

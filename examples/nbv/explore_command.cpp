@@ -1,6 +1,8 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <stdexcept>
 #include <memory>
 #include <string>
 
@@ -33,9 +35,15 @@ constexpr double kLiveViewInterval = 5.0;
 /// An embedded world by name, else a world file.
 sim_world::World loadWorld(const std::string& name_or_file, std::uint64_t seed) {
   const std::string name = name_or_file.empty() ? sim_world::defaultWorldName() : name_or_file;
+  std::string names;
   for (const auto& entry : sim_world::catalog()) {
     if (entry.name == name) return sim_world::World::procedural(name, static_cast<unsigned>(seed));
+    names += (names.empty() ? "" : ", ") + entry.name;
   }
+  std::error_code ec;
+  if (std::filesystem::path(name).extension().empty() && !std::filesystem::exists(name, ec))
+    throw std::invalid_argument("--world '" + name + "' is neither an embedded world (" + names +
+                                ") nor a world file");
   return sim_world::World::fromFile(name);
 }
 

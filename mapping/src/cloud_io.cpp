@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include "cloud_readers.hpp"
@@ -10,7 +11,18 @@
 
 namespace mapping {
 
+namespace {
+/// An empty file, before a reader calls it a lying header (missing files and folders are
+/// named by the readers' open).
+void requireNonEmpty(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0 && !ec)
+    throw std::runtime_error(path + ": empty cloud file (0 bytes)");
+}
+}  // namespace
+
 LoadedCloud loadCloud(const std::string& path) {
+  requireNonEmpty(path);
   const std::string ext = detail::extensionOf(path);
   LoadedCloud cloud;
   if (ext == ".pcd") {

@@ -8,7 +8,9 @@
 #include <pcl/point_types.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cstring>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <sstream>
@@ -35,24 +37,52 @@ std::vector<std::string> tokens(std::string_view line) {
   return out;
 }
 
-/// Lines of `text` from `pos` on that are not blank.
-std::size_t countLines(std::string_view text, std::size_t pos) {
-  std::size_t n = 0;
-  while (pos < text.size()) {
-    if (nextLine(text, pos).find_first_not_of(" \t") != std::string_view::npos) ++n;
-  }
-  return n;
+/// PCL's limit on a count (its widths, heights and element counts are 32-bit).
+constexpr std::uint64_t kMaxCount = 0xffffffffu;
+
+/// A header count: a whole number in [0, max]; the message names the field and the value.
+std::uint64_t parseCount(const std::string& path, const std::string& field, const std::string& value,
+                         std::uint64_t max = kMaxCount) {
+  std::uint64_t v = 0;
+  const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
+  if (r.ec == std::errc::result_out_of_range || (r.ec == std::errc() && r.ptr == value.data() + value.size() && v > max))
+    fail(path, field + " " + value + " is out of range (at most " + std::to_string(max) + ")");
+  if (r.ec != std::errc() || r.ptr != value.data() + value.size())
+    fail(path, "bad " + field + " '" + value + "' in the header");
+  return v;
 }
 
-long long parseCount(const std::string& path, const std::string& field, const std::string& value) {
-  std::size_t used = 0;
-  long long v = -1;
-  try {
-    v = std::stoll(value, &used);
-  } catch (const std::exception&) {
+/// A number as PCL's ASCII readers take it (decimal, exponent, nan, inf; an optional '+').
+bool isNumber(std::string_view s) {
+  if (s.size() > 1 && s.front() == '+') s.remove_prefix(1);
+  double v = 0.0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  return !s.empty() && r.ptr == s.data() + s.size() &&
+         (r.ec == std::errc() || r.ec == std::errc::result_out_of_range);
+}
+
+/// Checks an ASCII body from `pos` on: every value of every line that is not blank must be
+/// a number (PCL reads a word as 0, silently), and line k (from 0, blank lines not counted)
+/// must hold values_in_row(k) values, where that is not 0. Returns how many lines are not
+/// blank.
+std::size_t checkAsciiBody(const std::string& path, std::string_view text, std::size_t pos,
+                           const std::function<std::size_t(std::size_t row)>& values_in_row) {
+  std::size_t line_no = std::size_t(std::count(text.begin(), text.begin() + long(pos), '\n'));
+  std::size_t n = 0;
+  while (pos < text.size()) {
+    const std::string_view line = nextLine(text, pos);
+    ++line_no;
+    const std::vector<std::string> values = tokens(line);
+    if (values.empty()) continue;
+    for (const std::string& v : values)
+      if (!isNumber(v)) fail(path, "line " + std::to_string(line_no) + ": '" + v.substr(0, 40) + "' is not a number");
+    const std::size_t need = values_in_row(n);
+    if (need > 0 && values.size() != need)
+      fail(path, "line " + std::to_string(line_no) + ": " + std::to_string(values.size()) +
+                     " values, the header's fields need " + std::to_string(need));
+    ++n;
   }
-  if (used != value.size() || v < 0) fail(path, "bad " + field + " '" + value + "' in the header");
-  return v;
+  return n;
 }
 
 /// x, y, z of every point of a PCLPointCloud2, whatever their numeric type.
@@ -139,28 +169,31 @@ void checkPcd(const std::string& path, std::string_view b) {
   int xyz = 0;
   for (const std::string& f : fields) xyz += f == "x" || f == "y" || f == "z";
   if (xyz != 3) fail(path, "no x/y/z fields (FIELDS " + std::to_string(fields.size()) + ")");
-  std::size_t point_size = 0;
+  std::size_t point_size = 0, values_per_point = 0;
   for (std::size_t i = 0; i < fields.size(); ++i) {
-    const long long size = parseCount(path, "SIZE", h["SIZE"][i]);
-    const long long count = h.count("COUNT") ? parseCount(path, "COUNT", h["COUNT"][i]) : 1;
+    const std::uint64_t size = parseCount(path, "SIZE", h["SIZE"][i]);
+    const std::uint64_t count = h.count("COUNT") ? parseCount(path, "COUNT", h["COUNT"][i]) : 1;
     const std::string& type = h["TYPE"][i];
     if ((size != 1 && size != 2 && size != 4 && size != 8) || (type != "I" && type != "U" && type != "F") ||
         (type == "F" && size < 4) || count < 1 || count > 1 << 20)
       fail(path, "field " + fields[i] + " has a bad SIZE/TYPE/COUNT");
     point_size += std::size_t(size * count);
+    values_per_point += std::size_t(count);
   }
   if (h["WIDTH"].size() != 1 || h["POINTS"].size() != 1 || h["DATA"].size() != 1)
     fail(path, "WIDTH, POINTS and DATA take one value each");
-  const long long width = parseCount(path, "WIDTH", h["WIDTH"][0]);
-  const long long height = h.count("HEIGHT") && !h["HEIGHT"].empty() ? parseCount(path, "HEIGHT", h["HEIGHT"][0]) : 1;
-  const long long points = parseCount(path, "POINTS", h["POINTS"][0]);
-  if (width * height != points)
+  const std::uint64_t width = parseCount(path, "WIDTH", h["WIDTH"][0]);
+  const std::uint64_t height = h.count("HEIGHT") && !h["HEIGHT"].empty() ? parseCount(path, "HEIGHT", h["HEIGHT"][0]) : 1;
+  const std::uint64_t points = parseCount(path, "POINTS", h["POINTS"][0]);
+  if (width * height != points)  // no overflow: both are below 2^32
     fail(path, "WIDTH x HEIGHT (" + std::to_string(width * height) + ") differs from POINTS (" +
                    std::to_string(points) + ")");
   if (points == 0) fail(path, "empty cloud (POINTS 0)");
   const std::string& data = h["DATA"][0];
   const std::size_t body = b.size() - pos;
-  const std::size_t need = std::size_t(points) * point_size;
+  std::size_t need = 0;
+  if (__builtin_mul_overflow(std::size_t(points), point_size, &need))
+    fail(path, "POINTS " + std::to_string(points) + " of " + std::to_string(point_size) + " bytes overflow a size");
   if (data == "binary") {
     if (body < need)
       fail(path, "truncated: the binary body has " + std::to_string(body) + " bytes, " + std::to_string(points) +
@@ -177,7 +210,8 @@ void checkPcd(const std::string& path, std::string_view b) {
       fail(path, "truncated: the compressed body claims " + std::to_string(compressed) + " bytes, the file holds " +
                      std::to_string(body - 8));
   } else if (data == "ascii") {
-    const std::size_t lines = countLines(b, pos);
+    const std::size_t lines =
+        checkAsciiBody(path, b, pos, [&](std::size_t row) { return row < points ? values_per_point : 0; });
     if (lines < std::size_t(points))
       fail(path, "truncated: " + std::to_string(lines) + " data lines, POINTS says " + std::to_string(points));
   } else {
@@ -230,7 +264,7 @@ void checkPly(const std::string& path, std::string_view b) {
     if (t[0] == "format" && t.size() >= 2) {
       format = t[1];
     } else if (t[0] == "element" && t.size() == 3) {
-      elements.push_back({t[1], std::size_t(parseCount(path, "element count", t[2])), {}});
+      elements.push_back({t[1], std::size_t(parseCount(path, "element '" + t[1] + "' count", t[2])), {}});
     } else if (t[0] == "property" && !elements.empty()) {
       PlyProperty p;
       if (t.size() == 5 && t[1] == "list") {
@@ -257,13 +291,27 @@ void checkPly(const std::string& path, std::string_view b) {
     rows += e.count;
   }
   if (!vertex) fail(path, "no vertex element");
+  for (const PlyElement& e : elements)  // rows of no bytes: a reader would loop over them for nothing
+    if (e.count > 0 && e.properties.empty())
+      fail(path, "element '" + e.name + "' has " + std::to_string(e.count) + " rows but no properties");
   int xyz = 0;
   for (const PlyProperty& p : vertex->properties)
     xyz += p.count_size == 0 && (p.name == "x" || p.name == "y" || p.name == "z");
   if (xyz != 3) fail(path, "no x/y/z vertex properties");
   if (vertex->count == 0) fail(path, "empty cloud (0 vertices)");
   if (format == "ascii") {
-    const std::size_t lines = countLines(b, pos);
+    // Rows of elements without lists hold one value per property.
+    const std::size_t lines = checkAsciiBody(path, b, pos, [&](std::size_t row) -> std::size_t {
+      for (const PlyElement& e : elements) {
+        if (row < e.count) {
+          for (const PlyProperty& p : e.properties)
+            if (p.count_size > 0) return 0;
+          return e.properties.size();
+        }
+        row -= e.count;
+      }
+      return 0;
+    });
     if (lines < rows)
       fail(path, "truncated: " + std::to_string(lines) + " data lines, the elements need " + std::to_string(rows));
     return;

@@ -38,10 +38,13 @@ void splitFields(std::string_view line, std::vector<std::string_view>& out) {
   }
 }
 
-bool parseNumber(std::string_view s, double& v) {
+enum class Number { Ok, OutOfRange, No };
+
+Number parseNumber(std::string_view s, double& v) {
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size() && !s.empty();
+  if (s.empty() || r.ptr != s.data() + s.size()) return Number::No;
+  return r.ec == std::errc() ? Number::Ok : r.ec == std::errc::result_out_of_range ? Number::OutOfRange : Number::No;
 }
 
 std::string lower(std::string_view s) {
@@ -78,7 +81,7 @@ LoadedCloud readText(const std::string& path) {
     if (first) {
       first = false;
       double probe;
-      if (!parseNumber(fields[0], probe)) {  // a header line: find the columns by name
+      if (parseNumber(fields[0], probe) == Number::No) {  // a header line: find the columns by name
         std::size_t found = 0;
         for (int a = 0; a < 3; ++a) {
           const char* name[] = {"x", "y", "z"};
@@ -101,9 +104,10 @@ LoadedCloud readText(const std::string& path) {
       throw std::runtime_error(path + ": line " + std::to_string(line_no) + ": " + std::to_string(fields.size()) +
                                " fields, x/y/z need " + std::to_string(need));
     for (int a = 0; a < 3; ++a) {
-      if (!parseNumber(fields[col[a]], v[a]))
+      const Number n = parseNumber(fields[col[a]], v[a]);
+      if (n != Number::Ok)
         throw std::runtime_error(path + ": line " + std::to_string(line_no) + ": '" + std::string(fields[col[a]]) +
-                                 "' is not a number");
+                                 (n == Number::OutOfRange ? "' is out of range" : "' is not a number"));
     }
     addPoint(cloud, v[0], v[1], v[2]);
   }

@@ -152,7 +152,8 @@ void bindConfig(ConfigSection& s, mapping::VehicleShape& v) {
 
 void bindConfig(ConfigSection& s, nbv::SimulationParams& p) {
   s.add("particle_radius", p.particle_radius, "particle radius r", "m", Range::positive())
-      .add("particle_count", p.particle_count, "particles poured", "", Range::atLeast(1))
+      .add("particle_count", p.particle_count, "particles poured (ids are stored in a float: at most 2^24)", "",
+           Range::between(1, 16777216))
       .add("spawn_speed", p.spawn_speed, "random speed given at (re)spawn", "m/s",
            Range::nonNegative())
       .add("collider_radius", p.collider_radius, "radius of each collider point", "m",

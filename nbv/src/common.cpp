@@ -99,6 +99,14 @@ void validate(const SimulationParams& p, const Box& box) {
   const double cells = std::ceil(ext.x() / hashCellSize(p)) * std::ceil(ext.y() / hashCellSize(p)) *
                        std::ceil(ext.z() / hashCellSize(p));
   if (cells > double(1u << 30)) badField("hash_cell_size", hashCellSize(p), "gives more than 2^30 spatial-hash cells for the box");
+  if (p.cell_order == CellOrder::Morton) {
+    // Morton keys pad every axis to a power of two (HashGrid::keyCount): up to 8x the cells.
+    double keys = 1.0;
+    for (int a = 0; a < 3; ++a) keys *= std::exp2(std::ceil(std::log2(std::max(1.0, double(std::ceil(ext[a] / hashCellSize(p)))))));
+    if (keys > double(1u << 30)) {
+      badField("hash_cell_size", hashCellSize(p), "with cell_order morton (each axis padded to a power of two) gives more than 2^30 spatial-hash keys for the box");
+    }
+  }
   const double gain = std::ceil(ext.x() / p.gain_cell_horizontal) * std::ceil(ext.y() / p.gain_cell_horizontal) *
                       std::ceil(ext.z() / p.gain_cell_vertical);
   if (gain > double(1u << 30)) badField("gain_cell_horizontal", p.gain_cell_horizontal, "gives more than 2^30 gain cells for the box");

@@ -5,6 +5,10 @@
 // repeats).
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
 #include <thread>
 
 #include "common.hpp"
@@ -155,7 +159,33 @@ class CpuGenerator final : public GeneratorBase {
 
 }  // namespace
 
+namespace {
+/// Memory the host can give without swapping (MemAvailable), bytes; 0 when unknown.
+std::size_t availableHostMemory() {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  std::size_t kib = 0;
+  while (meminfo >> key >> kib) {
+    if (key == "MemAvailable:") return kib * 1024;
+    meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return 0;
+}
+}  // namespace
+
 std::unique_ptr<NbvGenerator> makeCpuGenerator(const SimulationParams& params, const Box& box) {
+  // The tables are allocated up front: refuse, with the numbers, what the host cannot hold,
+  // rather than be killed for memory (or swap for minutes) midway.
+  const MemoryEstimate need = estimateMemory(params, box, 0);
+  const std::size_t free = availableHostMemory();
+  if (free > 0 && need.total() > free) {
+    std::ostringstream msg;
+    msg << "nbv cpu: the simulation tables need " << need.total() / 1048576 << " MiB (particles "
+        << need.particles / 1048576 << ", spatial hash " << need.hash_tables / 1048576 << ", gain grid "
+        << need.gain_grid / 1048576 << ") but the host has " << free / 1048576
+        << " MiB available: use a smaller box, larger hash_cell_size / gain cells, or fewer particles";
+    throw std::runtime_error(msg.str());
+  }
   return std::make_unique<CpuGenerator>(params, box);
 }
 
