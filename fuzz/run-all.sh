@@ -4,18 +4,23 @@
 # BIN_DIR holds the fuzz_* executables (a build-fuzz folder, its bin/, or an unpacked
 # gpu-bundle). The seeds (corpus/, regressions/, dicts/) come from this script's folder, or
 # from $NBV_FUZZ_SEEDS. New inputs go to OUT_DIR/<target>/, crashes (and timeouts, OOMs,
-# leaks) to OUT_DIR/<target>/crashes/, each fuzzer's log to OUT_DIR/<target>.log. A fuzzer
-# that stops on a finding is started again for the time that is left, so one crash does not
-# end the run. TARGET names (pcd, fuzz_pcd, ...) pick some targets only (one at a time on a
-# small machine: `NICE=10 fuzz/run-all.sh build-fuzz/bin 180 out pcd`).
+# leaks) to OUT_DIR/<target>/crashes/, each fuzzer's log to OUT_DIR/<target>.log. A finding
+# does not end a target's run (fork mode). TARGET names (pcd, fuzz_pcd, ...) pick some
+# targets only (one at a time on a small machine: NICE=10 fuzz/run-all.sh build-fuzz/bin 180
+# out pcd).
 set -uo pipefail
-[ $# -ge 3 ] || { sed -n '2,11p' "$0" >&2; exit 2; }
+[ $# -ge 3 ] || { sed -n '2,12p' "$0" >&2; exit 2; }
 bin_dir=$(cd "$1" && pwd) || exit 2
 seconds=$2
 out_dir=$3
 shift 3
 seeds=${NBV_FUZZ_SEEDS:-$(cd "$(dirname "$0")" && pwd)}
 [[ "$seconds" =~ ^[0-9]+$ ]] && [ "$seconds" -gt 0 ] || { echo "run-all.sh: SECONDS must be a positive integer" >&2; exit 2; }
+
+# An unpacked gpu-bundle keeps the shared libraries beside bin/.
+for lib in "$bin_dir/lib" "$bin_dir/../lib"; do
+  [ -d "$lib" ] && export LD_LIBRARY_PATH="$(cd "$lib" && pwd)${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+done
 
 find_binary() {
   local name=$1
@@ -36,38 +41,37 @@ fi
 mkdir -p "$out_dir"
 out_dir=$(cd "$out_dir" && pwd)
 
-# One target: runs (and re-runs after a finding) until SECONDS are used up.
+# One target, in libFuzzer's fork mode: a finding is saved and fuzzing goes on (an input
+# that crashes is never added to the corpus, so a restart cannot trip over it).
 fuzz_one() {
-  local t=$1 exe
+  local t=$1 exe scratch
   exe=$(find_binary "$t")
   [ -n "$exe" ] || { echo "$t: no executable" > "$out_dir/$t.log"; return; }
   mkdir -p "$out_dir/$t/crashes"
   local extra=()
   for d in "$seeds/corpus/$t" "$seeds/regressions/$t"; do [ -d "$d" ] && extra+=("$d"); done
   [ -f "$seeds/dicts/$t.dict" ] && extra+=("-dict=$seeds/dicts/$t.dict")
-  local end=$(( $(date +%s) + seconds )) left scratch
   scratch=$(mktemp -d)  # the targets write each input to a file here
-  : > "$out_dir/$t.log"
-  while left=$(( end - $(date +%s) )); [ "$left" -gt 0 ]; do
-    TMPDIR=$scratch nice -n "${NICE:-0}" "$exe" "$out_dir/$t" "${extra[@]}" \
-      -max_total_time="$left" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
-      -artifact_prefix="$out_dir/$t/crashes/" >> "$out_dir/$t.log" 2>&1
-    [ $? -eq 0 ] && break  # time is up; non-zero: a finding, go on with the time left
-  done
+  TMPDIR=$scratch nice -n "${NICE:-0}" "$exe" "$out_dir/$t" "${extra[@]}" -fork=1 -ignore_crashes=1 \
+    -ignore_timeouts=1 -ignore_ooms=1 -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
+    -artifact_prefix="$out_dir/$t/crashes/" > "$out_dir/$t.log" 2>&1
   rm -rf "$scratch"
 }
 
 for t in "${targets[@]}"; do fuzz_one "$t" & done
 wait
 
-printf '%-18s %8s %12s %8s %8s %8s %8s\n' target seconds executions exec/s cov ft crashes
+printf '%-18s %8s %12s %8s %8s %8s %8s %s\n' target seconds executions exec/s cov ft crashes oom/timeout/crash
 for t in "${targets[@]}"; do
   log="$out_dir/$t.log"
-  execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{s += $2} END {print s + 0}')
-  last=$(grep -E '^#[0-9]+.*cov: [0-9]+' "$log" | tail -n 1)
+  # Fork mode's status lines: "#EXECS: cov: C ft: F corp: ... exec/s: ...".
+  last=$(grep -E '^#[0-9]+:? .*cov: [0-9]+' "$log" | tail -n 1)
+  execs=$(grep -oE '^#[0-9]+' <<< "$last" | tr -d '#')
+  execs=${execs:-0}
   cov=$(grep -o 'cov: [0-9]*' <<< "$last" | awk '{print $2}')
   ft=$(grep -o 'ft: [0-9]*' <<< "$last" | awk '{print $2}')
-  crashes=$(find "$out_dir/$t/crashes" -type f 2>/dev/null | wc -l)
-  printf '%-18s %8s %12s %8s %8s %8s %8s\n' "$t" "$seconds" "$execs" "$(( execs / seconds ))" \
-    "${cov:--}" "${ft:--}" "$crashes"
+  kinds=$(grep -oE 'oom/timeout/crash: [0-9/]+' <<< "$last" | awk '{print $2}')
+  crashes=$(find "$out_dir/$t/crashes" -type f 2>/dev/null | wc -l)  # saved inputs
+  printf '%-18s %8s %12s %8s %8s %8s %8s %s\n' "$t" "$seconds" "$execs" "$(( execs / seconds ))" \
+    "${cov:--}" "${ft:--}" "$crashes" "${kinds:--}"
 done

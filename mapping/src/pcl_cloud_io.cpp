@@ -144,18 +144,43 @@ void runPcl(const std::string& path, Read&& read) {
 
 // ---- PCD -------------------------------------------------------------------------------
 
+constexpr const char* kPcdHeaderWords[] = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
+                                            "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+
 void checkPcd(const std::string& path, std::string_view b) {
   std::map<std::string, std::vector<std::string>> h;
   std::size_t pos = 0;
+  // PCL's header reader skips empty lines and comments, ends the header at the first line
+  // that does not start with a header word (then crashes on the rest), and reads on after
+  // DATA: a body that starts with header words redefines the layout. Lines here are split
+  // as PCL's getline does, on '\n' only.
+  const auto rawLine = [&](std::size_t& at) {
+    const std::size_t eol = std::min(b.find('\n', at), b.size());
+    const std::string_view line = b.substr(at, eol - at);
+    at = std::min(eol + 1, b.size());
+    return line;
+  };
   while (pos < b.size() && !h.count("DATA")) {
-    const std::vector<std::string> t = tokens(nextLine(b, pos));
-    if (t.empty() || t[0][0] == '#') continue;
-    // PCL ends its header at the first line it does not know, and then crashes on the rest.
-    static const char* known[] = {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
-    if (std::find(std::begin(known), std::end(known), t[0]) == std::end(known))
+    const std::string_view line = rawLine(pos);
+    if (line.empty()) continue;
+    const std::vector<std::string> t = tokens(line);
+    if (t.empty()) fail(path, "corrupt header (a line of only blanks)");
+    if (t[0][0] == '#') continue;
+    if (std::find(std::begin(kPcdHeaderWords), std::end(kPcdHeaderWords), t[0]) == std::end(kPcdHeaderWords))
       fail(path, "not a PCD file or corrupt header (unknown line '" + t[0].substr(0, 20) + "')");
     if (h.count(t[0])) fail(path, "header repeats " + t[0]);
     h[t[0]] = std::vector<std::string>(t.begin() + 1, t.end());
+  }
+  for (std::size_t at = pos; at < b.size();) {
+    const std::string_view line = rawLine(at);
+    if (line.empty()) continue;
+    const std::vector<std::string> t = tokens(line);
+    if (t.empty()) break;
+    if (t[0][0] == '#') continue;
+    for (const char* word : kPcdHeaderWords)  // PCL compares prefixes
+      if (t[0].rfind(word, 0) == 0 || t[0].rfind("COLUMNS", 0) == 0)
+        fail(path, "corrupt header (a header line '" + t[0].substr(0, 20) + "' after DATA)");
+    break;
   }
   if (h.count("VIEWPOINT") && h["VIEWPOINT"].size() != 7) fail(path, "VIEWPOINT takes 7 values");
   for (const char* key : {"FIELDS", "SIZE", "TYPE", "WIDTH", "POINTS", "DATA"})

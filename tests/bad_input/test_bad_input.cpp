@@ -476,10 +476,10 @@ TEST_P(BadInput, RefusedClearlyWithoutCrash) {
   expectNoHalfWrittenOutput(out);
 }
 
-INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(cases()),
+INSTANTIATE_TEST_SUITE_P(bad_input, BadInput, ::testing::ValuesIn(cases()),
                          [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
 
-TEST(BadInputCorpus, HasAtLeastFortyDistinctRefusals) {
+TEST(bad_input_corpus, HasAtLeastFortyDistinctRefusals) {
   std::size_t refusals = 0;
   std::vector<std::string> names;
   for (const Case& c : cases()) {
