@@ -17,6 +17,9 @@ shift 3
 seeds=${NBV_FUZZ_SEEDS:-$(cd "$(dirname "$0")" && pwd)}
 [[ "$seconds" =~ ^[0-9]+$ ]] && [ "$seconds" -gt 0 ] || { echo "run-all.sh: SECONDS must be a positive integer" >&2; exit 2; }
 
+# Leaks inside third-party libraries are not findings (see lsan.supp).
+[ -f "$seeds/lsan.supp" ] && export LSAN_OPTIONS="suppressions=$seeds/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+
 # An unpacked gpu-bundle keeps the shared libraries beside bin/.
 for lib in "$bin_dir/lib" "$bin_dir/../lib"; do
   [ -d "$lib" ] && export LD_LIBRARY_PATH="$(cd "$lib" && pwd)${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"

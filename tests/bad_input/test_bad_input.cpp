@@ -387,8 +387,19 @@ NbvRun runNbv(const std::vector<std::string>& args, const fs::path& log, std::ch
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  // The environment, with LeakSanitizer told of third-party leaks (fuzz/lsan.supp).
+  std::vector<std::string> env_s;
+  std::string lsan = std::string("LSAN_OPTIONS=suppressions=") + NBV_LSAN_SUPPRESSIONS;
+  for (char** e = environ; *e; ++e) {
+    if (std::strncmp(*e, "LSAN_OPTIONS=", 13) == 0) lsan += std::string(":") + (*e + 13);
+    else env_s.emplace_back(*e);
+  }
+  env_s.push_back(lsan);
+  std::vector<char*> env;
+  for (std::string& e : env_s) env.push_back(e.data());
+  env.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   NbvRun run;
   if (rc != 0) {
