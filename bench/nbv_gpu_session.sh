@@ -12,7 +12,7 @@ for phase in "$@"; do
   case $phase in
     tests)
       nvidia-smi --query-gpu=name,memory.total,clocks.max.sm --format=csv | tee "$out/gpu.txt"
-      timeout 300 $B/bin/test_nbv --gtest_brief=1 2>&1 | tee "$out/tests.log" | tail -25 ;;
+      timeout 300 $B/bin/test_nbv --gtest_brief=1 2>&1 | tee "$out/tests.log" | grep -E -A6 "Failure|FAILED|PASSED|SKIPPED" | tail -40 ;;
     sanitize)
       # memcheck over the GPU tests of few steps; racecheck (shared-memory hazards: the
       # one-block sort) and synccheck over the step-by-step comparison, which runs every GPU
@@ -21,9 +21,9 @@ for phase in "$@"; do
         timeout "$3" compute-sanitizer --tool "$1" --error-exitcode 9 $B/bin/test_nbv --gtest_filter="$2" 2>&1 \
           | tee "$out/$1.log" | grep -E "ERROR SUMMARY|RACECHECK SUMMARY|PASSED|FAILED" ; echo "$1 rc=${PIPESTATUS[0]}"
       }
-      run_tool memcheck '*cuda:CudaDevice.*:*GpuStepsMatch*:*FreeFall*' 200
-      run_tool racecheck '*GpuStepsMatch*' 240
-      run_tool synccheck '*GpuStepsMatch*' 120 ;;
+      run_tool memcheck '*cuda:CudaDevice.*:*GpuStepsMatch*:*FreeFall*' 150
+      run_tool synccheck '*GpuStepsMatch*' 60
+      run_tool racecheck '*GpuStepsMatch*' 200 ;;
     bench)
       b() { timeout 200 $B/bin/nbv bench --backend cuda "$@" 2>&1 | grep -E "info|error" ; }
       b --particles 1024,4096,16384,65536,262144,1048576 --colliders 16384 --steps 200 --json "$out/particles.json"

@@ -77,8 +77,8 @@ void validate(const SimulationParams& p, const Box& box) {
     badField("collider_min_distance", d, "must be in (0, 2 * particle_radius): wider spacing lets particles through");
   }
   requireNonNegative("free_fall_clearance", p.free_fall_clearance);
-  if (p.skip_free_fall && p.free_fall_clearance < 2.f * p.particle_radius) {
-    badField("free_fall_clearance", p.free_fall_clearance, "must be >= 2 * particle_radius: a particle placed closer would start in contact");
+  if (p.skip_free_fall && p.free_fall_clearance < 4.f * p.particle_radius) {
+    badField("free_fall_clearance", p.free_fall_clearance, "must be >= 4 * particle_radius: the pour layer (2r thick) would start in contact");
   }
   requireNonNegative("free_fall_reach", p.free_fall_reach);
   requireNonNegative("hash_cell_size", p.hash_cell_size);

@@ -40,7 +40,7 @@ class CpuGenerator final : public GeneratorBase {
     c_stop_.assign(keys, 0);
     gain_.assign(geo_.gain.cellCount(), 0);
     sums_.assign(std::size_t(geo_.gain.cellCount()) * 3, 0.f);
-    for (std::uint32_t i = 0; i < n; ++i) spawnParticle(geo_.step, i, 0, pos_[i], vel_[i], col_[i]);
+    for (std::uint32_t i = 0; i < n; ++i) spawnParticle(geo_.step, geo_.hash.geom, nullptr, i, 0, pos_[i], vel_[i], col_[i]);
   }
 
   std::string backendName() const override { return "cpu"; }
@@ -67,6 +67,9 @@ class CpuGenerator final : public GeneratorBase {
 
  protected:
   void uploadColliders(const std::vector<Float4>&) override {
+    if (const ColumnSpan* columns = columnsOrNull()) {
+      for (std::size_t i = 0; i < pos_.size(); ++i) pourAgainIfFresh(geo_.step, geo_.hash.geom, columns, pos_[i], vel_[i], col_[i]);
+    }
     // The collider hash is rebuilt only here, when the colliders change.
     const std::vector<Float4>& all = colliders_.points();
     std::vector<std::uint64_t> keys;

@@ -330,15 +330,21 @@ TEST(FreeFall, ColumnSpansReachAroundTheCollidersAndDrainEmptyColumns) {
   EXPECT_FLOAT_EQ(at(4, 4).bottom, 4.f);  // lowest 5 - 1
   EXPECT_FLOAT_EQ(at(6, 2).top, 8.f);     // two columns away in x and y: still near
   EXPECT_EQ(at(7, 4).bottom, std::numeric_limits<float>::infinity());  // three away: drains
-  // A particle above the span is placed at its top; one below it drains.
+  // Particles are poured just above the span's top; one below its bottom has passed the cloud.
+  EXPECT_FLOAT_EQ(nbv::pourHeight(g.step, g.hash.geom, spans.data(), 2.2f, 2.2f), 8.f);
+  EXPECT_FLOAT_EQ(nbv::pourHeight(g.step, g.hash.geom, nullptr, 2.2f, 2.2f), 20.f - p.particle_radius);
+  nbv::Float4 pos{}, vel{}, col{};
+  for (std::uint32_t spawn : {1u, 2u, 3u}) {
+    nbv::spawnParticle(g.step, g.hash.geom, spans.data(), 7, spawn, pos, vel, col);
+    const float pour = nbv::pourHeight(g.step, g.hash.geom, spans.data(), pos.x, pos.y);
+    EXPECT_LE(pos.z, pour);
+    EXPECT_GE(pos.z, pour - 2.f * p.particle_radius);
+  }
   const nbv::Tables t{g.hash, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, {}, nullptr, nullptr,
                       spans.data(), nullptr, nullptr, 0};
-  nbv::Float4 high{2.2f, 2.2f, 15.f, 0.f}, low{2.2f, 2.2f, 3.f, 0.f}, between{2.2f, 2.2f, 6.f, 0.f};
-  EXPECT_FALSE(nbv::skipFreeFall(t, high));
-  EXPECT_FLOAT_EQ(high.z, 8.f);
-  EXPECT_TRUE(nbv::skipFreeFall(t, low));
-  EXPECT_FALSE(nbv::skipFreeFall(t, between));
-  EXPECT_FLOAT_EQ(between.z, 6.f);
+  EXPECT_TRUE(nbv::passedTheCloud(t, nbv::Float4{2.2f, 2.2f, 3.f, 0.f}));
+  EXPECT_FALSE(nbv::passedTheCloud(t, nbv::Float4{2.2f, 2.2f, 6.f, 0.f}));
+  EXPECT_TRUE(nbv::passedTheCloud(t, nbv::Float4{4.f, 2.2f, 15.f, 0.f}));  // nothing near: drains
 }
 
 TEST(HalfPrecision, RoundTripErrorIsWithinBinary16Resolution) {
@@ -403,7 +409,7 @@ TEST(Backends, GpuStepsMatchCpuSteps) {
   // The same lattice and physics: after a few steps the states agree to float rounding
   // (summation order differs), particle by particle in id order, on every GPU path.
   if (!nbv::queryCudaDevice()) GTEST_SKIP() << "no CUDA device answers";
-  const nbv::Box b = box(40, 40, 6);
+  const nbv::Box b = box(40, 40, 8);  // room for every lattice layer over the ground
   for (std::uint32_t n : {3000u, 40000u}) {  // the one-block sort and the device sort
    for (std::uint32_t lists : {0u, n}) {      // sorted ranges, then cell lists
     nbv::SimulationParams p = smallParams(n);

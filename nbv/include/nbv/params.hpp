@@ -48,11 +48,12 @@ struct SimulationParams {
   float max_displacement_fraction = 0.25f;
   // --- free fall (the paper pours from the top of b and counts at its floor; where no
   // collider is near, a fall changes no contact, so it is skipped) --------------------------
-  /// A particle above every collider within free_fall_reach of its column is placed at once
-  /// free_fall_clearance above the highest of them; one below them all (or with none near)
-  /// has passed the cloud and counts as reaching the floor. false: the paper's whole fall.
+  /// Particles are poured free_fall_clearance above the highest collider within
+  /// free_fall_reach of their column (not at b's top), and one below the lowest of them (or
+  /// with none near) has passed the cloud and counts as reaching the floor. false: the
+  /// paper's whole fall, from b's top to its floor.
   bool skip_free_fall = true;
-  float free_fall_clearance = 2.0f;    ///< height kept above (below) the highest (lowest) collider, m
+  float free_fall_clearance = 2.0f;    ///< height kept above (below) the highest (lowest) collider, m; >= 4r
   float free_fall_reach = 2.0f;        ///< horizontal radius over which a column's colliders count, m
   // --- grids ------------------------------------------------------------------------------
   float hash_cell_size = 0.0f;         ///< spatial-hash cell edge, m; >= 2r; 0 = 2r

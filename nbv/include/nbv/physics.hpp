@@ -104,26 +104,56 @@ NBV_HD float uniform01(const StepConstants& c, std::uint32_t id, std::uint32_t s
 NBV_HD std::uint32_t particleId(const Float4& pos) { return static_cast<std::uint32_t>(pos.w); }
 NBV_HD std::uint32_t spawnCount(const Float4& vel) { return static_cast<std::uint32_t>(vel.w); }
 
-/// A fresh position in the top layer of b (a layer 2r thick) and a fresh random velocity;
-/// the stored contact is cleared. `spawn` numbers the respawn: 0 is the initial placement, a
-/// jittered lattice at 2.02 r spacing filling b from the top down (no initial overlaps).
-NBV_HD void spawnParticle(const StepConstants& c, std::uint32_t id, std::uint32_t spawn,
-                          Float4& pos, Float4& vel, Float4& col) {
+/// The free-fall bounds of one column (x, y) of the spatial hash: no collider within
+/// free_fall_reach lies above `top` - clearance or below `bottom` + clearance. A column with
+/// none near has bottom = +inf: whatever is there has left the cloud.
+struct ColumnSpan {
+  float top, bottom;
+};
+
+/// The column span over (x, y), clamped into the grid.
+NBV_HD const ColumnSpan& spanAt(const GridGeometry& g, const ColumnSpan* columns, float x, float y) {
+  const Cell cell = g.cellOf(x, y, g.origin[2]);
+  const int cx = cell.x < 0 ? 0 : (cell.x >= g.dims[0] ? g.dims[0] - 1 : cell.x);
+  const int cy = cell.y < 0 ? 0 : (cell.y >= g.dims[1] ? g.dims[1] - 1 : cell.y);
+  return columns[cy * g.dims[0] + cx];
+}
+
+/// Where particles are poured over (x, y): b's top layer, or with column spans (skip_free_fall)
+/// just above the colliders near the column, so no step is spent falling through empty space.
+NBV_HD float pourHeight(const StepConstants& c, const GridGeometry& g, const ColumnSpan* columns, float x, float y) {
+  const float top = c.hi[2] - c.r;
+  if (!columns) return top;
+  const float span_top = spanAt(g, columns, x, y).top;
+  return span_top < top ? span_top : top;
+}
+
+/// A fresh position in the pour layer (2r thick, under pourHeight) and a fresh random
+/// velocity; the stored contact is cleared. `spawn` numbers the respawn: 0 is the initial
+/// placement, a jittered lattice at 2.02 r spacing (no initial overlaps) filling b from the
+/// top down, or with column spans stacked up from each column's pour height; particles the
+/// lattice cannot hold go to the pour layer at random.
+NBV_HD void spawnParticle(const StepConstants& c, const GridGeometry& g, const ColumnSpan* columns,
+                          std::uint32_t id, std::uint32_t spawn, Float4& pos, Float4& vel, Float4& col) {
   const float r = c.r;
   const float u0 = uniform01(c, id, spawn, 0), u1 = uniform01(c, id, spawn, 1);
   const float u2 = uniform01(c, id, spawn, 2);
   const std::uint32_t per_layer = c.lattice_nx * c.lattice_ny;
-  const float layer_z = c.hi[2] - r - static_cast<float>(id / per_layer) * 2.02f * r;
-  if (spawn == 0 && layer_z > c.lo[2] + 2.f * r) {
+  const float layer = static_cast<float>(id / per_layer) * 2.02f * r;
+  bool placed = false;
+  if (spawn == 0) {
     const std::uint32_t k = id % per_layer;
     const float jitter = 0.1f * r;
     pos.x = c.lo[0] + r + static_cast<float>(k % c.lattice_nx) * 2.02f * r + jitter * u0;
     pos.y = c.lo[1] + r + static_cast<float>(k / c.lattice_nx) * 2.02f * r + jitter * u1;
-    pos.z = layer_z - jitter * u2;
-  } else {
+    const float top = c.hi[2] - r;
+    pos.z = (columns ? pourHeight(c, g, columns, pos.x, pos.y) + layer : top - layer) - jitter * u2;
+    placed = columns ? pos.z <= top : pos.z > c.lo[2] + 2.f * r - jitter * u2;
+  }
+  if (!placed) {
     pos.x = c.lo[0] + r + u0 * (c.hi[0] - c.lo[0] - 2.f * r);
     pos.y = c.lo[1] + r + u1 * (c.hi[1] - c.lo[1] - 2.f * r);
-    pos.z = c.hi[2] - r - u2 * 2.f * r;
+    pos.z = pourHeight(c, g, columns, pos.x, pos.y) - u2 * 2.f * r;
   }
   pos.w = static_cast<float>(id);
   const float v0 = uniform01(c, id, spawn, 3) * 2.f - 1.f;
@@ -134,6 +164,15 @@ NBV_HD void spawnParticle(const StepConstants& c, std::uint32_t id, std::uint32_
   vel.z = -c.spawn_speed * v2;
   vel.w = static_cast<float>(spawn);
   col = Float4{0.f, 0.f, 0.f, 0.f};
+}
+
+/// When the colliders change, a particle of the initial placement that has touched nothing
+/// yet is placed again over the new cloud (it is still falling through empty space).
+NBV_HD bool pourAgainIfFresh(const StepConstants& c, const GridGeometry& g, const ColumnSpan* columns,
+                             Float4& pos, Float4& vel, Float4& col) {
+  if (spawnCount(vel) != 0 || col.w > 0.f) return false;
+  spawnParticle(c, g, columns, particleId(pos), 0, pos, vel, col);
+  return true;
 }
 
 // ---- DEM contact ---------------------------------------------------------------------------
@@ -165,13 +204,6 @@ struct ContactTracker {
     const float reach = dist < r ? dist : r;  // the particle's surface toward the collider
     point = self + (dist > 0.f ? reach / dist : 0.f) * relPos;
   }
-};
-
-/// The free-fall bounds of one column (x, y) of the spatial hash: no collider within
-/// free_fall_reach lies above `top` - clearance or below `bottom` + clearance. A column with
-/// none near has bottom = +inf: whatever is there has left the cloud.
-struct ColumnSpan {
-  float top, bottom;
 };
 
 /// Read-only views of the sorted tables (Table I) for the collide stage. Collider positions
@@ -215,15 +247,46 @@ NBV_HD void keyRange(const std::uint32_t* start, const std::uint32_t* stop, std:
   }
 }
 
-/// Velocity change of sorted particle i from all contacts in its 27 cells; records the
-/// deepest collider contact in `contact`. In linear order a row of three x-neighbours is
-/// one contiguous range (9 ranges per table instead of 27 cells).
+/// Contacts of particle i (at p, moving at v) with the colliders and the particles of the
+/// cells keyed k0..k1 (one cell, or a run of x-neighbours in linear order): accelerations
+/// added to `acc`, the deepest collider contact offered to `contact`.
+NBV_HD void touchCells(const Tables& t, std::uint32_t i, Float3 p, Float3 v, const StepConstants& c,
+                       std::uint32_t k0, std::uint32_t k1, Float3& acc, ContactTracker& contact) {
+  const Float3 minus_v{-v.x, -v.y, -v.z};
+  std::uint32_t b, e;
+  keyRange(t.c_start, t.c_stop, k0, k1, b, e);
+  for (std::uint32_t j = b; b != Tables::kEmpty && j < e; ++j) {
+    const Float3 q = t.colliders_half
+                         ? t.half_origin + Float3{halfToFloat(t.colliders_half[j].x), halfToFloat(t.colliders_half[j].y),
+                                                  halfToFloat(t.colliders_half[j].z)}
+                         : xyz(t.colliders[j]);
+    const Float3 rel = q - p;
+    acc = acc + demAcceleration(rel, minus_v, c.collider_contact, c.spring, c.collider_damping, c.shear,
+                                c.attraction);
+    contact.offer(p, rel, c.collider_contact, c.r);
+  }
+  const auto touch = [&](std::uint32_t j) {
+    if (j == i) return;
+    acc = acc + demAcceleration(xyz(t.pos[j]) - p, xyz(t.vel[j]) - v, c.particle_contact, c.spring,
+                                c.particle_damping, c.shear, c.attraction);
+  };
+  if (t.p_list) {
+    for (std::uint32_t k = k0; k <= k1; ++k) {
+      const std::uint32_t count = t.p_count[k] < t.cell_list_capacity ? t.p_count[k] : t.cell_list_capacity;
+      for (std::uint32_t s = 0; s < count; ++s) touch(t.p_list[std::size_t(k) * t.cell_list_capacity + s]);
+    }
+    return;
+  }
+  keyRange(t.p_start, t.p_stop, k0, k1, b, e);
+  for (std::uint32_t j = b; b != Tables::kEmpty && j < e; ++j) touch(j);
+}
+
+/// Velocity change of particle i from all contacts in its 27 cells; records the deepest
+/// collider contact in `contact`. In linear order a row of three x-neighbours is one
+/// contiguous range (9 ranges per table instead of 27 cells).
 NBV_HD Float3 collide(const Tables& t, std::uint32_t i, const StepConstants& c,
                       ContactTracker& contact) {
-  const Float4 p4 = t.pos[i];
-  const Float4 v4 = t.vel[i];
-  const Float3 p = xyz(p4), v = xyz(v4);
-  const Float3 minus_v{-v.x, -v.y, -v.z};
+  const Float3 p = xyz(t.pos[i]), v = xyz(t.vel[i]);
   const GridGeometry& g = t.grid.geom;
   const Cell cell = g.cellOf(p.x, p.y, p.z);
   const int x0 = cell.x > 0 ? cell.x - 1 : 0;
@@ -242,32 +305,7 @@ NBV_HD Float3 collide(const Tables& t, std::uint32_t i, const StepConstants& c,
       for (int run = 0; run < runs; ++run) {
         const std::uint32_t k0 = kyz + t.grid.axisKey(0, t.grid.morton ? x0 + run : x0);
         const std::uint32_t k1 = t.grid.morton ? k0 : kyz + t.grid.axisKey(0, x1);
-        std::uint32_t b, e;
-        keyRange(t.c_start, t.c_stop, k0, k1, b, e);
-        for (std::uint32_t j = b; b != Tables::kEmpty && j < e; ++j) {
-          const Float3 q = t.colliders_half
-                               ? t.half_origin + Float3{halfToFloat(t.colliders_half[j].x), halfToFloat(t.colliders_half[j].y),
-                                                        halfToFloat(t.colliders_half[j].z)}
-                               : xyz(t.colliders[j]);
-          const Float3 rel = q - p;
-          acc = acc + demAcceleration(rel, minus_v, c.collider_contact, c.spring, c.collider_damping,
-                                      c.shear, c.attraction);
-          contact.offer(p, rel, c.collider_contact, c.r);
-        }
-        const auto touch = [&](std::uint32_t j) {
-          if (j == i) return;
-          acc = acc + demAcceleration(xyz(t.pos[j]) - p, xyz(t.vel[j]) - v, c.particle_contact,
-                                      c.spring, c.particle_damping, c.shear, c.attraction);
-        };
-        if (t.p_list) {
-          for (std::uint32_t k = k0; k <= k1; ++k) {
-            const std::uint32_t count = t.p_count[k] < t.cell_list_capacity ? t.p_count[k] : t.cell_list_capacity;
-            for (std::uint32_t s = 0; s < count; ++s) touch(t.p_list[std::size_t(k) * t.cell_list_capacity + s]);
-          }
-          continue;
-        }
-        keyRange(t.p_start, t.p_stop, k0, k1, b, e);
-        for (std::uint32_t j = b; b != Tables::kEmpty && j < e; ++j) touch(j);
+        touchCells(t, i, p, v, c, k0, k1, acc, contact);
       }
     }
   }
@@ -305,19 +343,10 @@ NBV_HD bool integrate(const StepConstants& c, Float3 dv, Float4& pos, Float4& ve
   return p[2] < c.lo[2] + c.r;
 }
 
-/// The free-fall shortcut: above its column's span a particle falls through empty space, so
-/// it is placed at the span's top at once (its velocity kept); below the span it has passed
-/// the cloud, and true says it counts as reaching the floor.
-NBV_HD bool skipFreeFall(const Tables& t, Float4& pos) {
-  if (!t.columns) return false;
-  const GridGeometry& g = t.grid.geom;
-  const Cell cell = g.cellOf(pos.x, pos.y, pos.z);
-  const int x = cell.x < 0 ? 0 : (cell.x >= g.dims[0] ? g.dims[0] - 1 : cell.x);
-  const int y = cell.y < 0 ? 0 : (cell.y >= g.dims[1] ? g.dims[1] - 1 : cell.y);
-  const ColumnSpan span = t.columns[y * g.dims[0] + x];
-  if (pos.z < span.bottom) return true;
-  if (pos.z > span.top) pos.z = span.top;
-  return false;
+/// With column spans, a particle below its column's span has passed the cloud: nothing is
+/// left to touch on its way down, so it counts as reaching the floor now.
+NBV_HD bool passedTheCloud(const Tables& t, const Float4& pos) {
+  return t.columns && pos.z < spanAt(t.grid.geom, t.columns, pos.x, pos.y).bottom;
 }
 
 /// What a floor hit contributes to G_IG: the cell of the last contact point and the point.
@@ -326,26 +355,34 @@ struct FloorHit {
   Float3 point{0.f, 0.f, 0.f};
 };
 
-/// One whole step of sorted particle i: collide, integrate, floor test, respawn. Writes the
-/// new state to (pos_out, vel_out, col_out) and returns the gain event, which the backend
-/// adds to G_IG (atomically on the GPU).
-NBV_HD FloorHit stepParticle(const Tables& t, const Float4* col_in, std::uint32_t i,
-                             const StepConstants& c, Float4& pos_out, Float4& vel_out,
-                             Float4& col_out) {
-  ContactTracker contact;
-  const Float3 dv = collide(t, i, c, contact);
+/// The rest of particle i's step once its contacts are summed (dv, the deepest contact):
+/// integrate, floor test, respawn.
+NBV_HD FloorHit finishStep(const Tables& t, const Float4* col_in, std::uint32_t i, const StepConstants& c,
+                           Float3 dv, const ContactTracker& contact, Float4& pos_out, Float4& vel_out,
+                           Float4& col_out) {
   Float4 pos = t.pos[i], vel = t.vel[i], col = col_in[i];
   if (contact.best < 1e30f) col = Float4{contact.point.x, contact.point.y, contact.point.z, 1.f};
   FloorHit hit;
-  if (integrate(c, dv, pos, vel) || skipFreeFall(t, pos)) {
+  if (integrate(c, dv, pos, vel) || passedTheCloud(t, pos)) {
     hit.counted = col.w > 0.f;
     hit.point = xyz(col);
-    spawnParticle(c, particleId(pos), spawnCount(vel) + 1, pos, vel, col);
+    spawnParticle(c, t.grid.geom, t.columns, particleId(pos), spawnCount(vel) + 1, pos, vel, col);
   }
   pos_out = pos;
   vel_out = vel;
   col_out = col;
   return hit;
+}
+
+/// One whole step of particle i: collide, integrate, floor test, respawn. Writes the new
+/// state to (pos_out, vel_out, col_out) and returns the gain event, which the backend adds
+/// to G_IG (atomically on the GPU).
+NBV_HD FloorHit stepParticle(const Tables& t, const Float4* col_in, std::uint32_t i,
+                             const StepConstants& c, Float4& pos_out, Float4& vel_out,
+                             Float4& col_out) {
+  ContactTracker contact;
+  const Float3 dv = collide(t, i, c, contact);
+  return finishStep(t, col_in, i, c, dv, contact, pos_out, vel_out, col_out);
 }
 
 }  // namespace nbv

@@ -89,13 +89,27 @@ __global__ void spawnKernel(StepConstants c, Float4* pos, Float4* vel, Float4* c
   const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= n) return;
   Float4 p, v, k;
-  spawnParticle(c, i, 0, p, v, k);
+  spawnParticle(c, grid.geom, nullptr, i, 0, p, v, k);
   pos[i] = p;
   vel[i] = v;
   col[i] = k;
   const std::uint32_t key = grid.keyOf(p.x, p.y, p.z);
   keys[i] = key == GridGeometry::kOutside ? sentinel : key;
   vals[i] = i;
+}
+
+/// The initial placement's particles that touched nothing yet, poured again over new colliders.
+__global__ void pourAgainKernel(StepConstants c, HashGrid grid, const ColumnSpan* columns, Float4* pos, Float4* vel,
+                                Float4* col, std::uint32_t* keys, std::uint32_t sentinel, std::uint32_t n) {
+  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  Float4 p = pos[i], v = vel[i], k = col[i];
+  if (!pourAgainIfFresh(c, grid.geom, columns, p, v, k)) return;
+  pos[i] = p;
+  vel[i] = v;
+  col[i] = k;
+  const std::uint32_t key = grid.keyOf(p.x, p.y, p.z);
+  keys[i] = key == GridGeometry::kOutside ? sentinel : key;
 }
 
 /// Empties the CellStart entries the previous step filled (cheaper than clearing the table).
@@ -142,31 +156,79 @@ __global__ void clearCountsKernel(const std::uint32_t* keys, std::uint32_t* coun
   if (i < n && keys[i] < sentinel) count[keys[i]] = 0;
 }
 
-/// Collide, integrate, floor test (atomic gain of the contact cell), respawn, and the hash of
-/// the new position for the next step's sort.
-__global__ void stepKernel(Tables t, const Float4* scol, StepConstants c, GridGeometry gain_grid,
-                           Float4* pos, Float4* vel, Float4* col, std::uint32_t* gain,
-                           float* sums, std::uint32_t* keys, std::uint32_t* vals,
-                           std::uint32_t sentinel, std::uint32_t n) {
+/// Where a step's results go: the new state, G_IG, and the cell keys for the next step.
+struct StepOutputs {
+  Float4 *pos, *vel, *col;
+  std::uint32_t* gain;
+  float* sums;
+  GridGeometry gain_grid;
+  std::uint32_t *keys, *vals;  ///< vals: nullptr where the step needs none (cell lists)
+  std::uint32_t sentinel;
+};
+
+/// Stores particle i's new state, adds its floor hit to G_IG atomically, and hashes the new
+/// position for the next step.
+__device__ void storeStep(const StepOutputs& o, const HashGrid& grid, std::uint32_t i, const Float4& p,
+                          const Float4& v, const Float4& k, const FloorHit& hit) {
+  o.pos[i] = p;
+  o.vel[i] = v;
+  o.col[i] = k;
+  if (hit.counted) {
+    const std::uint32_t cell = o.gain_grid.linearIndex(o.gain_grid.cellOf(hit.point.x, hit.point.y, hit.point.z));
+    if (cell != GridGeometry::kOutside) {
+      atomicAdd(&o.gain[cell], 1u);
+      atomicAdd(&o.sums[3 * cell], hit.point.x);
+      atomicAdd(&o.sums[3 * cell + 1], hit.point.y);
+      atomicAdd(&o.sums[3 * cell + 2], hit.point.z);
+    }
+  }
+  const std::uint32_t key = grid.keyOf(p.x, p.y, p.z);
+  o.keys[i] = key == GridGeometry::kOutside ? o.sentinel : key;
+  if (o.vals) o.vals[i] = i;
+}
+
+/// One thread per particle: collide, integrate, floor test, respawn.
+__global__ void stepKernel(Tables t, const Float4* col_in, StepConstants c, StepOutputs o, std::uint32_t n) {
   const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= n) return;
   Float4 p, v, k;
-  const FloorHit hit = stepParticle(t, scol, i, c, p, v, k);
-  pos[i] = p;
-  vel[i] = v;
-  col[i] = k;
-  if (hit.counted) {
-    const std::uint32_t cell = gain_grid.linearIndex(gain_grid.cellOf(hit.point.x, hit.point.y, hit.point.z));
-    if (cell != GridGeometry::kOutside) {
-      atomicAdd(&gain[cell], 1u);
-      atomicAdd(&sums[3 * cell], hit.point.x);
-      atomicAdd(&sums[3 * cell + 1], hit.point.y);
-      atomicAdd(&sums[3 * cell + 2], hit.point.z);
+  const FloorHit hit = stepParticle(t, col_in, i, c, p, v, k);
+  storeStep(o, t.grid, i, p, v, k, hit);
+}
+
+/// One warp per particle, for few particles (one thread each would leave most of the GPU
+/// idle and each thread's 27 dependent cell look-ups unhidden): lane l < 27 takes neighbour
+/// cell l, the warp sums the accelerations and keeps the deepest contact, lane 0 integrates.
+__global__ void warpStepKernel(Tables t, const Float4* col_in, StepConstants c, StepOutputs o, std::uint32_t n) {
+  const std::uint32_t i = (blockIdx.x * blockDim.x + threadIdx.x) / 32, lane = threadIdx.x % 32;
+  if (i >= n) return;  // the whole warp: i is the warp's
+  const Float3 p = xyz(t.pos[i]), v = xyz(t.vel[i]);
+  const GridGeometry& g = t.grid.geom;
+  const Cell cell = g.cellOf(p.x, p.y, p.z);
+  Float3 acc{0.f, 0.f, 0.f};
+  ContactTracker contact;
+  const int x = cell.x + int(lane % 3) - 1, y = cell.y + int(lane / 3 % 3) - 1, z = cell.z + int(lane / 9) - 1;
+  if (lane < 27 && x >= 0 && y >= 0 && z >= 0 && x < g.dims[0] && y < g.dims[1] && z < g.dims[2]) {
+    const std::uint32_t k = t.grid.axisKey(0, x) + t.grid.axisKey(1, y) + t.grid.axisKey(2, z);
+    touchCells(t, i, p, v, c, k, k, acc, contact);
+  }
+  for (int offset = 16; offset > 0; offset /= 2) {
+    acc.x += __shfl_xor_sync(0xffffffffu, acc.x, offset);
+    acc.y += __shfl_xor_sync(0xffffffffu, acc.y, offset);
+    acc.z += __shfl_xor_sync(0xffffffffu, acc.z, offset);
+    const float best = __shfl_xor_sync(0xffffffffu, contact.best, offset);
+    const Float3 point{__shfl_xor_sync(0xffffffffu, contact.point.x, offset),
+                       __shfl_xor_sync(0xffffffffu, contact.point.y, offset),
+                       __shfl_xor_sync(0xffffffffu, contact.point.z, offset)};
+    if (best < contact.best) {
+      contact.best = best;
+      contact.point = point;
     }
   }
-  const std::uint32_t key = t.grid.keyOf(p.x, p.y, p.z);
-  keys[i] = key == GridGeometry::kOutside ? sentinel : key;
-  if (vals) vals[i] = i;
+  if (lane != 0) return;
+  Float4 np, nv, nk;
+  const FloorHit hit = finishStep(t, col_in, i, c, c.dt * acc, contact, np, nv, nk);
+  storeStep(o, t.grid, i, np, nv, nk, hit);
 }
 
 __global__ void colliderKeysKernel(const Float4* c, std::uint32_t* keys, std::uint32_t* vals,
@@ -313,6 +375,13 @@ class CudaGenerator final : public GeneratorBase {
     held_colliders_ = total;
     rebuildColliderHash(static_cast<std::uint32_t>(total));
     uploadColumns();
+    if (params_.skip_free_fall) {
+      const std::uint32_t n = params_.particle_count;
+      const State cur = state(parity_);
+      pourAgainKernel<<<blocks(n), kBlock, 0, stream_>>>(geo_.step, geo_.hash, columns_d_.get(), cur.pos, cur.vel, cur.col,
+                                                         cur.keys, sentinel_, n);
+      NBV_CUDA_CHECK(cudaGetLastError());
+    }
   }
 
   void uploadColumns() {
@@ -464,9 +533,9 @@ class CudaGenerator final : public GeneratorBase {
                                                        sentinel_, n);
         break;
       case 1:
-        stepKernel<<<blocks(n), kBlock, 0, stream_>>>(tables(cur.pos, cur.vel), cur.col, geo_.step, geo_.gain, next.pos,
-                                                     next.vel, next.col, gain_.get(), sums_.get(), next.keys, nullptr,
-                                                     sentinel_, n);
+        warpStepKernel<<<blocks(n * 32), kBlock, 0, stream_>>>(
+            tables(cur.pos, cur.vel), cur.col, geo_.step,
+            StepOutputs{next.pos, next.vel, next.col, gain_.get(), sums_.get(), geo_.gain, next.keys, nullptr, sentinel_}, n);
         break;
       default:
         clearCountsKernel<<<blocks(n), kBlock, 0, stream_>>>(cur.keys, list_count_.get(), sentinel_, n);
@@ -498,9 +567,11 @@ class CudaGenerator final : public GeneratorBase {
                                                         p_start_.get(), p_stop_.get(), sentinel_, n);
         break;
       default:
-        stepKernel<<<blocks(n), kBlock, 0, stream_>>>(tables(spos_.get(), svel_.get()), scol_.get(), geo_.step, geo_.gain,
-                                                     pos_.get(), vel_.get(), col_.get(), gain_.get(), sums_.get(),
-                                                     keys_in_.get(), vals_in_.get(), sentinel_, n);
+        stepKernel<<<blocks(n), kBlock, 0, stream_>>>(
+            tables(spos_.get(), svel_.get()), scol_.get(), geo_.step,
+            StepOutputs{pos_.get(), vel_.get(), col_.get(), gain_.get(), sums_.get(), geo_.gain, keys_in_.get(),
+                        vals_in_.get(), sentinel_},
+            n);
     }
   }
 
