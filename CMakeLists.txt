@@ -20,6 +20,7 @@ include(NbvCuda)      # NBV_CUDA=AUTO|ON|OFF -> NBV_HAVE_CUDA
 include(NbvDependencies)
 
 add_subdirectory(nbv)
+add_subdirectory(file_formats)
 add_subdirectory(sim_world)
 add_subdirectory(mapping)
 add_subdirectory(planning)

@@ -12,6 +12,8 @@
 #include <string>
 #include <string_view>
 
+#include "file_formats/layout_check.hpp"
+
 namespace mapping::detail {
 
 class MappedFile {
@@ -49,14 +51,6 @@ class MappedFile {
   std::size_t size_ = 0;
 };
 
-/// Next line of `text` from `pos` (without '\n' and a trailing '\r'); advances pos.
-inline std::string_view nextLine(std::string_view text, std::size_t& pos) {
-  const std::size_t eol = text.find('\n', pos);
-  const std::size_t end = eol == std::string_view::npos ? text.size() : eol;
-  std::string_view line = text.substr(pos, end - pos);
-  pos = eol == std::string_view::npos ? text.size() : eol + 1;
-  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-  return line;
-}
+using file_formats::nextLine;
 
 }  // namespace mapping::detail

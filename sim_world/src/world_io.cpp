@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include "file_formats/layout_check.hpp"
 #include "world_impl.hpp"
 
 namespace fs = std::filesystem;
@@ -32,6 +33,26 @@ std::string lowerExtension(const fs::path& file) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return ext;
+}
+
+/// Largest |coordinate| of a world file's vertex, m.
+constexpr double kMaxCoordinate = 1e6;
+
+/// A finite vertex or point within kMaxCoordinate: beyond, float ray tracing (Embree) loses
+/// the centimetres a world is made of, and voxel indices overflow.
+void requireWithinReach(const fs::path& file, const Eigen::Vector3d& v) {
+  if (!v.allFinite()) throw fileError(file, "has a vertex that is not a finite number");
+  if (v.cwiseAbs().maxCoeff() > kMaxCoordinate)
+    throw fileError(file, "has a vertex farther than 1e6 m from the origin (" + std::to_string(v.x()) + ", " +
+                              std::to_string(v.y()) + ", " + std::to_string(v.z()) + ")");
+}
+
+std::string readBytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (!in) throw fileError(file, "could not be read");
+  return bytes.str();
 }
 
 /// A mesh file's triangles (and, for a .ply without faces, its points).
@@ -193,14 +214,18 @@ void writeAtomically(const fs::path& file, const std::function<void(const fs::pa
 }
 
 World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> box, CloudWorldParams cloud) {
-  if (!(cloud.voxel_size > 0.0) || !std::isfinite(cloud.voxel_size))
-    throw std::invalid_argument("sim_world: CloudWorldParams.voxel_size must be positive, got " +
+  // Voxel indices of points within kMaxCoordinate must fit an int.
+  if (!(cloud.voxel_size >= kMaxCoordinate / double(1 << 30)) || !std::isfinite(cloud.voxel_size))
+    throw std::invalid_argument("sim_world: CloudWorldParams.voxel_size must be at least 1 mm, got " +
                                 std::to_string(cloud.voxel_size));
   std::error_code ec;
   if (!fs::exists(file, ec)) throw fileError(file, "does not exist");
   if (fs::is_directory(file, ec)) throw fileError(file, "is a directory, not a mesh or point cloud");
   if (fs::file_size(file, ec) == 0 || ec) throw fileError(file, "is empty");
   const std::string ext = lowerExtension(file);
+  // PCL and Assimp trust these headers (and crash on files that lie): the layout is checked first.
+  if (ext == ".pcd") file_formats::checkPcdLayout(file.string(), readBytes(file));
+  if (ext == ".ply") file_formats::checkPlyLayout(file.string(), readBytes(file));
   Loaded loaded;
   if (ext == ".pcd") {
     loaded.points = loadPcd(file);
@@ -211,6 +236,7 @@ World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> b
   } else {
     throw fileError(file, "has an unsupported extension '" + ext + "' (use .stl, .obj, .ply or .pcd)");
   }
+  for (const auto& p : loaded.points) requireWithinReach(file, p);
   bool solid = true;  // voxel surfaces are closed by construction
   if (loaded.mesh.triangles.empty()) {
     if (loaded.points.empty()) throw fileError(file, "holds no triangles and no points");
@@ -218,8 +244,7 @@ World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> b
   } else {
     solid = isWatertight(loaded.mesh);
   }
-  for (const auto& v : loaded.mesh.vertices)
-    if (!v.allFinite()) throw fileError(file, "has a vertex that is not a finite number");
+  for (const auto& v : loaded.mesh.vertices) requireWithinReach(file, v);
   if (!box) {
     // The file's bounds with a 2 m margin to fly in, the floor on the lowest point.
     const Eigen::AlignedBox3d b = loaded.mesh.bounds();

@@ -342,9 +342,15 @@ std::vector<Case> cases() {
       world("WorldObjFaceIndexOutOfRange", "index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", "index.obj"),
       world("WorldObjNaNVertex", "nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "not a finite number"),
       world("WorldPcdLyingHeader", "short.pcd", pcdHeader("1000", "binary") + floats({0, 0, 0}),
-            "is not a readable .pcd point cloud"),
+            "truncated: the binary body has 12 bytes, 1000 points need 12000"),
       world("WorldPlyCloudTruncated", "short.ply", plyHeader("binary_little_endian", "50") + floats({0, 0, 0}),
-            "is not a readable .ply point cloud"),
+            "truncated: the body ends inside element 'vertex' row 1"),
+      world("WorldPlyMeshFaceListPastTheEnd", "faces.ply",
+            plyHeader("binary_little_endian", "3", "element face 1\nproperty list uchar int vertex_indices\n") +
+                floats({0, 0, 0, 1, 0, 0, 0, 1, 0}) + std::string(1, char(200)) + bytesOf(std::int32_t(0)),
+            "truncated: the body ends inside element 'face' row 0"),
+      world("WorldVertexTooFarAway", "far.obj", "v 0 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n",
+            "has a vertex farther than 1e6 m from the origin"),
       world("WorldUnsupportedExtension", "scene.fbx", "Kaydara FBX Binary", "unsupported extension '.fbx'"),
       // --- some bad points among good ones: planned, with a warning -----------------------------
       {"XyzSomeNaNPointsDropped", planArgs("{dir}/some_nan.xyz"), {"dropped 3 non-finite points", "NBVs flown"},
