@@ -2,8 +2,8 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <stdexcept>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "commands.hpp"

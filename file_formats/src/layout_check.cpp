@@ -56,10 +56,11 @@ bool isNumber(std::string_view s) {
 
 /// Checks an ASCII body from `pos` on: every value of every line that is not blank must be
 /// a number (PCL reads a word as 0, silently), and line k (from 0, blank lines not counted)
-/// must hold values_in_row(k) values, where that is not 0. Returns how many lines are not
-/// blank.
-std::size_t checkAsciiBody(const std::string& path, std::string_view text, std::size_t pos,
-                           const std::function<std::size_t(std::size_t row)>& values_in_row) {
+/// must hold values_in_row(k, its values) values, where that is not 0. Returns how many
+/// lines are not blank.
+std::size_t checkAsciiBody(
+    const std::string& path, std::string_view text, std::size_t pos,
+    const std::function<std::size_t(std::size_t row, const std::vector<std::string>& values)>& values_in_row) {
   std::size_t line_no = std::size_t(std::count(text.begin(), text.begin() + long(pos), '\n'));
   std::size_t n = 0;
   while (pos < text.size()) {
@@ -69,7 +70,7 @@ std::size_t checkAsciiBody(const std::string& path, std::string_view text, std::
     if (values.empty()) continue;
     for (const std::string& v : values)
       if (!isNumber(v)) fail(path, "line " + std::to_string(line_no) + ": '" + v.substr(0, 40) + "' is not a number");
-    const std::size_t need = values_in_row(n);
+    const std::size_t need = values_in_row(n, values);
     if (need > 0 && values.size() != need)
       fail(path, "line " + std::to_string(line_no) + ": " + std::to_string(values.size()) +
                      " values, the header's fields need " + std::to_string(need));
@@ -172,7 +173,9 @@ void checkPcdImpl(const std::string& path, std::string_view b) {
                      std::to_string(body - 8));
   } else if (data == "ascii") {
     const std::size_t lines =
-        checkAsciiBody(path, b, pos, [&](std::size_t row) { return row < points ? values_per_point : 0; });
+        checkAsciiBody(path, b, pos, [&](std::size_t row, const std::vector<std::string>&) {
+          return row < points ? values_per_point : 0;
+        });
     if (lines < std::size_t(points))
       fail(path, "truncated: " + std::to_string(lines) + " data lines, POINTS says " + std::to_string(points));
   } else {
@@ -213,7 +216,7 @@ std::uint64_t readCount(const char* p, int size, bool big_endian) {
   return v;
 }
 
-void checkPlyImpl(const std::string& path, std::string_view b) {
+PlyLayout checkPlyImpl(const std::string& path, std::string_view b) {
   std::size_t pos = 0;
   if (nextLine(b, pos) != "ply") fail(path, "not a PLY file (first line is not 'ply')");
   std::string format;
@@ -260,11 +263,25 @@ void checkPlyImpl(const std::string& path, std::string_view b) {
     xyz += p.count_size == 0 && (p.name == "x" || p.name == "y" || p.name == "z");
   if (xyz != 3) fail(path, "no x/y/z vertex properties");
   if (vertex->count == 0) fail(path, "empty cloud (0 vertices)");
+  PlyLayout layout;
+  const auto countCorners = [&](const PlyElement& e, std::uint64_t corners) {
+    if (e.name != "face") return;
+    layout.min_face_corners = layout.faces++ == 0 ? corners : std::min(layout.min_face_corners, corners);
+  };
   if (format == "ascii") {
-    // Rows of elements without lists hold one value per property.
-    const std::size_t lines = checkAsciiBody(path, b, pos, [&](std::size_t row) -> std::size_t {
+    // Rows of elements without lists hold one value per property; rows of an element that is
+    // one list (a face) hold its count and as many values.
+    const std::size_t lines = checkAsciiBody(path, b, pos, [&](std::size_t row, const std::vector<std::string>& values) -> std::size_t {
       for (const PlyElement& e : elements) {
         if (row < e.count) {
+          if (e.properties.size() == 1 && e.properties[0].count_size > 0) {
+            std::uint64_t count = 0;
+            const std::string& c = values[0];
+            if (std::from_chars(c.data(), c.data() + c.size(), count).ptr != c.data() + c.size())
+              fail(path, "element '" + e.name + "' row " + std::to_string(row) + ": list count '" + c + "' is not a count");
+            countCorners(e, count);
+            return std::size_t(count) + 1;
+          }
           for (const PlyProperty& p : e.properties)
             if (p.count_size > 0) return 0;
           return e.properties.size();
@@ -275,7 +292,7 @@ void checkPlyImpl(const std::string& path, std::string_view b) {
     });
     if (lines < rows)
       fail(path, "truncated: " + std::to_string(lines) + " data lines, the elements need " + std::to_string(rows));
-    return;
+    return layout;
   }
   // Binary: walk every row of every element, lists included.
   const bool big = format == "binary_big_endian";
@@ -287,7 +304,9 @@ void checkPlyImpl(const std::string& path, std::string_view b) {
         if (p.count_size > 0) {
           if (at + std::size_t(p.count_size) > b.size()) at = b.size() + 1;
           else {
-            bytes = readCount(b.data() + at, p.count_size, big) * std::uint64_t(p.size);
+            const std::uint64_t count = readCount(b.data() + at, p.count_size, big);
+            if (&p == &e.properties.front()) countCorners(e, count);
+            bytes = count * std::uint64_t(p.size);
             at += std::size_t(p.count_size);
           }
         }
@@ -297,12 +316,13 @@ void checkPlyImpl(const std::string& path, std::string_view b) {
       }
     }
   }
+  return layout;
 }
 
 }  // namespace
 
 void checkPcdLayout(const std::string& path, std::string_view bytes) { checkPcdImpl(path, bytes); }
 
-void checkPlyLayout(const std::string& path, std::string_view bytes) { checkPlyImpl(path, bytes); }
+PlyLayout checkPlyLayout(const std::string& path, std::string_view bytes) { return checkPlyImpl(path, bytes); }
 
 }  // namespace file_formats

@@ -157,9 +157,6 @@ class CpuGenerator final : public GeneratorBase {
   double stage_ms_[kStages] = {};
 };
 
-}  // namespace
-
-namespace {
 /// Memory the host can give without swapping (MemAvailable), bytes; 0 when unknown.
 std::size_t availableHostMemory() {
   std::ifstream meminfo("/proc/meminfo");
@@ -171,6 +168,7 @@ std::size_t availableHostMemory() {
   }
   return 0;
 }
+
 }  // namespace
 
 std::unique_ptr<NbvGenerator> makeCpuGenerator(const SimulationParams& params, const Box& box) {

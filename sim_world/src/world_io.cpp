@@ -225,7 +225,12 @@ World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> b
   const std::string ext = lowerExtension(file);
   // PCL and Assimp trust these headers (and crash on files that lie): the layout is checked first.
   if (ext == ".pcd") file_formats::checkPcdLayout(file.string(), readBytes(file));
-  if (ext == ".ply") file_formats::checkPlyLayout(file.string(), readBytes(file));
+  if (ext == ".ply") {
+    const file_formats::PlyLayout ply = file_formats::checkPlyLayout(file.string(), readBytes(file));
+    // Assimp's triangulation asserts (aborts) on faces of fewer than 3 corners.
+    if (ply.faces > 0 && ply.min_face_corners < 3)
+      throw fileError(file, "has a face of " + std::to_string(ply.min_face_corners) + " corners (at least 3)");
+  }
   Loaded loaded;
   if (ext == ".pcd") {
     loaded.points = loadPcd(file);

@@ -349,6 +349,14 @@ std::vector<Case> cases() {
             plyHeader("binary_little_endian", "3", "element face 1\nproperty list uchar int vertex_indices\n") +
                 floats({0, 0, 0, 1, 0, 0, 0, 1, 0}) + std::string(1, char(200)) + bytesOf(std::int32_t(0)),
             "truncated: the body ends inside element 'face' row 0"),
+      world("WorldPlyFaceOfTwoCorners", "line.ply",
+            plyHeader("ascii", "3", "element face 2\nproperty list uchar int vertex_indices\n") +
+                "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n2 0 1\n",
+            "has a face of 2 corners (at least 3)"),
+      cloud("PlyFaceRowShorterThanItsCount", "faces.ply",
+            plyHeader("ascii", "3", "element face 1\nproperty list uchar int vertex_indices\n") +
+                "0 0 0\n1 0 0\n0 1 0\n3 0 1\n",
+            "line 13: 3 values, the header's fields need 4"),
       world("WorldVertexTooFarAway", "far.obj", "v 0 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n",
             "has a vertex farther than 1e6 m from the origin"),
       world("WorldUnsupportedExtension", "scene.fbx", "Kaydara FBX Binary", "unsupported extension '.fbx'"),

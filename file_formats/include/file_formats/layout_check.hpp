@@ -2,6 +2,7 @@
 // Layout checks of point-cloud and mesh files, run before a third-party reader (PCL,
 // Assimp) sees them: those readers trust their headers and crash, allocate without bound or
 // read garbage on files that lie. Used by mapping (clouds) and sim_world (world files).
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -14,10 +15,17 @@ namespace file_formats {
 /// "PATH: what is wrong".
 void checkPcdLayout(const std::string& path, std::string_view bytes);
 
+/// What checkPlyLayout learnt of a file's faces (element "face", its first list).
+struct PlyLayout {
+  std::uint64_t faces = 0;             ///< face rows
+  std::uint64_t min_face_corners = 0;  ///< fewest indices of a face (0 without faces)
+};
+
 /// Checks a .ply file's bytes: the header (format, elements with properties, x/y/z vertex
 /// properties, counts within 32 bits) against the body (every binary row, lists included;
-/// ASCII rows of numbers). Throws std::runtime_error "PATH: what is wrong".
-void checkPlyLayout(const std::string& path, std::string_view bytes);
+/// ASCII rows of numbers, a face row as long as its count says). Throws std::runtime_error
+/// "PATH: what is wrong".
+PlyLayout checkPlyLayout(const std::string& path, std::string_view bytes);
 
 /// Next line of `text` from `pos` (without '\n' and a trailing '\r'); advances pos.
 inline std::string_view nextLine(std::string_view text, std::size_t& pos) {
