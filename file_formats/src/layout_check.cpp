@@ -264,6 +264,8 @@ PlyLayout checkPlyImpl(const std::string& path, std::string_view b) {
   if (xyz != 3) fail(path, "no x/y/z vertex properties");
   if (vertex->count == 0) fail(path, "empty cloud (0 vertices)");
   PlyLayout layout;
+  layout.binary = format != "ascii";
+  layout.body_offset = pos;
   const auto countCorners = [&](const PlyElement& e, std::uint64_t corners) {
     if (e.name != "face") return;
     layout.min_face_corners = layout.faces++ == 0 ? corners : std::min(layout.min_face_corners, corners);

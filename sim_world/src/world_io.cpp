@@ -226,10 +226,15 @@ World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> b
   // PCL and Assimp trust these headers (and crash on files that lie): the layout is checked first.
   if (ext == ".pcd") file_formats::checkPcdLayout(file.string(), readBytes(file));
   if (ext == ".ply") {
-    const file_formats::PlyLayout ply = file_formats::checkPlyLayout(file.string(), readBytes(file));
-    // Assimp's triangulation asserts (aborts) on faces of fewer than 3 corners.
+    const std::string bytes = readBytes(file);
+    const file_formats::PlyLayout ply = file_formats::checkPlyLayout(file.string(), bytes);
+    // Assimp's triangulation asserts (aborts) on faces of fewer than 3 corners, and its binary
+    // reader skips a '\n' that begins the body (then misreads every row into such faces).
     if (ply.faces > 0 && ply.min_face_corners < 3)
       throw fileError(file, "has a face of " + std::to_string(ply.min_face_corners) + " corners (at least 3)");
+    if (ply.faces > 0 && ply.binary && ply.body_offset < bytes.size() && bytes[ply.body_offset] == '\n')
+      throw fileError(file, "has a binary body that starts with byte 0x0a, which Assimp's PLY reader skips "
+                            "(it would misread the mesh)");
   }
   Loaded loaded;
   if (ext == ".pcd") {

@@ -2,6 +2,7 @@
 // Layout checks of point-cloud and mesh files, run before a third-party reader (PCL,
 // Assimp) sees them: those readers trust their headers and crash, allocate without bound or
 // read garbage on files that lie. Used by mapping (clouds) and sim_world (world files).
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -19,6 +20,8 @@ void checkPcdLayout(const std::string& path, std::string_view bytes);
 struct PlyLayout {
   std::uint64_t faces = 0;             ///< face rows
   std::uint64_t min_face_corners = 0;  ///< fewest indices of a face (0 without faces)
+  bool binary = false;                 ///< binary_little_endian or binary_big_endian
+  std::size_t body_offset = 0;         ///< first byte after end_header's line
 };
 
 /// Checks a .ply file's bytes: the header (format, elements with properties, x/y/z vertex
