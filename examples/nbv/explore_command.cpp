@@ -2,9 +2,9 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <stdexcept>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "commands.hpp"
