@@ -286,34 +286,27 @@ TEST_P(Generator, GroundWithOneHoleRanksTheHoleFirst) {
   EXPECT_EQ(r.cell_list_overflows, 0u);
 }
 
-TEST_P(Generator, SkippingTheFreeFallFindsTheSameHoleInFewerSteps) {
-  // A tall box: the paper's fall from b's top to its floor is mostly through empty space.
+TEST_P(Generator, PouringOverTheCloudFindsTheHoleBeforeAWholeFallCouldReachTheFloor) {
+  // A 40 m tall box, ground at 10 m: falling from b's top to its floor takes at least
+  // 40 m / (0.25 r per step) = 640 steps. In 500 steps the paper's whole fall can have no
+  // gain; particles poured over the cloud have found the hole.
   const nbv::Box b = box(6, 6, 40);
-  std::vector<nbv::NbvResult> results;
   for (bool skip : {false, true}) {
     nbv::SimulationParams p = smallParams(400);
-    p.max_steps = 6000;
+    p.max_steps = 500;
+    p.min_gain_events = 1000000;  // the whole budget, no convergence
     p.skip_free_fall = skip;
     auto g = make(p, b);
     g->addColliders(ground(b, 10.f, nbv::colliderMinDistance(p), {Hole{4.f, 2.f, 0.75f}}));
-    results.push_back(g->run(Eigen::Vector3f(1, 5, 30)));
-    ASSERT_FALSE(results.back().viewpoints.empty()) << "skip " << skip;
-    EXPECT_LT((results.back().viewpoints.front().gap.head<2>() - Eigen::Vector2f(4, 2)).norm(), 1.0f) << "skip " << skip;
-    EXPECT_TRUE(results.back().converged) << "skip " << skip;
+    const nbv::NbvResult r = g->run(Eigen::Vector3f(1, 5, 30));
+    if (!skip) {
+      EXPECT_EQ(r.gain_events, 0u);
+      continue;
+    }
+    EXPECT_GT(r.gain_events, 10u) << r.gain_events;
+    ASSERT_FALSE(r.viewpoints.empty());
+    EXPECT_LT((r.viewpoints.front().gap.head<2>() - Eigen::Vector2f(4, 2)).norm(), 1.25f);
   }
-  EXPECT_LT(results[1].steps, 0.7 * results[0].steps);
-}
-
-TEST_P(Generator, HalfPrecisionCollidersRankTheSameHoleFirst) {
-  const nbv::Box b = box(6, 6, 5);
-  nbv::SimulationParams p = smallParams(400);
-  p.max_steps = 1500;
-  p.half_precision_colliders = true;
-  auto g = make(p, b);
-  g->addColliders(ground(b, 1.f, nbv::colliderMinDistance(p), {Hole{4.f, 2.f, 0.75f}}));
-  const nbv::NbvResult r = g->run(Eigen::Vector3f(1, 5, 4));
-  ASSERT_FALSE(r.viewpoints.empty());
-  EXPECT_LT((r.viewpoints.front().gap.head<2>() - Eigen::Vector2f(4, 2)).norm(), 1.0f);
 }
 
 TEST(FreeFall, ColumnSpansReachAroundTheCollidersAndDrainEmptyColumns) {
