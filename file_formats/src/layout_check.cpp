@@ -262,6 +262,9 @@ PlyLayout checkPlyImpl(const std::string& path, std::string_view b) {
   for (const PlyProperty& p : vertex->properties)
     xyz += p.count_size == 0 && (p.name == "x" || p.name == "y" || p.name == "z");
   if (xyz != 3) fail(path, "no x/y/z vertex properties");
+  for (const PlyProperty& p : vertex->properties) {  // PCL asserts on a list among a vertex's properties
+    if (p.count_size > 0) fail(path, "vertex property '" + p.name + "' is a list; vertex properties must be scalars");
+  }
   if (vertex->count == 0) fail(path, "empty cloud (0 vertices)");
   PlyLayout layout;
   layout.binary = format != "ascii";
