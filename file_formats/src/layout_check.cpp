@@ -9,6 +9,7 @@
 #include <cstring>
 #include <functional>
 #include <iterator>
+#include <cstdio>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -246,6 +247,16 @@ PlyLayout checkPlyImpl(const std::string& path, std::string_view b) {
     }
   }
   if (!ended) fail(path, "truncated: no end_header");
+  // Assimp's header parser loops for ever on control characters (form feed, vertical tab,
+  // NUL) that our tokens() take for blanks.
+  for (std::size_t i = 0; i < pos; ++i) {
+    const auto c = static_cast<unsigned char>(b[i]);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "0x%02x", c);
+      fail(path, std::string("control character ") + code + " in the header (byte " + std::to_string(i) + ")");
+    }
+  }
   if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
     fail(path, "unknown PLY format '" + format + "'");
   const PlyElement* vertex = nullptr;
