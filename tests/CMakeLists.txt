@@ -51,7 +51,8 @@ nbv_add_test(test_mission SOURCES
   LIBS nbv::mission nlohmann_json::nlohmann_json)
 nbv_add_test(test_crash_safety SOURCES mission/test_crash_safety.cpp
              LIBS nbv::mapping nlohmann_json::nlohmann_json)
-target_compile_definitions(test_crash_safety PRIVATE NBV_PROGRAM="$<TARGET_FILE:nbv>")
+target_compile_definitions(test_crash_safety PRIVATE NBV_EXECUTABLE="$<TARGET_FILE:nbv>"
+                           NBV_LSAN_SUPPRESSIONS="${PROJECT_SOURCE_DIR}/fuzz/lsan.supp")
 add_dependencies(test_crash_safety nbv)
 nbv_add_test(test_report SOURCES report/test_report.cpp LIBS nbv::mission PkgConfig::NBV_HTTPLIB)
 add_executable(make_report_fixture report/make_report_fixture.cpp)

@@ -28,6 +28,8 @@
 #include <utility>
 #include <vector>
 
+#include "../support/nbv_process.hpp"
+
 extern char** environ;
 
 namespace fs = std::filesystem;
@@ -384,57 +386,8 @@ std::string substitute(std::string s, const fs::path& dir, const fs::path& out) 
   return s;
 }
 
-struct NbvRun {
-  int status = 0;
-  bool timed_out = false;
-  std::string output;  ///< stdout and stderr together
-};
-
-/// Runs nbv with `args`, stdout and stderr into `log`; killed after `limit`.
-NbvRun runNbv(const std::vector<std::string>& args, const fs::path& log, std::chrono::seconds limit) {
-  std::vector<std::string> argv_s = {NBV_EXECUTABLE};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  // The environment, with LeakSanitizer told of third-party leaks (fuzz/lsan.supp).
-  std::vector<std::string> env_s;
-  std::string lsan = std::string("LSAN_OPTIONS=suppressions=") + NBV_LSAN_SUPPRESSIONS;
-  for (char** e = environ; *e; ++e) {
-    if (std::strncmp(*e, "LSAN_OPTIONS=", 13) == 0) lsan += std::string(":") + (*e + 13);
-    else env_s.emplace_back(*e);
-  }
-  env_s.push_back(lsan);
-  std::vector<char*> env;
-  for (std::string& e : env_s) env.push_back(e.data());
-  env.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), env.data());
-  posix_spawn_file_actions_destroy(&actions);
-  NbvRun run;
-  if (rc != 0) {
-    run.output = std::string("posix_spawn failed: ") + std::strerror(rc);
-    run.status = -1;
-    return run;
-  }
-  const auto deadline = std::chrono::steady_clock::now() + limit;
-  while (waitpid(pid, &run.status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &run.status, 0);
-      run.timed_out = true;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  std::ifstream in(log, std::ios::binary);
-  run.output.assign(std::istreambuf_iterator<char>(in), {});
-  return run;
-}
+using nbv_test::NbvRun;
+using nbv_test::runNbv;
 
 /// Bytes the host can give now (MemAvailable), or 0 when unknown.
 double availableMemory() {

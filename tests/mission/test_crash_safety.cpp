@@ -1,10 +1,8 @@
 // Crash safety of `nbv explore`: kill -9 at any moment leaves every output file whole (from
 // the last checkpoint) or absent, and `--resume DIR` goes on from the last checkpoint to the
-// end. Runs the real program (NBV_PROGRAM) on the embedded default world with a light config.
+// end. Runs the real program (NBV_EXECUTABLE) on the embedded default world with a light config.
 #include <gtest/gtest.h>
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,10 +15,9 @@
 #include <thread>
 #include <vector>
 
+#include "../support/nbv_process.hpp"
 #include "mapping/cloud_io.hpp"
 #include "mapping/occupancy_map.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -52,23 +49,7 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-/// Starts the program with these arguments, its output into `log`; returns its pid.
-pid_t start(const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<char*> argv;
-  std::string program = NBV_PROGRAM;
-  argv.push_back(program.data());
-  std::vector<std::string> copy = args;
-  for (std::string& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t io;
-  posix_spawn_file_actions_init(&io);
-  posix_spawn_file_actions_addopen(&io, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&io, 1, 2);
-  pid_t pid = 0;
-  EXPECT_EQ(posix_spawn(&pid, program.c_str(), &io, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&io);
-  return pid;
-}
+using nbv_test::startNbv;
 
 int waitFor(pid_t pid) {
   int status = 0;
@@ -79,10 +60,18 @@ int waitFor(pid_t pid) {
 /// Every output present is whole: JSON parses, the map and the cloud load, the CSV and the
 /// page end where they should.
 void expectWholeOutputs(const fs::path& out) {
-  if (fs::exists(out / "summary.json")) EXPECT_NO_THROW(nlohmann::json::parse(slurp(out / "summary.json")));
-  if (fs::exists(out / "map.bt")) EXPECT_NO_THROW(mapping::OccupancyMap::load((out / "map.bt").string()));
-  if (fs::exists(out / "cloud.pcd")) EXPECT_NO_THROW(mapping::loadCloud((out / "cloud.pcd").string()));
-  if (fs::exists(out / "trajectory.csv")) EXPECT_EQ(slurp(out / "trajectory.csv").back(), '\n');
+  if (fs::exists(out / "summary.json")) {
+    EXPECT_NO_THROW(nlohmann::json::parse(slurp(out / "summary.json")));
+  }
+  if (fs::exists(out / "map.bt")) {
+    EXPECT_NO_THROW(mapping::OccupancyMap::load((out / "map.bt").string()));
+  }
+  if (fs::exists(out / "cloud.pcd")) {
+    EXPECT_NO_THROW(mapping::loadCloud((out / "cloud.pcd").string()));
+  }
+  if (fs::exists(out / "trajectory.csv")) {
+    EXPECT_EQ(slurp(out / "trajectory.csv").back(), '\n');
+  }
   if (fs::exists(out / "report.html")) {
     const std::string page = slurp(out / "report.html");
     EXPECT_NE(page.rfind("</html>"), std::string::npos);
@@ -97,8 +86,8 @@ TEST(CrashSafety, KilledRunsLeaveWholeFilesAndResumeToTheEnd) {
   const fs::path out = dir / "out", log = dir / "log.txt";
 
   // First run: killed once its first checkpoint is down.
-  pid_t pid = start({"explore", "--config", (dir / "quick.yaml").string(), "--out", out.string()}, log);
-  for (int i = 0; i < 600 && !fs::exists(out / "checkpoint" / "latest"); ++i) {
+  pid_t pid = startNbv({"explore", "--config", (dir / "quick.yaml").string(), "--out", out.string()}, log);
+  for (int i = 0; i < 3000 && !fs::exists(out / "checkpoint" / "latest"); ++i) {  // 300 s: sanitizer builds are slow
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   ASSERT_TRUE(fs::exists(out / "checkpoint" / "latest")) << slurp(log);
@@ -109,7 +98,7 @@ TEST(CrashSafety, KilledRunsLeaveWholeFilesAndResumeToTheEnd) {
 
   // Resumed runs killed at staggered moments (some inside a checkpoint's writes).
   for (int delay_ms : {700, 1500, 2600}) {
-    pid = start({"explore", "--resume", out.string()}, log);
+    pid = startNbv({"explore", "--resume", out.string()}, log);
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     kill(pid, SIGKILL);
     waitFor(pid);
@@ -119,7 +108,7 @@ TEST(CrashSafety, KilledRunsLeaveWholeFilesAndResumeToTheEnd) {
   EXPECT_GE(std::stoi(slurp(out / "checkpoint" / "latest")), first);
 
   // And the last one goes to the end: landed, a final reason, no checkpoint left behind.
-  pid = start({"explore", "--resume", out.string()}, log);
+  pid = startNbv({"explore", "--resume", out.string()}, log);
   const int status = waitFor(pid);
   ASSERT_TRUE(WIFEXITED(status)) << slurp(log);
   EXPECT_EQ(WEXITSTATUS(status), 0) << slurp(log);
@@ -139,7 +128,7 @@ TEST(CrashSafety, KilledRunsLeaveWholeFilesAndResumeToTheEnd) {
 TEST(CrashSafety, ResumeWithoutACheckpointIsAClearError) {
   const fs::path dir = fs::temp_directory_path() / ("nbv_nockpt_" + std::to_string(getpid()));
   fs::create_directories(dir);
-  const pid_t pid = start({"explore", "--resume", dir.string()}, dir / "log.txt");
+  const pid_t pid = startNbv({"explore", "--resume", dir.string()}, dir / "log.txt");
   const int status = waitFor(pid);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_NE(WEXITSTATUS(status), 0);
