@@ -409,15 +409,17 @@ MissionResult ExplorationMission::run(const MissionProgress& progress, const Che
     return planning::segmentFlightTime((p - above_home).norm() * config_.loop.home_path_factor, lim) +
            planning::segmentFlightTime(mp.takeoff_altitude_m, lim);
   };
-  const auto timeLeft = [&](double t) { return mp.flight_time_budget_s - mp.reserve_s - t; };
-  flight.setTurnBack([&](const Eigen::Vector3d& p, double t) { return timeLeft(t) <= timeHome(p); });
+  // The budget rule, between rounds and along every route: only the way home is left.
+  const auto onlyTimeToGetHome = [&](const Eigen::Vector3d& p, double t) {
+    return mp.flight_time_budget_s - mp.reserve_s - t <= timeHome(p);
+  };
+  flight.setTurnBack(onlyTimeToGetHome);
   int failures = resume_ ? resume_->empty_rounds : 0;
   double next_checkpoint_t = flight.t() + config_.loop.checkpoint_interval_s;
   while (result.termination.empty()) {
-    const double left = timeLeft(flight.t());
     if (result.coverage.last().surface >= mp.coverage_target) {
       result.termination = "coverage target reached";
-    } else if (left <= timeHome(flight.pose().position)) {
+    } else if (onlyTimeToGetHome(flight.pose().position, flight.t())) {
       result.termination = "flight-time budget";
     } else if (result.rounds >= mp.max_rounds) {
       result.termination = "round limit";
@@ -458,7 +460,7 @@ MissionResult ExplorationMission::run(const MissionProgress& progress, const Che
     failures = 0;
     result.last_route = plan.route;
     enter(MissionPhase::Fly);
-    if (!flight.fly(plan.route, "flying") && timeLeft(flight.t()) > timeHome(flight.pose().position)) {
+    if (!flight.fly(plan.route, "flying") && !onlyTimeToGetHome(flight.pose().position, flight.t())) {
       ++result.replans;  // blocked, not cut short by the budget
     }
   }
