@@ -135,8 +135,8 @@ Command addExplore(CLI::App& app) {
     spdlog::info("explore: {} after {:.0f} s of flight, surface coverage {:.1f}%, {} rounds, "
                  "{} collisions; outputs in {}",
                  result.termination, result.flight_time_s, 100.0 * result.coverage.last().surface,
-                 result.rounds, result.collisions, opt->out);
-    return result.collisions == 0 ? 0 : 3;
+                 result.rounds, result.collisions.size(), opt->out);
+    return result.collisions.empty() ? 0 : 3;
   };
 }
 

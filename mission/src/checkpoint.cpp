@@ -8,6 +8,7 @@
 
 #include "mapping/cloud_io.hpp"
 #include "mission/atomic_file.hpp"
+#include "mission/explore_outputs.hpp"
 
 namespace mission {
 
@@ -44,7 +45,7 @@ MissionSnapshot snapshotFromJson(const json& j) {
   r.path_length_m = j.at("path_length_m").get<double>();
   r.rounds = j.at("rounds").get<int>();
   r.replans = j.at("replans").get<int>();
-  r.collisions = j.at("collisions").get<int>();
+  r.collisions = j.at("collisions").get<std::vector<Contact>>();
   r.time_s = j.at("time_s").get<std::map<std::string, double>>();
   r.compute_ms = j.at("compute_ms").get<std::map<std::string, double>>();
   r.round_ms = j.at("round_ms").get<std::vector<double>>();

@@ -72,7 +72,7 @@ class Flight {
     // The vehicle stands on the ground: its centre is its own radius above home.
     pose_.position = world.homePosition() +
                      Eigen::Vector3d(0, 0, config.vehicle.boundingRadius() + kGroundClearance);
-    collision_.setFreeBubble(pose_.position, config.loop.free_bubble_radius_m);
+    setFreeBubble(pose_.position);
     result_.trajectory.push_back(pose_);
     sampleCoverage(true);
   }
@@ -91,6 +91,12 @@ class Flight {
   double t() const { return pose_.t; }
   const sim_world::Pose& pose() const { return pose_; }
   mapping::CollisionModel& collision() { return collision_; }
+
+  /// Unknown space around `centre` counts as free (see CollisionModel::setFreeBubble).
+  void setFreeBubble(const Eigen::Vector3d& centre) {
+    free_bubble_centre_ = centre;
+    collision_.setFreeBubble(centre, config_.loop.free_bubble_radius_m);
+  }
   const sim_world::Coverage& coverage() const { return coverage_; }
 
   /// Called at every re-validation with the vehicle's position and the mission time: true
@@ -108,6 +114,7 @@ class Flight {
       legs.push_back({w.position, w.yaw, w.t});
     }
     if (legs.empty()) return true;
+    phase_ = phase;
     const double t0 = pose_.t;
     const sim_world::Trajectory traj = vehicle_.fly(pose_, legs, rng_());
     const planning::RouteValidator validator(collision_, collision_.resolution() / 2);
@@ -141,11 +148,15 @@ class Flight {
   }
 
   /// When new scans put the vehicle's own position in collision (an obstacle seen late, within
-  /// the safety margin), moves it to the nearest position that is free, along a segment that
-  /// crosses no occupied cell. Returns false when there is none within `radius`.
+  /// the safety margin), moves it to the nearest position that is free, along a segment on
+  /// which its body (without the margin) touches nothing occupied or unknown. Returns false
+  /// when there is none within `radius`.
   bool escapeToFreeSpace(double radius) {
     if (collision_.isFree(pose_.position)) return true;
-    const mapping::CollisionModel occupied_only(map_, config_.vehicle, mapping::UnknownPolicy::Optimistic);
+    mapping::VehicleShape body = config_.vehicle;
+    body.safety_margin = 0.0;
+    mapping::CollisionModel body_only(map_, body, mapping::UnknownPolicy::Pessimistic);
+    body_only.setFreeBubble(free_bubble_centre_, config_.loop.free_bubble_radius_m);
     const double step = map_.resolution();
     std::vector<Eigen::Vector3d> offsets;
     const int n = static_cast<int>(std::ceil(radius / step));
@@ -159,7 +170,7 @@ class Flight {
               [](const auto& a, const auto& b) { return a.squaredNorm() < b.squaredNorm(); });
     for (const Eigen::Vector3d& o : offsets) {
       const Eigen::Vector3d p = pose_.position + o;
-      if (!collision_.isFree(p) || !occupied_only.isSegmentFree(pose_.position, p, step / 2)) continue;
+      if (!collision_.isFree(p) || !body_only.isSegmentFree(pose_.position, p, step / 2)) continue;
       spdlog::warn("[{:7.1f} s] position no longer free: moving {:.2f} m to free space", pose_.t,
                    o.norm());
       planning::Route route = planning::startRoute(pose_.position, pose_.yaw);
@@ -174,6 +185,7 @@ class Flight {
   /// Hovers for `seconds`, scanning (the vehicle waits for a round's compute).
   void hover(double seconds, const char* phase) {
     if (seconds <= 0.0) return;
+    phase_ = phase;
     sim_world::Pose end = pose_;
     end.t += seconds;
     const sim_world::Trajectory traj({pose_, end});
@@ -221,9 +233,12 @@ class Flight {
     }
     const bool touching = world_.collides(pose_.position, config_.vehicle.boundingRadius());
     if (touching && !touching_) {
-      ++result_.collisions;
-      spdlog::error("[{:7.1f} s] COLLISION with the ground truth at ({:.2f}, {:.2f}, {:.2f})",
-                    pose_.t, pose_.position.x(), pose_.position.y(), pose_.position.z());
+      const bool map_free = collision_.isFree(pose_.position);
+      result_.collisions.push_back({pose_.t, pose_.position, phase_, map_free});
+      spdlog::error("[{:7.1f} s] COLLISION with the ground truth at ({:.2f}, {:.2f}, {:.2f}) while {}; the map "
+                    "called it {}",
+                    pose_.t, pose_.position.x(), pose_.position.y(), pose_.position.z(), phase_,
+                    map_free ? "free" : "not free");
     }
     touching_ = touching;
   }
@@ -256,6 +271,8 @@ class Flight {
   double batch_start_ = 0.0;
   double last_coverage_t_ = 0.0, last_volume_t_ = 0.0, volume_ = 0.0;
   bool touching_ = false;
+  Eigen::Vector3d free_bubble_centre_ = Eigen::Vector3d::Zero();
+  std::string phase_ = "take-off";
   TurnBack turn_back_;
 };
 
@@ -297,49 +314,76 @@ planning::Path straightRuns(const planning::Path& points, double tolerance) {
   return out;
 }
 
-/// Flies to `above_home` on a planned path; if none is found, retraces the flown trajectory,
-/// every pose of which the vehicle has already flown without collision.
-void returnHome(Flight& flight, const MissionConfig& config, const Eigen::Vector3d& above_home,
-                MissionResult& result) {
-  const planning::FlightLimits& lim = config.planning.limits;
+/// Flies to `above_home` on planned paths, re-validated on the way and replanned when
+/// blocked. False when no attempt got there (no path, or each one blocked).
+bool flyPlannedHome(Flight& flight, const MissionConfig& config, const Eigen::Vector3d& above_home) {
   planning::PlanningParams params = config.planning;
   for (int attempt = 0; attempt < 3; ++attempt, params.time_budget_s *= 4) {
-    if ((flight.pose().position - above_home).norm() < 0.1) return;
+    if ((flight.pose().position - above_home).norm() < 0.1) return true;
     std::optional<planning::Path> path;
     try {
       path = planning::PathPlanner(flight.collision(), params).plan(flight.pose().position, above_home);
     } catch (const std::invalid_argument& e) {
       spdlog::warn("[{:7.1f} s] no path home: {}", flight.t(), e.what());
-      break;
+      return false;
     }
     if (!path) continue;
     planning::Route route = planning::startRoute(flight.pose().position, flight.pose().yaw);
-    planning::appendLeg(route, *path, flight.pose().yaw, std::nullopt, lim);
-    if (flight.fly(route, "return home")) return;
+    planning::appendLeg(route, *path, flight.pose().yaw, std::nullopt, config.planning.limits);
+    if (flight.fly(route, "return home")) return true;
   }
-  // Retrace the flown trajectory until a planned path home starts from it.
-  spdlog::warn("[{:7.1f} s] retracing the flown trajectory home", flight.t());
-  planning::Path flown{flight.pose().position};
-  std::optional<planning::Path> onward;
+  return (flight.pose().position - above_home).norm() < 0.1;
+}
+
+/// The positions of poses [begin, end), latest first: the way back over that part of the flight.
+std::vector<Eigen::Vector3d> wayBack(const std::vector<sim_world::Pose>& poses, std::size_t begin, std::size_t end) {
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i = end; i-- > begin;) out.push_back(poses[i].position);
+  return out;
+}
+
+/// Flies along `way_back` (flown positions, latest first), every one of which the vehicle has
+/// already flown without collision, so it is not re-validated. With `until_path_home`, it
+/// stops at the first position (every retrace_step_m) from which a path home is found.
+/// Returns how many positions of `way_back` it used.
+std::size_t retrace(Flight& flight, const MissionConfig& config, const Eigen::Vector3d& above_home,
+                    const std::vector<Eigen::Vector3d>& way_back, bool until_path_home) {
+  spdlog::warn("[{:7.1f} s] retracing the flown trajectory {}", flight.t(),
+               until_path_home ? "until a path home starts" : "all the way home");
   const planning::PathPlanner planner(flight.collision(), config.planning);
   const bool home_valid = planner.isValid(above_home);
+  planning::Path flown{flight.pose().position};
   double since_try = 0.0;
-  for (auto it = result.trajectory.rbegin(); it != result.trajectory.rend() && !onward; ++it) {
-    since_try += (it->position - flown.back()).norm();
-    flown.push_back(it->position);
-    if (since_try < config.loop.retrace_step_m) continue;
+  std::size_t used = 0;
+  while (used < way_back.size()) {
+    since_try += (way_back[used] - flown.back()).norm();
+    flown.push_back(way_back[used++]);
+    if (!until_path_home || since_try < config.loop.retrace_step_m) continue;
     since_try = 0.0;
-    if (home_valid && planner.isValid(flown.back())) onward = planner.plan(flown.back(), above_home);
-  }
-  planning::Path path = straightRuns(flown, kRetraceTolerance);
-  if (onward) {
-    path.insert(path.end(), onward->begin() + 1, onward->end());
-  } else {
-    path.push_back(above_home);
+    if (home_valid && planner.isValid(flown.back()) && planner.plan(flown.back(), above_home)) break;
   }
   planning::Route route = planning::startRoute(flight.pose().position, flight.pose().yaw);
-  planning::appendLeg(route, path, flight.pose().yaw, std::nullopt, lim);
+  planning::appendLeg(route, straightRuns(flown, kRetraceTolerance), flight.pose().yaw, std::nullopt,
+                      config.planning.limits);
   flight.fly(route, "return home", /*revalidate=*/false);
+  return used;
+}
+
+/// Gets the vehicle to `above_home` without flying anywhere it has not checked: planned paths
+/// (re-validated), else back along its own trajectory to where a planned path starts, else
+/// (that path blocked too) back over the attempt and along the rest of the trajectory, which
+/// ends at home, on the ground.
+void returnHome(Flight& flight, const MissionConfig& config, const Eigen::Vector3d& above_home,
+                const MissionResult& result) {
+  if (flyPlannedHome(flight, config, above_home)) return;
+  const std::vector<sim_world::Pose>& poses = result.trajectory;
+  const std::vector<Eigen::Vector3d> way_back = wayBack(poses, 0, poses.size());
+  const std::size_t used = retrace(flight, config, above_home, way_back, /*until_path_home=*/true);
+  const std::size_t retraced = poses.size();
+  if (flyPlannedHome(flight, config, above_home)) return;
+  std::vector<Eigen::Vector3d> rest = wayBack(poses, retraced, poses.size());
+  rest.insert(rest.end(), way_back.begin() + static_cast<std::ptrdiff_t>(used), way_back.end());
+  retrace(flight, config, above_home, rest, /*until_path_home=*/false);
 }
 
 }  // namespace
@@ -386,7 +430,7 @@ MissionResult ExplorationMission::run(const MissionProgress& progress, const Che
   if (resume_) {
     result = resume_->result;
     flight.resume(*resume_);
-    flight.collision().setFreeBubble(above_home, config_.loop.free_bubble_radius_m);
+    flight.setFreeBubble(above_home);
     spdlog::info("[{:7.1f} s] resumed after round {} (surface coverage {:.1f}%)", flight.t(), result.rounds,
                  100.0 * result.coverage.last().surface);
   } else {
@@ -396,7 +440,7 @@ MissionResult ExplorationMission::run(const MissionProgress& progress, const Che
     flight.fly(straightRoute(flight.pose(), {above_home}, {flight.pose().yaw}, lim), "take-off",
                /*revalidate=*/false);
     // The downward scanner never sees the space the vehicle climbed into: it stays free.
-    flight.collision().setFreeBubble(above_home, config_.loop.free_bubble_radius_m);
+    flight.setFreeBubble(above_home);
     enter(MissionPhase::InitialScan);
     const double yaw0 = flight.pose().yaw;
     flight.fly(straightRoute(flight.pose(), {above_home, above_home, above_home},

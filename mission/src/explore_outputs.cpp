@@ -1,5 +1,6 @@
 #include "mission/explore_outputs.hpp"
 
+#include <array>
 #include <cstdio>
 #include <sstream>
 
@@ -29,6 +30,17 @@ std::string trajectoryCsv(const std::vector<sim_world::Pose>& poses) {
   return out.str();
 }
 }  // namespace
+
+void to_json(nlohmann::json& j, const Contact& c) {
+  j = {{"t", c.t}, {"position", {c.position.x(), c.position.y(), c.position.z()}}, {"phase", c.phase},
+       {"map_free", c.map_free}};
+}
+
+void from_json(const nlohmann::json& j, Contact& c) {
+  const auto p = j.at("position").get<std::array<double, 3>>();
+  c = {j.at("t").get<double>(), Eigen::Vector3d(p[0], p[1], p[2]), j.at("phase").get<std::string>(),
+       j.at("map_free").get<bool>()};
+}
 
 nlohmann::json viewpointsJson(const std::vector<nbv::Viewpoint>& viewpoints) {
   nlohmann::json out = nlohmann::json::array();
@@ -68,7 +80,8 @@ nlohmann::json summaryJson(const MissionResult& r) {
           {"compute_ms", r.compute_ms},
           {"round_ms", {{"mean", mean_round}, {"max", max_round}}},
           {"mission_time_s", r.time_s},
-          {"collisions", r.collisions},
+          {"collisions", r.collisions.size()},
+          {"contacts", r.collisions},
           {"landed_home", r.landed_home},
           {"termination", r.termination}};
 }

@@ -40,7 +40,7 @@ mission::MissionConfig smallConfig() {
 }
 
 void expectSafeAndHome(const mission::MissionResult& r) {
-  EXPECT_EQ(r.collisions, 0);
+  EXPECT_TRUE(r.collisions.empty());
   EXPECT_TRUE(r.landed_home) << r.termination;
   EXPECT_FALSE(r.termination.empty());
   EXPECT_GT(r.coverage.last().surface, 0.2) << r.termination;
@@ -108,7 +108,7 @@ TEST(Termination, ASealedPocketEndsWithAReasonNotAHang) {
   for (const char* planner : {"particle", "frontier"}) {
     mission::ExplorationMission run(c, world, planner);
     const mission::MissionResult r = run.run();
-    EXPECT_EQ(r.collisions, 0) << planner;
+    EXPECT_TRUE(r.collisions.empty()) << planner;
     EXPECT_TRUE(r.landed_home) << planner;
     EXPECT_NE(r.termination, "round limit") << planner;
   }
@@ -135,10 +135,33 @@ TEST(Faults, PlannerTimeOutsEndTheMissionSafelyAtHome) {
   for (const char* planner : {"particle", "frontier"}) {
     mission::ExplorationMission run(c, smallWorld(), planner);
     const mission::MissionResult r = run.run();
-    EXPECT_EQ(r.collisions, 0) << planner;
+    EXPECT_TRUE(r.collisions.empty()) << planner;
     EXPECT_TRUE(r.landed_home) << planner << ": " << r.termination;
     EXPECT_FALSE(r.termination.empty()) << planner;
   }
+}
+
+// The climb is not re-validated (the operator vouches for the take-off column): a beam over
+// home that the operator missed is hit, and the contact says when, where and in which phase.
+TEST(Faults, AContactIsRecordedWithItsPhaseAndWhatTheMapSaid) {
+  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
+  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(-11, -11, 4), Vector3d(-7, -7, 4.5))));
+  const sim_world::World world = sim_world::World::fromMesh(
+      "beam over home", mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)), Vector3d(-9, -9, 0));
+  mission::MissionConfig c = smallConfig();
+  c.mission.max_rounds = 1;
+  mission::ExplorationMission run(c, world, "frontier");
+  const mission::MissionResult r = run.run();
+  ASSERT_FALSE(r.collisions.empty());
+  const mission::Contact& first = r.collisions.front();
+  EXPECT_EQ(first.phase, "take-off");
+  EXPECT_NEAR(first.position.x(), -9.0, 1e-6);
+  EXPECT_LT(first.position.z(), 4.5);
+  EXPECT_GT(first.t, 0.0);
+  const nlohmann::json summary = mission::summaryJson(r);
+  EXPECT_EQ(summary["collisions"], r.collisions.size());
+  EXPECT_EQ(summary["contacts"][0]["phase"], "take-off");
+  EXPECT_EQ(summary["contacts"][0]["map_free"], first.map_free);
 }
 
 TEST(Termination, UnknownPlannerIsAClearError) {

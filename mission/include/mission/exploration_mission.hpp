@@ -20,6 +20,16 @@ namespace mission {
 enum class MissionPhase { TakeOff, InitialScan, Plan, Fly, ReturnHome, Land, Done };
 const char* toString(MissionPhase phase);
 
+/// A contact of the vehicle's sphere with the ground truth: when, where, in which part of
+/// the flight, and whether the map said the position was free (a map that was wrong there)
+/// or not (a flight leg that was not checked against the map).
+struct Contact {
+  double t = 0.0;  ///< s of mission time
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  std::string phase;      ///< what the vehicle was doing: "flying", "return home", ...
+  bool map_free = false;  ///< the collision model called the position free
+};
+
 /// What a closed-loop run did (summary.json is written from it).
 struct MissionResult {
   std::string planner, world, backend;
@@ -29,7 +39,7 @@ struct MissionResult {
   double path_length_m = 0.0;
   int rounds = 0;               ///< planning rounds
   int replans = 0;              ///< routes cut short because the map blocked them
-  int collisions = 0;           ///< contacts of the vehicle's sphere with the ground truth
+  std::vector<Contact> collisions;  ///< contacts of the vehicle's sphere with the ground truth
   std::string termination;      ///< why exploration ended
   bool landed_home = false;
   /// Where mission time went, s: flying routes, hovering while a round computes, and the

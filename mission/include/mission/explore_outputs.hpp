@@ -7,6 +7,10 @@
 
 namespace mission {
 
+/// A contact as {"t", "position", "phase", "map_free"} (summary.json and checkpoints).
+void to_json(nlohmann::json& j, const Contact& contact);
+void from_json(const nlohmann::json& j, Contact& contact);
+
 /// summary.json of a closed-loop run (issue 7's fields, plus where mission time went).
 nlohmann::json summaryJson(const MissionResult& result);
 
