@@ -3,6 +3,7 @@
 // surface holds), with the device-to-device copy bandwidth of the same run as the baseline.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -30,6 +31,7 @@ struct BenchOptions {
   int steps = 100;
   std::string cell_order = "linear";
   bool to_nbv = false;
+  int to_nbv_seeds = 1;
   bool half = false;
   bool whole_fall = false;
   std::uint32_t cell_lists = nbv::SimulationParams{}.cell_list_max_particles;
@@ -98,6 +100,40 @@ double minimalBytesPerParticleStep() {
   return clear + sort + reorder + step;
 }
 
+/// Time to NBVs from a fresh start (the paper's "< 3 s"), for particle seeds 1..to_nbv_seeds:
+/// "to_nbv" is seed 1's run with its gaps (to compare variants), "to_nbv_median" the median
+/// over seeds (the convergence rule's step count varies with the draw).
+nlohmann::json timeToNbvs(const BenchOptions& opt, nbv::SimulationParams p, const nbv::Box& box,
+                          std::size_t colliders) {
+  nlohmann::json out, seeds = nlohmann::json::array();
+  std::vector<double> ms, steps;
+  for (int seed = 1; seed <= opt.to_nbv_seeds; ++seed) {
+    p.seed = static_cast<std::uint64_t>(seed);
+    auto fresh = nbv::NbvGenerator::create(parseBackend(opt.backend), p, box);
+    fresh->addColliders(terrainCloud(box, colliders, 1.02f * nbv::colliderMinDistance(p), 7));
+    const nbv::NbvResult r = fresh->run(Eigen::Vector3f(opt.box / 2, opt.box / 2, opt.box * 0.9f));
+    nlohmann::json one = {{"seed", seed}, {"ms", r.compute_ms}, {"steps", r.steps}, {"converged", r.converged},
+                          {"viewpoints", r.viewpoints.size()}, {"gain_events", r.gain_events},
+                          {"cell_list_overflows", r.cell_list_overflows}};
+    if (seed == 1) {
+      out["to_nbv"] = one;
+      for (const nbv::Viewpoint& v : r.viewpoints) {
+        out["to_nbv"]["gaps"].push_back({v.gap.x(), v.gap.y(), v.gap.z(), v.normalized_gain});
+      }
+    }
+    seeds.push_back(one);
+    ms.push_back(r.compute_ms);
+    steps.push_back(r.steps);
+  }
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  out["to_nbv_seeds"] = seeds;
+  out["to_nbv_median"] = {{"ms", median(ms)}, {"steps", median(steps)}};
+  return out;
+}
+
 int runBench(const BenchOptions& opt) {
   nlohmann::json out;
   const auto dev = nbv::queryCudaDevice();
@@ -137,18 +173,7 @@ int runBench(const BenchOptions& opt) {
       run["bytes"] = gen->deviceBytes();
       run["particle_steps_per_s"] = particles / (total * 1e-3);
       run["min_traffic_gbps"] = minimalBytesPerParticleStep() * particles / (total * 1e-3) / 1e9;
-      if (opt.to_nbv) {
-        // A fresh generator: time to NBVs from the first step, as the paper's "< 3 s".
-        auto fresh = nbv::NbvGenerator::create(parseBackend(opt.backend), p, box);
-        fresh->addColliders(terrainCloud(box, std::size_t(colliders), 1.02f * nbv::colliderMinDistance(p), 7));
-        const nbv::NbvResult r = fresh->run(Eigen::Vector3f(opt.box / 2, opt.box / 2, opt.box * 0.9f));
-        run["to_nbv"] = {{"ms", r.compute_ms}, {"steps", r.steps}, {"converged", r.converged},
-                         {"viewpoints", r.viewpoints.size()}, {"gain_events", r.gain_events},
-                         {"cell_list_overflows", r.cell_list_overflows}};
-        for (const nbv::Viewpoint& v : r.viewpoints) {  // where the gaps are, to compare variants
-          run["to_nbv"]["gaps"].push_back({v.gap.x(), v.gap.y(), v.gap.z(), v.normalized_gain});
-        }
-      }
+      if (opt.to_nbv) run.update(timeToNbvs(opt, p, box, std::size_t(colliders)));
       spdlog::info("{} particles, {} colliders: {:.4f} ms/step", particles, gen->colliderCount(), total);
       out["runs"].push_back(run);
     }
@@ -186,6 +211,8 @@ Command addBench(CLI::App& app) {
                  "GPU cell lists up to this many particles, a sort above; 0 = always sort");
   app.add_flag("--whole-fall", opt->whole_fall, "simulate the paper's whole fall from b's top to its floor");
   app.add_flag("--to-nbv", opt->to_nbv, "also time a whole run() to NBVs from a fresh start");
+  app.add_option("--to-nbv-seeds", opt->to_nbv_seeds, "time --to-nbv for particle seeds 1..N, with the median")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--json", opt->json, "write the results to this file, and the Fig. 8 page report.html beside it");
   return [opt] { return runBench(*opt); };
 }

@@ -286,12 +286,6 @@ std::vector<ColumnSpan> columnSpans(const HashGrid& grid, const std::vector<Floa
 
 namespace {
 
-struct Cluster {
-  double gain = 0, sx = 0, sy = 0, sz = 0;
-  Eigen::Vector3f anchor = Eigen::Vector3f::Zero();
-  Eigen::Vector3f gap() const { return Eigen::Vector3f(float(sx / gain), float(sy / gain), float(sz / gain)); }
-};
-
 /// The view position: set back toward the vehicle, lifted above the gap to the first height
 /// with view_clearance free of colliders (inside b); false when the column has none.
 bool placeView(const Eigen::Vector3f& gap, const SimulationParams& p, const Box& box,
@@ -314,40 +308,46 @@ bool placeView(const Eigen::Vector3f& gap, const SimulationParams& p, const Box&
 
 }  // namespace
 
-std::vector<Viewpoint> extractViewpoints(std::vector<CellGain> cells, const SimulationParams& p,
-                                         const Box& box, const ColliderSet& colliders,
-                                         const Eigen::Vector3f& vehicle) {
+std::vector<GapCluster> rankGaps(std::vector<CellGain> cells, const SimulationParams& p) {
   const auto better = [](const CellGain& a, const CellGain& b) {
     return a.count != b.count ? a.count > b.count : a.cell < b.cell;
   };
   const std::size_t k = std::min<std::size_t>(p.candidate_cells, cells.size());
   std::partial_sort(cells.begin(), cells.begin() + static_cast<std::ptrdiff_t>(k), cells.end(), better);
+  struct Cluster {
+    Eigen::Vector3f anchor;  // the mean contact of its best cell: merging is measured from here
+    double gain, sx, sy, sz;
+  };
   std::vector<Cluster> clusters;
   for (std::size_t i = 0; i < k; ++i) {
     const CellGain& c = cells[i];
     const Eigen::Vector3f mean(c.sx / float(c.count), c.sy / float(c.count), c.sz / float(c.count));
-    auto it = std::find_if(clusters.begin(), clusters.end(), [&](const Cluster& cl) {
-      return (cl.anchor - mean).norm() < p.merge_radius;
-    });
-    if (it == clusters.end()) {
-      clusters.push_back(Cluster{});
-      it = clusters.end() - 1;
-      it->anchor = mean;
-    }
+    auto it = std::find_if(clusters.begin(), clusters.end(),
+                           [&](const Cluster& cl) { return (cl.anchor - mean).norm() < p.merge_radius; });
+    if (it == clusters.end()) it = clusters.insert(clusters.end(), Cluster{mean, 0, 0, 0, 0});
     it->gain += c.count;
     it->sx += c.sx;
     it->sy += c.sy;
     it->sz += c.sz;
   }
-  std::stable_sort(clusters.begin(), clusters.end(),
-                   [](const Cluster& a, const Cluster& b) { return a.gain > b.gain; });
-  std::vector<Viewpoint> out;
+  std::vector<GapCluster> gaps;
   for (const Cluster& cl : clusters) {
+    gaps.push_back({cl.gain, Eigen::Vector3f(float(cl.sx / cl.gain), float(cl.sy / cl.gain), float(cl.sz / cl.gain))});
+  }
+  std::stable_sort(gaps.begin(), gaps.end(), [](const GapCluster& a, const GapCluster& b) { return a.gain > b.gain; });
+  return gaps;
+}
+
+std::vector<Viewpoint> placeViewpoints(const std::vector<GapCluster>& gaps, const SimulationParams& p,
+                                       const Box& box, const ColliderSet& colliders,
+                                       const Eigen::Vector3f& vehicle) {
+  std::vector<Viewpoint> out;
+  for (const GapCluster& g : gaps) {
     if (out.size() >= p.max_viewpoints) break;
     Viewpoint vp;
-    vp.gap = cl.gap();
+    vp.gap = g.gap;
     if (!placeView(vp.gap, p, box, colliders, vehicle, vp)) continue;  // no free view: dropped
-    vp.gain = cl.gain;
+    vp.gain = g.gain;
     vp.rank = static_cast<int>(out.size()) + 1;
     out.push_back(vp);
   }
@@ -355,26 +355,28 @@ std::vector<Viewpoint> extractViewpoints(std::vector<CellGain> cells, const Simu
   return out;
 }
 
-bool ConvergenceTracker::update(const std::vector<Viewpoint>& ranking, std::uint64_t gain_events) {
-  // Compared by place, not by rank: two NBVs of similar gain may swap ranks without the
-  // ranking having changed. An NBV with no counterpart in the other check counts its whole
-  // normalised gain as the change.
-  const auto change = [&](const std::vector<Viewpoint>& a, const std::vector<Viewpoint>& b) {
+bool ConvergenceTracker::update(const std::vector<GapCluster>& gaps, std::uint64_t gain_events) {
+  // Compared by place, not by rank: two gaps of similar gain may swap ranks without the
+  // ranking having changed. Each of the best max_viewpoints gaps of one check is looked up
+  // among all gaps of the other, so that a gap crossing the cut at max_viewpoints changes
+  // little; one with no counterpart at all counts its whole normalised gain as the change.
+  const auto change = [&](const std::vector<GapCluster>& a, const std::vector<GapCluster>& b) {
     double worst = 0;
-    for (const Viewpoint& v : a) {
-      double d = v.normalized_gain;
-      for (const Viewpoint& w : b) {
-        if ((v.gap - w.gap).norm() < params_.merge_radius) d = std::min(d, std::abs(v.normalized_gain - w.normalized_gain));
+    const std::size_t top = std::min<std::size_t>(a.size(), params_.max_viewpoints);
+    for (std::size_t i = 0; i < top; ++i) {
+      const double g = a[i].gain / a.front().gain;
+      double d = g;
+      for (const GapCluster& w : b) {
+        if ((a[i].gap - w.gap).norm() < params_.merge_radius) d = std::min(d, std::abs(g - w.gain / b.front().gain));
       }
       worst = std::max(worst, d);
     }
     return worst;
   };
-  const bool stable = gain_events >= params_.min_gain_events && !ranking.empty() && !previous_.empty() &&
-                      std::max(change(ranking, previous_), change(previous_, ranking)) <=
-                          params_.convergence_tolerance;
+  const bool stable = gain_events >= params_.min_gain_events && !gaps.empty() && !previous_.empty() &&
+                      std::max(change(gaps, previous_), change(previous_, gaps)) <= params_.convergence_tolerance;
   stable_ = stable ? stable_ + 1 : 0;
-  previous_ = ranking;
+  previous_ = gaps;
   return stable_ >= params_.stable_checks;
 }
 
@@ -401,6 +403,7 @@ NbvResult GeneratorBase::run(const Eigen::Vector3f& vehicle_position) {
   ConvergenceTracker tracker(params_);
   NbvResult result;
   std::vector<CellGain> cells;
+  std::vector<GapCluster> gaps;
   std::uint32_t steps = 0;
   while (steps < params_.max_steps) {
     const std::uint32_t n = std::min(params_.check_interval, params_.max_steps - steps);
@@ -410,13 +413,16 @@ NbvResult GeneratorBase::run(const Eigen::Vector3f& vehicle_position) {
     std::uint64_t events = 0;
     for (const CellGain& c : cells) events += c.count;
     result.gain_events = events;
-    result.viewpoints = extractViewpoints(cells, params_, box_, colliders_, vehicle_position);
-    if (tracker.update(result.viewpoints, events)) {
+    gaps = rankGaps(cells, params_);
+    if (tracker.update(gaps, events)) {
       result.converged = true;
       break;
     }
     if (params_.max_time_ms > 0 && elapsedMs() >= params_.max_time_ms) break;
   }
+  // View positions only for the ranking that is returned: finding them is most of a check's
+  // host time, and the convergence rule needs the gaps alone.
+  result.viewpoints = placeViewpoints(gaps, params_, box_, colliders_, vehicle_position);
   result.steps = static_cast<int>(steps);
   result.backend = backendName();
   result.compute_ms = elapsedMs();

@@ -67,21 +67,32 @@ class ColliderSet {
 std::vector<ColumnSpan> columnSpans(const HashGrid& grid, const std::vector<Float4>& colliders,
                                     const SimulationParams& params, const Box& box);
 
-/// Ranked, merged viewpoints from the gain cells (top-k without sorting the whole grid).
-std::vector<Viewpoint> extractViewpoints(std::vector<CellGain> cells, const SimulationParams& params,
-                                         const Box& box, const ColliderSet& colliders,
-                                         const Eigen::Vector3f& vehicle);
+/// A gap: gain cells merged within merge_radius, with their summed count and the mean contact
+/// point (the paper's NBV before a view position is found for it).
+struct GapCluster {
+  double gain = 0;
+  Eigen::Vector3f gap = Eigen::Vector3f::Zero();
+};
+
+/// Every gap among the top candidate_cells gain cells (top-k without sorting the whole
+/// grid), by falling gain.
+std::vector<GapCluster> rankGaps(std::vector<CellGain> cells, const SimulationParams& params);
+
+/// The NBVs of the best max_viewpoints gaps that have a view position (rank, gains, view).
+std::vector<Viewpoint> placeViewpoints(const std::vector<GapCluster>& gaps, const SimulationParams& params,
+                                       const Box& box, const ColliderSet& colliders,
+                                       const Eigen::Vector3f& vehicle);
 
 /// The paper's Fig. 7 rule: the normalised ranking stops changing.
 class ConvergenceTracker {
  public:
   explicit ConvergenceTracker(const SimulationParams& params) : params_(params) {}
-  /// Feeds the ranking of one check; true once it was stable for stable_checks checks.
-  bool update(const std::vector<Viewpoint>& ranking, std::uint64_t gain_events);
+  /// Feeds the gaps of one check; true once the ranking was stable for stable_checks checks.
+  bool update(const std::vector<GapCluster>& gaps, std::uint64_t gain_events);
 
  private:
   const SimulationParams& params_;
-  std::vector<Viewpoint> previous_;
+  std::vector<GapCluster> previous_;
   std::uint32_t stable_ = 0;
 };
 

@@ -340,6 +340,30 @@ TEST(FreeFall, ColumnSpansReachAroundTheCollidersAndDrainEmptyColumns) {
   EXPECT_TRUE(nbv::passedTheCloud(t, nbv::Float4{4.f, 2.2f, 15.f, 0.f}));  // nothing near: drains
 }
 
+// The ranking is compared by place. Two gaps of nearly equal gain at the cut (rank 3 and
+// 4 with max_viewpoints = 3) swapping places is no change; a gap of high gain appearing where
+// there was none is.
+TEST(Convergence, AGapCrossingTheCutIsNoChangeButANewGapIs) {
+  nbv::SimulationParams p;
+  p.max_viewpoints = 3;
+  p.merge_radius = 2.f;
+  p.min_gain_events = 0;
+  p.convergence_tolerance = 0.1f;
+  p.stable_checks = 1;
+  using Gaps = std::vector<nbv::detail::GapCluster>;
+  const auto at = [](double gain, float x) { return nbv::detail::GapCluster{gain, Eigen::Vector3f(x, 0, 0)}; };
+  const Gaps before{at(100, 0), at(80, 10), at(50, 20), at(49, 30)};
+  const Gaps swapped{at(100, 0), at(80, 10), at(50, 30), at(49, 20)};
+  const Gaps new_gap{at(100, 0), at(80, 10), at(60, 40), at(50, 20)};
+  nbv::detail::ConvergenceTracker swap(p);
+  EXPECT_FALSE(swap.update(before, 1000));  // nothing to compare with yet
+  EXPECT_TRUE(swap.update(swapped, 1000));
+  nbv::detail::ConvergenceTracker appear(p);
+  appear.update(before, 1000);
+  EXPECT_FALSE(appear.update(new_gap, 1000));
+  EXPECT_TRUE(appear.update(new_gap, 1000));  // and once it stays, the ranking is stable again
+}
+
 TEST(HalfPrecision, RoundTripErrorIsWithinBinary16Resolution) {
   for (float v : {0.f, 0.3f, -1.7f, 12.345f, -31.99f, 31.999f}) {
     const float back = nbv::halfToFloat(nbv::floatToHalf(v));
