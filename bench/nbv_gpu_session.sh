@@ -2,7 +2,7 @@
 # One GPU-machine session for nbv::core: GPU tests, sanitizers, and the benchmark sweeps whose
 # numbers go to docs/benchmarks.md. Runs from the unpacked gpu-bundle (/tmp/bundle):
 #   tar xzf .gpu/nbv.tgz -C /tmp && /tmp/bundle/nbv_gpu_session.sh PHASE...
-# PHASE: tests | sanitize | bench | morton | half. Logs and JSON go to $OUT.
+# PHASE: tests | sanitize | bench | headline | morton | half. Logs and JSON go to $OUT.
 set -uo pipefail
 B=/tmp/bundle
 export LD_LIBRARY_PATH=$B/lib
@@ -35,6 +35,14 @@ for phase in "$@"; do
       b --particles 16384,1048576 --colliders 262144,1048576 --steps 100 --json "$out/colliders.json"
       # 4M colliders kept after downsampling need a bigger box (64^3 m holds ~1.8M on surfaces)
       b --particles 16384,1048576 --colliders 4194304 --box 128 --steps 100 --json "$out/colliders_4m.json" ;;
+    headline)
+      # The paper's headline case to NBVs over 8 particle seeds (the convergence rule's steps
+      # vary with the draw): default, whole fall with cell lists, the paper's configuration.
+      h() { timeout 200 $B/bin/nbv bench --backend cuda --particles 16384 --colliders 65536 --steps 200 \
+              --to-nbv --to-nbv-seeds 8 "$@" 2>&1 | grep -E "error" ; }
+      h --json "$out/headline_seeds.json"
+      h --whole-fall --json "$out/headline_seeds_whole_fall.json"
+      h --cell-lists 0 --whole-fall --json "$out/headline_seeds_paper.json" ;;
     morton)
       timeout 200 $B/bin/nbv bench --backend cuda --cell-order morton --particles 16384,262144,1048576 \
         --colliders 65536,1048576 --steps 100 --json "$out/morton.json" 2>&1 | grep -E "info|error"
