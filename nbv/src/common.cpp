@@ -404,11 +404,21 @@ NbvResult GeneratorBase::run(const Eigen::Vector3f& vehicle_position) {
   NbvResult result;
   std::vector<CellGain> cells;
   std::vector<GapCluster> gaps;
+  const bool timed = params_.max_time_ms > 0;
+  const auto outOfTime = [&] { return timed && elapsedMs() >= params_.max_time_ms; };
   std::uint32_t steps = 0;
   while (steps < params_.max_steps) {
+    // With a time budget an interval goes in chunks of 16 steps, so that a slow backend
+    // (100 CPU steps can take a second) stops within 16 steps of the budget, not a whole
+    // interval past it. 16 is the CUDA backend's graph batch: its launches stay the same.
     const std::uint32_t n = std::min(params_.check_interval, params_.max_steps - steps);
-    simulate(n);
-    steps += n;
+    const std::uint32_t chunk = timed ? 16u : n;
+    for (std::uint32_t done = 0; done < n && !(done > 0 && outOfTime());) {
+      const std::uint32_t k = std::min(chunk, n - done);
+      simulate(k);
+      done += k;
+      steps += k;
+    }
     cells = readGain();
     std::uint64_t events = 0;
     for (const CellGain& c : cells) events += c.count;
@@ -418,7 +428,7 @@ NbvResult GeneratorBase::run(const Eigen::Vector3f& vehicle_position) {
       result.converged = true;
       break;
     }
-    if (params_.max_time_ms > 0 && elapsedMs() >= params_.max_time_ms) break;
+    if (outOfTime()) break;
   }
   // View positions only for the ranking that is returned: finding them is most of a check's
   // host time, and the convergence rule needs the gaps alone.

@@ -364,6 +364,26 @@ TEST(Convergence, AGapCrossingTheCutIsNoChangeButANewGapIs) {
   EXPECT_TRUE(appear.update(new_gap, 1000));  // and once it stays, the ranking is stable again
 }
 
+// A run that cannot converge ends on its wall-time budget, long before its step budget,
+// and between the convergence checks when the backend is slow: 64k particles take some
+// 40 ms a step on the CPU of two cores (several ms on many), so one check interval of 100
+// steps alone would be far past the 100 ms budget.
+TEST(Termination, TheTimeBudgetEndsARunBetweenChecks) {
+  nbv::SimulationParams p;
+  p.particle_count = 65536;
+  p.max_steps = 1000000;
+  p.max_time_ms = 100.0;
+  p.min_gain_events = 1000000000;  // it never converges
+  const nbv::Box b{Eigen::Vector3f::Zero(), Eigen::Vector3f(64, 64, 64)};
+  auto gen = nbv::NbvGenerator::create(nbv::Backend::Cpu, p, b);
+  gen->addColliders(ground(b, 10.f, 0.35f));
+  const nbv::NbvResult r = gen->run(Eigen::Vector3f(32, 32, 50));
+  EXPECT_FALSE(r.converged);
+  EXPECT_GT(r.steps, 0);
+  EXPECT_LT(r.steps, static_cast<int>(p.check_interval));
+  EXPECT_GE(r.compute_ms, p.max_time_ms);
+}
+
 TEST(HalfPrecision, RoundTripErrorIsWithinBinary16Resolution) {
   for (float v : {0.f, 0.3f, -1.7f, 12.345f, -31.99f, 31.999f}) {
     const float back = nbv::halfToFloat(nbv::floatToHalf(v));

@@ -55,11 +55,12 @@ struct LoopParams {
 /// the cloud has no points of yet (particles can only find gaps in what was scanned).
 struct ParticleStrategyParams {
   nbv::Backend backend = nbv::Backend::Auto;
-  /// nbv's defaults, but a round's simulation ends after 1 s of wall time with the ranking
-  /// it has (the vehicle hovers while it computes; the GPU converges long before).
+  /// nbv's defaults, but a round's simulation ends after 0.8 s of wall time with the ranking
+  /// it has, so that a CPU round with its colliders and route stays near 1 s (the vehicle
+  /// hovers while it computes; the GPU converges long before).
   nbv::SimulationParams simulation = [] {
     nbv::SimulationParams p;
-    p.max_time_ms = 1000.0;
+    p.max_time_ms = 800.0;
     return p;
   }();
   bool frontier_fallback = true;  ///< fly to frontiers when no NBV is worth it
