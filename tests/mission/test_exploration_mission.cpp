@@ -66,6 +66,23 @@ TEST_P(Planners, ExploresSafelyAndLandsHome) {
 
 INSTANTIATE_TEST_SUITE_P(All, Planners, ::testing::Values("particle", "frontier", "nbvp"));
 
+// Issue 7's integration test: the default mission (default sensor, particles, planner and
+// battery) on the CPU backend covers 90 % of a small world, without a contact, and lands.
+// Only what the world's size dictates differs: a climb of 8 m and a merge radius of 3 m.
+TEST(DefaultMission, CoversNinetyPercentOfASmallWorldOnTheCpu) {
+  mission::MissionConfig c;
+  c.particle.backend = nbv::Backend::Cpu;
+  c.mission.takeoff_altitude_m = 8.0;
+  c.mission.coverage_target = 0.9;
+  c.particle.simulation.merge_radius = 3.0f;
+  mission::ExplorationMission run(c, smallWorld(), "particle");
+  const mission::MissionResult r = run.run();
+  EXPECT_EQ(r.termination, "coverage target reached");
+  EXPECT_GE(r.coverage.last().surface, 0.9);
+  EXPECT_TRUE(r.collisions.empty());
+  EXPECT_TRUE(r.landed_home);
+}
+
 TEST(Termination, CoverageTargetEndsTheMission) {
   mission::MissionConfig c = smallConfig();
   c.mission.coverage_target = 0.05;
