@@ -15,7 +15,7 @@ shift $(( $# < 4 ? $# : 4 )); [ "${1:-}" = "--" ] && shift
 mkdir -p "$out"
 # Runs go JOBS at a time (default 1); a finished run (a summary and no checkpoint left) is not
 # run again, an unfinished one is run afresh.
-export NBV_BENCH_NBV="$nbv" NBV_BENCH_OUT="$out" NBV_BENCH_EXTRA="$(printf '%q ' "$@")"
+export NBV_BENCH_NBV="$nbv" NBV_BENCH_OUT="$out" NBV_BENCH_EXTRA="$([ $# -eq 0 ] || printf '%q ' "$@")"
 run_one() {
   local w=$1 p=$2 s=$3 run="$NBV_BENCH_OUT/$1-$2-$3"
   echo "explore-bench: $w $p seed $s"
