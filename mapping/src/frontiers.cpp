@@ -12,48 +12,83 @@ namespace mapping {
 
 namespace {
 
-/// The map's classes over a box of cells, with a one-cell rim for the neighbour tests.
-class ClassGrid {
+/// The leaf keys of the cells whose centres lie in `box`; false when there are none.
+bool cellKeys(const octomap::OcTree& tree, const Eigen::AlignedBox3d& box, octomap::OcTreeKey& lo,
+              octomap::OcTreeKey& hi) {
+  const double h = tree.getResolution() / 2;
+  const Eigen::Vector3d first = box.min().array() + h, last = box.max().array() - h;
+  if (!tree.coordToKeyChecked(first.x(), first.y(), first.z(), lo) ||
+      !tree.coordToKeyChecked(last.x(), last.y(), last.z(), hi))
+    throw std::invalid_argument("findFrontiers: the box leaves the map's key range");
+  for (int i = 0; i < 3; ++i)
+    if (lo[i] > hi[i]) return false;
+  return true;
+}
+
+}  // namespace
+
+/// The map's classes over the box's cells with a one-cell rim for the neighbour tests, the
+/// frontier flag of every inner cell, and the list of frontier cells in grid order.
+class FrontierTracker::Grid {
  public:
-  ClassGrid(const octomap::OcTree& tree, const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi,
-            std::size_t max_cells)
-      : tree_(tree) {
+  Grid(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi, const FrontierParams& params)
+      : params_(params) {
     std::size_t cells = 1;
     for (int i = 0; i < 3; ++i) {
       origin_[i] = int(lo[i]) - 1;
       dim_[i] = int(hi[i]) - int(lo[i]) + 3;
       cells *= std::size_t(dim_[i]);
     }
-    if (cells > max_cells)
+    if (cells > params.max_grid_cells)
       throw std::invalid_argument("findFrontiers: the box spans " + std::to_string(cells) +
-                                  " cells, more than FrontierParams.max_grid_cells (" + std::to_string(max_cells) + ")");
+                                  " cells, more than FrontierParams.max_grid_cells (" +
+                                  std::to_string(params.max_grid_cells) + ")");
+    // Revision 0 of every map is the empty map (a loaded one starts at 1 with no log before).
     class_.assign(cells, Occupancy::Unknown);
-    rasterise();
+    flags_.assign(cells, 0);
   }
 
-  int dim(int i) const { return dim_[i]; }
-  std::size_t index(int x, int y, int z) const {
-    return (std::size_t(z) * std::size_t(dim_[1]) + std::size_t(y)) * std::size_t(dim_[0]) + std::size_t(x);
-  }
-  Occupancy at(int x, int y, int z) const { return class_[index(x, y, z)]; }
-  octomap::OcTreeKey keyOf(int x, int y, int z) const {
-    return octomap::OcTreeKey(octomap::key_type(x + origin_[0]), octomap::key_type(y + origin_[1]),
-                              octomap::key_type(z + origin_[2]));
+  std::vector<FrontierCluster> clusters(const OccupancyMap& map) {
+    std::vector<LeafChange> changes;
+    if (map.revision() < revision_ || !map.changesSince(revision_, changes)) {
+      rasterise(map.tree());
+    } else {
+      applyChanges(changes);
+    }
+    revision_ = map.revision();
+    return cluster(map);
   }
 
  private:
-  void rasterise() {
+  enum Flag : std::uint8_t { kFrontier = 1, kListed = 2, kTaken = 4 };
+
+  std::size_t index(int x, int y, int z) const {
+    return (std::size_t(z) * std::size_t(dim_[1]) + std::size_t(y)) * std::size_t(dim_[0]) + std::size_t(x);
+  }
+  std::array<int, 3> coords(std::size_t i) const {
+    const std::size_t nx = std::size_t(dim_[0]), ny = std::size_t(dim_[1]);
+    return {int(i % nx), int(i / nx % ny), int(i / (nx * ny))};
+  }
+  bool inner(int x, int y, int z) const {
+    return x > 0 && y > 0 && z > 0 && x + 1 < dim_[0] && y + 1 < dim_[1] && z + 1 < dim_[2];
+  }
+
+  /// The whole grid from the tree; every inner cell's flag anew.
+  void rasterise(const octomap::OcTree& tree) {
+    std::fill(class_.begin(), class_.end(), Occupancy::Unknown);
+    std::fill(flags_.begin(), flags_.end(), 0);
+    listed_.clear();
     const auto clampKey = [](int k) { return octomap::key_type(std::clamp(k, 0, 0xffff)); };
     const octomap::OcTreeKey lo(clampKey(origin_[0]), clampKey(origin_[1]), clampKey(origin_[2]));
     const octomap::OcTreeKey hi(clampKey(origin_[0] + dim_[0] - 1), clampKey(origin_[1] + dim_[1] - 1),
                                 clampKey(origin_[2] + dim_[2] - 1));
-    const double res = tree_.getResolution();
-    for (auto it = tree_.begin_leafs_bbx(lo, hi); it != tree_.end_leafs_bbx(); ++it) {
-      const Occupancy c = tree_.isNodeOccupied(*it) ? Occupancy::Occupied : Occupancy::Free;
+    const double res = tree.getResolution();
+    for (auto it = tree.begin_leafs_bbx(lo, hi); it != tree.end_leafs_bbx(); ++it) {
+      const Occupancy c = tree.isNodeOccupied(*it) ? Occupancy::Occupied : Occupancy::Free;
       // A pruned leaf covers a cube of cells: fill its part of the grid.
       const int n = int(std::lround(it.getSize() / res));
       const double h = it.getSize() / 2 - res / 2;
-      const octomap::OcTreeKey first = tree_.coordToKey(it.getX() - h, it.getY() - h, it.getZ() - h);
+      const octomap::OcTreeKey first = tree.coordToKey(it.getX() - h, it.getY() - h, it.getZ() - h);
       int a[3], b[3];
       for (int i = 0; i < 3; ++i) {
         a[i] = std::max(0, int(first[i]) - origin_[i]);
@@ -63,14 +98,113 @@ class ClassGrid {
         for (int y = a[1]; y < b[1]; ++y)
           std::fill_n(class_.begin() + std::ptrdiff_t(index(a[0], y, z)), std::max(0, b[0] - a[0]), c);
     }
+    for (int z = 1; z + 1 < dim_[2]; ++z)
+      for (int y = 1; y + 1 < dim_[1]; ++y)
+        for (int x = 1; x + 1 < dim_[0]; ++x) reflag(x, y, z);
   }
 
-  const octomap::OcTree& tree_;
+  /// The changed cells' classes, then the flags of each and of its six face neighbours.
+  void applyChanges(const std::vector<LeafChange>& changes) {
+    std::vector<std::array<int, 3>> touched;
+    for (const LeafChange& c : changes) {
+      const int x = int(c.key[0]) - origin_[0], y = int(c.key[1]) - origin_[1], z = int(c.key[2]) - origin_[2];
+      if (x < 0 || y < 0 || z < 0 || x >= dim_[0] || y >= dim_[1] || z >= dim_[2]) continue;
+      class_[index(x, y, z)] = c.after;
+      touched.push_back({x, y, z});
+    }
+    static constexpr int kFace[7][3] = {{0, 0, 0}, {-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+    for (const auto& [x, y, z] : touched)
+      for (const auto& d : kFace)
+        if (inner(x + d[0], y + d[1], z + d[2])) reflag(x + d[0], y + d[1], z + d[2]);
+    // Drop the cells that stopped being frontier; the list stays in grid order.
+    std::sort(listed_.begin(), listed_.end());
+    listed_.erase(std::remove_if(listed_.begin(), listed_.end(),
+                                 [&](std::size_t i) {
+                                   if (flags_[i] & kFrontier) return false;
+                                   flags_[i] &= std::uint8_t(~kListed);
+                                   return true;
+                                 }),
+                  listed_.end());
+  }
+
+  /// A frontier cell is free with an unknown face neighbour.
+  void reflag(int x, int y, int z) {
+    const std::size_t i = index(x, y, z);
+    const auto unknown = [&](int ax, int ay, int az) { return class_[index(ax, ay, az)] == Occupancy::Unknown; };
+    const bool open = class_[i] == Occupancy::Free &&
+                      (unknown(x - 1, y, z) || unknown(x + 1, y, z) || unknown(x, y - 1, z) ||
+                       unknown(x, y + 1, z) || unknown(x, y, z - 1) || unknown(x, y, z + 1));
+    if (!open) {
+      flags_[i] &= std::uint8_t(~kFrontier);
+      return;
+    }
+    flags_[i] |= kFrontier;
+    if (!(flags_[i] & kListed)) {
+      flags_[i] |= kListed;
+      listed_.push_back(i);
+    }
+  }
+
+  /// 26-connected components of the frontier cells, grown breadth-first in grid order, largest first.
+  std::vector<FrontierCluster> cluster(const OccupancyMap& map) {
+    std::vector<FrontierCluster> clusters;
+    std::vector<std::size_t> queue;
+    for (const std::size_t seed : listed_) {
+      if (flags_[seed] & kTaken) continue;
+      flags_[seed] |= kTaken;
+      queue.assign(1, seed);
+      for (std::size_t q = 0; q < queue.size(); ++q) {
+        const auto [cx, cy, cz] = coords(queue[q]);
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const std::size_t n = index(cx + dx, cy + dy, cz + dz);  // the rim is never frontier
+              if ((flags_[n] & (kFrontier | kTaken)) == kFrontier) {
+                flags_[n] |= kTaken;
+                queue.push_back(n);
+              }
+            }
+      }
+      if (queue.size() < params_.min_cluster_size) continue;
+      FrontierCluster c;
+      c.cells.reserve(queue.size());
+      for (const std::size_t i : queue) {
+        const auto [x, y, z] = coords(i);
+        const Eigen::Vector3d p = map.keyToCoord(octomap::OcTreeKey(
+            octomap::key_type(x + origin_[0]), octomap::key_type(y + origin_[1]), octomap::key_type(z + origin_[2])));
+        c.cells.push_back(p);
+        c.centroid += p;
+        c.bounds.extend(p);
+      }
+      c.centroid /= double(c.cells.size());
+      clusters.push_back(std::move(c));
+    }
+    for (const std::size_t i : listed_) flags_[i] &= std::uint8_t(~kTaken);
+    std::stable_sort(clusters.begin(), clusters.end(),
+                     [](const FrontierCluster& a, const FrontierCluster& b) { return a.size() > b.size(); });
+    return clusters;
+  }
+
+  FrontierParams params_;
   std::array<int, 3> origin_{}, dim_{};
   std::vector<Occupancy> class_;
+  std::vector<std::uint8_t> flags_;
+  std::vector<std::size_t> listed_;  ///< frontier cells (and, until the next update, former ones)
+  std::uint64_t revision_ = 0;  ///< of the map the grid shows
 };
 
-}  // namespace
+FrontierTracker::FrontierTracker(const OccupancyMap& map, const Eigen::AlignedBox3d& box, FrontierParams params) {
+  if (box.isEmpty()) throw std::invalid_argument("findFrontiers: the box is empty");
+  octomap::OcTreeKey lo, hi;
+  if (!cellKeys(map.tree(), box, lo, hi)) throw std::invalid_argument("findFrontiers: the box holds no cell centre");
+  grid_ = std::make_unique<Grid>(lo, hi, params);
+}
+
+FrontierTracker::~FrontierTracker() = default;
+FrontierTracker::FrontierTracker(FrontierTracker&&) noexcept = default;
+FrontierTracker& FrontierTracker::operator=(FrontierTracker&&) noexcept = default;
+
+std::vector<FrontierCluster> FrontierTracker::clusters(const OccupancyMap& map) { return grid_->clusters(map); }
 
 std::vector<FrontierCluster> findFrontiers(const OccupancyMap& map, const Eigen::AlignedBox3d& box,
                                            const FrontierParams& params) {
@@ -83,68 +217,9 @@ std::vector<FrontierCluster> findFrontiers(const OccupancyMap& map, const Eigen:
   tree.getMetricMax(mx[0], mx[1], mx[2]);
   const Eigen::AlignedBox3d clipped =
       box.intersection(Eigen::AlignedBox3d(Eigen::Vector3d(mn[0], mn[1], mn[2]), Eigen::Vector3d(mx[0], mx[1], mx[2])));
-  if (clipped.isEmpty()) return {};
-  // The cells whose centres lie in the box.
-  const double h = tree.getResolution() / 2;
-  const Eigen::Vector3d first = clipped.min().array() + h, last = clipped.max().array() - h;
   octomap::OcTreeKey lo, hi;
-  if (!tree.coordToKeyChecked(first.x(), first.y(), first.z(), lo) ||
-      !tree.coordToKeyChecked(last.x(), last.y(), last.z(), hi))
-    throw std::invalid_argument("findFrontiers: the box leaves the map's key range");
-  for (int i = 0; i < 3; ++i)
-    if (lo[i] > hi[i]) return {};
-  const ClassGrid grid(tree, lo, hi, params.max_grid_cells);
-
-  // Frontier cells of the inner grid (the rim only serves as neighbours).
-  const int nx = grid.dim(0), ny = grid.dim(1), nz = grid.dim(2);
-  std::vector<std::uint8_t> frontier(std::size_t(nx) * ny * nz, 0);
-  for (int z = 1; z + 1 < nz; ++z)
-    for (int y = 1; y + 1 < ny; ++y)
-      for (int x = 1; x + 1 < nx; ++x) {
-        if (grid.at(x, y, z) != Occupancy::Free) continue;
-        const bool open = grid.at(x - 1, y, z) == Occupancy::Unknown || grid.at(x + 1, y, z) == Occupancy::Unknown ||
-                          grid.at(x, y - 1, z) == Occupancy::Unknown || grid.at(x, y + 1, z) == Occupancy::Unknown ||
-                          grid.at(x, y, z - 1) == Occupancy::Unknown || grid.at(x, y, z + 1) == Occupancy::Unknown;
-        frontier[grid.index(x, y, z)] = open;
-      }
-
-  // 26-connected components, grown breadth-first; cells are cleared as they are taken.
-  std::vector<FrontierCluster> clusters;
-  std::vector<std::array<int, 3>> queue;
-  for (int z = 1; z + 1 < nz; ++z)
-    for (int y = 1; y + 1 < ny; ++y)
-      for (int x = 1; x + 1 < nx; ++x) {
-        if (!frontier[grid.index(x, y, z)]) continue;
-        frontier[grid.index(x, y, z)] = 0;
-        queue.assign(1, {x, y, z});
-        for (std::size_t q = 0; q < queue.size(); ++q) {
-          const auto [cx, cy, cz] = queue[q];
-          for (int dz = -1; dz <= 1; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-              for (int dx = -1; dx <= 1; ++dx) {
-                const int ax = cx + dx, ay = cy + dy, az = cz + dz;  // the rim is never frontier
-                std::uint8_t& f = frontier[grid.index(ax, ay, az)];
-                if (f) {
-                  f = 0;
-                  queue.push_back({ax, ay, az});
-                }
-              }
-        }
-        if (queue.size() < params.min_cluster_size) continue;
-        FrontierCluster c;
-        c.cells.reserve(queue.size());
-        for (const auto& [cx, cy, cz] : queue) {
-          const Eigen::Vector3d p = map.keyToCoord(grid.keyOf(cx, cy, cz));
-          c.cells.push_back(p);
-          c.centroid += p;
-          c.bounds.extend(p);
-        }
-        c.centroid /= double(c.cells.size());
-        clusters.push_back(std::move(c));
-      }
-  std::stable_sort(clusters.begin(), clusters.end(),
-                   [](const FrontierCluster& a, const FrontierCluster& b) { return a.size() > b.size(); });
-  return clusters;
+  if (clipped.isEmpty() || !cellKeys(tree, clipped, lo, hi)) return {};
+  return FrontierTracker(map, clipped, params).clusters(map);
 }
 
 }  // namespace mapping

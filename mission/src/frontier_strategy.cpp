@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "mapping/frontiers.hpp"
 #include "planning/path_planner.hpp"
 #include "planning/route_planner.hpp"
 #include "planning/trajectory.hpp"
@@ -18,8 +17,8 @@ FrontierStrategy::FrontierStrategy(FrontierStrategyParams params, planning::Plan
 StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle) {
   StrategyPlan out;
   Stopwatch watch;
-  const std::vector<mapping::FrontierCluster> clusters =
-      mapping::findFrontiers(state.map, state.box, params_.frontiers);
+  if (!frontiers_) frontiers_.emplace(state.map, state.box, params_.frontiers);
+  const std::vector<mapping::FrontierCluster> clusters = frontiers_->clusters(state.map);
   out.compute_ms["frontiers"] = watch.lap();
 
   // Yamauchi: the nearest frontier the vehicle can reach. Clusters of a growing map are large

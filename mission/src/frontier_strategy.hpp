@@ -1,4 +1,7 @@
 #pragma once
+#include <optional>
+
+#include "mapping/frontiers.hpp"
 #include "mission/strategies.hpp"
 
 namespace mission {
@@ -13,6 +16,7 @@ class FrontierStrategy : public ExplorationStrategy {
  private:
   FrontierStrategyParams params_;
   planning::PlanningParams planning_;
+  std::optional<mapping::FrontierTracker> frontiers_;  ///< made at the first round, kept up to date
 };
 
 }  // namespace mission

@@ -131,3 +131,30 @@ TEST(Frontiers, MatchBruteForceOnAScannedMap) {
       break;
     }
 }
+
+// Kept up to date scan by scan from the change log, the tracker's clusters are findFrontiers'
+// after every scan, cell for cell and in the same order; a log too short to reach back makes
+// it rasterise the box again, with the same result.
+TEST(FrontierTracker, EqualsFindFrontiersAfterEveryScan) {
+  for (const std::size_t log_capacity : {std::size_t(1) << 20, std::size_t(50)}) {
+    mapping::MapParams mp;
+    mp.max_range = 20.0;
+    mp.change_log_capacity = log_capacity;
+    mapping::OccupancyMap map(mp);
+    const Eigen::AlignedBox3d box(Eigen::Vector3d(-8, -6, 0), Eigen::Vector3d(6, 6, 8));
+    mapping::FrontierTracker tracker(map, box);
+    EXPECT_TRUE(tracker.clusters(map).empty());
+    std::size_t compared = 0;
+    for (const auto& s : mapping::test::flight(8, 4)) {
+      map.insertScan(s);
+      const auto expected = mapping::findFrontiers(map, box);
+      const auto got = tracker.clusters(map);
+      ASSERT_EQ(got.size(), expected.size()) << "log capacity " << log_capacity;
+      for (std::size_t k = 0; k < got.size(); ++k) {
+        ASSERT_EQ(got[k].cells, expected[k].cells) << "cluster " << k;
+        compared += got[k].size();
+      }
+    }
+    EXPECT_GT(compared, 1000u);
+  }
+}

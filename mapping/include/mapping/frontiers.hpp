@@ -2,6 +2,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "mapping/map_params.hpp"
@@ -25,5 +27,30 @@ struct FrontierCluster {
 /// params.max_grid_cells throws std::invalid_argument.
 std::vector<FrontierCluster> findFrontiers(const OccupancyMap& map, const Eigen::AlignedBox3d& box,
                                            const FrontierParams& params = {});
+
+/// findFrontiers kept up to date from call to call, for a map that grows scan by scan: the
+/// dense grid of the box and its frontier flags are updated only where the map's change log
+/// says a leaf changed its class, so a call costs the changes and the frontier cells it
+/// clusters, not the box's cell count. It starts from the empty map (every map's revision 0);
+/// a map loaded from a file, or one whose bounded log no longer reaches back to the last call
+/// (OccupancyMap::changesSince), makes it rasterise the whole box. The clusters equal
+/// findFrontiers(map, box, params) (tests/mapping/test_frontiers.cpp).
+class FrontierTracker {
+ public:
+  /// Throws std::invalid_argument when the box is empty, leaves the map's key range, or spans
+  /// more than params.max_grid_cells cells.
+  FrontierTracker(const OccupancyMap& map, const Eigen::AlignedBox3d& box, FrontierParams params = {});
+  ~FrontierTracker();
+  FrontierTracker(FrontierTracker&&) noexcept;
+  FrontierTracker& operator=(FrontierTracker&&) noexcept;
+
+  /// The frontier clusters of `map` now (the map given to the constructor, or one with the
+  /// same resolution), largest first.
+  std::vector<FrontierCluster> clusters(const OccupancyMap& map);
+
+ private:
+  class Grid;
+  std::unique_ptr<Grid> grid_;
+};
 
 }  // namespace mapping
