@@ -106,6 +106,29 @@ void BM_FindFrontiers(benchmark::State& state) {
 }
 BENCHMARK(BM_FindFrontiers)->Unit(benchmark::kMillisecond);
 
+// The same box kept up to date by a FrontierTracker: the clusters after the flight's last
+// scan, the tracker having seen the map after the one before (what a round of the frontier
+// strategy costs, against findFrontiers from scratch above).
+void BM_FrontierTrackerAfterOneScan(benchmark::State& state) {
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(-32, -32, 0), Eigen::Vector3d(32, 32, 32));
+  std::size_t clusters = 0, cells = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    mapping::OccupancyMap map(params(0));
+    for (std::size_t i = 0; i + 1 < scans().size(); ++i) map.insertScan(scans()[i]);
+    mapping::FrontierTracker tracker(map, box);
+    tracker.clusters(map);
+    map.insertScan(scans().back());
+    state.ResumeTiming();
+    const auto found = tracker.clusters(map);
+    clusters = found.size();
+    cells = found.empty() ? 0 : found.front().size();
+  }
+  state.counters["clusters"] = double(clusters);
+  state.counters["largest"] = double(cells);
+}
+BENCHMARK(BM_FrontierTrackerAfterOneScan)->Unit(benchmark::kMillisecond);
+
 void BM_FusedCloudInsert(benchmark::State& state) {
   for (auto _ : state) {
     mapping::FusedCloud cloud;

@@ -105,6 +105,7 @@ class FrontierTracker::Grid {
 
   /// The changed cells' classes, then the flags of each and of its six face neighbours.
   void applyChanges(const std::vector<LeafChange>& changes) {
+    const std::size_t listed_before = listed_.size();
     std::vector<std::array<int, 3>> touched;
     for (const LeafChange& c : changes) {
       const int x = int(c.key[0]) - origin_[0], y = int(c.key[1]) - origin_[1], z = int(c.key[2]) - origin_[2];
@@ -117,7 +118,9 @@ class FrontierTracker::Grid {
       for (const auto& d : kFace)
         if (inner(x + d[0], y + d[1], z + d[2])) reflag(x + d[0], y + d[1], z + d[2]);
     // Drop the cells that stopped being frontier; the list stays in grid order.
-    std::sort(listed_.begin(), listed_.end());
+    const auto appended = listed_.begin() + std::ptrdiff_t(listed_before);
+    std::sort(appended, listed_.end());
+    std::inplace_merge(listed_.begin(), appended, listed_.end());
     listed_.erase(std::remove_if(listed_.begin(), listed_.end(),
                                  [&](std::size_t i) {
                                    if (flags_[i] & kFrontier) return false;
@@ -147,6 +150,14 @@ class FrontierTracker::Grid {
 
   /// 26-connected components of the frontier cells, grown breadth-first in grid order, largest first.
   std::vector<FrontierCluster> cluster(const OccupancyMap& map) {
+    // The 26 neighbours as index offsets (an inner cell's neighbours all lie in the grid, and
+    // the rim is never frontier).
+    std::vector<std::ptrdiff_t> around;
+    const std::ptrdiff_t sx = 1, sy = dim_[0], sz = std::ptrdiff_t(dim_[0]) * dim_[1];
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (dx || dy || dz) around.push_back(dx * sx + dy * sy + dz * sz);
     std::vector<FrontierCluster> clusters;
     std::vector<std::size_t> queue;
     for (const std::size_t seed : listed_) {
@@ -154,16 +165,13 @@ class FrontierTracker::Grid {
       flags_[seed] |= kTaken;
       queue.assign(1, seed);
       for (std::size_t q = 0; q < queue.size(); ++q) {
-        const auto [cx, cy, cz] = coords(queue[q]);
-        for (int dz = -1; dz <= 1; ++dz)
-          for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-              const std::size_t n = index(cx + dx, cy + dy, cz + dz);  // the rim is never frontier
-              if ((flags_[n] & (kFrontier | kTaken)) == kFrontier) {
-                flags_[n] |= kTaken;
-                queue.push_back(n);
-              }
-            }
+        for (const std::ptrdiff_t d : around) {
+          const std::size_t n = std::size_t(std::ptrdiff_t(queue[q]) + d);
+          if ((flags_[n] & (kFrontier | kTaken)) == kFrontier) {
+            flags_[n] |= kTaken;
+            queue.push_back(n);
+          }
+        }
       }
       if (queue.size() < params_.min_cluster_size) continue;
       FrontierCluster c;
