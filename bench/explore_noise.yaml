@@ -14,6 +14,15 @@ sensors:
 localisation:
   position_noise: 0.05
   yaw_noise: 0.0174533
+# The planner knows its localisation is this poor, and keeps its margins to match: a heading
+# error of 1 degree moves what a beam clears by 1.7 cm per metre of range, so beams clear free
+# space only within 10 m (3 sigma: 0.52 m there), and the vehicle keeps 0.5 m (not 0.3 m) from
+# what it has mapped. Without these, 1 of 50 flights touched a structure the map had placed
+# wrongly (docs/reliability.md).
+mapping:
+  free_range: 10
+vehicle:
+  safety_margin: 0.5
 particle:
   simulation:
     cpu_threads: 1

@@ -85,17 +85,21 @@ KeyBox keyBoxOf(const octomap::OcTree& tree, const MapParams& p) {
 struct Beam {
   octomap::point3d origin;
   octomap::point3d end;
+  octomap::point3d free_end;  ///< where clearing stops (end, or nearer with a free range)
   bool hit;
 };
 
 /// Beam from o towards p, cut at `range` as OctoMap's computeUpdate cuts at maxrange
-/// (same float arithmetic, so the same cells).
-Beam makeBeam(const octomap::point3d& o, const octomap::point3d& p, double range, bool hit) {
+/// (same float arithmetic, so the same cells); it clears free space only up to `free_range`
+/// from o (<= 0: all the way).
+Beam makeBeam(const octomap::point3d& o, const octomap::point3d& p, double range, double free_range, bool hit) {
+  Beam b{o, p, p, hit};
   if (range > 0.0 && (p - o).norm() > range) {
     const octomap::point3d direction = (p - o).normalized();
-    return {o, o + direction * float(range), false};
+    b = {o, o + direction * float(range), o + direction * float(range), false};
   }
-  return {o, p, hit};
+  if (free_range > 0.0 && (b.end - o).norm() > free_range) b.free_end = o + (b.end - o).normalized() * float(free_range);
+  return b;
 }
 
 /// OctoMap's isNodeOccupied: occupied at or above the threshold.
@@ -156,7 +160,7 @@ void castBeams(const octomap::OcTree& tree, const KeyBox* box, const Beam* begin
                Worker& w) {
   const std::size_t parts = w.free.size();
   for (const Beam* b = begin; b != end; ++b) {
-    tree.computeRayKeys(b->origin, b->end, w.ray);  // in range: checked by the caller
+    tree.computeRayKeys(b->origin, b->free_end, w.ray);  // in range: checked by the caller
     for (const octomap::OcTreeKey& k : w.ray) {
       if (box && !box->contains(k)) continue;
       const std::uint64_t c = detail::packKey(k);
@@ -279,6 +283,8 @@ void MapParams::validate() const {
     throw std::invalid_argument("MapParams.resolution must be > 0 m, got " + std::to_string(resolution));
   if (std::isnan(max_range))
     throw std::invalid_argument("MapParams.max_range must be a number (<= 0: unlimited)");
+  if (std::isnan(free_range))
+    throw std::invalid_argument("MapParams.free_range must be a number (<= 0: unlimited)");
   if (!(no_return_clear_range >= 0.0) || !std::isfinite(no_return_clear_range))
     throw std::invalid_argument("MapParams.no_return_clear_range must be >= 0 m, got " +
                                 std::to_string(no_return_clear_range));
@@ -342,7 +348,7 @@ InsertStats OccupancyMap::insertScan(const Scan& scan) {
         ++stats.dropped_non_finite;
         continue;
       }
-      const Beam b = makeBeam(toPoint(o), toPoint(ends[i]), range, hit);
+      const Beam b = makeBeam(toPoint(o), toPoint(ends[i]), range, params_.free_range, hit);
       octomap::OcTreeKey k;
       if (!tree_->coordToKeyChecked(b.origin, k) || !tree_->coordToKeyChecked(b.end, k)) {
         throw std::invalid_argument("scan beam " + str(o) + " -> " + str(ends[i]) +

@@ -121,6 +121,10 @@ void bindConfig(ConfigSection& s, planning::PlanningParams& p) {
 void bindConfig(ConfigSection& s, mapping::MapParams& p) {
   s.add("resolution", p.resolution, "OctoMap leaf edge", "m", Range::positive())
       .add("max_range", p.max_range, "longer beams only clear free space; <= 0: unlimited", "m")
+      .add("free_range", p.free_range,
+           "beams clear free space only this far (hits beyond still count); bounds what a heading error "
+           "moves; <= 0: unlimited",
+           "m")
       .add("no_return_clear_range", p.no_return_clear_range,
            "no-return beams clear free space this far", "m", Range::nonNegative())
       .add("prob_hit", p.prob_hit, "probability that a hit cell is occupied", "",

@@ -163,6 +163,26 @@ TEST(OccupancyMap, HitsBeyondMaxRangeOnlyClear) {
   EXPECT_EQ(map.occupancy({20.1, 0.1, 0.1}), Occupancy::Unknown);
 }
 
+// With a free range, a beam clears only its first metres; its hit still counts, and so does
+// a no-return beam's clearing up to the free range.
+TEST(OccupancyMap, FreeRangeLimitsClearingButNotHits) {
+  mapping::MapParams p;
+  p.free_range = 5.0;
+  OccupancyMap map(p);
+  mapping::Scan s;
+  s.origin = {0.1, 0.1, 0.1};
+  s.hits = {{20.1, 0.1, 0.1}};
+  s.misses = {{0.1, 15.1, 0.1}};
+  map.insertScan(s);
+  EXPECT_EQ(map.occupancy({3.1, 0.1, 0.1}), Occupancy::Free);
+  EXPECT_EQ(map.occupancy({10.1, 0.1, 0.1}), Occupancy::Unknown);
+  EXPECT_EQ(map.occupancy({20.1, 0.1, 0.1}), Occupancy::Occupied);
+  EXPECT_EQ(map.occupancy({0.1, 4.1, 0.1}), Occupancy::Free);
+  EXPECT_EQ(map.occupancy({0.1, 8.1, 0.1}), Occupancy::Unknown);
+  p.free_range = std::nan("");
+  EXPECT_THROW(OccupancyMap{p}, std::invalid_argument);
+}
+
 TEST(OccupancyMap, PerBeamOriginsClearEachBeamsOwnRay) {
   OccupancyMap map(params());
   mapping::Scan s;

@@ -23,6 +23,11 @@ struct MapParams {
   /// Beams longer than this clear free space up to it and mark nothing occupied
   /// (OctoMap's maxrange), m; <= 0: unlimited.
   double max_range = 60.0;
+  /// Beams clear free space only this far from the sensor, m; a hit beyond still marks its
+  /// cell occupied. A heading error of e rad moves a beam's cells by e * range: this bounds
+  /// how far off the space is that the vehicle may fly in (pessimistic policy). <= 0: as far
+  /// as the beam goes (OctoMap).
+  double free_range = 0.0;
   /// No-return beams (Scan::misses) clear free space up to this distance and never mark
   /// anything occupied, m; 0: misses are ignored.
   double no_return_clear_range = 20.0;
