@@ -377,6 +377,12 @@ void CollisionModel::setFreeBubble(const Eigen::Vector3d& centre, double radius)
   impl_->bubble_radius = std::max(0.0, radius);
 }
 
+CollisionModel CollisionModel::withShape(const VehicleShape& shape) const {
+  CollisionModel other(*impl_->map, shape, impl_->unknown);
+  other.setFreeBubble(impl_->bubble_centre, impl_->bubble_radius);
+  return other;
+}
+
 const VehicleShape& CollisionModel::shape() const { return impl_->shape; }
 UnknownPolicy CollisionModel::unknownPolicy() const { return impl_->unknown; }
 const OccupancyMap& CollisionModel::map() const { return *impl_->map; }

@@ -93,13 +93,12 @@ struct Beam {
 /// (same float arithmetic, so the same cells); it clears free space only up to `free_range`
 /// from o (<= 0: all the way).
 Beam makeBeam(const octomap::point3d& o, const octomap::point3d& p, double range, double free_range, bool hit) {
-  Beam b{o, p, p, hit};
-  if (range > 0.0 && (p - o).norm() > range) {
-    const octomap::point3d direction = (p - o).normalized();
-    b = {o, o + direction * float(range), o + direction * float(range), false};
-  }
-  if (free_range > 0.0 && (b.end - o).norm() > free_range) b.free_end = o + (b.end - o).normalized() * float(free_range);
-  return b;
+  const auto within = [&](const octomap::point3d& q, double limit) {
+    return limit > 0.0 && (q - o).norm() > limit ? o + (q - o).normalized() * float(limit) : q;
+  };
+  const bool cut = range > 0.0 && (p - o).norm() > range;
+  const octomap::point3d end = within(p, range);
+  return {o, end, within(end, free_range), hit && !cut};
 }
 
 /// OctoMap's isNodeOccupied: occupied at or above the threshold.

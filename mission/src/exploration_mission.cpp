@@ -72,7 +72,7 @@ class Flight {
     // The vehicle stands on the ground: its centre is its own radius above home.
     pose_.position = world.homePosition() +
                      Eigen::Vector3d(0, 0, config.vehicle.boundingRadius() + kGroundClearance);
-    setFreeBubble(pose_.position);
+    collision_.setFreeBubble(pose_.position, config.loop.free_bubble_radius_m);
     result_.trajectory.push_back(pose_);
     sampleCoverage(true);
   }
@@ -91,12 +91,6 @@ class Flight {
   double t() const { return pose_.t; }
   const sim_world::Pose& pose() const { return pose_; }
   mapping::CollisionModel& collision() { return collision_; }
-
-  /// Unknown space around `centre` counts as free (see CollisionModel::setFreeBubble).
-  void setFreeBubble(const Eigen::Vector3d& centre) {
-    free_bubble_centre_ = centre;
-    collision_.setFreeBubble(centre, config_.loop.free_bubble_radius_m);
-  }
   const sim_world::Coverage& coverage() const { return coverage_; }
 
   /// Called at every re-validation with the vehicle's position and the mission time: true
@@ -155,8 +149,7 @@ class Flight {
     if (collision_.isFree(pose_.position)) return true;
     mapping::VehicleShape body = config_.vehicle;
     body.safety_margin = 0.0;
-    mapping::CollisionModel body_only(map_, body, mapping::UnknownPolicy::Pessimistic);
-    body_only.setFreeBubble(free_bubble_centre_, config_.loop.free_bubble_radius_m);
+    const mapping::CollisionModel body_only = collision_.withShape(body);
     const double step = map_.resolution();
     std::vector<Eigen::Vector3d> offsets;
     const int n = static_cast<int>(std::ceil(radius / step));
@@ -271,7 +264,6 @@ class Flight {
   double batch_start_ = 0.0;
   double last_coverage_t_ = 0.0, last_volume_t_ = 0.0, volume_ = 0.0;
   bool touching_ = false;
-  Eigen::Vector3d free_bubble_centre_ = Eigen::Vector3d::Zero();
   std::string phase_ = "take-off";
   TurnBack turn_back_;
 };
@@ -317,9 +309,10 @@ planning::Path straightRuns(const planning::Path& points, double tolerance) {
 /// Flies to `above_home` on planned paths, re-validated on the way and replanned when
 /// blocked. False when no attempt got there (no path, or each one blocked).
 bool flyPlannedHome(Flight& flight, const MissionConfig& config, const Eigen::Vector3d& above_home) {
+  const auto arrived = [&] { return (flight.pose().position - above_home).norm() < 0.1; };
   planning::PlanningParams params = config.planning;
   for (int attempt = 0; attempt < 3; ++attempt, params.time_budget_s *= 4) {
-    if ((flight.pose().position - above_home).norm() < 0.1) return true;
+    if (arrived()) return true;
     std::optional<planning::Path> path;
     try {
       path = planning::PathPlanner(flight.collision(), params).plan(flight.pose().position, above_home);
@@ -332,7 +325,7 @@ bool flyPlannedHome(Flight& flight, const MissionConfig& config, const Eigen::Ve
     planning::appendLeg(route, *path, flight.pose().yaw, std::nullopt, config.planning.limits);
     if (flight.fly(route, "return home")) return true;
   }
-  return (flight.pose().position - above_home).norm() < 0.1;
+  return arrived();
 }
 
 /// The positions of poses [begin, end), latest first: the way back over that part of the flight.
@@ -430,7 +423,7 @@ MissionResult ExplorationMission::run(const MissionProgress& progress, const Che
   if (resume_) {
     result = resume_->result;
     flight.resume(*resume_);
-    flight.setFreeBubble(above_home);
+    flight.collision().setFreeBubble(above_home, config_.loop.free_bubble_radius_m);
     spdlog::info("[{:7.1f} s] resumed after round {} (surface coverage {:.1f}%)", flight.t(), result.rounds,
                  100.0 * result.coverage.last().surface);
   } else {
@@ -440,7 +433,7 @@ MissionResult ExplorationMission::run(const MissionProgress& progress, const Che
     flight.fly(straightRoute(flight.pose(), {above_home}, {flight.pose().yaw}, lim), "take-off",
                /*revalidate=*/false);
     // The downward scanner never sees the space the vehicle climbed into: it stays free.
-    flight.setFreeBubble(above_home);
+    flight.collision().setFreeBubble(above_home, config_.loop.free_bubble_radius_m);
     enter(MissionPhase::InitialScan);
     const double yaw0 = flight.pose().yaw;
     flight.fly(straightRoute(flight.pose(), {above_home, above_home, above_home},

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include "nbv/cuda_device.hpp"
 
@@ -402,36 +403,35 @@ NbvResult GeneratorBase::run(const Eigen::Vector3f& vehicle_position) {
   resetGain();
   ConvergenceTracker tracker(params_);
   NbvResult result;
-  std::vector<CellGain> cells;
   std::vector<GapCluster> gaps;
   const bool timed = params_.max_time_ms > 0;
   const auto outOfTime = [&] { return timed && elapsedMs() >= params_.max_time_ms; };
   std::uint32_t steps = 0;
   while (steps < params_.max_steps) {
-    // With a time budget an interval goes in chunks of 16 steps, so that a slow backend
-    // (100 CPU steps can take a second) stops within 16 steps of the budget, not a whole
-    // interval past it. 16 is the CUDA backend's graph batch: its launches stay the same.
+    // With a time budget an interval goes in chunks of kStepBatch steps, so that a slow
+    // backend (100 CPU steps can take a second) stops within a chunk of the budget, not a
+    // whole interval past it.
     const std::uint32_t n = std::min(params_.check_interval, params_.max_steps - steps);
-    const std::uint32_t chunk = timed ? 16u : n;
+    const std::uint32_t chunk = timed ? kStepBatch : n;
     for (std::uint32_t done = 0; done < n && !(done > 0 && outOfTime());) {
       const std::uint32_t k = std::min(chunk, n - done);
       simulate(k);
       done += k;
       steps += k;
     }
-    cells = readGain();
+    std::vector<CellGain> cells = readGain();
     std::uint64_t events = 0;
     for (const CellGain& c : cells) events += c.count;
     result.gain_events = events;
-    gaps = rankGaps(cells, params_);
+    gaps = rankGaps(std::move(cells), params_);
     if (tracker.update(gaps, events)) {
       result.converged = true;
       break;
     }
     if (outOfTime()) break;
   }
-  // View positions only for the ranking that is returned: finding them is most of a check's
-  // host time, and the convergence rule needs the gaps alone.
+  // View positions only for the ranking that is returned: each costs collider look-ups at
+  // every height tried, and the convergence rule needs the gaps alone.
   result.viewpoints = placeViewpoints(gaps, params_, box_, colliders_, vehicle_position);
   result.steps = static_cast<int>(steps);
   result.backend = backendName();

@@ -96,6 +96,10 @@ class ConvergenceTracker {
   std::uint32_t stable_ = 0;
 };
 
+/// Steps the CUDA backend captures in one graph; a time-bounded run() simulates in chunks of
+/// this many, so its launches stay whole graphs.
+constexpr std::uint32_t kStepBatch = 16;
+
 /// The run() loop, collider bookkeeping and read-back shared by both backends. A backend
 /// implements the steps, the gain read-back and the collider upload.
 class GeneratorBase : public NbvGenerator {

@@ -65,6 +65,10 @@ class CollisionModel {
   /// anything was scanned around it). Occupied cells still collide. radius <= 0 removes it.
   void setFreeBubble(const Eigen::Vector3d& centre, double radius);
 
+  /// A model of the same map, unknown-space policy and free bubble for another shape (e.g. the
+  /// body without its margin).
+  CollisionModel withShape(const VehicleShape& shape) const;
+
   const VehicleShape& shape() const;
   UnknownPolicy unknownPolicy() const;
   const OccupancyMap& map() const;

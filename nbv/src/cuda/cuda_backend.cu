@@ -19,7 +19,6 @@ namespace {
 
 constexpr int kBlock = 256;
 constexpr std::uint32_t kCompactCap = 1u << 16;  ///< gain cells read back without a full copy
-constexpr std::uint32_t kBatch = 16;             ///< steps in one captured graph
 
 unsigned blocks(std::uint32_t n) { return (n + kBlock - 1) / kBlock; }
 
@@ -399,7 +398,7 @@ class CudaGenerator final : public GeneratorBase {
   void ensureGraphs() {
     if (batch_graph_) return;
     const int start = parity_;
-    batch_graph_ = capture(kBatch);
+    batch_graph_ = capture(kStepBatch);
     single_graph_[start] = capture(1);
     single_graph_[start ^ 1] = capture(1);
     parity_ = start;
@@ -407,8 +406,8 @@ class CudaGenerator final : public GeneratorBase {
 
   void simulate(std::uint32_t steps) override {
     ensureGraphs();
-    for (std::uint32_t s = 0; s + kBatch <= steps; s += kBatch) NBV_CUDA_CHECK(cudaGraphLaunch(batch_graph_, stream_));
-    for (std::uint32_t s = 0; s < steps % kBatch; ++s) {
+    for (std::uint32_t s = 0; s + kStepBatch <= steps; s += kStepBatch) NBV_CUDA_CHECK(cudaGraphLaunch(batch_graph_, stream_));
+    for (std::uint32_t s = 0; s < steps % kStepBatch; ++s) {
       NBV_CUDA_CHECK(cudaGraphLaunch(single_graph_[parity_], stream_));
       if (cell_lists_) parity_ ^= 1;
     }
@@ -444,7 +443,7 @@ class CudaGenerator final : public GeneratorBase {
 
  private:
   static constexpr std::size_t kInitialColliders = 1 << 16;
-  static_assert(kBatch % 2 == 0, "a batch must end in the cell-list buffer it began in");
+  static_assert(kStepBatch % 2 == 0, "a batch must end in the cell-list buffer it began in");
 
   /// Particle state and its cell keys; cell lists alternate two of them (the step reads one
   /// while writing the other), the sort path keeps its state in the first.
