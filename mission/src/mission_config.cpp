@@ -235,7 +235,13 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
               {{"auto", nbv::Backend::Auto}, {"cpu", nbv::Backend::Cpu}, {"cuda", nbv::Backend::Cuda}},
               "where particles run: auto picks CUDA when a device answers")
       .add("frontier_fallback", p.frontier_fallback,
-           "fly to the nearest frontier when no NBV is worth it (regions without points)");
+           "fly to the nearest frontier when no NBV is worth it (regions without points)")
+      .add("route_nbvs", p.route_nbvs,
+           "the route is flown up to this many NBVs, then planned again; 0 = the whole route", "",
+           Range::atLeast(0))
+      .add("visited_gap_radius_m", p.visited_gap_radius_m,
+           "a gap this close to one already flown to is not flown to again; 0 = no memory", "m",
+           Range::nonNegative());
   bindConfig(s.section("simulation", "the particle simulation (Adler et al.)"), p.simulation);
 }
 
@@ -253,15 +259,23 @@ void bindConfig(ConfigSection& s, FrontierStrategyParams& p) {
 }
 
 void bindConfig(ConfigSection& s, NbvpStrategyParams& p) {
-  s.add("tree_nodes", p.tree_nodes, "RRT nodes per round", "", Range::atLeast(1))
-      .add("tree_radius_m", p.tree_radius_m, "nodes sampled this close to the vehicle", "m",
-           Range::positive())
+  s.add("tree_nodes", p.tree_nodes, "RRT nodes grown before the best branch is chosen", "",
+        Range::atLeast(1))
+      .add("max_tree_nodes", p.max_tree_nodes,
+           "the tree grows on to this many while no node sees min_gain", "", Range::atLeast(1))
       .add("max_edge_m", p.max_edge_m, "RRT steering step", "m", Range::positive())
       .add("lambda", p.lambda, "distance discount of the gain", "1/m", Range::nonNegative())
       .add("gain_range_m", p.gain_range_m, "unknown cells counted this far", "m", Range::positive())
       .add("gain_rays", p.gain_rays, "rays cast per node", "", Range::atLeast(1))
-      .add("min_gain", p.min_gain, "exploration ends when the best branch gains less", "cells",
-           Range::nonNegative());
+      .add("min_gain", p.min_gain, "exploration ends when no node of the grown tree sees more",
+           "cells", Range::nonNegative())
+      .check([&p] {
+        if (p.max_tree_nodes < p.tree_nodes) {
+          throw std::invalid_argument("max_tree_nodes (" + std::to_string(p.max_tree_nodes) +
+                                      ") must be at least tree_nodes (" +
+                                      std::to_string(p.tree_nodes) + ")");
+        }
+      });
 }
 
 void bindConfig(ConfigSection& s, sim_world::SensorNoise& n) {

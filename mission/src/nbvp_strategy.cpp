@@ -1,6 +1,6 @@
 // Bircher et al.'s receding-horizon NBV planner (ethz-asl/nbvplanner), as a baseline in our
-// loop: an RRT in known free space around the vehicle, node gain = unknown cells in view,
-// branch value = sum of gain * exp(-lambda * distance), fly the first edge of the best branch.
+// loop: an RRT in known free space over the box, node gain = unknown cells in view, branch
+// value = sum of gain * exp(-lambda * distance), fly the first edge of the best branch.
 #include <cmath>
 #include <random>
 #include <unordered_set>
@@ -21,6 +21,13 @@ struct TreeNode {
   double value = 0.0;     ///< discounted gain summed along the branch
 };
 
+struct Tree {
+  std::vector<TreeNode> nodes;
+  int best = 0;            ///< the node that ends the best branch
+  double most_seen = 0.0;  ///< the most unknown cells any node sees, undiscounted
+  double gain_ms = 0.0;    ///< of the growth's wall time, what counting unknown cells took
+};
+
 class NbvpStrategy : public ExplorationStrategy {
  public:
   NbvpStrategy(NbvpStrategyParams params, planning::PlanningParams planning, std::uint64_t seed)
@@ -34,25 +41,21 @@ class NbvpStrategy : public ExplorationStrategy {
     StrategyPlan out;
     Stopwatch watch;
     const planning::PathPlanner planner(state.collision, planning_);
-    std::vector<TreeNode> tree = growTree(planner, state.box, vehicle.position);
-    out.compute_ms["tree"] = watch.lap();
-
-    int best = 0;
-    for (std::size_t i = 1; i < tree.size(); ++i) {
-      const TreeNode& parent = tree[tree[i].parent];
-      tree[i].value = parent.value + unknownInView(state.map, tree[i].position) *
-                                         std::exp(-params_.lambda * tree[i].distance);
-      if (tree[i].value > tree[best].value) best = static_cast<int>(i);
-    }
-    out.compute_ms["gain"] = watch.lap();
-    out.best_gain = tree[best].value;
-    if (best == 0 || out.best_gain < params_.min_gain) {
-      out.note = "best branch gains " + std::to_string(out.best_gain) + " unknown cells";
+    const Tree tree = growTree(planner, state.map, state.box, vehicle.position);
+    out.compute_ms["tree"] = watch.lap() - tree.gain_ms;
+    out.compute_ms["gain"] = tree.gain_ms;
+    // The end of exploration is judged on what the nodes see, not on the discounted value:
+    // exp(-lambda * d) makes any branch 20 m long worth almost nothing, however much it sees.
+    if (tree.best == 0 || tree.most_seen < params_.min_gain) {
+      out.note = "no node of a " + std::to_string(tree.nodes.size() - 1) + "-node tree sees " +
+                 std::to_string(params_.min_gain) + " unknown cells (at most " +
+                 std::to_string(tree.most_seen) + ")";
       return out;
     }
-    int first = best;  // the first edge of the best branch
-    while (tree[first].parent != 0) first = tree[first].parent;
-    const Eigen::Vector3d goal = tree[first].position;
+    out.best_gain = tree.nodes[tree.best].value;
+    int first = tree.best;  // the first edge of the best branch
+    while (tree.nodes[first].parent != 0) first = tree.nodes[first].parent;
+    const Eigen::Vector3d goal = tree.nodes[first].position;
     const Eigen::Vector3d heading = goal - vehicle.position;
     const double yaw = std::atan2(heading.y(), heading.x());
     out.route = planning::startRoute(vehicle.position, vehicle.yaw);
@@ -62,33 +65,47 @@ class NbvpStrategy : public ExplorationStrategy {
   }
 
  private:
-  std::vector<TreeNode> growTree(const planning::PathPlanner& planner,
-                                 const Eigen::AlignedBox3d& box, const Eigen::Vector3d& root) {
-    std::vector<TreeNode> tree{{root, -1, 0.0, 0.0}};
-    std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    const int attempts = params_.tree_nodes * 20;
-    for (int a = 0; a < attempts && static_cast<int>(tree.size()) <= params_.tree_nodes; ++a) {
-      Eigen::Vector3d sample(unit(rng_), unit(rng_), unit(rng_));
-      if (sample.squaredNorm() > 1.0) continue;
-      sample = root + params_.tree_radius_m * sample;
-      if (!box.contains(sample)) continue;
-      int nearest = 0;
-      for (std::size_t i = 1; i < tree.size(); ++i) {
-        if ((tree[i].position - sample).squaredNorm() <
-            (tree[nearest].position - sample).squaredNorm()) {
-          nearest = static_cast<int>(i);
-        }
-      }
-      Eigen::Vector3d step = sample - tree[nearest].position;
+  /// tree_nodes nodes, and more up to max_tree_nodes while none sees min_gain unknown cells.
+  /// Samples are drawn over the whole box, as in Bircher's code: the tree then reaches the
+  /// unknown beyond surroundings that are all known.
+  Tree growTree(const planning::PathPlanner& planner, const mapping::OccupancyMap& map,
+                const Eigen::AlignedBox3d& box, const Eigen::Vector3d& root) {
+    Tree tree{{{root, -1, 0.0, 0.0}}};
+    const auto grownEnough = [&] {
+      const int n = static_cast<int>(tree.nodes.size()) - 1;
+      return n >= params_.max_tree_nodes || (n >= params_.tree_nodes && tree.most_seen >= params_.min_gain);
+    };
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int a = 0; a < params_.max_tree_nodes * 20 && !grownEnough(); ++a) {
+      const Eigen::Vector3d sample =
+          box.min() + box.sizes().cwiseProduct(Eigen::Vector3d(unit(rng_), unit(rng_), unit(rng_)));
+      const int nearest = nearestNode(tree.nodes, sample);
+      const Eigen::Vector3d from = tree.nodes[nearest].position;
+      Eigen::Vector3d step = sample - from;
       if (step.norm() > params_.max_edge_m) step *= params_.max_edge_m / step.norm();
-      const Eigen::Vector3d node = tree[nearest].position + step;
-      if (step.norm() < 0.5 || !planner.isValid(node) ||
-          !planner.isMotionValid(tree[nearest].position, node)) {
+      if (step.norm() < 0.5 || !planner.isValid(from + step) || !planner.isMotionValid(from, from + step)) {
         continue;
       }
-      tree.push_back({node, nearest, tree[nearest].distance + step.norm(), 0.0});
+      TreeNode node{from + step, nearest, tree.nodes[nearest].distance + step.norm(), 0.0};
+      Stopwatch count;
+      const double seen = unknownInView(map, node.position);
+      tree.gain_ms += count.lap();
+      node.value = tree.nodes[nearest].value + seen * std::exp(-params_.lambda * node.distance);
+      tree.most_seen = std::max(tree.most_seen, seen);
+      tree.nodes.push_back(node);
+      if (node.value > tree.nodes[tree.best].value) tree.best = static_cast<int>(tree.nodes.size()) - 1;
     }
     return tree;
+  }
+
+  static int nearestNode(const std::vector<TreeNode>& nodes, const Eigen::Vector3d& p) {
+    int nearest = 0;
+    for (std::size_t i = 1; i < nodes.size(); ++i) {
+      if ((nodes[i].position - p).squaredNorm() < (nodes[nearest].position - p).squaredNorm()) {
+        nearest = static_cast<int>(i);
+      }
+    }
+    return nearest;
   }
 
   /// Distinct unknown cells the rays from `p` pass before they hit an occupied cell.

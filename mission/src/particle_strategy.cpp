@@ -6,6 +6,7 @@
 #include "frontier_strategy.hpp"
 #include "nbv/generator.hpp"
 #include "planning/route_planner.hpp"
+#include "planning/trajectory.hpp"
 #include "stopwatch.hpp"
 
 namespace mission {
@@ -46,14 +47,15 @@ class ParticleStrategy : public ExplorationStrategy {
 
     std::vector<nbv::Viewpoint> worth;
     std::copy_if(result.viewpoints.begin(), result.viewpoints.end(), std::back_inserter(worth),
-                 [&](const nbv::Viewpoint& v) { return v.gain >= min_gain_; });
+                 [&](const nbv::Viewpoint& v) { return v.gain >= min_gain_ && !visited(v.gap); });
     out.best_gain = result.viewpoints.empty() ? 0.0 : result.viewpoints.front().gain;
     out.viewpoints = result.viewpoints;
     if (!worth.empty()) {
       const planning::RoutePlan route =
           planning::planRoute(state.collision, vehicle.position, vehicle.yaw, worth, planning_);
       out.compute_ms["route"] = watch.lap();
-      out.route = route.route;
+      out.route = planning::firstNbvs(route.route, params_.route_nbvs);
+      rememberVisited(out.route, worth);
       out.note = std::to_string(route.order.size()) + " of " + std::to_string(worth.size()) +
                  " NBVs routed (" + result.backend + ", " + std::to_string(result.steps) +
                  " steps)";
@@ -85,6 +87,20 @@ class ParticleStrategy : public ExplorationStrategy {
     fell_back_ = " (after " + failed + " failed at round " + std::to_string(round_) + ")";
   }
 
+  bool visited(const Eigen::Vector3f& gap) const {
+    return std::any_of(visited_.begin(), visited_.end(), [&](const Eigen::Vector3f& v) {
+      return (v - gap).norm() < params_.visited_gap_radius_m;
+    });
+  }
+
+  void rememberVisited(const planning::Route& route, const std::vector<nbv::Viewpoint>& nbvs) {
+    for (const planning::Waypoint& w : route.waypoints) {
+      if (!w.nbv_rank) continue;
+      const auto nbv = std::find_if(nbvs.begin(), nbvs.end(), [&](const nbv::Viewpoint& v) { return v.rank == *w.nbv_rank; });
+      if (nbv != nbvs.end()) visited_.push_back(nbv->gap);
+    }
+  }
+
   ParticleStrategyParams params_;
   double min_gain_;
   planning::PlanningParams planning_;
@@ -92,6 +108,7 @@ class ParticleStrategy : public ExplorationStrategy {
   nbv::Box box_;
   std::unique_ptr<nbv::NbvGenerator> generator_;
   int round_ = 0;
+  std::vector<Eigen::Vector3f> visited_;  ///< gaps of the NBVs flown to
   std::string fell_back_;  ///< said in backend() once the CPU took over
 };
 

@@ -64,6 +64,14 @@ struct ParticleStrategyParams {
     return p;
   }();
   bool frontier_fallback = true;  ///< fly to frontiers when no NBV is worth it
+  /// A receding horizon: the route is flown up to its route_nbvs-th NBV, then the next round
+  /// plans from there with what was seen on the way (gaps seen in passing are not flown to
+  /// again). 0 = the whole route.
+  int route_nbvs = 1;
+  /// A gap within this distance of one already flown to is not flown to again: a gap the
+  /// scanner cannot close from its view position (ground hidden under an overhang) would
+  /// otherwise draw the vehicle back every round. m; 0 = no memory.
+  double visited_gap_radius_m = 3.0;
   /// Fault injection: at this round (1 = the first) the backend fails as a GPU that drops out
   /// mid-run would; the strategy falls back to the CPU backend and carries on. 0 = never.
   int inject_backend_failure_round = 0;
@@ -78,17 +86,20 @@ struct FrontierStrategyParams {
   int goal_candidates = 6;     ///< view positions tried per cluster
 };
 
-/// Bircher et al.'s receding-horizon NBV planner: an RRT around the vehicle, each node's gain
-/// the unknown cells its sensor would see, summed along a branch with exp(-lambda * distance);
-/// the vehicle flies the first edge of the best branch, then plans again.
+/// Bircher et al.'s receding-horizon NBV planner: an RRT in known free space over the box,
+/// each node's gain the unknown cells its sensor would see, summed along a branch with
+/// exp(-lambda * distance); the vehicle flies the first edge of the best branch, then plans
+/// again. As in their code, the tree is sampled over the whole box and keeps growing while no
+/// node sees min_gain unknown cells, so that a vehicle whose surroundings are all known is led
+/// on to the unknown further away instead of ending the mission there.
 struct NbvpStrategyParams {
-  int tree_nodes = 40;          ///< RRT nodes per round
-  double tree_radius_m = 10.0;  ///< nodes are sampled within this distance of the vehicle, m
-  double max_edge_m = 4.0;      ///< RRT steering step, m
-  double lambda = 0.5;          ///< distance discount of the gain, 1/m (Bircher: 0.5)
-  double gain_range_m = 10.0;   ///< unknown cells further than this are not counted, m
-  int gain_rays = 128;          ///< rays cast per node to count unknown cells
-  double min_gain = 20.0;       ///< exploration ends when the best branch gains less, cells
+  int tree_nodes = 40;        ///< RRT nodes grown each round before the best branch is chosen
+  int max_tree_nodes = 200;   ///< the tree grows on to this many while no node sees min_gain
+  double max_edge_m = 4.0;    ///< RRT steering step, m
+  double lambda = 0.5;        ///< distance discount of the gain, 1/m (Bircher: 0.5)
+  double gain_range_m = 10.0; ///< unknown cells further than this are not counted, m
+  int gain_rays = 128;        ///< rays cast per node to count unknown cells
+  double min_gain = 20.0;     ///< exploration ends when no node of the grown tree sees more, cells
 };
 
 /// Every module's parameters, as one mission YAML holds them.

@@ -1,0 +1,83 @@
+// The receding-horizon baseline on hand-made maps: a corridor known free and walled, whose far
+// end is open (the unknown lies beyond the gain range of any node near the vehicle) or sealed.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "mapping/collision_model.hpp"
+#include "mapping/fused_cloud.hpp"
+#include "mapping/occupancy_map.hpp"
+#include "mission/strategies.hpp"
+
+namespace {
+
+using Eigen::Vector3d;
+
+constexpr double kLength = 40.0;  // the corridor runs along x over [0, kLength]; 4 m square
+
+/// Cells of the box [lo, hi] at the map's 0.25 m resolution, as their centres.
+std::vector<Vector3d> cellCentres(const Vector3d& lo, const Vector3d& hi) {
+  std::vector<Vector3d> out;
+  for (double x = lo.x() + 0.125; x < hi.x(); x += 0.25) {
+    for (double y = lo.y() + 0.125; y < hi.y(); y += 0.25) {
+      for (double z = lo.z() + 0.125; z < hi.z(); z += 0.25) out.emplace_back(x, y, z);
+    }
+  }
+  return out;
+}
+
+/// Walls two cells thick on every side (so that no gain ray steps over one) and the inside
+/// cleared by scans from points along the axis, their beams ending in the walls' inner layer
+/// (a beam clears the cells before its end); the far end open unless `sealed`.
+mapping::OccupancyMap corridor(bool sealed) {
+  mapping::OccupancyMap map;
+  const double end = kLength + (sealed ? 0.5 : 0.0);
+  for (const auto& [lo, hi] : {std::pair{Vector3d(-0.5, -2.5, -0.5), Vector3d(end, -2.0, 4.5)},
+                               {Vector3d(-0.5, 2.0, -0.5), Vector3d(end, 2.5, 4.5)},
+                               {Vector3d(-0.5, -2.0, -0.5), Vector3d(end, 2.0, 0.0)},
+                               {Vector3d(-0.5, -2.0, 4.0), Vector3d(end, 2.0, 4.5)},
+                               {Vector3d(-0.5, -2.0, 0.0), Vector3d(0.0, 2.0, 4.0)}}) {
+    map.insertOccupiedOnly(cellCentres(lo, hi));
+  }
+  if (sealed) map.insertOccupiedOnly(cellCentres(Vector3d(kLength, -2, 0), Vector3d(end, 2, 4)));
+  for (double x = 0.5; x < kLength; x += 1.0) {
+    mapping::Scan scan;
+    scan.origin = Vector3d(x, 0, 2);
+    scan.misses = cellCentres(Vector3d(std::max(x - 1, -0.25), -2.25, -0.25),
+                              Vector3d(std::min(x + 1, kLength + 0.25), 2.25, 4.25));
+    map.insertScan(scan);
+  }
+  return map;
+}
+
+mission::StrategyPlan planIn(const mapping::OccupancyMap& map) {
+  const Eigen::AlignedBox3d box(Vector3d(-1, -4, -1), Vector3d(kLength + 10, 4, 6));
+  mission::MissionConfig config;
+  config.planning.box_min = box.min();
+  config.planning.box_max = box.max();
+  mapping::CollisionModel collision(map, config.vehicle, mapping::UnknownPolicy::Pessimistic);
+  mapping::FusedCloud cloud;
+  mission::MapState state{map, collision, cloud, box};
+  const auto nbvp = mission::makeStrategy("nbvp", config, box);
+  return nbvp->plan(state, mission::VehicleState{Vector3d(2, 0, 2), 0.0, 0.0});
+}
+
+TEST(Nbvp, LeadsOnToUnknownBeyondTheGainRangeOfItsSurroundings) {
+  const mapping::OccupancyMap map = corridor(false);
+  ASSERT_EQ(map.occupancy(Vector3d(20, 0, 2)), mapping::Occupancy::Free);
+  ASSERT_EQ(map.occupancy(Vector3d(20, 2.1, 2)), mapping::Occupancy::Occupied);
+  ASSERT_EQ(map.occupancy(Vector3d(kLength + 2, 0, 2)), mapping::Occupancy::Unknown);
+  // Everything within 10 m of the vehicle is known: the gain is 25 m down the corridor.
+  const mission::StrategyPlan plan = planIn(map);
+  ASSERT_GE(plan.route.waypoints.size(), 2u) << plan.note;
+  EXPECT_GT(plan.route.waypoints.back().position.x(), 2.5) << "the first edge heads down the corridor";
+  EXPECT_GT(plan.best_gain, 0.0);
+}
+
+TEST(Nbvp, EndsWithAReasonWhenTheGrownTreeSeesNothingUnknown) {
+  const mission::StrategyPlan plan = planIn(corridor(true));
+  EXPECT_LT(plan.route.waypoints.size(), 2u);
+  EXPECT_NE(plan.note.find("no node of a 200-node tree"), std::string::npos) << plan.note;
+}
+
+}  // namespace
