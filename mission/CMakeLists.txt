@@ -13,6 +13,7 @@ add_library(nbv_mission
   src/particle_strategy.cpp
   src/frontier_strategy.cpp
   src/nbvp_strategy.cpp
+  src/unknown_in_view.cpp
   src/flight_planning.cpp
 )
 add_library(nbv::mission ALIAS nbv_mission)

@@ -241,7 +241,14 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
            Range::atLeast(0))
       .add("visited_gap_radius_m", p.visited_gap_radius_m,
            "a gap this close to one already flown to is not flown to again; 0 = no memory", "m",
-           Range::nonNegative());
+           Range::nonNegative())
+      .add("min_unknown_in_view", p.min_unknown_in_view,
+           "an NBV whose view position sees fewer unknown cells is not flown to; 0 = no check",
+           "cells", Range::nonNegative())
+      .add("view_gain_rays", p.view_gain_rays, "rays cast from a view position", "",
+           Range::atLeast(1))
+      .add("view_gain_range_m", p.view_gain_range_m, "unknown cells counted this far", "m",
+           Range::positive());
   bindConfig(s.section("simulation", "the particle simulation (Adler et al.)"), p.simulation);
 }
 

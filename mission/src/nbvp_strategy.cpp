@@ -3,12 +3,12 @@
 // value = sum of gain * exp(-lambda * distance), fly the first edge of the best branch.
 #include <cmath>
 #include <random>
-#include <unordered_set>
 
 #include "mission/strategies.hpp"
 #include "planning/path_planner.hpp"
 #include "planning/trajectory.hpp"
 #include "stopwatch.hpp"
+#include "unknown_in_view.hpp"
 
 namespace mission {
 
@@ -31,9 +31,10 @@ struct Tree {
 class NbvpStrategy : public ExplorationStrategy {
  public:
   NbvpStrategy(NbvpStrategyParams params, planning::PlanningParams planning, std::uint64_t seed)
-      : params_(params), planning_(std::move(planning)), rng_(seed) {
-    directions_ = sphereDirections(params_.gain_rays);
-  }
+      : params_(params),
+        planning_(std::move(planning)),
+        rng_(seed),
+        unknown_in_view_(params_.gain_rays, params_.gain_range_m) {}
 
   std::string name() const override { return "nbvp"; }
 
@@ -88,7 +89,7 @@ class NbvpStrategy : public ExplorationStrategy {
       }
       TreeNode node{from + step, nearest, tree.nodes[nearest].distance + step.norm(), 0.0};
       Stopwatch count;
-      const double seen = unknownInView(map, node.position);
+      const double seen = unknown_in_view_.count(map, node.position);
       tree.gain_ms += count.lap();
       node.value = tree.nodes[nearest].value + seen * std::exp(-params_.lambda * node.distance);
       tree.most_seen = std::max(tree.most_seen, seen);
@@ -108,42 +109,10 @@ class NbvpStrategy : public ExplorationStrategy {
     return nearest;
   }
 
-  /// Distinct unknown cells the rays from `p` pass before they hit an occupied cell.
-  double unknownInView(const mapping::OccupancyMap& map, const Eigen::Vector3d& p) const {
-    const double step = map.resolution();
-    std::unordered_set<std::uint64_t> seen;
-    for (const Eigen::Vector3d& d : directions_) {
-      for (double r = step; r < params_.gain_range_m; r += step) {
-        const Eigen::Vector3d q = p + r * d;
-        const mapping::Occupancy occ = map.occupancy(q);
-        if (occ == mapping::Occupancy::Occupied) break;
-        if (occ == mapping::Occupancy::Unknown) seen.insert(cellKey(q, step));
-      }
-    }
-    return static_cast<double>(seen.size());
-  }
-
-  static std::uint64_t cellKey(const Eigen::Vector3d& q, double cell) {
-    const auto c = [&](double v) { return static_cast<std::uint64_t>(std::floor(v / cell) + (1 << 20)); };
-    return (c(q.x()) << 42) | (c(q.y()) << 21) | c(q.z());
-  }
-
-  /// Evenly spread unit vectors (Fibonacci sphere).
-  static std::vector<Eigen::Vector3d> sphereDirections(int n) {
-    std::vector<Eigen::Vector3d> dirs;
-    const double golden = M_PI * (3.0 - std::sqrt(5.0));
-    for (int i = 0; i < n; ++i) {
-      const double z = 1.0 - 2.0 * (i + 0.5) / n;
-      const double r = std::sqrt(1.0 - z * z);
-      dirs.emplace_back(r * std::cos(golden * i), r * std::sin(golden * i), z);
-    }
-    return dirs;
-  }
-
   NbvpStrategyParams params_;
   planning::PlanningParams planning_;
   std::mt19937_64 rng_;
-  std::vector<Eigen::Vector3d> directions_;
+  UnknownInView unknown_in_view_;
 };
 
 }  // namespace

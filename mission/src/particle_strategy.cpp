@@ -8,6 +8,7 @@
 #include "planning/route_planner.hpp"
 #include "planning/trajectory.hpp"
 #include "stopwatch.hpp"
+#include "unknown_in_view.hpp"
 
 namespace mission {
 
@@ -21,6 +22,7 @@ class ParticleStrategy : public ExplorationStrategy {
         min_gain_(config.mission.min_gain_threshold),
         planning_(config.planning),
         fallback_(config.frontier, planning_),
+        unknown_in_view_(params_.view_gain_rays, params_.view_gain_range_m),
         box_{box.min().cast<float>(), box.max().cast<float>()},
         generator_(nbv::NbvGenerator::create(params_.backend, params_.simulation, box_)) {}
 
@@ -47,7 +49,10 @@ class ParticleStrategy : public ExplorationStrategy {
 
     std::vector<nbv::Viewpoint> worth;
     std::copy_if(result.viewpoints.begin(), result.viewpoints.end(), std::back_inserter(worth),
-                 [&](const nbv::Viewpoint& v) { return v.gain >= min_gain_ && !visited(v.gap); });
+                 [&](const nbv::Viewpoint& v) {
+                   return v.gain >= min_gain_ && !visited(v.gap) && showsUnknown(state.map, v);
+                 });
+    out.compute_ms["view gain"] = watch.lap();
     out.best_gain = result.viewpoints.empty() ? 0.0 : result.viewpoints.front().gain;
     out.viewpoints = result.viewpoints;
     if (!worth.empty()) {
@@ -87,6 +92,11 @@ class ParticleStrategy : public ExplorationStrategy {
     fell_back_ = " (after " + failed + " failed at round " + std::to_string(round_) + ")";
   }
 
+  bool showsUnknown(const mapping::OccupancyMap& map, const nbv::Viewpoint& v) const {
+    return params_.min_unknown_in_view <= 0.0 ||
+           unknown_in_view_.count(map, v.view_position.cast<double>()) >= params_.min_unknown_in_view;
+  }
+
   bool visited(const Eigen::Vector3f& gap) const {
     return std::any_of(visited_.begin(), visited_.end(), [&](const Eigen::Vector3f& v) {
       return (v - gap).norm() < params_.visited_gap_radius_m;
@@ -105,6 +115,7 @@ class ParticleStrategy : public ExplorationStrategy {
   double min_gain_;
   planning::PlanningParams planning_;
   FrontierStrategy fallback_;
+  UnknownInView unknown_in_view_;
   nbv::Box box_;
   std::unique_ptr<nbv::NbvGenerator> generator_;
   int round_ = 0;

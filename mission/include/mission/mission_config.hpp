@@ -72,6 +72,13 @@ struct ParticleStrategyParams {
   /// scanner cannot close from its view position (ground hidden under an overhang) would
   /// otherwise draw the vehicle back every round. m; 0 = no memory.
   double visited_gap_radius_m = 3.0;
+  /// An NBV whose view position sees fewer unknown cells than this (counted as nbvp counts a
+  /// node's gain: view_gain_rays rays out to view_gain_range_m) is not flown to: the particles
+  /// still pass through a gap whose ground the scanner has already seen all it can of.
+  /// cells; 0 = no check.
+  double min_unknown_in_view = 20.0;
+  int view_gain_rays = 128;         ///< rays cast from a view position to count unknown cells
+  double view_gain_range_m = 10.0;  ///< unknown cells further than this are not counted, m
   /// Fault injection: at this round (1 = the first) the backend fails as a GPU that drops out
   /// mid-run would; the strategy falls back to the CPU backend and carries on. 0 = never.
   int inject_backend_failure_round = 0;
