@@ -245,6 +245,8 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
       .add("min_unknown_in_view", p.min_unknown_in_view,
            "an NBV whose view position sees fewer unknown cells is not flown to; 0 = no check",
            "cells", Range::nonNegative())
+      .add("route_by_unknown_in_view", p.route_by_unknown_in_view,
+           "the route weighs NBVs by the unknown cells their views see, not by particles")
       .add("view_gain_rays", p.view_gain_rays, "rays cast from a view position", "",
            Range::atLeast(1))
       .add("view_gain_range_m", p.view_gain_range_m, "unknown cells counted this far", "m",

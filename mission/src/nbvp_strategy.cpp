@@ -8,7 +8,7 @@
 #include "planning/path_planner.hpp"
 #include "planning/trajectory.hpp"
 #include "stopwatch.hpp"
-#include "unknown_in_view.hpp"
+#include "mission/unknown_in_view.hpp"
 
 namespace mission {
 

@@ -8,7 +8,7 @@
 #include "planning/route_planner.hpp"
 #include "planning/trajectory.hpp"
 #include "stopwatch.hpp"
-#include "unknown_in_view.hpp"
+#include "mission/unknown_in_view.hpp"
 
 namespace mission {
 
@@ -47,11 +47,17 @@ class ParticleStrategy : public ExplorationStrategy {
     }
     out.compute_ms["nbv"] = watch.lap();
 
+    // Worth flying to: enough particles, a gap not flown to before, a view that still shows
+    // unknown space.
+    const bool count_unknown = params_.min_unknown_in_view > 0.0 || params_.route_by_unknown_in_view;
     std::vector<nbv::Viewpoint> worth;
-    std::copy_if(result.viewpoints.begin(), result.viewpoints.end(), std::back_inserter(worth),
-                 [&](const nbv::Viewpoint& v) {
-                   return v.gain >= min_gain_ && !visited(v.gap) && showsUnknown(state.map, v);
-                 });
+    for (nbv::Viewpoint v : result.viewpoints) {
+      if (v.gain < min_gain_ || visited(v.gap)) continue;
+      const double unknown = count_unknown ? unknown_in_view_.count(state.map, v.view_position.cast<double>()) : 0.0;
+      if (unknown < params_.min_unknown_in_view) continue;
+      if (params_.route_by_unknown_in_view) v.gain = unknown;
+      worth.push_back(v);
+    }
     out.compute_ms["view gain"] = watch.lap();
     out.best_gain = result.viewpoints.empty() ? 0.0 : result.viewpoints.front().gain;
     out.viewpoints = result.viewpoints;
@@ -90,11 +96,6 @@ class ParticleStrategy : public ExplorationStrategy {
     state.cloud.takeNewColliderPoints();
     generator_->addColliders(state.cloud.colliderPoints());
     fell_back_ = " (after " + failed + " failed at round " + std::to_string(round_) + ")";
-  }
-
-  bool showsUnknown(const mapping::OccupancyMap& map, const nbv::Viewpoint& v) const {
-    return params_.min_unknown_in_view <= 0.0 ||
-           unknown_in_view_.count(map, v.view_position.cast<double>()) >= params_.min_unknown_in_view;
   }
 
   bool visited(const Eigen::Vector3f& gap) const {

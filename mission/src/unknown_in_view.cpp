@@ -1,4 +1,4 @@
-#include "unknown_in_view.hpp"
+#include "mission/unknown_in_view.hpp"
 
 #include <cmath>
 #include <cstdint>

@@ -1,5 +1,6 @@
-// The receding-horizon baseline on hand-made maps: a corridor known free and walled, whose far
-// end is open (the unknown lies beyond the gain range of any node near the vehicle) or sealed.
+// The receding-horizon baseline and its view gain on hand-made maps: a corridor known free and
+// walled, whose far end is open (the unknown lies beyond the gain range of any node near the
+// vehicle) or sealed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include "mapping/fused_cloud.hpp"
 #include "mapping/occupancy_map.hpp"
 #include "mission/strategies.hpp"
+#include "mission/unknown_in_view.hpp"
 
 namespace {
 
@@ -60,6 +62,17 @@ mission::StrategyPlan planIn(const mapping::OccupancyMap& map) {
   mission::MapState state{map, collision, cloud, box};
   const auto nbvp = mission::makeStrategy("nbvp", config, box);
   return nbvp->plan(state, mission::VehicleState{Vector3d(2, 0, 2), 0.0, 0.0});
+}
+
+TEST(UnknownInView, CountsTheUnknownCellsInSightOnly) {
+  const mapping::OccupancyMap map = corridor(false);
+  const mission::UnknownInView gain(128, 10.0);
+  EXPECT_EQ(gain.count(map, Vector3d(2, 0, 2)), 0.0) << "walled in and known for 10 m around";
+  // Near the open end the rays along the corridor leave it; those that meet a wall stop there.
+  const double at_end = gain.count(map, Vector3d(kLength - 2, 0, 2));
+  EXPECT_GT(at_end, 100.0);
+  EXPECT_LT(at_end, mission::UnknownInView(128, 30.0).count(map, Vector3d(kLength - 2, 0, 2)));
+  EXPECT_EQ(gain.count(corridor(true), Vector3d(kLength - 2, 0, 2)), 0.0) << "sealed: nothing left";
 }
 
 TEST(Nbvp, LeadsOnToUnknownBeyondTheGainRangeOfItsSurroundings) {

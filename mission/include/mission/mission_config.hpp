@@ -77,6 +77,10 @@ struct ParticleStrategyParams {
   /// still pass through a gap whose ground the scanner has already seen all it can of.
   /// cells; 0 = no check.
   double min_unknown_in_view = 20.0;
+  /// What the route weighs an NBV by: the particles through its gap (the paper's gain), or the
+  /// unknown cells its view position sees (with planning.gain_rate_drop_ratio > 0, NBVs whose
+  /// gain per second of detour is too low are then dropped by what they would show).
+  bool route_by_unknown_in_view = false;
   int view_gain_rays = 128;         ///< rays cast from a view position to count unknown cells
   double view_gain_range_m = 10.0;  ///< unknown cells further than this are not counted, m
   /// Fault injection: at this round (1 = the first) the backend fails as a GPU that drops out
