@@ -5,10 +5,11 @@
 #include <random>
 
 #include "mission/strategies.hpp"
+#include "mission/unknown_in_view.hpp"
+#include "number_text.hpp"
 #include "planning/path_planner.hpp"
 #include "planning/trajectory.hpp"
 #include "stopwatch.hpp"
-#include "mission/unknown_in_view.hpp"
 
 namespace mission {
 
@@ -49,8 +50,8 @@ class NbvpStrategy : public ExplorationStrategy {
     // exp(-lambda * d) makes any branch 20 m long worth almost nothing, however much it sees.
     if (tree.best == 0 || tree.most_seen < params_.min_gain) {
       out.note = "no node of a " + std::to_string(tree.nodes.size() - 1) + "-node tree sees " +
-                 std::to_string(params_.min_gain) + " unknown cells (at most " +
-                 std::to_string(tree.most_seen) + ")";
+                 detail::formatNumber(params_.min_gain) + " unknown cells (at most " +
+                 detail::formatNumber(tree.most_seen) + ")";
       return out;
     }
     out.best_gain = tree.nodes[tree.best].value;

@@ -4,17 +4,19 @@
 #include <stdexcept>
 
 #include "frontier_strategy.hpp"
+#include "mission/unknown_in_view.hpp"
 #include "nbv/generator.hpp"
 #include "planning/route_planner.hpp"
 #include "planning/trajectory.hpp"
 #include "stopwatch.hpp"
-#include "mission/unknown_in_view.hpp"
 
 namespace mission {
 
 namespace {
 
-/// Particle NBVs first; frontiers where the particles find nothing worth the flight.
+/// Particle NBVs first; frontiers where the particles find nothing worth the flight. The
+/// route is flown up to its first route_nbvs NBVs (a receding horizon), and a gap is not flown
+/// to twice nor when its view shows no unknown space any more.
 class ParticleStrategy : public ExplorationStrategy {
  public:
   ParticleStrategy(const MissionConfig& config, const Eigen::AlignedBox3d& box)
