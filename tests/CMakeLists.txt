@@ -49,6 +49,7 @@ nbv_add_test(test_mission SOURCES
   mission/test_exploration_mission.cpp
   mission/test_flight_planning.cpp
   mission/test_nbvp_strategy.cpp
+  mission/test_particle_strategy.cpp
   LIBS nbv::mission nlohmann_json::nlohmann_json)
 nbv_add_test(test_crash_safety SOURCES mission/test_crash_safety.cpp
              LIBS nbv::mapping nlohmann_json::nlohmann_json)

@@ -80,10 +80,10 @@ class ParticleStrategy : public ExplorationStrategy {
         out.route = std::move(frontier.route);
         out.note = "no NBV worth flying to: " + frontier.note;
       } else {
-        out.note = "no NBV above the gain threshold and " + frontier.note;
+        out.note = "no NBV worth flying to, and " + frontier.note;
       }
     } else if (out.empty()) {
-      out.note = "no NBV above the gain threshold";
+      out.note = "no NBV worth flying to (gain, gaps flown to, unknown in view)";
     }
     return out;
   }

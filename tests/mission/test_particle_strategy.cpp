@@ -1,0 +1,69 @@
+// The particle strategy's receding horizon on a ground plane with one hole: it flies to the
+// hole's NBV and no further, and does not send the vehicle back to a gap it has flown to.
+#include <gtest/gtest.h>
+
+#include "mapping/collision_model.hpp"
+#include "mapping/fused_cloud.hpp"
+#include "mapping/occupancy_map.hpp"
+#include "mission/strategies.hpp"
+
+namespace {
+
+using Eigen::Vector3d;
+
+/// A 16 x 16 m ground at z = 1 on a lattice of `spacing`, with a 2 x 2 m hole at (8, 8).
+std::vector<Eigen::Vector3f> groundWithHole(float spacing) {
+  std::vector<Eigen::Vector3f> points;
+  for (float y = spacing / 2; y < 16.f; y += spacing) {
+    for (float x = spacing / 2; x < 16.f; x += spacing) {
+      if (std::abs(x - 8.f) >= 1.f || std::abs(y - 8.f) >= 1.f) points.emplace_back(x, y, 1.f);
+    }
+  }
+  return points;
+}
+
+mission::MissionConfig config() {
+  mission::MissionConfig c;
+  c.particle.backend = nbv::Backend::Cpu;
+  c.particle.frontier_fallback = false;  // what the particles alone decide
+  c.particle.simulation.particle_count = 2048;
+  c.particle.simulation.max_steps = 2000;
+  c.particle.simulation.max_time_ms = 0.0;  // deterministic: steps, not wall time, end a round
+  c.particle.simulation.merge_radius = 3.0f;
+  return c;
+}
+
+TEST(ParticleStrategy, FliesToTheFirstNbvAndNotBackToAGapItFlewTo) {
+  const Eigen::AlignedBox3d box(Vector3d(0, 0, 0), Vector3d(16, 16, 10));
+  mission::MissionConfig c = config();
+  c.planning.box_min = box.min();
+  c.planning.box_max = box.max();
+  const std::vector<Eigen::Vector3f> ground = groundWithHole(nbv::colliderMinDistance(c.particle.simulation));
+  mapping::OccupancyMap map;
+  map.insertOccupiedOnly(ground);
+  mapping::FusedCloud cloud;
+  cloud.insert(ground);
+  // Unknown space counts as free so that routes exist in a map that knows only the ground.
+  mapping::CollisionModel collision(map, c.vehicle, mapping::UnknownPolicy::Optimistic);
+  mission::MapState state{map, collision, cloud, box};
+  const auto particle = mission::makeStrategy("particle", c, box);
+  const mission::VehicleState vehicle{Vector3d(3, 3, 6), 0.0, 0.0};
+
+  const mission::StrategyPlan first = particle->plan(state, vehicle);
+  ASSERT_GE(first.route.waypoints.size(), 2u) << first.note;
+  ASSERT_FALSE(first.viewpoints.empty());
+  EXPECT_LT((first.viewpoints.front().gap.head<2>() - Eigen::Vector2f(8, 8)).norm(), 1.5f) << "the hole";
+  int nbvs = 0;
+  for (const planning::Waypoint& w : first.route.waypoints) nbvs += w.nbv_rank ? 1 : 0;
+  EXPECT_EQ(nbvs, 1) << "route_nbvs = 1: the route ends at its first NBV";
+  EXPECT_TRUE(first.route.waypoints.back().nbv_rank.has_value());
+
+  // The same map again: the particles find the same hole, which has been flown to.
+  const mission::StrategyPlan second = particle->plan(state, vehicle);
+  ASSERT_FALSE(second.viewpoints.empty());
+  EXPECT_LT((second.viewpoints.front().gap - first.viewpoints.front().gap).norm(), c.particle.visited_gap_radius_m);
+  EXPECT_LT(second.route.waypoints.size(), 2u) << second.note;
+  EXPECT_NE(second.note.find("no NBV worth flying to"), std::string::npos) << second.note;
+}
+
+}  // namespace
