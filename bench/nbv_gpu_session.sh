@@ -40,7 +40,7 @@ for phase in "$@"; do
       # vary with the draw): default, whole fall with cell lists, the paper's configuration.
       h() { timeout 200 $B/bin/nbv bench --backend cuda --particles 16384 --colliders 65536 --steps 200 \
               --to-nbv --to-nbv-seeds 8 "$@" 2>&1 | grep -E "error" ; }
-      h --json "$out/headline_seeds.json"
+      h --breakdown --json "$out/headline_seeds.json"
       h --whole-fall --json "$out/headline_seeds_whole_fall.json"
       h --cell-lists 0 --whole-fall --json "$out/headline_seeds_paper.json" ;;
     morton)

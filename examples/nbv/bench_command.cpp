@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -32,6 +33,7 @@ struct BenchOptions {
   std::string cell_order = "linear";
   bool to_nbv = false;
   int to_nbv_seeds = 1;
+  bool breakdown = false;
   bool half = false;
   bool whole_fall = false;
   std::uint32_t cell_lists = nbv::SimulationParams{}.cell_list_max_particles;
@@ -100,21 +102,45 @@ double minimalBytesPerParticleStep() {
   return clear + sort + reorder + step;
 }
 
+double msSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// Where the time of a run() of `steps` steps went: the same steps from the same fresh start
+/// without convergence checks, and one read-back of the gain grid as a check makes it.
+nlohmann::json runBreakdown(const BenchOptions& opt, const nbv::SimulationParams& p, const nbv::Box& box,
+                            const std::vector<Eigen::Vector3f>& cloud, int steps) {
+  auto again = nbv::NbvGenerator::create(parseBackend(opt.backend), p, box);
+  again->addColliders(cloud);
+  double per_step = 0;
+  for (const auto& [name, ms] : again->runSteps(steps)) {
+    if (name == "total") per_step = ms;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t cells = again->gainCells().size();
+  return {{"steps_only_ms", per_step * steps}, {"read_gain_ms", msSince(start)}, {"gain_cells", cells}};
+}
+
 /// Time to NBVs from a fresh start (the paper's "< 3 s"), for particle seeds 1..to_nbv_seeds:
 /// "to_nbv" is seed 1's run with its gaps (to compare variants), "to_nbv_median" the median
-/// over seeds (the convergence rule's step count varies with the draw).
+/// over seeds (the convergence rule's step count varies with the draw). "setup_ms" is the
+/// collider upload before run() (hash, graphs), which the time to NBVs does not include.
 nlohmann::json timeToNbvs(const BenchOptions& opt, nbv::SimulationParams p, const nbv::Box& box,
                           std::size_t colliders) {
   nlohmann::json out, seeds = nlohmann::json::array();
   std::vector<double> ms, steps;
+  const std::vector<Eigen::Vector3f> cloud = terrainCloud(box, colliders, 1.02f * nbv::colliderMinDistance(p), 7);
   for (int seed = 1; seed <= opt.to_nbv_seeds; ++seed) {
     p.seed = static_cast<std::uint64_t>(seed);
     auto fresh = nbv::NbvGenerator::create(parseBackend(opt.backend), p, box);
-    fresh->addColliders(terrainCloud(box, colliders, 1.02f * nbv::colliderMinDistance(p), 7));
+    const auto setup = std::chrono::steady_clock::now();
+    fresh->addColliders(cloud);
+    const double setup_ms = msSince(setup);
     const nbv::NbvResult r = fresh->run(Eigen::Vector3f(opt.box / 2, opt.box / 2, opt.box * 0.9f));
     nlohmann::json one = {{"seed", seed}, {"ms", r.compute_ms}, {"steps", r.steps}, {"converged", r.converged},
                           {"viewpoints", r.viewpoints.size()}, {"gain_events", r.gain_events},
-                          {"cell_list_overflows", r.cell_list_overflows}};
+                          {"cell_list_overflows", r.cell_list_overflows}, {"setup_ms", setup_ms}};
+    if (opt.breakdown) one.update(runBreakdown(opt, p, box, cloud, r.steps));
     if (seed == 1) {
       out["to_nbv"] = one;
       for (const nbv::Viewpoint& v : r.viewpoints) {
@@ -213,6 +239,8 @@ Command addBench(CLI::App& app) {
   app.add_flag("--to-nbv", opt->to_nbv, "also time a whole run() to NBVs from a fresh start");
   app.add_option("--to-nbv-seeds", opt->to_nbv_seeds, "time --to-nbv for particle seeds 1..N, with the median")
       ->check(CLI::Range(1, 1000));
+  app.add_flag("--breakdown", opt->breakdown,
+               "with --to-nbv: time the same steps without checks, and one gain read-back, per seed");
   app.add_option("--json", opt->json, "write the results to this file, and the Fig. 8 page report.html beside it");
   return [opt] { return runBench(*opt); };
 }

@@ -496,7 +496,7 @@ MemoryEstimate estimateMemory(const SimulationParams& p, const Box& box, std::si
   m.scratch = n * 2 * sizeof(std::uint32_t) + colliders * 2 * sizeof(std::uint32_t) +
               std::size_t(1 << 16) * sizeof(detail::CellGain) + (1 << 20);
   if (backend == Backend::Cuda && p.particle_count <= p.cell_list_max_particles) {
-    m.cell_lists = std::size_t(g.hash.keyCount()) * (kCellListCapacity + 1) * sizeof(std::uint32_t);
+    m.cell_lists = detail::kCellListSets * std::size_t(g.hash.keyCount()) * (kCellListCapacity + 1) * sizeof(std::uint32_t);
   }
   return m;
 }

@@ -96,9 +96,13 @@ class ConvergenceTracker {
   std::uint32_t stable_ = 0;
 };
 
-/// Steps the CUDA backend captures in one graph; a time-bounded run() simulates in chunks of
-/// this many, so its launches stay whole graphs.
-constexpr std::uint32_t kStepBatch = 16;
+/// Steps the CUDA backend captures in one graph (a whole number of its step phases); a
+/// time-bounded run() simulates in chunks of this many, so its launches stay whole graphs.
+constexpr std::uint32_t kStepBatch = 24;
+
+/// Sets of GPU cell lists in rotation: a step reads one, fills the next and empties the one
+/// read before, so that one kernel per step suffices (no insert or clear launches).
+constexpr int kCellListSets = 3;
 
 /// The run() loop, collider bookkeeping and read-back shared by both backends. A backend
 /// implements the steps, the gain read-back and the collider upload.

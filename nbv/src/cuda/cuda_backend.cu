@@ -137,22 +137,20 @@ __global__ void reorderKernel(const std::uint32_t* keys, const std::uint32_t* va
   if (i + 1 == n || keys[i + 1] != key) stop[key] = i + 1;
 }
 
-/// Cell lists: each particle takes a slot of its cell (slots past the capacity are counted
-/// as overflows, which the step then misses).
-__global__ void insertKernel(const std::uint32_t* keys, std::uint32_t* count, std::uint32_t* list,
-                             std::uint32_t* overflows, std::uint32_t sentinel, std::uint32_t n) {
-  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i >= n || keys[i] >= sentinel) return;
-  const std::uint32_t slot = atomicAdd(&count[keys[i]], 1u);
-  if (slot < kCellListCapacity) list[std::size_t(keys[i]) * kCellListCapacity + slot] = i;
+/// Cell lists: particle i takes a slot of its cell (slots past the capacity are counted as
+/// overflows, which the step then misses).
+__device__ void insertInCellList(std::uint32_t i, std::uint32_t key, std::uint32_t* count, std::uint32_t* list,
+                                 std::uint32_t* overflows) {
+  const std::uint32_t slot = atomicAdd(&count[key], 1u);
+  if (slot < kCellListCapacity) list[std::size_t(key) * kCellListCapacity + slot] = i;
   else atomicAdd(overflows, 1u);
 }
 
-/// Empties the cell-list counts the last insert filled (cheaper than clearing the table).
-__global__ void clearCountsKernel(const std::uint32_t* keys, std::uint32_t* count, std::uint32_t sentinel,
-                                  std::uint32_t n) {
+/// Fills one set of cell lists from scratch (after the particles moved outside a step).
+__global__ void insertKernel(const std::uint32_t* keys, std::uint32_t* count, std::uint32_t* list,
+                             std::uint32_t* overflows, std::uint32_t sentinel, std::uint32_t n) {
   const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < n && keys[i] < sentinel) count[keys[i]] = 0;
+  if (i < n && keys[i] < sentinel) insertInCellList(i, keys[i], count, list, overflows);
 }
 
 /// Where a step's results go: the new state, G_IG, and the cell keys for the next step.
@@ -163,6 +161,10 @@ struct StepOutputs {
   GridGeometry gain_grid;
   std::uint32_t *keys, *vals;  ///< vals: nullptr where the step needs none (cell lists)
   std::uint32_t sentinel;
+  /// Cell lists (nullptr on the sort path). Three sets rotate so that one kernel per step
+  /// suffices: the step reads one set, fills the next step's and empties the one read a step
+  /// ago, at the keys `keys` still holds from then.
+  std::uint32_t *next_count, *next_list, *stale_count, *overflows;
 };
 
 /// Stores particle i's new state, adds its floor hit to G_IG atomically, and hashes the new
@@ -181,8 +183,14 @@ __device__ void storeStep(const StepOutputs& o, const HashGrid& grid, std::uint3
       atomicAdd(&o.sums[3 * cell + 2], hit.point.z);
     }
   }
-  const std::uint32_t key = grid.keyOf(p.x, p.y, p.z);
-  o.keys[i] = key == GridGeometry::kOutside ? o.sentinel : key;
+  std::uint32_t key = grid.keyOf(p.x, p.y, p.z);
+  if (key == GridGeometry::kOutside) key = o.sentinel;
+  if (o.next_count) {
+    const std::uint32_t stale = o.keys[i];
+    if (stale < o.sentinel) o.stale_count[stale] = 0;
+    if (key < o.sentinel) insertInCellList(i, key, o.next_count, o.next_list, o.overflows);
+  }
+  o.keys[i] = key;
   if (o.vals) o.vals[i] = i;
 }
 
@@ -262,7 +270,7 @@ class CudaGenerator final : public GeneratorBase {
     sentinel_ = geo_.hash.keyCount();
     sort_bits_ = bitsFor(sentinel_);
     cell_lists_ = n <= params.cell_list_max_particles;
-    stage_names_ = cell_lists_ ? std::vector<std::string>{"insert", "collide_integrate", "clear"}
+    stage_names_ = cell_lists_ ? std::vector<std::string>{"collide_integrate_insert"}
                                : std::vector<std::string>{"clear", "sort", "reorder", "collide_integrate"};
     requireMemory(estimateMemory(params, box, kInitialColliders, Backend::Cuda).total(), "the simulation tables");
     NBV_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
@@ -286,10 +294,11 @@ class CudaGenerator final : public GeneratorBase {
     compact_count_.allocate(1, bytes_);
     columns_d_.allocate(columns_.size(), bytes_);
     uploadColumns();
-    list_count_.allocate(cell_lists_ ? sentinel_ : 1, bytes_);
-    list_.allocate(cell_lists_ ? std::size_t(sentinel_) * kCellListCapacity : 1, bytes_);
+    for (int l = 0; l < kCellListSets; ++l) {
+      list_count_[l].allocate(cell_lists_ ? sentinel_ : 1, bytes_);
+      list_[l].allocate(cell_lists_ ? std::size_t(sentinel_) * kCellListCapacity : 1, bytes_);
+    }
     overflows_.allocate(1, bytes_);
-    NBV_CUDA_CHECK(cudaMemsetAsync(list_count_.get(), 0, list_count_.bytes(), stream_));
     NBV_CUDA_CHECK(cudaMemsetAsync(overflows_.get(), 0, overflows_.bytes(), stream_));
     std::size_t temp = 0;
     NBV_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(nullptr, temp, keys_in_.get(), keys_out_.get(),
@@ -323,12 +332,14 @@ class CudaGenerator final : public GeneratorBase {
     std::vector<cudaEvent_t> ev(stages + 1);
     for (auto& e : ev) NBV_CUDA_CHECK(cudaEventCreate(&e));
     std::vector<double> stage_ms(stages, 0.0);
+    refillStaleLists();
     for (int s = 0; s < staged; ++s) {
       NBV_CUDA_CHECK(cudaEventRecord(ev[0], stream_));
       for (int k = 0; k < stages; ++k) {
         launchStage(k);
         NBV_CUDA_CHECK(cudaEventRecord(ev[k + 1], stream_));
       }
+      advancePhase();
       NBV_CUDA_CHECK(cudaEventSynchronize(ev[stages]));
       for (int k = 0; k < stages; ++k) {
         float ms = 0;
@@ -352,7 +363,7 @@ class CudaGenerator final : public GeneratorBase {
 
   std::vector<Eigen::Vector3f> particleSample(std::size_t max_count) const override {
     std::vector<Float4> host(pos_.size());
-    NBV_CUDA_CHECK(cudaMemcpyAsync(host.data(), state(parity_).pos, pos_.bytes(), cudaMemcpyDeviceToHost, stream_));
+    NBV_CUDA_CHECK(cudaMemcpyAsync(host.data(), state(parity()).pos, pos_.bytes(), cudaMemcpyDeviceToHost, stream_));
     NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
     return sampleById(std::move(host), max_count);
   }
@@ -376,11 +387,13 @@ class CudaGenerator final : public GeneratorBase {
     uploadColumns();
     if (params_.skip_free_fall) {
       const std::uint32_t n = params_.particle_count;
-      const State cur = state(parity_);
+      const State cur = state(parity());
       pourAgainKernel<<<blocks(n), kBlock, 0, stream_>>>(geo_.step, geo_.hash, columns_d_.get(), cur.pos, cur.vel, cur.col,
                                                          cur.keys, sentinel_, n);
       NBV_CUDA_CHECK(cudaGetLastError());
+      lists_stale_ = true;
     }
+    ensureGraphs();  // set up here, not in the next run()
   }
 
   void uploadColumns() {
@@ -393,24 +406,27 @@ class CudaGenerator final : public GeneratorBase {
     NBV_CUDA_CHECK(cudaMemsetAsync(sums_.get(), 0, sums_.bytes(), stream_));
   }
 
-  /// A batch (an even number of steps, so cell lists end in the buffer they began in) and
-  /// one single step from each buffer.
+  /// A batch of kStepBatch steps (a whole number of phases, so it ends in the phase it began
+  /// in) and one single step from each phase.
   void ensureGraphs() {
     if (batch_graph_) return;
-    const int start = parity_;
+    const int start = phase_;
     batch_graph_ = capture(kStepBatch);
-    single_graph_[start] = capture(1);
-    single_graph_[start ^ 1] = capture(1);
-    parity_ = start;
+    batch_phase_ = start;
+    for (int ph = 0; ph < phases(); ++ph) {
+      phase_ = ph;
+      single_graph_[ph] = capture(1);
+    }
+    phase_ = start;
   }
 
   void simulate(std::uint32_t steps) override {
     ensureGraphs();
-    for (std::uint32_t s = 0; s + kStepBatch <= steps; s += kStepBatch) NBV_CUDA_CHECK(cudaGraphLaunch(batch_graph_, stream_));
-    for (std::uint32_t s = 0; s < steps % kStepBatch; ++s) {
-      NBV_CUDA_CHECK(cudaGraphLaunch(single_graph_[parity_], stream_));
-      if (cell_lists_) parity_ ^= 1;
-    }
+    refillStaleLists();
+    // Single steps up to the batch's phase, whole batches, then the rest one by one.
+    for (; steps > 0 && phase_ != batch_phase_; --steps) launchSingle();
+    for (; steps >= kStepBatch; steps -= kStepBatch) NBV_CUDA_CHECK(cudaGraphLaunch(batch_graph_, stream_));
+    for (; steps > 0; --steps) launchSingle();
   }
 
   std::vector<CellGain> readGain() const override {
@@ -443,7 +459,10 @@ class CudaGenerator final : public GeneratorBase {
 
  private:
   static constexpr std::size_t kInitialColliders = 1 << 16;
-  static_assert(kStepBatch % 2 == 0, "a batch must end in the cell-list buffer it began in");
+  /// Cell lists rotate through kCellListSets sets and two particle states: the step pattern
+  /// repeats every kPhases steps.
+  static constexpr int kPhases = 2 * kCellListSets;
+  static_assert(kStepBatch % kPhases == 0, "a batch must end in the phase it began in");
 
   /// Particle state and its cell keys; cell lists alternate two of them (the step reads one
   /// while writing the other), the sort path keeps its state in the first.
@@ -509,37 +528,53 @@ class CudaGenerator final : public GeneratorBase {
     NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));  // scratch is freed on return
   }
 
+  int phases() const { return cell_lists_ ? kPhases : 1; }
+  int parity() const { return phase_ % 2; }
+  void advancePhase() { phase_ = (phase_ + 1) % phases(); }
+
+  void launchSingle() {
+    NBV_CUDA_CHECK(cudaGraphLaunch(single_graph_[phase_], stream_));
+    advancePhase();
+  }
+
+  /// After the particles moved outside a step (spawn, pour again): empty every set and fill
+  /// the current phase's from the current keys.
+  void refillStaleLists() {
+    if (!cell_lists_ || !lists_stale_) return;
+    for (auto& count : list_count_) NBV_CUDA_CHECK(cudaMemsetAsync(count.get(), 0, count.bytes(), stream_));
+    const std::uint32_t l = phase_ % kCellListSets, n = params_.particle_count;
+    insertKernel<<<blocks(n), kBlock, 0, stream_>>>(state(parity()).keys, list_count_[l].get(), list_[l].get(),
+                                                   overflows_.get(), sentinel_, n);
+    NBV_CUDA_CHECK(cudaGetLastError());
+    lists_stale_ = false;
+  }
+
   void launchStage(int stage) {
-    if (cell_lists_) launchCellListStage(stage);
+    if (cell_lists_) launchCellListStage();
     else launchSortStage(stage);
     NBV_CUDA_CHECK(cudaGetLastError());
   }
 
+  /// The tables of the current phase (its cell-list set on the cell-list path).
   Tables tables(const Float4* pos, const Float4* vel) const {
+    const int l = phase_ % kCellListSets;
     return Tables{geo_.hash, pos, vel, p_start_.get(), p_stop_.get(), coll_sorted_.get(),
                   params_.half_precision_colliders ? coll_half_.get() : nullptr, halfOrigin(box_),
                   c_start_.get(), c_stop_.get(), params_.skip_free_fall ? columns_d_.get() : nullptr,
-                  cell_lists_ ? list_.get() : nullptr, list_count_.get(), kCellListCapacity};
+                  cell_lists_ ? list_[l].get() : nullptr, list_count_[l].get(), kCellListCapacity};
   }
 
-  /// insert -> collide and integrate (from one buffer into the other) -> clear the counts.
-  void launchCellListStage(int stage) {
+  /// One kernel: collide and integrate from one state into the other, filling the next
+  /// phase's cell lists and emptying those of the phase before.
+  void launchCellListStage() {
     const std::uint32_t n = params_.particle_count;
-    const State cur = state(parity_), next = state(parity_ ^ 1);
-    switch (stage) {
-      case 0:
-        insertKernel<<<blocks(n), kBlock, 0, stream_>>>(cur.keys, list_count_.get(), list_.get(), overflows_.get(),
-                                                       sentinel_, n);
-        break;
-      case 1:
-        warpStepKernel<<<blocks(n * 32), kBlock, 0, stream_>>>(
-            tables(cur.pos, cur.vel), cur.col, geo_.step,
-            StepOutputs{next.pos, next.vel, next.col, gain_.get(), sums_.get(), geo_.gain, next.keys, nullptr, sentinel_}, n);
-        break;
-      default:
-        clearCountsKernel<<<blocks(n), kBlock, 0, stream_>>>(cur.keys, list_count_.get(), sentinel_, n);
-        parity_ ^= 1;
-    }
+    const State cur = state(parity()), next = state(parity() ^ 1);
+    const int fill = (phase_ + 1) % kCellListSets, empty = (phase_ + 2) % kCellListSets;
+    warpStepKernel<<<blocks(n * 32), kBlock, 0, stream_>>>(
+        tables(cur.pos, cur.vel), cur.col, geo_.step,
+        StepOutputs{next.pos, next.vel, next.col, gain_.get(), sums_.get(), geo_.gain, next.keys, nullptr, sentinel_,
+                    list_count_[fill].get(), list_[fill].get(), list_count_[empty].get(), overflows_.get()},
+        n);
   }
 
   /// clear the ranges -> radix sort -> reorder with cell ranges -> collide and integrate.
@@ -569,7 +604,7 @@ class CudaGenerator final : public GeneratorBase {
         stepKernel<<<blocks(n), kBlock, 0, stream_>>>(
             tables(spos_.get(), svel_.get()), scol_.get(), geo_.step,
             StepOutputs{pos_.get(), vel_.get(), col_.get(), gain_.get(), sums_.get(), geo_.gain, keys_in_.get(),
-                        vals_in_.get(), sentinel_},
+                        vals_in_.get(), sentinel_, nullptr, nullptr, nullptr, nullptr},
             n);
     }
   }
@@ -579,6 +614,7 @@ class CudaGenerator final : public GeneratorBase {
     NBV_CUDA_CHECK(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
     for (std::uint32_t s = 0; s < steps; ++s) {
       for (int k = 0; k < static_cast<int>(stage_names_.size()); ++k) launchStage(k);
+      advancePhase();
     }
     NBV_CUDA_CHECK(cudaStreamEndCapture(stream_, &graph));
     cudaGraphExec_t exec;
@@ -588,9 +624,11 @@ class CudaGenerator final : public GeneratorBase {
   }
 
   void dropGraphs() {
-    for (cudaGraphExec_t* g : {&batch_graph_, &single_graph_[0], &single_graph_[1]}) {
-      if (*g) cudaGraphExecDestroy(*g);
-      *g = nullptr;
+    if (batch_graph_) cudaGraphExecDestroy(batch_graph_);
+    batch_graph_ = nullptr;
+    for (cudaGraphExec_t& g : single_graph_) {
+      if (g) cudaGraphExecDestroy(g);
+      g = nullptr;
     }
   }
 
@@ -602,7 +640,9 @@ class CudaGenerator final : public GeneratorBase {
   int sort_bits_ = 0;
   bool small_sort_ = false;
   bool cell_lists_ = false;
-  int parity_ = 0;  ///< which State holds the particles (cell lists alternate)
+  int phase_ = 0;        ///< step number mod phases(): which State and cell-list set are current
+  int batch_phase_ = 0;  ///< the phase batch_graph_ was captured in
+  bool lists_stale_ = true;  ///< the particles moved outside a step: refill before the next
   std::vector<std::string> stage_names_;
   DeviceArray<Float4> pos_, vel_, col_, spos_, svel_, scol_;
   DeviceArray<std::uint32_t> keys_in_, vals_in_, keys_out_, vals_out_;
@@ -613,11 +653,11 @@ class CudaGenerator final : public GeneratorBase {
   DeviceArray<std::uint32_t> gain_;
   DeviceArray<float> sums_;
   DeviceArray<ColumnSpan> columns_d_;
-  DeviceArray<std::uint32_t> list_, list_count_, overflows_;
+  DeviceArray<std::uint32_t> list_[kCellListSets], list_count_[kCellListSets], overflows_;
   DeviceArray<CellGain> compact_;
   DeviceArray<std::uint32_t> compact_count_;
   DeviceArray<unsigned char> sort_temp_;
-  cudaGraphExec_t batch_graph_ = nullptr, single_graph_[2] = {nullptr, nullptr};
+  cudaGraphExec_t batch_graph_ = nullptr, single_graph_[kPhases] = {};
 };
 
 }  // namespace
