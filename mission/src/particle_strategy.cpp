@@ -7,12 +7,16 @@
 #include "mission/unknown_in_view.hpp"
 #include "nbv/generator.hpp"
 #include "planning/route_planner.hpp"
-#include "planning/trajectory.hpp"
 #include "stopwatch.hpp"
 
 namespace mission {
 
 namespace {
+
+planning::PlanningParams withHorizon(planning::PlanningParams p, int route_nbvs) {
+  p.flown_nbvs = route_nbvs;
+  return p;
+}
 
 /// Particle NBVs first; frontiers where the particles find nothing worth the flight. The
 /// route is flown up to its first route_nbvs NBVs (a receding horizon), and a gap is not flown
@@ -22,7 +26,7 @@ class ParticleStrategy : public ExplorationStrategy {
   ParticleStrategy(const MissionConfig& config, const Eigen::AlignedBox3d& box)
       : params_(config.particle),
         min_gain_(config.mission.min_gain_threshold),
-        planning_(config.planning),
+        planning_(withHorizon(config.planning, config.particle.route_nbvs)),
         fallback_(config.frontier, planning_),
         unknown_in_view_(params_.view_gain_rays, params_.view_gain_range_m),
         box_{box.min().cast<float>(), box.max().cast<float>()},
@@ -67,11 +71,11 @@ class ParticleStrategy : public ExplorationStrategy {
       const planning::RoutePlan route =
           planning::planRoute(state.collision, vehicle.position, vehicle.yaw, worth, planning_);
       out.compute_ms["route"] = watch.lap();
-      out.route = planning::firstNbvs(route.route, params_.route_nbvs);
+      out.route = route.route;
       rememberVisited(out.route, worth);
-      out.note = std::to_string(route.order.size()) + " of " + std::to_string(worth.size()) +
-                 " NBVs routed (" + result.backend + ", " + std::to_string(result.steps) +
-                 " steps)";
+      out.note = std::to_string(route.ordered) + " of " + std::to_string(worth.size()) + " NBVs ordered, " +
+                 std::to_string(route.order.size()) + " flown to (" + result.backend + ", " +
+                 std::to_string(result.steps) + " steps)";
     }
     if (out.empty() && params_.frontier_fallback) {
       StrategyPlan frontier = fallback_.plan(state, vehicle);

@@ -49,6 +49,10 @@ Path CostMatrix::path(int i, int j) const {
   return i < j ? paths[i][j] : reversed(paths[j][i]);
 }
 
+bool CostMatrix::isEstimated(int i, int j) const {
+  return i < j ? estimated[i][j] : estimated[j][i];
+}
+
 CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen::Vector3d>& positions,
                              const std::vector<double>& yaws, int threads,
                              const std::vector<Path>* vehicle_paths) {
@@ -57,6 +61,8 @@ CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen
   m.yaws = yaws;
   const int n = int(positions.size());
   m.paths.assign(n, std::vector<Path>(n));
+  m.estimated.assign(n, std::vector<bool>(n, false));
+  const bool horizon = planner.params().flown_nbvs > 0;
   std::vector<std::pair<int, int>> pairs;
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
@@ -70,8 +76,11 @@ CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen
   const std::vector<std::vector<bool>> screened = screenPairs(planner.params(), positions, yaws);
   detail::parallelFor(pairs.size(), threads, [&](std::size_t k) {
     const auto [i, j] = pairs[k];
-    if (!screened[i][j]) {
-      if (planner.isMotionValid(positions[i], positions[j])) m.paths[i][j] = {positions[i], positions[j]};
+    const bool estimate = horizon && i > 0;  // legs from the vehicle are flown: always planned
+    if (!screened[i][j] || estimate) {
+      const bool free = planner.isMotionValid(positions[i], positions[j]);
+      if (free || estimate) m.paths[i][j] = {positions[i], positions[j]};
+      m.estimated[i][j] = !free && estimate;
     } else if (auto p = planner.plan(positions[i], positions[j], pairSeed(planner.params().seed, i, j))) {
       m.paths[i][j] = std::move(*p);
     }

@@ -44,6 +44,7 @@ void PlanningParams::validate(double map_resolution) const {
           exact_order_max);
   require(order_restarts >= 0, "order_restarts", ">= 0", order_restarts);
   require(screen_neighbours >= 0, "screen_neighbours", ">= 0", screen_neighbours);
+  require(flown_nbvs >= 0, "flown_nbvs", ">= 0", flown_nbvs);
   require(threads >= 1, "threads", ">= 1", threads);
   for (int k = 0; k < 3; ++k) {
     const std::string axis(1, "xyz"[k]);

@@ -172,12 +172,21 @@ RoutePlan planRoute(const mapping::CollisionModel& model, const Eigen::Vector3d&
   }
   plan.timings.order_ms = msSince(t0);
 
-  // 4. The timed route.
+  // 4. The timed route, up to the horizon; an estimated leg is planned now, and where it
+  // cannot be the route ends before it.
   t0 = Clock::now();
   plan.route = startRoute(vehicle, vehicle_yaw);
+  plan.ordered = int(order.size());
   int at = 0;
   for (int node : order) {
-    appendLeg(plan.route, costs.path(at, node), yaws[node], node_nbv[node]->rank, params.limits);
+    if (params.flown_nbvs > 0 && int(plan.order.size()) == params.flown_nbvs) break;
+    Path leg = costs.path(at, node);
+    if (costs.isEstimated(at, node)) {
+      std::optional<Path> planned = planner.plan(positions[at], positions[node], params.seed + std::uint32_t(node));
+      if (!planned) break;
+      leg = std::move(*planned);
+    }
+    appendLeg(plan.route, leg, yaws[node], node_nbv[node]->rank, params.limits);
     plan.order.push_back(node_nbv[node]->rank);
     at = node;
   }

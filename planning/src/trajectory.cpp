@@ -77,17 +77,6 @@ void appendLeg(Route& route, const Path& path, double yaw_to, std::optional<int>
   route.flight_time_s = route.waypoints.back().t;
 }
 
-Route firstNbvs(const Route& route, int nbvs) {
-  Route out;
-  for (const Waypoint& w : route.waypoints) {
-    if (!out.waypoints.empty()) out.length_m += (w.position - out.waypoints.back().position).norm();
-    out.waypoints.push_back(w);
-    out.flight_time_s = w.t;
-    if (w.nbv_rank && --nbvs == 0) break;
-  }
-  return out;
-}
-
 RouteState sampleRoute(const Route& route, double t, const FlightLimits& lim) {
   const auto& w = route.waypoints;
   if (w.empty()) return {};

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -8,6 +10,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "planning/cost_matrix.hpp"
 #include "planning/route_json.hpp"
 #include "planning/route_planner.hpp"
 #include "planning/route_validator.hpp"
@@ -48,6 +51,27 @@ Eigen::Vector3d freePoint(const PathPlanner& planner, unsigned seed) {
   }
 }
 
+/// Every segment of the route is free in the map and clear of the analytic world.
+void expectCollisionFree(const mapping::CollisionModel& model, const Route& route) {
+  for (std::size_t i = 1; i < route.waypoints.size(); ++i) {
+    const Waypoint &u = route.waypoints[i - 1], &w = route.waypoints[i];
+    EXPECT_GE(w.t, u.t);
+    EXPECT_TRUE(model.isSegmentFree(u.position, w.position, 0.05)) << "segment " << i;
+    for (int k = 0; k <= 20; ++k) {
+      const Eigen::Vector3d p = u.position + (w.position - u.position) * (k / 20.0);
+      ASSERT_GT(clearance(p), vehicle().size.x() + vehicle().safety_margin - 0.01) << "segment " << i;
+    }
+  }
+}
+
+std::vector<int> nbvRanks(const Route& route) {
+  std::vector<int> ranks;
+  for (const Waypoint& w : route.waypoints) {
+    if (w.nbv_rank) ranks.push_back(*w.nbv_rank);
+  }
+  return ranks;
+}
+
 }  // namespace
 
 TEST(PlanRoute, VisitsEveryReachableNbvOnACollisionFreeTimedRoute) {
@@ -68,27 +92,16 @@ TEST(PlanRoute, VisitsEveryReachableNbvOnACollisionFreeTimedRoute) {
   EXPECT_EQ(seen.size(), nbvs.size());  // each NBV either flown to or dropped with a reason
   EXPECT_GE(plan.order.size(), 7u);
 
-  std::vector<int> visited;
-  for (std::size_t i = 0; i < plan.route.waypoints.size(); ++i) {
-    const Waypoint& w = plan.route.waypoints[i];
-    if (i > 0) {
-      const Waypoint& u = plan.route.waypoints[i - 1];
-      EXPECT_GE(w.t, u.t);
-      EXPECT_TRUE(model.isSegmentFree(u.position, w.position, 0.05)) << "segment " << i;
-      for (int k = 0; k <= 20; ++k) {
-        const Eigen::Vector3d p = u.position + (w.position - u.position) * (k / 20.0);
-        ASSERT_GT(clearance(p), vehicle().size.x() + vehicle().safety_margin - 0.01);
-      }
-    }
-    if (w.nbv_rank) {
-      visited.push_back(*w.nbv_rank);
-      const nbv::Viewpoint& v = nbvs[*w.nbv_rank - 1];
-      EXPECT_TRUE(seesGap(map(), w.position, v.gap.cast<double>()));
-      const Eigen::Vector3d d = v.gap.cast<double>() - w.position;
-      EXPECT_NEAR(std::remainder(w.yaw - std::atan2(d.y(), d.x()), 2 * M_PI), 0.0, 1e-4);
-    }
+  expectCollisionFree(model, plan.route);
+  for (const Waypoint& w : plan.route.waypoints) {
+    if (!w.nbv_rank) continue;
+    const nbv::Viewpoint& v = nbvs[*w.nbv_rank - 1];
+    EXPECT_TRUE(seesGap(map(), w.position, v.gap.cast<double>()));
+    const Eigen::Vector3d d = v.gap.cast<double>() - w.position;
+    EXPECT_NEAR(std::remainder(w.yaw - std::atan2(d.y(), d.x()), 2 * M_PI), 0.0, 1e-4);
   }
-  EXPECT_EQ(visited, plan.order);
+  EXPECT_EQ(nbvRanks(plan.route), plan.order);
+  EXPECT_EQ(plan.ordered, int(plan.order.size()));  // no horizon: the whole tour is flown
   EXPECT_NEAR(plan.route.flight_time_s, plan.route.waypoints.back().t, 1e-12);
   EXPECT_GT(plan.timings.total_ms, 0.0);
 
@@ -96,6 +109,46 @@ TEST(PlanRoute, VisitsEveryReachableNbvOnACollisionFreeTimedRoute) {
   const RoutePlan again = planRoute(model, start, 0.3, nbvs, params());
   EXPECT_EQ(again.order, plan.order);
   EXPECT_EQ(again.route.waypoints.size(), plan.route.waypoints.size());
+}
+
+TEST(CostMatrix, WithAHorizonCostsBlockedLegsBetweenGoalsWithoutPlanningThem) {
+  const mapping::CollisionModel model(map(), vehicle(), mapping::UnknownPolicy::Pessimistic);
+  PlanningParams p = params();
+  p.flown_nbvs = 1;
+  const PathPlanner planner(model, p);
+  std::vector<Eigen::Vector3d> positions;
+  for (unsigned s = 0; s < 10; ++s) positions.push_back(freePoint(planner, 40 + s));
+  const CostMatrix m = computeCostMatrix(planner, positions, std::vector<double>(positions.size(), 0.0), 2);
+  int estimated = 0;
+  for (int i = 0; i < m.size(); ++i) {
+    for (int j = i + 1; j < m.size(); ++j) {
+      const bool free = planner.isMotionValid(positions[i], positions[j]);
+      EXPECT_EQ(m.isEstimated(i, j), !free && i > 0) << i << "-" << j;  // the vehicle's legs are planned
+      EXPECT_EQ(m.isEstimated(j, i), m.isEstimated(i, j));
+      if (!m.isEstimated(i, j)) continue;
+      ++estimated;
+      EXPECT_EQ(m.path(i, j), (Path{positions[i], positions[j]}));
+      EXPECT_TRUE(std::isfinite(m.time(i, j)));
+    }
+  }
+  EXPECT_GT(estimated, 0) << "the room's clutter blocks some straight legs";
+}
+
+TEST(PlanRoute, WithAHorizonFliesTheFirstNbvsOfTheTourOnPlannedLegs) {
+  const mapping::CollisionModel model(map(), vehicle(), mapping::UnknownPolicy::Pessimistic);
+  PlanningParams p = params();
+  const PathPlanner planner(model, p);
+  const auto nbvs = randomNbvs(planner, 8, 3);
+  const Eigen::Vector3d start = freePoint(planner, 99);
+  const int reachable = planRoute(model, start, 0.3, nbvs, p).ordered;
+  for (int horizon : {1, 3, 8}) {
+    p.flown_nbvs = horizon;
+    const RoutePlan plan = planRoute(model, start, 0.3, nbvs, p);
+    EXPECT_EQ(plan.ordered, reachable) << horizon;  // the same NBVs take part in the order
+    EXPECT_EQ(int(plan.order.size()), std::min(horizon, reachable)) << horizon;
+    EXPECT_EQ(nbvRanks(plan.route), plan.order) << horizon;
+    expectCollisionFree(model, plan.route);  // estimated legs within the horizon were planned
+  }
 }
 
 TEST(PlanRoute, MovesAViewInCollisionAndDropsOneThatCannotBeFixed) {

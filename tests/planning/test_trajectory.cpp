@@ -51,28 +51,3 @@ TEST(Trajectory, RespectsSpeedAccelerationAndYawRate) {
   EXPECT_NEAR(legFlightTime({{2, 6, 3}, {2.2, 6, 3}}, 2.5, -2.5, lim), turn / lim.yaw_rate, 1e-12);
 }
 
-TEST(Trajectory, FirstNbvsEndsAtTheNthNbvWaypoint) {
-  const FlightLimits lim{3.0, 1.5, 0.8};
-  Route r = startRoute({0, 0, 1}, 0.0);
-  appendLeg(r, {{0, 0, 1}, {4, 0, 1}, {4, 3, 1}}, 0.0, 1, lim);
-  appendLeg(r, {{4, 3, 1}, {4, 9, 1}}, 0.0, 2, lim);
-  appendLeg(r, {{4, 9, 1}, {0, 9, 1}}, 0.0, 3, lim);
-
-  const Route one = firstNbvs(r, 1);
-  ASSERT_FALSE(one.waypoints.empty());
-  EXPECT_EQ(one.waypoints.back().nbv_rank, 1);
-  EXPECT_EQ(one.waypoints.back().position, Eigen::Vector3d(4, 3, 1));
-  EXPECT_NEAR(one.length_m, 7.0, 1e-9);
-  EXPECT_DOUBLE_EQ(one.flight_time_s, one.waypoints.back().t);
-
-  const Route two = firstNbvs(r, 2);
-  EXPECT_EQ(two.waypoints.back().nbv_rank, 2);
-  EXPECT_NEAR(two.length_m, 13.0, 1e-9);
-  // No horizon, or one beyond the route's NBVs: the whole route.
-  for (int n : {0, 3, 7}) {
-    const Route all = firstNbvs(r, n);
-    EXPECT_EQ(all.waypoints.size(), r.waypoints.size()) << n;
-    EXPECT_NEAR(all.length_m, r.length_m, 1e-9) << n;
-    EXPECT_DOUBLE_EQ(all.flight_time_s, r.flight_time_s) << n;
-  }
-}

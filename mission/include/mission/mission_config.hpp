@@ -66,7 +66,8 @@ struct ParticleStrategyParams {
   bool frontier_fallback = true;  ///< fly to frontiers when no NBV is worth it
   /// A receding horizon: the route is flown up to its route_nbvs-th NBV, then the next round
   /// plans from there with what was seen on the way (gaps seen in passing are not flown to
-  /// again). 0 = the whole route.
+  /// again). The tour beyond is ordered but not path-planned (planning::PlanningParams::
+  /// flown_nbvs). 0 = the whole route.
   int route_nbvs = 1;
   /// A gap within this distance of one already flown to is not flown to again: a gap the
   /// scanner cannot close from its view position (ground hidden under an overhang) would

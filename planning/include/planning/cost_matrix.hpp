@@ -14,16 +14,22 @@ struct CostMatrix {
   Eigen::MatrixXd time;
   /// paths[i][j] for i < j (the leg j→i flies it backwards); empty if none.
   std::vector<std::vector<Path>> paths;
+  /// estimated[i][j] for i < j: paths[i][j] is the blocked straight leg, costed but not
+  /// planned (params().flown_nbvs > 0); plan it before flying it.
+  std::vector<std::vector<bool>> estimated;
 
   int size() const { return int(positions.size()); }
   /// The path of the leg i→j (empty if none).
   Path path(int i, int j) const;
+  /// True if the leg i→j is an unplanned estimate (see `estimated`).
+  bool isEstimated(int i, int j) const;
 };
 
 /// Plans the pairs in parallel (`threads`), each query seeded by its pair so the result does
 /// not depend on scheduling; a blocked straight leg between goals is planned only for the
-/// screened pairs (params().screen_neighbours). A pair of goals without a path falls back to
-/// flying through the vehicle's position (both legs from node 0 are known to be free). `vehicle_paths`, if
+/// screened pairs (params().screen_neighbours), or with a horizon (params().flown_nbvs) not at
+/// all: it is kept as an estimate. A pair of goals without a path falls back to flying through
+/// the vehicle's position (both legs from node 0 are known to be free). `vehicle_paths`, if
 /// given, holds the paths 0→j already planned (entry 0 unused): they are reused, not replanned.
 CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen::Vector3d>& positions,
                              const std::vector<double>& yaws, int threads,

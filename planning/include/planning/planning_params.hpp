@@ -41,6 +41,12 @@ struct PlanningParams {
   /// blocked pairs fly through the vehicle's position (a dear detour the order avoids).
   /// 0 plans every pair.
   int screen_neighbours = 6;
+  /// A receding horizon: the route ends at the tour's flown_nbvs-th NBV (the vehicle plans
+  /// again from there). The tour is still ordered over every NBV, but a blocked leg between
+  /// two goals is costed at its straight-line flight time instead of being planned, and only
+  /// the legs up to the horizon are planned, after ordering. 0 = the whole tour is flown.
+  /// The mission sets it from particle.route_nbvs.
+  int flown_nbvs = 0;
   /// Threads for the cost matrix (>= 1).
   int threads = 2;
   /// Seed of every random choice (OMPL samplers, simplifier, restarts): same seed, same route

@@ -20,7 +20,8 @@ struct DroppedNbv {
 /// The outcome of planRoute.
 struct RoutePlan {
   Route route;                     ///< timed waypoints, the vehicle's position first
-  std::vector<int> order;          ///< NBV ranks in flying order
+  std::vector<int> order;          ///< NBV ranks in flying order (up to the horizon)
+  int ordered = 0;                 ///< NBVs in the tour (beyond the horizon too)
   std::vector<DroppedNbv> dropped;
   /// goals: fixing the goals and planning their paths from the vehicle; paths: the paths
   /// between goals; order: the tour; trajectory: the time parametrisation.
@@ -42,7 +43,7 @@ bool seesGap(const mapping::OccupancyMap& map, const Eigen::Vector3d& from, cons
 /// The whole pipeline: NBVs → goals fixed (moved to the nearest free position within the
 /// search radius that still sees the gap, or dropped with the reason) → paths between the
 /// vehicle and all goals (parallel) → order (minimal flight time, or best gain per second)
-/// → the timed route. Throws std::invalid_argument if the vehicle is outside the box or in
+/// → the timed route (up to params.flown_nbvs NBVs, where set). Throws std::invalid_argument if the vehicle is outside the box or in
 /// collision, or a parameter is bad.
 RoutePlan planRoute(const mapping::CollisionModel& model, const Eigen::Vector3d& vehicle,
                     double vehicle_yaw, const std::vector<nbv::Viewpoint>& nbvs,

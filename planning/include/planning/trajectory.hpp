@@ -29,10 +29,6 @@ Route startRoute(const Eigen::Vector3d& position, double yaw);
 void appendLeg(Route& route, const Path& path, double yaw_to, std::optional<int> nbv_rank,
                const FlightLimits& limits);
 
-/// The route up to and including its `nbvs`-th NBV waypoint (a receding horizon: the rest is
-/// planned again from there with what was seen on the way); the whole route if it has fewer.
-Route firstNbvs(const Route& route, int nbvs);
-
 /// Where the vehicle is at time t along the route (the simulator's and the tests' view).
 struct RouteState {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
