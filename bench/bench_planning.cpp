@@ -91,8 +91,10 @@ void BM_SegmentCheck5m(benchmark::State& state) {
 BENCHMARK(BM_SegmentCheck5m)->Arg(0)->Arg(1)->ArgName("pessimistic");
 
 /// The goal: goals, all paths between the vehicle and 16 NBVs (2 threads), the
-/// order and the timed route.
+/// order and the timed route. Argument: the horizon (planning.flown_nbvs; 0 = the whole tour).
 void BM_PlanRoute16Nbvs(benchmark::State& state) {
+  planning::PlanningParams route_params = params();
+  route_params.flown_nbvs = int(state.range(0));
   const mapping::CollisionModel model(urban().map, vehicle(), mapping::UnknownPolicy::Pessimistic);
   // The vehicle and 16 view positions it can reach (chosen before timing).
   const planning::PathPlanner planner(model, params());
@@ -112,11 +114,11 @@ void BM_PlanRoute16Nbvs(benchmark::State& state) {
   }
   double goals_ms = 0, paths_ms = 0, order_ms = 0, flight = 0, kept = 0;
   for (auto _ : state) {
-    const auto plan = planning::planRoute(model, pts[0], 0.0, nbvs, params());
+    const auto plan = planning::planRoute(model, pts[0], 0.0, nbvs, route_params);
     goals_ms += plan.timings.goals_ms, paths_ms += plan.timings.paths_ms, order_ms += plan.timings.order_ms;
     flight += plan.route.flight_time_s, kept += double(plan.order.size());
   }
-  for (const auto& d : planning::planRoute(model, pts[0], 0.0, nbvs, params()).dropped) {
+  for (const auto& d : planning::planRoute(model, pts[0], 0.0, nbvs, route_params).dropped) {
     state.SetLabel("dropped " + std::to_string(d.rank) + ": " + d.reason);
   }
   const double n = double(state.iterations());
@@ -126,6 +128,6 @@ void BM_PlanRoute16Nbvs(benchmark::State& state) {
   state.counters["flight_s"] = flight / n;
   state.counters["nbvs_in_route"] = kept / n;
 }
-BENCHMARK(BM_PlanRoute16Nbvs)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_PlanRoute16Nbvs)->Arg(0)->Arg(1)->ArgName("flown_nbvs")->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 }  // namespace
