@@ -48,7 +48,7 @@ class FrontierTracker::Grid {
     flags_.assign(cells, 0);
   }
 
-  std::vector<FrontierCluster> clusters(const OccupancyMap& map) {
+  void update(const OccupancyMap& map) {
     std::vector<LeafChange> changes;
     if (map.revision() < revision_ || !map.changesSince(revision_, changes)) {
       rasterise(map.tree());
@@ -56,6 +56,10 @@ class FrontierTracker::Grid {
       applyChanges(changes);
     }
     revision_ = map.revision();
+  }
+
+  std::vector<FrontierCluster> clusters(const OccupancyMap& map) {
+    update(map);
     return cluster(map);
   }
 
@@ -211,6 +215,8 @@ FrontierTracker::FrontierTracker(const OccupancyMap& map, const Eigen::AlignedBo
 FrontierTracker::~FrontierTracker() = default;
 FrontierTracker::FrontierTracker(FrontierTracker&&) noexcept = default;
 FrontierTracker& FrontierTracker::operator=(FrontierTracker&&) noexcept = default;
+
+void FrontierTracker::update(const OccupancyMap& map) { grid_->update(map); }
 
 std::vector<FrontierCluster> FrontierTracker::clusters(const OccupancyMap& map) { return grid_->clusters(map); }
 

@@ -14,6 +14,11 @@ namespace mission {
 FrontierStrategy::FrontierStrategy(FrontierStrategyParams params, planning::PlanningParams planning)
     : params_(std::move(params)), planning_(std::move(planning)) {}
 
+void FrontierStrategy::trackFrontiers(const MapState& state) {
+  if (!frontiers_) frontiers_.emplace(state.map, state.box, params_.frontiers);
+  frontiers_->update(state.map);
+}
+
 StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle) {
   StrategyPlan out;
   Stopwatch watch;
@@ -36,13 +41,17 @@ StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle
       if (d >= params_.min_goal_distance_m) cells.push_back({cell, d, c});
     }
   }
-  std::sort(cells.begin(), cells.end(),
-            [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
+  // Nearest first from a heap: a growing map has hundreds of thousands of frontier cells and
+  // only the first few are tried, so sorting them all would cost more than the rest.
+  const auto farther = [](const Candidate& a, const Candidate& b) { return a.distance > b.distance; };
+  std::make_heap(cells.begin(), cells.end(), farther);
 
   const planning::PathPlanner planner(state.collision, planning_);
   std::vector<Eigen::Vector3d> tried;
-  for (const Candidate& c : cells) {
+  for (auto heap_end = cells.end(); heap_end != cells.begin(); --heap_end) {
     if (static_cast<int>(tried.size()) >= params_.max_candidates || !out.empty()) break;
+    std::pop_heap(cells.begin(), heap_end, farther);
+    const Candidate& c = *(heap_end - 1);
     const bool near_tried = std::any_of(tried.begin(), tried.end(), [&](const Eigen::Vector3d& t) {
       return (t - c.cell).norm() < params_.goal_radius_m;
     });

@@ -12,6 +12,10 @@ class FrontierStrategy : public ExplorationStrategy {
   FrontierStrategy(FrontierStrategyParams params, planning::PlanningParams planning);
   std::string name() const override { return "frontier"; }
   StrategyPlan plan(MapState& state, const VehicleState& vehicle) override;
+  /// Takes in the map's changes without planning: a strategy that falls back to this one
+  /// rarely calls it every round, so that the fallback's round costs its clusters, not a
+  /// rasterisation of the whole box once the map's change log no longer reaches back.
+  void trackFrontiers(const MapState& state);
 
  private:
   FrontierStrategyParams params_;

@@ -77,6 +77,10 @@ class ParticleStrategy : public ExplorationStrategy {
                  std::to_string(route.order.size()) + " flown to (" + result.backend + ", " +
                  std::to_string(result.steps) + " steps)";
     }
+    if (params_.frontier_fallback && !out.empty()) {
+      fallback_.trackFrontiers(state);
+      out.compute_ms["frontiers"] += watch.lap();
+    }
     if (out.empty() && params_.frontier_fallback) {
       StrategyPlan frontier = fallback_.plan(state, vehicle);
       for (const auto& [stage, ms] : frontier.compute_ms) out.compute_ms[stage] += ms;

@@ -132,9 +132,10 @@ TEST(Frontiers, MatchBruteForceOnAScannedMap) {
     }
 }
 
-// Kept up to date scan by scan from the change log, the tracker's clusters are findFrontiers'
-// after every scan, cell for cell and in the same order; a log too short to reach back makes
-// it rasterise the box again, with the same result.
+// Kept up to date scan by scan from the change log (clustered after every other scan, only
+// updated after the rest), the tracker's clusters are findFrontiers', cell for cell and in the
+// same order; a log too short to reach back makes it rasterise the box again, with the same
+// result.
 TEST(FrontierTracker, EqualsFindFrontiersAfterEveryScan) {
   for (const std::size_t log_capacity : {std::size_t(1) << 20, std::size_t(50)}) {
     mapping::MapParams mp;
@@ -145,8 +146,14 @@ TEST(FrontierTracker, EqualsFindFrontiersAfterEveryScan) {
     mapping::FrontierTracker tracker(map, box);
     EXPECT_TRUE(tracker.clusters(map).empty());
     std::size_t compared = 0;
+    bool cluster_now = false;
     for (const auto& s : mapping::test::flight(8, 4)) {
       map.insertScan(s);
+      cluster_now = !cluster_now;
+      if (!cluster_now) {
+        tracker.update(map);
+        continue;
+      }
       const auto expected = mapping::findFrontiers(map, box);
       const auto got = tracker.clusters(map);
       ASSERT_EQ(got.size(), expected.size()) << "log capacity " << log_capacity;

@@ -44,6 +44,10 @@ class FrontierTracker {
   FrontierTracker(FrontierTracker&&) noexcept;
   FrontierTracker& operator=(FrontierTracker&&) noexcept;
 
+  /// Takes in the map's changes since the last call without clustering: called as the map
+  /// grows, it keeps the changes to take in few and within the log's reach, so that a later
+  /// clusters() does not rasterise the whole box.
+  void update(const OccupancyMap& map);
   /// The frontier clusters of `map` now (the map given to the constructor, or one with the
   /// same resolution), largest first.
   std::vector<FrontierCluster> clusters(const OccupancyMap& map);
