@@ -109,7 +109,10 @@ BENCHMARK(BM_FindFrontiers)->Unit(benchmark::kMillisecond);
 // The same box kept up to date by a FrontierTracker: the clusters after the flight's last
 // scan, the tracker having seen the map after the one before (what a round of the frontier
 // strategy costs, against findFrontiers from scratch above).
+// Argument 1: the update alone (FrontierTracker::update), as the particle strategy makes it
+// every round, without clustering.
 void BM_FrontierTrackerAfterOneScan(benchmark::State& state) {
+  const bool update_only = state.range(0) == 1;
   const Eigen::AlignedBox3d box(Eigen::Vector3d(-32, -32, 0), Eigen::Vector3d(32, 32, 32));
   std::size_t clusters = 0, cells = 0;
   for (auto _ : state) {
@@ -120,6 +123,10 @@ void BM_FrontierTrackerAfterOneScan(benchmark::State& state) {
     tracker.clusters(map);
     map.insertScan(scans().back());
     state.ResumeTiming();
+    if (update_only) {
+      tracker.update(map);
+      continue;
+    }
     const auto found = tracker.clusters(map);
     clusters = found.size();
     cells = found.empty() ? 0 : found.front().size();
@@ -127,7 +134,7 @@ void BM_FrontierTrackerAfterOneScan(benchmark::State& state) {
   state.counters["clusters"] = double(clusters);
   state.counters["largest"] = double(cells);
 }
-BENCHMARK(BM_FrontierTrackerAfterOneScan)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrontierTrackerAfterOneScan)->ArgName("update_only")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_FusedCloudInsert(benchmark::State& state) {
   for (auto _ : state) {
