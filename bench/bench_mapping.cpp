@@ -5,6 +5,7 @@
 #include <octomap/OcTree.h>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "../tests/mapping/scan_fixtures.hpp"
@@ -115,19 +116,24 @@ void BM_FrontierTrackerAfterOneScan(benchmark::State& state) {
   const bool update_only = state.range(0) == 1;
   const Eigen::AlignedBox3d box(Eigen::Vector3d(-32, -32, 0), Eigen::Vector3d(32, 32, 32));
   std::size_t clusters = 0, cells = 0;
+  // Made and freed while the timing is paused: freeing the tree and the grid costs more than
+  // the update.
+  std::unique_ptr<mapping::OccupancyMap> map;
+  std::optional<mapping::FrontierTracker> tracker;
   for (auto _ : state) {
     state.PauseTiming();
-    mapping::OccupancyMap map(params(0));
-    for (std::size_t i = 0; i + 1 < scans().size(); ++i) map.insertScan(scans()[i]);
-    mapping::FrontierTracker tracker(map, box);
-    tracker.clusters(map);
-    map.insertScan(scans().back());
+    tracker.reset();
+    map = std::make_unique<mapping::OccupancyMap>(params(0));
+    for (std::size_t i = 0; i + 1 < scans().size(); ++i) map->insertScan(scans()[i]);
+    tracker.emplace(*map, box);
+    tracker->clusters(*map);
+    map->insertScan(scans().back());
     state.ResumeTiming();
     if (update_only) {
-      tracker.update(map);
+      tracker->update(*map);
       continue;
     }
-    const auto found = tracker.clusters(map);
+    const auto found = tracker->clusters(*map);
     clusters = found.size();
     cells = found.empty() ? 0 : found.front().size();
   }
