@@ -14,16 +14,17 @@ namespace mission {
 FrontierStrategy::FrontierStrategy(FrontierStrategyParams params, planning::PlanningParams planning)
     : params_(std::move(params)), planning_(std::move(planning)) {}
 
-void FrontierStrategy::trackFrontiers(const MapState& state) {
+mapping::FrontierTracker& FrontierStrategy::tracker(const MapState& state) {
   if (!frontiers_) frontiers_.emplace(state.map, state.box, params_.frontiers);
-  frontiers_->update(state.map);
+  return *frontiers_;
 }
+
+void FrontierStrategy::trackFrontiers(const MapState& state) { tracker(state).update(state.map); }
 
 StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle) {
   StrategyPlan out;
   Stopwatch watch;
-  if (!frontiers_) frontiers_.emplace(state.map, state.box, params_.frontiers);
-  const std::vector<mapping::FrontierCluster> clusters = frontiers_->clusters(state.map);
+  const std::vector<mapping::FrontierCluster> clusters = tracker(state).clusters(state.map);
   out.compute_ms["frontiers"] = watch.lap();
 
   // Yamauchi: the nearest frontier the vehicle can reach. Clusters of a growing map are large

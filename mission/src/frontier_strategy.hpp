@@ -18,6 +18,9 @@ class FrontierStrategy : public ExplorationStrategy {
   void trackFrontiers(const MapState& state);
 
  private:
+  /// The tracker of the mission's box, made at the first call.
+  mapping::FrontierTracker& tracker(const MapState& state);
+
   FrontierStrategyParams params_;
   planning::PlanningParams planning_;
   std::optional<mapping::FrontierTracker> frontiers_;  ///< made at the first round, kept up to date

@@ -77,11 +77,12 @@ class ParticleStrategy : public ExplorationStrategy {
                  std::to_string(route.order.size()) + " flown to (" + result.backend + ", " +
                  std::to_string(result.steps) + " steps)";
     }
-    if (params_.frontier_fallback && !out.empty()) {
-      fallback_.trackFrontiers(state);
-      out.compute_ms["frontiers"] += watch.lap();
-    }
-    if (out.empty() && params_.frontier_fallback) {
+    if (!out.empty()) {
+      if (params_.frontier_fallback) {
+        fallback_.trackFrontiers(state);
+        out.compute_ms["frontiers"] += watch.lap();
+      }
+    } else if (params_.frontier_fallback) {
       StrategyPlan frontier = fallback_.plan(state, vehicle);
       for (const auto& [stage, ms] : frontier.compute_ms) out.compute_ms[stage] += ms;
       if (!frontier.empty()) {
@@ -90,7 +91,7 @@ class ParticleStrategy : public ExplorationStrategy {
       } else {
         out.note = "no NBV worth flying to, and " + frontier.note;
       }
-    } else if (out.empty()) {
+    } else {
       out.note = "no NBV worth flying to (gain, gaps flown to, unknown in view)";
     }
     return out;
