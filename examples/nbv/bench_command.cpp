@@ -37,6 +37,7 @@ struct BenchOptions {
   bool half = false;
   bool whole_fall = false;
   std::uint32_t cell_lists = nbv::SimulationParams{}.cell_list_max_particles;
+  std::vector<std::uint32_t> lanes{nbv::SimulationParams{}.lanes_per_particle};
   float box = 64.f;
   std::string json;
 };
@@ -160,6 +161,40 @@ nlohmann::json timeToNbvs(const BenchOptions& opt, nbv::SimulationParams p, cons
   return out;
 }
 
+/// One run of the sweep: ms per step by stage, memory, and with --to-nbv the time to NBVs.
+nlohmann::json benchRun(const BenchOptions& opt, const nbv::Box& box, int particles, int colliders,
+                        std::uint32_t lanes, std::string& backend) {
+  nbv::SimulationParams p;
+  p.particle_count = static_cast<std::uint32_t>(particles);
+  p.lanes_per_particle = lanes;
+  p.cell_order = opt.cell_order == "morton" ? nbv::CellOrder::Morton : nbv::CellOrder::Linear;
+  p.half_precision_colliders = opt.half;
+  p.skip_free_fall = !opt.whole_fall;
+  p.cell_list_max_particles = opt.cell_lists;
+  auto gen = nbv::NbvGenerator::create(parseBackend(opt.backend), p, box);
+  gen->addColliders(terrainCloud(box, std::size_t(colliders), 1.02f * nbv::colliderMinDistance(p), 7));
+  backend = gen->backendName();
+  nlohmann::json run;
+  run["particles"] = particles;
+  run["colliders"] = gen->colliderCount();
+  run["lanes_per_particle"] = gen->lanesPerParticle();
+  nlohmann::json st;
+  double total = 0;
+  for (const auto& [name, ms] : gen->runSteps(opt.steps)) {
+    if (name == "total") total = ms;
+    else st[name] = ms;
+  }
+  run["ms_per_step"] = total;
+  run["stages_ms"] = st;
+  run["bytes"] = gen->deviceBytes();
+  run["particle_steps_per_s"] = particles / (total * 1e-3);
+  run["min_traffic_gbps"] = minimalBytesPerParticleStep() * particles / (total * 1e-3) / 1e9;
+  if (opt.to_nbv) run.update(timeToNbvs(opt, p, box, std::size_t(colliders)));
+  spdlog::info("{} particles, {} colliders, {} lanes: {:.4f} ms/step", particles, gen->colliderCount(),
+               gen->lanesPerParticle(), total);
+  return run;
+}
+
 int runBench(const BenchOptions& opt) {
   nlohmann::json out;
   const auto dev = nbv::queryCudaDevice();
@@ -173,37 +208,13 @@ int runBench(const BenchOptions& opt) {
   out["cell_list_max_particles"] = opt.cell_lists;
   out["runs"] = nlohmann::json::array();
   const nbv::Box box{Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(opt.box)};
+  std::string backend;
   for (const int particles : opt.particles) {
     for (const int colliders : opt.colliders) {
-      nbv::SimulationParams p;
-      p.particle_count = static_cast<std::uint32_t>(particles);
-      p.cell_order = opt.cell_order == "morton" ? nbv::CellOrder::Morton : nbv::CellOrder::Linear;
-      p.half_precision_colliders = opt.half;
-      p.skip_free_fall = !opt.whole_fall;
-      p.cell_list_max_particles = opt.cell_lists;
-      auto gen = nbv::NbvGenerator::create(parseBackend(opt.backend), p, box);
-      gen->addColliders(terrainCloud(box, std::size_t(colliders), 1.02f * nbv::colliderMinDistance(p), 7));
-      out["backend"] = gen->backendName();
-      nlohmann::json run;
-      run["particles"] = particles;
-      run["colliders"] = gen->colliderCount();
-      const auto stages = gen->runSteps(opt.steps);
-      nlohmann::json st;
-      double total = 0;
-      for (const auto& [name, ms] : stages) {
-        if (name == "total") total = ms;
-        else st[name] = ms;
-      }
-      run["ms_per_step"] = total;
-      run["stages_ms"] = st;
-      run["bytes"] = gen->deviceBytes();
-      run["particle_steps_per_s"] = particles / (total * 1e-3);
-      run["min_traffic_gbps"] = minimalBytesPerParticleStep() * particles / (total * 1e-3) / 1e9;
-      if (opt.to_nbv) run.update(timeToNbvs(opt, p, box, std::size_t(colliders)));
-      spdlog::info("{} particles, {} colliders: {:.4f} ms/step", particles, gen->colliderCount(), total);
-      out["runs"].push_back(run);
+      for (const std::uint32_t lanes : opt.lanes) out["runs"].push_back(benchRun(opt, box, particles, colliders, lanes, backend));
     }
   }
+  out["backend"] = backend;
   const std::string text = out.dump(2);
   if (opt.json.empty()) {
     std::puts(text.c_str());
@@ -235,6 +246,9 @@ Command addBench(CLI::App& app) {
   app.add_flag("--half", opt->half, "store collider positions in binary16");
   app.add_option("--cell-lists", opt->cell_lists,
                  "GPU cell lists up to this many particles, a sort above; 0 = always sort");
+  app.add_option("--lanes", opt->lanes, "GPU lanes per particle on cell lists (0 = automatic)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({0, 1, 2, 4, 8, 16, 32}));
   app.add_flag("--whole-fall", opt->whole_fall, "simulate the paper's whole fall from b's top to its floor");
   app.add_flag("--to-nbv", opt->to_nbv, "also time a whole run() to NBVs from a fresh start");
   app.add_option("--to-nbv-seeds", opt->to_nbv_seeds, "time --to-nbv for particle seeds 1..N, with the median")

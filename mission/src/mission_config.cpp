@@ -198,6 +198,8 @@ void bindConfig(ConfigSection& s, nbv::SimulationParams& p) {
                  "order of the spatial-hash cells")
       .add("cell_list_max_particles", p.cell_list_max_particles,
            "up to this many particles the GPU uses cell lists instead of a sort; 0 = always sort")
+      .add("lanes_per_particle", p.lanes_per_particle,
+           "GPU threads sharing one particle's contact search on cell lists: 1, 2, 4, 8, 16 or 32; 0 = fill the device once")
       .add("gain_cell_horizontal", p.gain_cell_horizontal, "information-gain cell in x and y", "m",
            Range::positive())
       .add("gain_cell_vertical", p.gain_cell_vertical, "information-gain cell in z", "m",

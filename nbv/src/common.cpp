@@ -87,6 +87,9 @@ void validate(const SimulationParams& p, const Box& box) {
   if (p.hash_cell_size > 0.f && p.hash_cell_size < need) {
     badField("hash_cell_size", p.hash_cell_size, "must be >= the contact distance (2 * particle_radius and particle_radius + collider_radius), else contacts are missed");
   }
+  if (p.lanes_per_particle > 32 || (p.lanes_per_particle & (p.lanes_per_particle - 1)) != 0) {
+    badField("lanes_per_particle", p.lanes_per_particle, "must be 0 (automatic) or 1, 2, 4, 8, 16 or 32");
+  }
   requirePositive("gain_cell_horizontal", p.gain_cell_horizontal);
   requirePositive("gain_cell_vertical", p.gain_cell_vertical);
   if (p.max_steps == 0) badField("max_steps", 0, "must be > 0");

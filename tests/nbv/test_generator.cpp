@@ -170,6 +170,11 @@ TEST(Params, BadFieldsAreNamed) {
   p.timestep = 0.1f;  // spring too stiff for it
   expectNamed(p, "spring", b);
   p = {};
+  p.lanes_per_particle = 6;  // not a power of two
+  expectNamed(p, "lanes_per_particle", b);
+  p.lanes_per_particle = 64;  // more than a warp
+  expectNamed(p, "lanes_per_particle", b);
+  p = {};
   expectNamed(p, "Box", nbv::Box{Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(1, -1, 1)});
   EXPECT_THROW(nbv::NbvGenerator::create(Backend::Cpu, p, nbv::Box{}), std::invalid_argument);
 }
@@ -444,26 +449,54 @@ TEST(Backends, AutoChoosesCudaOnlyWhereADeviceAnswers) {
 
 TEST(Backends, GpuStepsMatchCpuSteps) {
   // The same lattice and physics: after a few steps the states agree to float rounding
-  // (summation order differs), particle by particle in id order, on every GPU path.
+  // (summation order differs), particle by particle in id order, on every GPU path: sorted
+  // ranges with the one-block and the device sort, and cell lists with 1, 8 and 32 lanes
+  // per particle, in linear and Morton cell order.
   if (!nbv::queryCudaDevice()) GTEST_SKIP() << "no CUDA device answers";
   const nbv::Box b = box(40, 40, 8);  // room for every lattice layer over the ground
-  for (std::uint32_t n : {3000u, 40000u}) {  // the one-block sort and the device sort
-   for (std::uint32_t lists : {0u, n}) {      // sorted ranges, then cell lists
-    nbv::SimulationParams p = smallParams(n);
-    p.cell_list_max_particles = lists;
+  struct Path {
+    std::uint32_t particles, cell_lists, lanes;
+    nbv::CellOrder order;
+  };
+  const std::vector<Path> paths = {{3000, 0, 0, nbv::CellOrder::Linear},     {40000, 0, 0, nbv::CellOrder::Linear},
+                                   {3000, 3000, 1, nbv::CellOrder::Linear},  {3000, 3000, 8, nbv::CellOrder::Linear},
+                                   {40000, 40000, 32, nbv::CellOrder::Linear}, {3000, 3000, 8, nbv::CellOrder::Morton}};
+  for (const Path& path : paths) {
+    nbv::SimulationParams p = smallParams(path.particles);
+    p.cell_list_max_particles = path.cell_lists;
+    p.lanes_per_particle = path.lanes;
+    p.cell_order = path.order;
     std::vector<std::vector<Eigen::Vector3f>> states;
     for (Backend be : {Backend::Cpu, Backend::Cuda}) {
       auto g = nbv::NbvGenerator::create(be, p, b);
       g->addColliders(ground(b, 1.f, nbv::colliderMinDistance(p), {Hole{20.f, 20.f, 1.f}}));
       g->runSteps(8);
-      states.push_back(g->particleSample(n));
+      states.push_back(g->particleSample(path.particles));
+      if (be == Backend::Cuda && path.cell_lists) {
+        EXPECT_EQ(g->lanesPerParticle(), path.lanes);
+      }
     }
     ASSERT_EQ(states[0].size(), states[1].size());
     float worst = 0;
     for (std::size_t i = 0; i < states[0].size(); ++i) worst = std::max(worst, (states[0][i] - states[1][i]).norm());
-    EXPECT_LT(worst, 1e-3f) << n << " particles, cell lists up to " << lists;
-   }
+    EXPECT_LT(worst, 1e-3f) << path.particles << " particles, cell lists up to " << path.cell_lists << ", "
+                            << path.lanes << " lanes";
   }
+}
+
+TEST(Backends, AutomaticLanesFillTheDeviceOnce) {
+  // Lanes per particle 0: every GPU holds 32 threads for each of a few particles at once;
+  // more particles get no more lanes; the sort path runs one thread per particle.
+  if (!nbv::queryCudaDevice()) GTEST_SKIP() << "no CUDA device answers";
+  const nbv::Box b = box(40, 40, 8);
+  const auto lanes = [&](std::uint32_t n, std::uint32_t cell_lists) {
+    nbv::SimulationParams p = smallParams(n);
+    p.cell_list_max_particles = cell_lists;
+    return nbv::NbvGenerator::create(Backend::Cuda, p, b)->lanesPerParticle();
+  };
+  EXPECT_EQ(lanes(64, 64), 32u);
+  EXPECT_LE(lanes(60000, 60000), lanes(3000, 3000));
+  EXPECT_EQ(lanes(3000, 0), 1u);
 }
 
 TEST(Backends, CpuAndGpuTopTenOverlapAtLeast80Percent) {

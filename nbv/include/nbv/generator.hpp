@@ -69,6 +69,9 @@ class NbvGenerator {
   /// "total", the ms per step of the whole pipeline as it runs in run().
   virtual std::vector<std::pair<std::string, double>> runSteps(int steps) = 0;
   virtual std::string backendName() const = 0;
+  /// Threads that share one particle's contact search in a step (SimulationParams::
+  /// lanes_per_particle as resolved; 1 on the CPU and the GPU's sort path).
+  virtual std::uint32_t lanesPerParticle() const { return 1; }
   virtual std::size_t colliderCount() const = 0;
   virtual std::size_t deviceBytes() const = 0;
 

@@ -281,35 +281,48 @@ NBV_HD void touchCells(const Tables& t, std::uint32_t i, Float3 p, Float3 v, con
   for (std::uint32_t j = b; b != Tables::kEmpty && j < e; ++j) touch(j);
 }
 
+/// A particle's 27 neighbour cells as units of work: in linear order the 9 rows of three
+/// x-neighbours (each row one contiguous key range, so 9 range look-ups per table instead of
+/// 27), in Morton order the 27 cells alone. Lanes that share a particle split the units.
+NBV_HD int neighbourUnits(const HashGrid& h) { return h.morton ? 27 : 9; }
+
+/// The keys k0..k1 of unit u (dz slowest, then dy, then dx) of `cell`'s neighbourhood;
+/// false where the unit lies outside the grid.
+NBV_HD bool neighbourUnit(const HashGrid& h, Cell cell, int u, std::uint32_t& k0, std::uint32_t& k1) {
+  const GridGeometry& g = h.geom;
+  const int row = h.morton ? u / 3 : u;
+  const int y = cell.y + row % 3 - 1, z = cell.z + row / 3 - 1;
+  if (y < 0 || z < 0 || y >= g.dims[1] || z >= g.dims[2]) return false;
+  int x0 = cell.x - 1, x1 = cell.x + 1;
+  if (h.morton) x0 = x1 = cell.x + u % 3 - 1;
+  if (x0 < 0) x0 = 0;
+  if (x1 >= g.dims[0]) x1 = g.dims[0] - 1;
+  if (x0 > x1) return false;
+  const std::uint32_t kyz = h.axisKey(2, z) + h.axisKey(1, y);
+  k0 = kyz + h.axisKey(0, x0);
+  k1 = kyz + h.axisKey(0, x1);
+  return true;
+}
+
+/// Contacts of particle i with the neighbour units lane, lane + lanes, ... (one lane: all of
+/// them): accelerations (per unit mass, not yet scaled by dt) and the deepest collider contact.
+NBV_HD Float3 touchNeighbours(const Tables& t, std::uint32_t i, const StepConstants& c, int lane, int lanes,
+                              ContactTracker& contact) {
+  const Float3 p = xyz(t.pos[i]), v = xyz(t.vel[i]);
+  const Cell cell = t.grid.geom.cellOf(p.x, p.y, p.z);
+  Float3 acc{0.f, 0.f, 0.f};
+  std::uint32_t k0, k1;
+  for (int u = lane; u < neighbourUnits(t.grid); u += lanes) {
+    if (neighbourUnit(t.grid, cell, u, k0, k1)) touchCells(t, i, p, v, c, k0, k1, acc, contact);
+  }
+  return acc;
+}
+
 /// Velocity change of particle i from all contacts in its 27 cells; records the deepest
-/// collider contact in `contact`. In linear order a row of three x-neighbours is one
-/// contiguous range (9 ranges per table instead of 27 cells).
+/// collider contact in `contact`.
 NBV_HD Float3 collide(const Tables& t, std::uint32_t i, const StepConstants& c,
                       ContactTracker& contact) {
-  const Float3 p = xyz(t.pos[i]), v = xyz(t.vel[i]);
-  const GridGeometry& g = t.grid.geom;
-  const Cell cell = g.cellOf(p.x, p.y, p.z);
-  const int x0 = cell.x > 0 ? cell.x - 1 : 0;
-  const int x1 = cell.x + 1 < g.dims[0] ? cell.x + 1 : g.dims[0] - 1;
-  const int runs = t.grid.morton ? x1 - x0 + 1 : 1;  // Morton: each x-neighbour alone
-  Float3 acc{0.f, 0.f, 0.f};
-  if (x0 > x1) return acc;  // outside the grid in x: nothing to touch
-  for (int dz = -1; dz <= 1; ++dz) {
-    const int z = cell.z + dz;
-    if (z < 0 || z >= g.dims[2]) continue;
-    const std::uint32_t kz = t.grid.axisKey(2, z);
-    for (int dy = -1; dy <= 1; ++dy) {
-      const int y = cell.y + dy;
-      if (y < 0 || y >= g.dims[1]) continue;
-      const std::uint32_t kyz = kz + t.grid.axisKey(1, y);
-      for (int run = 0; run < runs; ++run) {
-        const std::uint32_t k0 = kyz + t.grid.axisKey(0, t.grid.morton ? x0 + run : x0);
-        const std::uint32_t k1 = t.grid.morton ? k0 : kyz + t.grid.axisKey(0, x1);
-        touchCells(t, i, p, v, c, k0, k1, acc, contact);
-      }
-    }
-  }
-  return c.dt * acc;
+  return c.dt * touchNeighbours(t, i, c, 0, 1, contact);
 }
 
 /// Gravity, global damping, the displacement cap, box walls (sides and top) with

@@ -194,32 +194,19 @@ __device__ void storeStep(const StepOutputs& o, const HashGrid& grid, std::uint3
   if (o.vals) o.vals[i] = i;
 }
 
-/// One thread per particle: collide, integrate, floor test, respawn.
-__global__ void stepKernel(Tables t, const Float4* col_in, StepConstants c, StepOutputs o, std::uint32_t n) {
-  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i >= n) return;
-  Float4 p, v, k;
-  const FloorHit hit = stepParticle(t, col_in, i, c, p, v, k);
-  storeStep(o, t.grid, i, p, v, k, hit);
-}
-
-/// One warp per particle, for few particles (one thread each would leave most of the GPU
-/// idle and each thread's 27 dependent cell look-ups unhidden): lane l < 27 takes neighbour
-/// cell l, the warp sums the accelerations and keeps the deepest contact, lane 0 integrates.
-__global__ void warpStepKernel(Tables t, const Float4* col_in, StepConstants c, StepOutputs o, std::uint32_t n) {
-  const std::uint32_t i = (blockIdx.x * blockDim.x + threadIdx.x) / 32, lane = threadIdx.x % 32;
-  if (i >= n) return;  // the whole warp: i is the warp's
-  const Float3 p = xyz(t.pos[i]), v = xyz(t.vel[i]);
-  const GridGeometry& g = t.grid.geom;
-  const Cell cell = g.cellOf(p.x, p.y, p.z);
-  Float3 acc{0.f, 0.f, 0.f};
+/// G lanes per particle (G = 1, 2, ..., 32): lane l takes the neighbour units l, l + G, ...,
+/// the group sums the accelerations and keeps the deepest contact, its first lane integrates.
+/// Few particles need G > 1: one thread each would leave most of the GPU idle and each
+/// thread's chain of dependent cell look-ups unhidden.
+template <int G>
+__global__ void groupStepKernel(Tables t, const Float4* col_in, StepConstants c, StepOutputs o, std::uint32_t n) {
+  const std::uint32_t thread = blockIdx.x * blockDim.x + threadIdx.x;
+  const std::uint32_t i = thread / G;
+  const int lane = static_cast<int>(thread % G);
+  const bool live = i < n;  // the whole warp goes on to the shuffles: no early return
   ContactTracker contact;
-  const int x = cell.x + int(lane % 3) - 1, y = cell.y + int(lane / 3 % 3) - 1, z = cell.z + int(lane / 9) - 1;
-  if (lane < 27 && x >= 0 && y >= 0 && z >= 0 && x < g.dims[0] && y < g.dims[1] && z < g.dims[2]) {
-    const std::uint32_t k = t.grid.axisKey(0, x) + t.grid.axisKey(1, y) + t.grid.axisKey(2, z);
-    touchCells(t, i, p, v, c, k, k, acc, contact);
-  }
-  for (int offset = 16; offset > 0; offset /= 2) {
+  Float3 acc = live ? touchNeighbours(t, i, c, lane, G, contact) : Float3{0.f, 0.f, 0.f};
+  for (int offset = G / 2; offset > 0; offset /= 2) {  // xor offsets below G stay in the group
     acc.x += __shfl_xor_sync(0xffffffffu, acc.x, offset);
     acc.y += __shfl_xor_sync(0xffffffffu, acc.y, offset);
     acc.z += __shfl_xor_sync(0xffffffffu, acc.z, offset);
@@ -232,10 +219,34 @@ __global__ void warpStepKernel(Tables t, const Float4* col_in, StepConstants c, 
       contact.point = point;
     }
   }
-  if (lane != 0) return;
+  if (!live || lane != 0) return;
   Float4 np, nv, nk;
   const FloorHit hit = finishStep(t, col_in, i, c, c.dt * acc, contact, np, nv, nk);
   storeStep(o, t.grid, i, np, nv, nk, hit);
+}
+
+using StepKernel = void (*)(Tables, const Float4*, StepConstants, StepOutputs, std::uint32_t);
+/// The step kernel of 2^k lanes per particle.
+constexpr StepKernel kGroupStepKernels[] = {groupStepKernel<1>, groupStepKernel<2>,  groupStepKernel<4>,
+                                            groupStepKernel<8>, groupStepKernel<16>, groupStepKernel<32>};
+
+/// log2 of the lanes per particle: `requested`, or for 0 the most lanes (up to 32) whose
+/// threads for n particles the device holds at once, so that the step runs in one wave.
+int laneShift(std::uint32_t requested, std::uint32_t n) {
+  int shift = 0;
+  if (requested) {
+    while ((1u << shift) < requested) ++shift;
+    return shift;
+  }
+  int device = 0, sms = 0;
+  NBV_CUDA_CHECK(cudaGetDevice(&device));
+  NBV_CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
+  for (shift = 5; shift > 0; --shift) {
+    int blocks_per_sm = 0;
+    NBV_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&blocks_per_sm, kGroupStepKernels[shift], kBlock, 0));
+    if ((std::uint64_t(n) << shift) <= std::uint64_t(blocks_per_sm) * kBlock * sms) break;
+  }
+  return shift;
 }
 
 __global__ void colliderKeysKernel(const Float4* c, std::uint32_t* keys, std::uint32_t* vals,
@@ -265,11 +276,12 @@ class CudaGenerator final : public GeneratorBase {
   CudaGenerator(const SimulationParams& params, const Box& box) : GeneratorBase(params, box) {
     const auto dev = queryCudaDevice();
     if (!dev) throw std::runtime_error("nbv cuda: no CUDA device answers");
-    name_ = "cuda (" + dev->name + ")";
     const std::uint32_t n = params.particle_count;
     sentinel_ = geo_.hash.keyCount();
     sort_bits_ = bitsFor(sentinel_);
     cell_lists_ = n <= params.cell_list_max_particles;
+    lane_shift_ = cell_lists_ ? laneShift(params.lanes_per_particle, n) : 0;
+    name_ = "cuda (" + dev->name + ")";
     stage_names_ = cell_lists_ ? std::vector<std::string>{"collide_integrate_insert"}
                                : std::vector<std::string>{"clear", "sort", "reorder", "collide_integrate"};
     requireMemory(estimateMemory(params, box, kInitialColliders, Backend::Cuda).total(), "the simulation tables");
@@ -321,6 +333,7 @@ class CudaGenerator final : public GeneratorBase {
 
   std::string backendName() const override { return name_; }
   std::size_t deviceBytes() const override { return bytes_; }
+  std::uint32_t lanesPerParticle() const override { return 1u << lane_shift_; }
 
   std::vector<std::pair<std::string, double>> runSteps(int steps) override {
     // Exactly `steps` steps: a few launched one by one with events between the stages (for
@@ -570,7 +583,7 @@ class CudaGenerator final : public GeneratorBase {
     const std::uint32_t n = params_.particle_count;
     const State cur = state(parity()), next = state(parity() ^ 1);
     const int fill = (phase_ + 1) % kCellListSets, empty = (phase_ + 2) % kCellListSets;
-    warpStepKernel<<<blocks(n * 32), kBlock, 0, stream_>>>(
+    kGroupStepKernels[lane_shift_]<<<blocks(n << lane_shift_), kBlock, 0, stream_>>>(
         tables(cur.pos, cur.vel), cur.col, geo_.step,
         StepOutputs{next.pos, next.vel, next.col, gain_.get(), sums_.get(), geo_.gain, next.keys, nullptr, sentinel_,
                     list_count_[fill].get(), list_[fill].get(), list_count_[empty].get(), overflows_.get()},
@@ -601,7 +614,7 @@ class CudaGenerator final : public GeneratorBase {
                                                         p_start_.get(), p_stop_.get(), sentinel_, n);
         break;
       default:
-        stepKernel<<<blocks(n), kBlock, 0, stream_>>>(
+        groupStepKernel<1><<<blocks(n), kBlock, 0, stream_>>>(
             tables(spos_.get(), svel_.get()), scol_.get(), geo_.step,
             StepOutputs{pos_.get(), vel_.get(), col_.get(), gain_.get(), sums_.get(), geo_.gain, keys_in_.get(),
                         vals_in_.get(), sentinel_, nullptr, nullptr, nullptr, nullptr},
@@ -640,6 +653,7 @@ class CudaGenerator final : public GeneratorBase {
   int sort_bits_ = 0;
   bool small_sort_ = false;
   bool cell_lists_ = false;
+  int lane_shift_ = 0;   ///< log2 of the lanes per particle of the step kernel
   int phase_ = 0;        ///< step number mod phases(): which State and cell-list set are current
   int batch_phase_ = 0;  ///< the phase batch_graph_ was captured in
   bool lists_stale_ = true;  ///< the particles moved outside a step: refill before the next
