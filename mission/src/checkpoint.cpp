@@ -32,7 +32,7 @@ json snapshotJson(const MissionSnapshot& s) {
   return {{"planner", r.planner}, {"world", r.world}, {"seed", r.seed},
           {"path_length_m", r.path_length_m}, {"rounds", r.rounds}, {"replans", r.replans},
           {"collisions", r.collisions}, {"time_s", r.time_s}, {"compute_ms", r.compute_ms},
-          {"round_ms", r.round_ms}, {"coverage", coverage}, {"trajectory", trajectory},
+          {"round_ms", r.round_ms}, {"rounds_by_goal", r.rounds_by_goal}, {"coverage", coverage}, {"trajectory", trajectory},
           {"covered", s.covered}, {"empty_rounds", s.empty_rounds}};
 }
 
@@ -49,6 +49,7 @@ MissionSnapshot snapshotFromJson(const json& j) {
   r.time_s = j.at("time_s").get<std::map<std::string, double>>();
   r.compute_ms = j.at("compute_ms").get<std::map<std::string, double>>();
   r.round_ms = j.at("round_ms").get<std::vector<double>>();
+  r.rounds_by_goal = j.at("rounds_by_goal").get<std::map<std::string, int>>();
   for (const json& c : j.at("coverage")) r.coverage.add({c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>()});
   for (const json& p : j.at("trajectory")) {
     r.trajectory.push_back({Eigen::Vector3d(p.at(1).get<double>(), p.at(2).get<double>(), p.at(3).get<double>()),

@@ -486,6 +486,7 @@ MissionResult ExplorationMission::run(const MissionProgress& progress, const Che
     const double ms = watch.lap();
     ++result.rounds;
     result.round_ms.push_back(ms);
+    ++result.rounds_by_goal[plan.empty() ? "none" : plan.goal];
     for (const auto& [stage, stage_ms] : plan.compute_ms) result.compute_ms[stage] += stage_ms;
     spdlog::info("[{:7.1f} s] round {}: {} ({:.0f} ms)", flight.t(), result.rounds, plan.note, ms);
     flight.hover(ms / 1000.0, "waiting for rounds");

@@ -76,6 +76,7 @@ nlohmann::json summaryJson(const MissionResult& r) {
           {"flight_time_s", r.flight_time_s},
           {"path_length_m", r.path_length_m},
           {"rounds", r.rounds},
+          {"rounds_by_goal", r.rounds_by_goal},
           {"replans", r.replans},
           {"compute_ms", r.compute_ms},
           {"round_ms", {{"mean", mean_round}, {"max", max_round}}},

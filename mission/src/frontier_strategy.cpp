@@ -81,6 +81,7 @@ StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle
     }
   }
   out.compute_ms["paths"] = watch.lap();
+  if (!out.empty()) out.goal = "frontier";
   out.note = out.empty() ? (cells.empty() ? "no frontier left" : "no frontier reachable")
                          : "frontier cell " + std::to_string(tried.size()) + " of " +
                                std::to_string(cells.size()) + " in " +

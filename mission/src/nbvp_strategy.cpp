@@ -63,6 +63,7 @@ class NbvpStrategy : public ExplorationStrategy {
     out.route = planning::startRoute(vehicle.position, vehicle.yaw);
     planning::appendLeg(out.route, {vehicle.position, goal}, yaw, std::nullopt, planning_.limits);
     out.note = "first edge of a branch gaining " + std::to_string(out.best_gain);
+    out.goal = "branch";
     return out;
   }
 

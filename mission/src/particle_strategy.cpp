@@ -72,6 +72,7 @@ class ParticleStrategy : public ExplorationStrategy {
           planning::planRoute(state.collision, vehicle.position, vehicle.yaw, worth, planning_);
       out.compute_ms["route"] = watch.lap();
       out.route = route.route;
+      out.goal = "nbvs";
       rememberVisited(out.route, worth);
       out.note = std::to_string(route.ordered) + " of " + std::to_string(worth.size()) + " NBVs ordered, " +
                  std::to_string(route.order.size()) + " flown to (" + result.backend + ", " +
@@ -87,6 +88,7 @@ class ParticleStrategy : public ExplorationStrategy {
       for (const auto& [stage, ms] : frontier.compute_ms) out.compute_ms[stage] += ms;
       if (!frontier.empty()) {
         out.route = std::move(frontier.route);
+        out.goal = frontier.goal;
         out.note = "no NBV worth flying to: " + frontier.note;
       } else {
         out.note = "no NBV worth flying to, and " + frontier.note;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <string>
 
 #include "mission/exploration_mission.hpp"
 #include "mission/explore_outputs.hpp"
@@ -62,6 +64,13 @@ TEST_P(Planners, ExploresSafelyAndLandsHome) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(summary["planner"], GetParam());
+  // Every round is counted once by what its route flew to, and each planner's own goal
+  // (particle: NBVs; the baselines: a frontier cell, a tree branch) is among them.
+  int counted = 0;
+  for (const auto& [goal, rounds] : r.rounds_by_goal) counted += rounds;
+  EXPECT_EQ(counted, r.rounds);
+  const std::map<std::string, std::string> own = {{"particle", "nbvs"}, {"frontier", "frontier"}, {"nbvp", "branch"}};
+  EXPECT_GE(summary["rounds_by_goal"].value(own.at(GetParam()), 0), 1) << summary["rounds_by_goal"];
 }
 
 INSTANTIATE_TEST_SUITE_P(All, Planners, ::testing::Values("particle", "frontier", "nbvp"));

@@ -47,6 +47,8 @@ struct MissionResult {
   std::map<std::string, double> time_s;
   std::map<std::string, double> compute_ms;  ///< wall time by stage, summed over rounds
   std::vector<double> round_ms;              ///< wall time of each round
+  /// Rounds by what their route flew to (StrategyPlan::goal; "none": no route).
+  std::map<std::string, int> rounds_by_goal;
   std::vector<sim_world::Pose> trajectory;   ///< flown (true) poses
   std::vector<nbv::Viewpoint> last_viewpoints;
   planning::Route last_route;

@@ -35,6 +35,8 @@ struct StrategyPlan {
   std::vector<nbv::Viewpoint> viewpoints;  ///< NBVs or goals behind the route (for the report)
   std::map<std::string, double> compute_ms;  ///< wall time by stage
   std::string note;                        ///< why there is no route, or what was chosen
+  /// What the route flies to ("nbvs", "frontier", "branch"); the summary counts rounds by it.
+  std::string goal;
 
   bool empty() const { return route.waypoints.size() < 2; }
 };
