@@ -1,6 +1,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <future>
 #include <stdexcept>
 
 #include "frontier_strategy.hpp"
@@ -39,6 +40,11 @@ class ParticleStrategy : public ExplorationStrategy {
     StrategyPlan out;
     Stopwatch watch;
     ++round_;
+    // The fallback's frontiers follow the map every round. The update reads the map alone, so
+    // it runs beside the NBV round, which reads neither map nor tracker (on the GPU backend
+    // the host would only wait there); "frontiers" is the time the round waits for it after.
+    std::future<void> frontiers;
+    if (params_.frontier_fallback) frontiers = std::async(std::launch::async, [&] { fallback_.trackFrontiers(state); });
     nbv::NbvResult result;
     try {
       if (round_ == params_.inject_backend_failure_round) {
@@ -52,17 +58,34 @@ class ParticleStrategy : public ExplorationStrategy {
       result = generator_->run(vehicle.position.cast<float>());
     }
     out.compute_ms["nbv"] = watch.lap();
+    if (frontiers.valid()) {
+      frontiers.get();
+      out.compute_ms["frontiers"] = watch.lap();
+    }
 
     // Worth flying to: enough particles, a gap not flown to before, a view that still shows
     // unknown space.
     const bool count_unknown = params_.min_unknown_in_view > 0.0 || params_.route_by_unknown_in_view;
     std::vector<nbv::Viewpoint> worth;
-    for (nbv::Viewpoint v : result.viewpoints) {
+    std::vector<std::future<double>> unknown;  // one task per view: each casts hundreds of rays
+    for (const nbv::Viewpoint& v : result.viewpoints) {
       if (v.gain < min_gain_ || visited(v.gap)) continue;
-      const double unknown = count_unknown ? unknown_in_view_.count(state.map, v.view_position.cast<double>()) : 0.0;
-      if (unknown < params_.min_unknown_in_view) continue;
-      if (params_.route_by_unknown_in_view) v.gain = unknown;
       worth.push_back(v);
+      if (count_unknown) {
+        unknown.push_back(std::async(std::launch::async, [&, p = v.view_position.cast<double>()] {
+          return unknown_in_view_.count(state.map, p);
+        }));
+      }
+    }
+    if (count_unknown) {
+      std::vector<nbv::Viewpoint> seeing;
+      for (std::size_t k = 0; k < worth.size(); ++k) {
+        const double u = unknown[k].get();
+        if (u < params_.min_unknown_in_view) continue;
+        if (params_.route_by_unknown_in_view) worth[k].gain = u;
+        seeing.push_back(worth[k]);
+      }
+      worth = std::move(seeing);
     }
     out.compute_ms["view gain"] = watch.lap();
     out.best_gain = result.viewpoints.empty() ? 0.0 : result.viewpoints.front().gain;
@@ -78,24 +101,16 @@ class ParticleStrategy : public ExplorationStrategy {
                  std::to_string(route.order.size()) + " flown to (" + result.backend + ", " +
                  std::to_string(result.steps) + " steps)";
     }
-    if (!out.empty()) {
-      if (params_.frontier_fallback) {
-        fallback_.trackFrontiers(state);
-        out.compute_ms["frontiers"] += watch.lap();
-      }
-    } else if (params_.frontier_fallback) {
-      StrategyPlan frontier = fallback_.plan(state, vehicle);
-      for (const auto& [stage, ms] : frontier.compute_ms) out.compute_ms[stage] += ms;
-      if (!frontier.empty()) {
-        out.route = std::move(frontier.route);
-        out.goal = frontier.goal;
-        out.note = "no NBV worth flying to: " + frontier.note;
-      } else {
-        out.note = "no NBV worth flying to, and " + frontier.note;
-      }
-    } else {
+    if (!out.empty()) return out;
+    if (!params_.frontier_fallback) {
       out.note = "no NBV worth flying to (gain, gaps flown to, unknown in view)";
+      return out;
     }
+    StrategyPlan frontier = fallback_.plan(state, vehicle);
+    for (const auto& [stage, ms] : frontier.compute_ms) out.compute_ms[stage] += ms;
+    out.route = std::move(frontier.route);
+    out.goal = frontier.goal;
+    out.note = (frontier.empty() ? "no NBV worth flying to, and " : "no NBV worth flying to: ") + frontier.note;
     return out;
   }
 

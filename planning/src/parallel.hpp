@@ -1,5 +1,7 @@
 #pragma once
-// Internal: a small work-sharing loop over [0, n) on `threads` threads (the caller's included).
+// Internal: a small work-sharing loop over [0, n) on `threads` threads (the caller's included;
+// 0 = all hardware threads).
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <thread>
@@ -13,6 +15,7 @@ void parallelFor(std::size_t n, int threads, F&& body) {
   auto work = [&] {
     for (std::size_t k; (k = next++) < n;) body(k);
   };
+  if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads && std::size_t(t) < n; ++t) pool.emplace_back(work);
   work();

@@ -45,7 +45,7 @@ void PlanningParams::validate(double map_resolution) const {
   require(order_restarts >= 0, "order_restarts", ">= 0", order_restarts);
   require(screen_neighbours >= 0, "screen_neighbours", ">= 0", screen_neighbours);
   require(flown_nbvs >= 0, "flown_nbvs", ">= 0", flown_nbvs);
-  require(threads >= 1, "threads", ">= 1", threads);
+  require(threads >= 0, "threads", ">= 0", threads);
   for (int k = 0; k < 3; ++k) {
     const std::string axis(1, "xyz"[k]);
     require(std::isfinite(box_min[k]), "box_min." + axis, "finite", box_min[k]);

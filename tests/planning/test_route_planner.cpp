@@ -105,10 +105,17 @@ TEST(PlanRoute, VisitsEveryReachableNbvOnACollisionFreeTimedRoute) {
   EXPECT_NEAR(plan.route.flight_time_s, plan.route.waypoints.back().t, 1e-12);
   EXPECT_GT(plan.timings.total_ms, 0.0);
 
-  // Deterministic for a seed.
-  const RoutePlan again = planRoute(model, start, 0.3, nbvs, params());
-  EXPECT_EQ(again.order, plan.order);
-  EXPECT_EQ(again.route.waypoints.size(), plan.route.waypoints.size());
+  // Deterministic for a seed, on any number of threads (every query has its own seed).
+  for (int threads : {1, 3, 0}) {
+    PlanningParams p = params();
+    p.threads = threads;
+    const RoutePlan again = planRoute(model, start, 0.3, nbvs, p);
+    EXPECT_EQ(again.order, plan.order) << threads << " threads";
+    ASSERT_EQ(again.route.waypoints.size(), plan.route.waypoints.size()) << threads << " threads";
+    for (std::size_t k = 0; k < plan.route.waypoints.size(); ++k) {
+      EXPECT_EQ(again.route.waypoints[k].position, plan.route.waypoints[k].position) << threads << " threads";
+    }
+  }
 }
 
 TEST(CostMatrix, WithAHorizonCostsBlockedLegsBetweenGoalsWithoutPlanningThem) {

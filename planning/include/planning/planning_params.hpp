@@ -47,8 +47,9 @@ struct PlanningParams {
   /// the legs up to the horizon are planned, after ordering. 0 = the whole tour is flown.
   /// The mission sets it from particle.route_nbvs.
   int flown_nbvs = 0;
-  /// Threads for the cost matrix (>= 1).
-  int threads = 2;
+  /// Threads for the goal search and the cost matrix; 0 = all hardware threads (the results
+  /// do not depend on it: every query has its own seed).
+  int threads = 0;
   /// Seed of every random choice (OMPL samplers, simplifier, restarts): same seed, same route
   /// (for RRTConnect, which does not depend on the time budget unless it runs out).
   std::uint32_t seed = 1;
