@@ -409,19 +409,30 @@ NbvResult GeneratorBase::run(const Eigen::Vector3f& vehicle_position) {
   std::vector<GapCluster> gaps;
   const bool timed = params_.max_time_ms > 0;
   const auto outOfTime = [&] { return timed && elapsedMs() >= params_.max_time_ms; };
-  std::uint32_t steps = 0;
-  while (steps < params_.max_steps) {
+  // `queued` steps are on their way; `steps` were simulated when the gain being ranked was
+  // taken. A backend that queues its steps gets the next interval before the host ranks a
+  // check, so that the device runs on meanwhile; where the ranking converges, that interval
+  // still runs, into the particles' state (the next round starts from there).
+  std::uint32_t steps = 0, queued = 0;
+  const auto queueInterval = [&] {
     // With a time budget an interval goes in chunks of kStepBatch steps, so that a slow
     // backend (100 CPU steps can take a second) stops within a chunk of the budget, not a
     // whole interval past it.
-    const std::uint32_t n = std::min(params_.check_interval, params_.max_steps - steps);
+    const std::uint32_t n = std::min(params_.check_interval, params_.max_steps - queued);
     const std::uint32_t chunk = timed ? kStepBatch : n;
     for (std::uint32_t done = 0; done < n && !(done > 0 && outOfTime());) {
       const std::uint32_t k = std::min(chunk, n - done);
       simulate(k);
       done += k;
-      steps += k;
+      queued += k;
     }
+  };
+  queueInterval();
+  while (true) {
+    steps = queued;
+    snapshotGain();
+    const bool ahead = queuesSteps() && queued < params_.max_steps;
+    if (ahead) queueInterval();
     std::vector<CellGain> cells = readGain();
     std::uint64_t events = 0;
     for (const CellGain& c : cells) events += c.count;
@@ -431,7 +442,8 @@ NbvResult GeneratorBase::run(const Eigen::Vector3f& vehicle_position) {
       result.converged = true;
       break;
     }
-    if (outOfTime()) break;
+    if (outOfTime() || steps >= params_.max_steps) break;
+    if (!ahead) queueInterval();
   }
   // View positions only for the ranking that is returned: each costs collider look-ups at
   // every height tried, and the convergence rule needs the gaps alone.

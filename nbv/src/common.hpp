@@ -118,6 +118,14 @@ class GeneratorBase : public NbvGenerator {
   virtual void uploadColliders(const std::vector<Float4>& added) = 0;
   virtual void resetGain() = 0;
   virtual void simulate(std::uint32_t steps) = 0;
+  /// True where simulate() only queues the steps (the GPU): run() then queues the next check
+  /// interval before it ranks the gain of the last, so the device does not wait for the host.
+  virtual bool queuesSteps() const { return false; }
+  /// Takes G_IG's cells as they stand after the steps queued so far, for readGain(). A
+  /// backend whose simulate() returns with its steps done reads them in readGain() instead.
+  virtual void snapshotGain() {}
+  /// G_IG's cells with gain: of this round's last snapshotGain(), or where none was taken
+  /// since resetGain(), as of now.
   virtual std::vector<CellGain> readGain() const = 0;
 
   /// Overflows of the GPU cell lists (see NbvResult); the sort path has none.

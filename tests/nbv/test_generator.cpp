@@ -289,6 +289,11 @@ TEST_P(Generator, GroundWithOneHoleRanksTheHoleFirst) {
   EXPECT_GT(r.steps, 0);
   EXPECT_GT(r.device_bytes, 0u);
   EXPECT_EQ(r.cell_list_overflows, 0u);
+  // The gain read after the run is the one its ranking used, at a check: the GPU runs the
+  // next check interval before the host ranks one, and those steps do not count.
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.steps % static_cast<int>(p.check_interval), 0);
+  EXPECT_EQ(totalGain(*g), r.gain_events);
 }
 
 TEST_P(Generator, PouringOverTheCloudFindsTheHoleBeforeAWholeFallCouldReachTheFloor) {

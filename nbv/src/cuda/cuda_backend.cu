@@ -61,6 +61,33 @@ class DeviceArray {
   std::size_t* counter_ = nullptr;
 };
 
+/// G_IG's cells with gain as a check takes them, in mapped page-locked host memory: the
+/// compaction writes the cells straight to the host, so reading them waits for that check's
+/// event alone, not for the steps queued after it.
+struct GainSnapshot {
+  std::uint32_t count;      ///< cells with gain (those past kCompactCap are not held)
+  std::uint32_t overflows;  ///< cell-list overflows so far
+  CellGain cells[kCompactCap];
+};
+
+/// A GainSnapshot in page-locked host memory that frees itself.
+class PinnedSnapshot {
+ public:
+  PinnedSnapshot() {
+    NBV_CUDA_CHECK(cudaHostAlloc(reinterpret_cast<void**>(&ptr_), sizeof(GainSnapshot), cudaHostAllocMapped));
+    NBV_CUDA_CHECK(cudaHostGetDevicePointer(reinterpret_cast<void**>(&device_), ptr_, 0));
+  }
+  PinnedSnapshot(const PinnedSnapshot&) = delete;
+  PinnedSnapshot& operator=(const PinnedSnapshot&) = delete;
+  ~PinnedSnapshot() { cudaFreeHost(ptr_); }  // never fails for a valid pointer
+  GainSnapshot* get() const { return ptr_; }
+  GainSnapshot* device() const { return device_; }  ///< the same memory, as kernels address it
+
+ private:
+  GainSnapshot* ptr_ = nullptr;
+  GainSnapshot* device_ = nullptr;
+};
+
 // Up to kSmallSort keys sort inside one block: one launch instead of the device sort's
 // several passes, which at 16k particles cost more in launch gaps than in work.
 constexpr int kSmallThreads = 1024;
@@ -302,8 +329,9 @@ class CudaGenerator final : public GeneratorBase {
     c_stop_.allocate(sentinel_, bytes_);
     gain_.allocate(geo_.gain.cellCount(), bytes_);
     sums_.allocate(std::size_t(geo_.gain.cellCount()) * 3, bytes_);
-    compact_.allocate(kCompactCap, bytes_);
     compact_count_.allocate(1, bytes_);
+    bytes_ += sizeof(GainSnapshot);
+    NBV_CUDA_CHECK(cudaEventCreateWithFlags(&snapshot_ready_, cudaEventDisableTiming));
     columns_d_.allocate(columns_.size(), bytes_);
     uploadColumns();
     for (int l = 0; l < kCellListSets; ++l) {
@@ -328,6 +356,7 @@ class CudaGenerator final : public GeneratorBase {
 
   ~CudaGenerator() override {
     dropGraphs();
+    if (snapshot_ready_) cudaEventDestroy(snapshot_ready_);
     if (stream_) cudaStreamDestroy(stream_);
   }
 
@@ -381,12 +410,7 @@ class CudaGenerator final : public GeneratorBase {
     return sampleById(std::move(host), max_count);
   }
 
-  std::uint64_t cellListOverflows() const override {
-    std::uint32_t count = 0;
-    NBV_CUDA_CHECK(cudaMemcpyAsync(&count, overflows_.get(), sizeof(count), cudaMemcpyDeviceToHost, stream_));
-    NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
-    return count;
-  }
+  std::uint64_t cellListOverflows() const override { return snapshot().overflows; }
 
  protected:
   void uploadColliders(const std::vector<Float4>& added) override {
@@ -415,6 +439,7 @@ class CudaGenerator final : public GeneratorBase {
   }
 
   void resetGain() override {
+    snapshot_taken_ = false;
     NBV_CUDA_CHECK(cudaMemsetAsync(gain_.get(), 0, gain_.bytes(), stream_));
     NBV_CUDA_CHECK(cudaMemsetAsync(sums_.get(), 0, sums_.bytes(), stream_));
   }
@@ -442,28 +467,25 @@ class CudaGenerator final : public GeneratorBase {
     for (; steps > 0; --steps) launchSingle();
   }
 
+  bool queuesSteps() const override { return true; }
+
+  void snapshotGain() override {
+    queueSnapshot();
+    snapshot_taken_ = true;
+  }
+
   std::vector<CellGain> readGain() const override {
+    const GainSnapshot& snap = snapshot();
+    if (snap.count <= kCompactCap) return {snap.cells, snap.cells + snap.count};
+    // More cells with gain than the snapshot holds (rare: 2^16): the whole grid, as of the
+    // steps queued so far.
     const std::uint32_t cells = geo_.gain.cellCount();
-    NBV_CUDA_CHECK(cudaMemsetAsync(compact_count_.get(), 0, sizeof(std::uint32_t), stream_));
-    compactGainKernel<<<blocks(cells), kBlock, 0, stream_>>>(gain_.get(), sums_.get(), compact_.get(),
-                                                            compact_count_.get(), kCompactCap, cells);
-    NBV_CUDA_CHECK(cudaGetLastError());
-    std::uint32_t count = 0;
-    NBV_CUDA_CHECK(cudaMemcpyAsync(&count, compact_count_.get(), sizeof(count), cudaMemcpyDeviceToHost, stream_));
-    NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
-    std::vector<CellGain> out;
-    if (count <= kCompactCap) {
-      out.resize(count);
-      NBV_CUDA_CHECK(cudaMemcpyAsync(out.data(), compact_.get(), count * sizeof(CellGain), cudaMemcpyDeviceToHost, stream_));
-      NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
-      return out;
-    }
-    // More cells with gain than the compact buffer holds: read the whole grid.
     std::vector<std::uint32_t> gain(cells);
     std::vector<float> sums(std::size_t(cells) * 3);
     NBV_CUDA_CHECK(cudaMemcpyAsync(gain.data(), gain_.get(), gain_.bytes(), cudaMemcpyDeviceToHost, stream_));
     NBV_CUDA_CHECK(cudaMemcpyAsync(sums.data(), sums_.get(), sums_.bytes(), cudaMemcpyDeviceToHost, stream_));
     NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    std::vector<CellGain> out;
     for (std::uint32_t c = 0; c < cells; ++c) {
       if (gain[c]) out.push_back(CellGain{c, gain[c], sums[3 * c], sums[3 * c + 1], sums[3 * c + 2]});
     }
@@ -548,6 +570,26 @@ class CudaGenerator final : public GeneratorBase {
   void launchSingle() {
     NBV_CUDA_CHECK(cudaGraphLaunch(single_graph_[phase_], stream_));
     advancePhase();
+  }
+
+  /// Compacts G_IG into the pinned snapshot behind the steps queued so far.
+  void queueSnapshot() const {
+    const std::uint32_t cells = geo_.gain.cellCount();
+    GainSnapshot* snap = snapshot_.get();
+    NBV_CUDA_CHECK(cudaMemsetAsync(compact_count_.get(), 0, sizeof(std::uint32_t), stream_));
+    compactGainKernel<<<blocks(cells), kBlock, 0, stream_>>>(gain_.get(), sums_.get(), snapshot_.device()->cells,
+                                                            compact_count_.get(), kCompactCap, cells);
+    NBV_CUDA_CHECK(cudaGetLastError());
+    NBV_CUDA_CHECK(cudaMemcpyAsync(&snap->count, compact_count_.get(), sizeof(std::uint32_t), cudaMemcpyDeviceToHost, stream_));
+    NBV_CUDA_CHECK(cudaMemcpyAsync(&snap->overflows, overflows_.get(), sizeof(std::uint32_t), cudaMemcpyDeviceToHost, stream_));
+    NBV_CUDA_CHECK(cudaEventRecord(snapshot_ready_, stream_));
+  }
+
+  /// This round's last snapshot once it has arrived, or without one a snapshot of now.
+  const GainSnapshot& snapshot() const {
+    if (!snapshot_taken_) queueSnapshot();
+    NBV_CUDA_CHECK(cudaEventSynchronize(snapshot_ready_));
+    return *snapshot_.get();
   }
 
   /// After the particles moved outside a step (spawn, pour again): empty every set and fill
@@ -668,8 +710,10 @@ class CudaGenerator final : public GeneratorBase {
   DeviceArray<float> sums_;
   DeviceArray<ColumnSpan> columns_d_;
   DeviceArray<std::uint32_t> list_[kCellListSets], list_count_[kCellListSets], overflows_;
-  DeviceArray<CellGain> compact_;
   DeviceArray<std::uint32_t> compact_count_;
+  PinnedSnapshot snapshot_;
+  cudaEvent_t snapshot_ready_ = nullptr;
+  bool snapshot_taken_ = false;  ///< snapshotGain() was called since resetGain()
   DeviceArray<unsigned char> sort_temp_;
   cudaGraphExec_t batch_graph_ = nullptr, single_graph_[kPhases] = {};
 };
