@@ -143,10 +143,19 @@ class Flight {
 
   /// When new scans put the vehicle's own position in collision (an obstacle seen late, within
   /// the safety margin), moves it to the nearest position that is free, along a segment on
-  /// which its body (without the margin) touches nothing occupied or unknown. Returns false
-  /// when there is none within `radius`.
+  /// which its body (without the margin) touches nothing occupied or unknown. The scans on the
+  /// way can close the new position too (cells at a surface flip as beams graze them), so it
+  /// moves again from there, a few times. Returns false when it is still not free.
   bool escapeToFreeSpace(double radius) {
-    if (collision_.isFree(pose_.position)) return true;
+    constexpr int kMoves = 4;
+    for (int move = 0; move < kMoves && !collision_.isFree(pose_.position); ++move) {
+      if (!moveToNearestFree(radius)) return false;
+    }
+    return collision_.isFree(pose_.position);
+  }
+
+  /// One move of escapeToFreeSpace; false when no free position lies within `radius`.
+  bool moveToNearestFree(double radius) {
     mapping::VehicleShape body = config_.vehicle;
     body.safety_margin = 0.0;
     const mapping::CollisionModel body_only = collision_.withShape(body);
