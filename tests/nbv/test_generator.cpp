@@ -497,6 +497,7 @@ TEST(Backends, AutomaticLanesFillTheDeviceOnce) {
   const auto lanes = [&](std::uint32_t n, std::uint32_t cell_lists) {
     nbv::SimulationParams p = smallParams(n);
     p.cell_list_max_particles = cell_lists;
+    p.lanes_per_particle = 0;
     return nbv::NbvGenerator::create(Backend::Cuda, p, b)->lanesPerParticle();
   };
   EXPECT_EQ(lanes(64, 64), 32u);

@@ -281,20 +281,22 @@ NBV_HD void touchCells(const Tables& t, std::uint32_t i, Float3 p, Float3 v, con
   for (std::uint32_t j = b; b != Tables::kEmpty && j < e; ++j) touch(j);
 }
 
-/// A particle's 27 neighbour cells as units of work: in linear order the 9 rows of three
-/// x-neighbours (each row one contiguous key range, so 9 range look-ups per table instead of
-/// 27), in Morton order the 27 cells alone. Lanes that share a particle split the units.
-NBV_HD int neighbourUnits(const HashGrid& h) { return h.morton ? 27 : 9; }
+/// A particle's 27 neighbour cells as units of work that lanes sharing the particle split:
+/// the 27 cells alone in Morton order or where there is a lane for each (lanes >= 27), else
+/// the 9 rows of three x-neighbours (in linear order each row is one contiguous key range, so
+/// 9 range look-ups per table instead of 27).
+NBV_HD bool singleCellUnits(const HashGrid& h, int lanes) { return h.morton || lanes >= 27; }
 
 /// The keys k0..k1 of unit u (dz slowest, then dy, then dx) of `cell`'s neighbourhood;
 /// false where the unit lies outside the grid.
-NBV_HD bool neighbourUnit(const HashGrid& h, Cell cell, int u, std::uint32_t& k0, std::uint32_t& k1) {
+NBV_HD bool neighbourUnit(const HashGrid& h, bool single_cells, Cell cell, int u, std::uint32_t& k0,
+                          std::uint32_t& k1) {
   const GridGeometry& g = h.geom;
-  const int row = h.morton ? u / 3 : u;
+  const int row = single_cells ? u / 3 : u;
   const int y = cell.y + row % 3 - 1, z = cell.z + row / 3 - 1;
   if (y < 0 || z < 0 || y >= g.dims[1] || z >= g.dims[2]) return false;
   int x0 = cell.x - 1, x1 = cell.x + 1;
-  if (h.morton) x0 = x1 = cell.x + u % 3 - 1;
+  if (single_cells) x0 = x1 = cell.x + u % 3 - 1;
   if (x0 < 0) x0 = 0;
   if (x1 >= g.dims[0]) x1 = g.dims[0] - 1;
   if (x0 > x1) return false;
@@ -312,8 +314,9 @@ NBV_HD Float3 touchNeighbours(const Tables& t, std::uint32_t i, const StepConsta
   const Cell cell = t.grid.geom.cellOf(p.x, p.y, p.z);
   Float3 acc{0.f, 0.f, 0.f};
   std::uint32_t k0, k1;
-  for (int u = lane; u < neighbourUnits(t.grid); u += lanes) {
-    if (neighbourUnit(t.grid, cell, u, k0, k1)) touchCells(t, i, p, v, c, k0, k1, acc, contact);
+  const bool single = singleCellUnits(t.grid, lanes);
+  for (int u = lane; u < (single ? 27 : 9); u += lanes) {
+    if (neighbourUnit(t.grid, single, cell, u, k0, k1)) touchCells(t, i, p, v, c, k0, k1, acc, contact);
   }
   return acc;
 }

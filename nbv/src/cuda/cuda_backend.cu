@@ -1,7 +1,8 @@
-// The CUDA backend: one thread per particle running physics.hpp's step; CUB radix sort over
-// only the key bits the cell count needs; the steps between two convergence checks run as
-// CUDA-graph replays with no host synchronisation; G_IG is compacted on the device so that
-// only the cells with gain travel back.
+// The CUDA backend: one thread per particle (for few particles, a group of lanes sharing its
+// contact search) running physics.hpp's step; CUB radix sort over only the key bits the cell
+// count needs; the steps between two convergence checks run as CUDA-graph replays with no
+// host synchronisation; G_IG is compacted on the device straight into page-locked host
+// memory, so that only the cells with gain travel back, while the next steps run.
 #include <cub/block/block_load.cuh>
 #include <cub/block/block_radix_sort.cuh>
 #include <cub/block/block_store.cuh>
