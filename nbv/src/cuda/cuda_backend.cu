@@ -304,12 +304,12 @@ class CudaGenerator final : public GeneratorBase {
   CudaGenerator(const SimulationParams& params, const Box& box) : GeneratorBase(params, box) {
     const auto dev = queryCudaDevice();
     if (!dev) throw std::runtime_error("nbv cuda: no CUDA device answers");
+    name_ = "cuda (" + dev->name + ")";
     const std::uint32_t n = params.particle_count;
     sentinel_ = geo_.hash.keyCount();
     sort_bits_ = bitsFor(sentinel_);
     cell_lists_ = n <= params.cell_list_max_particles;
     lane_shift_ = cell_lists_ ? laneShift(params.lanes_per_particle, n) : 0;
-    name_ = "cuda (" + dev->name + ")";
     stage_names_ = cell_lists_ ? std::vector<std::string>{"collide_integrate_insert"}
                                : std::vector<std::string>{"clear", "sort", "reorder", "collide_integrate"};
     requireMemory(estimateMemory(params, box, kInitialColliders, Backend::Cuda).total(), "the simulation tables");
