@@ -67,26 +67,10 @@ class ParticleStrategy : public ExplorationStrategy {
     // unknown space.
     const bool count_unknown = params_.min_unknown_in_view > 0.0 || params_.route_by_unknown_in_view;
     std::vector<nbv::Viewpoint> worth;
-    std::vector<std::future<double>> unknown;  // one task per view: each casts hundreds of rays
     for (const nbv::Viewpoint& v : result.viewpoints) {
-      if (v.gain < min_gain_ || visited(v.gap)) continue;
-      worth.push_back(v);
-      if (count_unknown) {
-        unknown.push_back(std::async(std::launch::async, [&, p = v.view_position.cast<double>()] {
-          return unknown_in_view_.count(state.map, p);
-        }));
-      }
+      if (v.gain >= min_gain_ && !visited(v.gap)) worth.push_back(v);
     }
-    if (count_unknown) {
-      std::vector<nbv::Viewpoint> seeing;
-      for (std::size_t k = 0; k < worth.size(); ++k) {
-        const double u = unknown[k].get();
-        if (u < params_.min_unknown_in_view) continue;
-        if (params_.route_by_unknown_in_view) worth[k].gain = u;
-        seeing.push_back(worth[k]);
-      }
-      worth = std::move(seeing);
-    }
+    if (count_unknown) worth = seeingUnknown(state.map, std::move(worth));
     out.compute_ms["view gain"] = watch.lap();
     out.best_gain = result.viewpoints.empty() ? 0.0 : result.viewpoints.front().gain;
     out.viewpoints = result.viewpoints;
@@ -115,6 +99,25 @@ class ParticleStrategy : public ExplorationStrategy {
   }
 
  private:
+  /// The views that still show min_unknown_in_view unknown cells (with route_by_unknown_in_view
+  /// their gain becomes that count), in order. One task per view: each casts hundreds of rays.
+  std::vector<nbv::Viewpoint> seeingUnknown(const mapping::OccupancyMap& map, std::vector<nbv::Viewpoint> views) const {
+    std::vector<std::future<double>> unknown;
+    for (const nbv::Viewpoint& v : views) {
+      unknown.push_back(std::async(std::launch::async, [this, &map, p = v.view_position.cast<double>()] {
+        return unknown_in_view_.count(map, p);
+      }));
+    }
+    std::vector<nbv::Viewpoint> seeing;
+    for (std::size_t k = 0; k < views.size(); ++k) {
+      const double u = unknown[k].get();
+      if (u < params_.min_unknown_in_view) continue;
+      if (params_.route_by_unknown_in_view) views[k].gain = u;
+      seeing.push_back(views[k]);
+    }
+    return seeing;
+  }
+
   /// A backend that failed (a GPU lost mid-run) is replaced by the CPU backend, given every
   /// collider point the cloud holds; the particles start afresh.
   void fallBackToCpu(MapState& state, const std::string& why) {
