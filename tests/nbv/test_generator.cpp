@@ -509,12 +509,16 @@ TEST(Backends, CpuAndGpuTopTenOverlapAtLeast80Percent) {
   if (!nbv::queryCudaDevice()) GTEST_SKIP() << "no CUDA device answers";
   const nbv::Box b = box(24, 24, 6);
   std::vector<Hole> holes;
-  for (int k = 0; k < 12; ++k) holes.push_back(Hole{3.f + 6.f * (k % 4), 4.f + 8.f * (k / 4), 0.4f + 0.1f * k});
+  // Sixteen holes, ten wide and six narrow: the top ten are mostly the wide ones (two CPU seeds
+  // share 9), where ten of sixteen drawn at random would share about six. Each hole is one NBV:
+  // the merge radius spans the contacts on one hole's rim (at most 2.5 m apart) but never two
+  // holes' (4 m or more), so the test compares which holes, not how a wide hole splits.
+  for (int k = 0; k < 16; ++k) holes.push_back(Hole{3.f + 6.f * (k % 4), 3.f + 6.f * (k / 4), k % 3 == 0 ? 0.3f : 0.8f});
   nbv::SimulationParams p = smallParams(6000);
   p.max_steps = 1500;
   p.min_gain_events = 1000000;
   p.max_viewpoints = 10;
-  p.merge_radius = 2.f;
+  p.merge_radius = 3.2f;
   std::vector<std::vector<nbv::Viewpoint>> top;
   for (Backend be : {Backend::Cpu, Backend::Cuda}) {
     auto g = nbv::NbvGenerator::create(be, p, b);

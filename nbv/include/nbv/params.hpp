@@ -64,10 +64,10 @@ struct SimulationParams {
   std::uint32_t cell_list_max_particles = 65536;
   /// GPU threads that share one particle's contact search on the cell-list path (they split
   /// its neighbour cells and sum over a warp shuffle): 1, 2, 4, 8, 16 or 32; 0 = the most
-  /// whose threads the device holds at once, so that a step runs in one wave. 32 (a lane per
-  /// neighbour cell) is the step measured in docs/benchmarks.md; fewer lanes and 0 are not
-  /// measured yet. The sort path runs one thread per particle.
-  std::uint32_t lanes_per_particle = 32;
+  /// whose threads the device holds at once, so that a step runs in one wave. On an H100, 0
+  /// chose the fastest of the six at 1k-64k particles (32, 32, 8, 2; docs/benchmarks.md).
+  /// The sort path runs one thread per particle.
+  std::uint32_t lanes_per_particle = 0;
   float gain_cell_horizontal = 0.5f;   ///< information-gain cell edge in x and y, m
   float gain_cell_vertical = 1.0f;     ///< information-gain cell edge in z, m
   // --- termination (paper Fig. 7: the normalised ranking is stable between 700 and 1000) ---
