@@ -1,8 +1,10 @@
 #include "frontier_strategy.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <map>
 
 #include "planning/path_planner.hpp"
 #include "planning/route_planner.hpp"
@@ -20,6 +22,34 @@ mapping::FrontierTracker& FrontierStrategy::tracker(const MapState& state) {
 }
 
 void FrontierStrategy::trackFrontiers(const MapState& state) { tracker(state).update(state.map); }
+
+std::vector<Eigen::Vector3d> FrontierStrategy::spreadGoals(const MapState& state, const Eigen::Vector3d& vehicle,
+                                                           int count, double spacing_m) {
+  struct Best {
+    Eigen::Vector3d cell;
+    double to_centre;
+  };
+  std::map<std::array<long, 3>, Best> cubes;
+  for (const mapping::FrontierCluster& cluster : tracker(state).clusters(state.map)) {
+    for (const Eigen::Vector3d& cell : cluster.cells) {
+      if ((cell - vehicle).norm() < params_.min_goal_distance_m) continue;
+      const Eigen::Vector3d cube = (cell / spacing_m).array().floor();
+      const double to_centre = (cell - (cube.array() + 0.5).matrix() * spacing_m).norm();
+      const std::array<long, 3> key{long(cube.x()), long(cube.y()), long(cube.z())};
+      const auto [it, fresh] = cubes.try_emplace(key, Best{cell, to_centre});
+      if (!fresh && to_centre < it->second.to_centre) it->second = Best{cell, to_centre};
+    }
+  }
+  std::vector<Eigen::Vector3d> goals;
+  for (const auto& [key, best] : cubes) goals.push_back(best.cell);
+  const auto nearer = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return (a - vehicle).squaredNorm() < (b - vehicle).squaredNorm();
+  };
+  const std::size_t n = std::min(goals.size(), static_cast<std::size_t>(std::max(count, 0)));
+  std::partial_sort(goals.begin(), goals.begin() + static_cast<std::ptrdiff_t>(n), goals.end(), nearer);
+  goals.resize(n);
+  return goals;
+}
 
 StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle) {
   StrategyPlan out;

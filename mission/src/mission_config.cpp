@@ -250,10 +250,25 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
            "cells", Range::nonNegative())
       .add("route_by_unknown_in_view", p.route_by_unknown_in_view,
            "the route weighs NBVs by the unknown cells their views see, not by particles")
+      .add("frontier_goals", p.frontier_goals,
+           "frontier cells spread over the map that join the NBVs as goals each round (needs "
+           "route_by_unknown_in_view); 0 = frontiers only as the fallback", "", Range::atLeast(0))
+      .add("frontier_goal_spacing_m", p.frontier_goal_spacing_m, "frontier goals: one per cube of this edge",
+           "m", Range::positive())
       .add("view_gain_rays", p.view_gain_rays, "rays cast from a view position", "",
            Range::atLeast(1))
       .add("view_gain_range_m", p.view_gain_range_m, "unknown cells counted this far", "m",
-           Range::positive());
+           Range::positive())
+      .add("view_gain_max_elevation_deg", p.view_gain_max_elevation_deg,
+           "rays that count a view's unknown rise no higher above the horizontal; 90 = the whole sphere",
+           "deg", Range::between(-90.0, 90.0))
+      .check([&p] {
+        if (p.frontier_goals > 0 && !p.route_by_unknown_in_view) {
+          throw std::invalid_argument("frontier_goals (" + std::to_string(p.frontier_goals) +
+                                      ") needs route_by_unknown_in_view: true (NBVs and frontiers are "
+                                      "weighed alike only by the unknown their views see)");
+        }
+      });
   bindConfig(s.section("simulation", "the particle simulation (Adler et al.)"), p.simulation);
 }
 

@@ -29,7 +29,7 @@ class ParticleStrategy : public ExplorationStrategy {
         min_gain_(config.mission.min_gain_threshold),
         planning_(withHorizon(config.planning, config.particle.route_nbvs)),
         fallback_(config.frontier, planning_),
-        unknown_in_view_(params_.view_gain_rays, params_.view_gain_range_m),
+        unknown_in_view_(params_.view_gain_rays, params_.view_gain_range_m, params_.view_gain_max_elevation_deg),
         box_{box.min().cast<float>(), box.max().cast<float>()},
         generator_(nbv::NbvGenerator::create(params_.backend, params_.simulation, box_)) {}
 
@@ -44,7 +44,15 @@ class ParticleStrategy : public ExplorationStrategy {
     // it runs beside the NBV round, which reads neither map nor tracker (on the GPU backend
     // the host would only wait there); "frontiers" is the time the round waits for it after.
     std::future<void> frontiers;
-    if (params_.frontier_fallback) frontiers = std::async(std::launch::async, [&] { fallback_.trackFrontiers(state); });
+    std::vector<Eigen::Vector3d> frontier_goals;
+    if (params_.frontier_goals > 0) {
+      frontiers = std::async(std::launch::async, [&] {
+        frontier_goals = fallback_.spreadGoals(state, vehicle.position, params_.frontier_goals,
+                                               params_.frontier_goal_spacing_m);
+      });
+    } else if (params_.frontier_fallback) {
+      frontiers = std::async(std::launch::async, [&] { fallback_.trackFrontiers(state); });
+    }
     nbv::NbvResult result;
     try {
       if (round_ == params_.inject_backend_failure_round) {
@@ -64,11 +72,15 @@ class ParticleStrategy : public ExplorationStrategy {
     }
 
     // Worth flying to: enough particles, a gap not flown to before, a view that still shows
-    // unknown space.
+    // unknown space. Frontier goals rank after the NBVs.
     const bool count_unknown = params_.min_unknown_in_view > 0.0 || params_.route_by_unknown_in_view;
     std::vector<nbv::Viewpoint> worth;
     for (const nbv::Viewpoint& v : result.viewpoints) {
       if (v.gain >= min_gain_ && !visited(v.gap)) worth.push_back(v);
+    }
+    const int first_frontier_rank = static_cast<int>(result.viewpoints.size()) + 1;
+    for (const Eigen::Vector3d& cell : frontier_goals) {
+      if (!visited(cell.cast<float>())) worth.push_back(frontierGoal(cell, first_frontier_rank + int(worth.size())));
     }
     if (count_unknown) worth = seeingUnknown(state.map, std::move(worth));
     out.compute_ms["view gain"] = watch.lap();
@@ -79,7 +91,7 @@ class ParticleStrategy : public ExplorationStrategy {
           planning::planRoute(state.collision, vehicle.position, vehicle.yaw, worth, planning_);
       out.compute_ms["route"] = watch.lap();
       out.route = route.route;
-      out.goal = "nbvs";
+      out.goal = !route.order.empty() && route.order.front() >= first_frontier_rank ? "frontier" : "nbvs";
       rememberVisited(out.route, worth);
       out.note = std::to_string(route.ordered) + " of " + std::to_string(worth.size()) + " NBVs ordered, " +
                  std::to_string(route.order.size()) + " flown to (" + result.backend + ", " +
@@ -116,6 +128,16 @@ class ParticleStrategy : public ExplorationStrategy {
       seeing.push_back(views[k]);
     }
     return seeing;
+  }
+
+  /// A frontier cell as a goal: seen from where it is (the route moves the view to free space
+  /// that sees it); its gain is set by the unknown its view sees.
+  static nbv::Viewpoint frontierGoal(const Eigen::Vector3d& cell, int rank) {
+    nbv::Viewpoint v;
+    v.rank = rank;
+    v.gap = cell.cast<float>();
+    v.view_position = v.gap;
+    return v;
   }
 
   /// A backend that failed (a GPU lost mid-run) is replaced by the CPU backend, given every

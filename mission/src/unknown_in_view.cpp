@@ -15,10 +15,11 @@ std::uint64_t cellKey(const Eigen::Vector3d& q, double cell) {
 
 }  // namespace
 
-UnknownInView::UnknownInView(int rays, double range_m) : range_m_(range_m) {
+UnknownInView::UnknownInView(int rays, double range_m, double max_elevation_deg) : range_m_(range_m) {
   const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  const double top = std::sin(max_elevation_deg * M_PI / 180.0);
   for (int i = 0; i < rays; ++i) {
-    const double z = 1.0 - 2.0 * (i + 0.5) / rays;
+    const double z = top - (top + 1.0) * (i + 0.5) / rays;
     const double r = std::sqrt(1.0 - z * z);
     directions_.emplace_back(r * std::cos(golden * i), r * std::sin(golden * i), z);
   }

@@ -1,6 +1,6 @@
-// The receding-horizon baseline and its view gain on hand-made maps: a corridor known free and
-// walled, whose far end is open (the unknown lies beyond the gain range of any node near the
-// vehicle) or sealed.
+// The receding-horizon baseline, its view gain, and the particle strategy's frontier goals on
+// hand-made maps: a corridor known free and walled, whose far end is open (the unknown lies
+// beyond the gain range of any node near the vehicle) or sealed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -52,16 +52,16 @@ mapping::OccupancyMap corridor(bool sealed) {
   return map;
 }
 
-mission::StrategyPlan planIn(const mapping::OccupancyMap& map) {
+/// One round of `planner` in `map`, the vehicle at the corridor's closed end.
+mission::StrategyPlan planIn(const mapping::OccupancyMap& map, const std::string& planner = "nbvp",
+                             mission::MissionConfig config = {}) {
   const Eigen::AlignedBox3d box(Vector3d(-1, -4, -1), Vector3d(kLength + 10, 4, 6));
-  mission::MissionConfig config;
   config.planning.box_min = box.min();
   config.planning.box_max = box.max();
   mapping::CollisionModel collision(map, config.vehicle, mapping::UnknownPolicy::Pessimistic);
   mapping::FusedCloud cloud;
   mission::MapState state{map, collision, cloud, box};
-  const auto nbvp = mission::makeStrategy("nbvp", config, box);
-  return nbvp->plan(state, mission::VehicleState{Vector3d(2, 0, 2), 0.0, 0.0});
+  return mission::makeStrategy(planner, config, box)->plan(state, mission::VehicleState{Vector3d(2, 0, 2), 0.0, 0.0});
 }
 
 TEST(UnknownInView, CountsTheUnknownCellsInSightOnly) {
@@ -73,6 +73,17 @@ TEST(UnknownInView, CountsTheUnknownCellsInSightOnly) {
   EXPECT_GT(at_end, 100.0);
   EXPECT_LT(at_end, mission::UnknownInView(128, 30.0).count(map, Vector3d(kLength - 2, 0, 2)));
   EXPECT_EQ(gain.count(corridor(true), Vector3d(kLength - 2, 0, 2)), 0.0) << "sealed: nothing left";
+  // Without a roof, the unknown above is most of what a view shows; rays below the horizontal
+  // see only the few cells the scan's beams ended in without clearing.
+  mapping::OccupancyMap roofless;
+  roofless.insertOccupiedOnly(cellCentres(Vector3d(-11, -11, -0.5), Vector3d(11, 11, 0)));
+  mapping::Scan scan;
+  scan.origin = Vector3d(0, 0, 1.5);
+  scan.misses = cellCentres(Vector3d(-11, -11, 0), Vector3d(11, 11, 2.25));
+  roofless.insertScan(scan);
+  const double whole_sphere = gain.count(roofless, Vector3d(0, 0, 1.5));
+  EXPECT_GT(whole_sphere, 500.0);
+  EXPECT_LT(mission::UnknownInView(128, 10.0, -1.0).count(roofless, Vector3d(0, 0, 1.5)), 0.1 * whole_sphere);
 }
 
 TEST(Nbvp, LeadsOnToUnknownBeyondTheGainRangeOfItsSurroundings) {
@@ -91,6 +102,27 @@ TEST(Nbvp, EndsWithAReasonWhenTheGrownTreeSeesNothingUnknown) {
   const mission::StrategyPlan plan = planIn(corridor(true));
   EXPECT_LT(plan.route.waypoints.size(), 2u);
   EXPECT_NE(plan.note.find("no node of a 200-node tree"), std::string::npos) << plan.note;
+}
+
+TEST(ParticleStrategy, FrontierGoalsLeadWhereTheCloudHasNoGap) {
+  // No points, so no particle finds a gap; the unknown beyond the open end is what is left.
+  mission::MissionConfig config;
+  config.particle.backend = nbv::Backend::Cpu;
+  config.particle.frontier_fallback = false;
+  config.particle.route_by_unknown_in_view = true;
+  config.particle.simulation.particle_count = 256;
+  config.particle.simulation.max_steps = 200;
+  config.particle.simulation.max_time_ms = 0.0;
+  const mapping::OccupancyMap map = corridor(false);
+  const mission::StrategyPlan particles_alone = planIn(map, "particle", config);
+  EXPECT_LT(particles_alone.route.waypoints.size(), 2u) << particles_alone.note;
+
+  config.particle.frontier_goals = 12;
+  const mission::StrategyPlan with_frontiers = planIn(map, "particle", config);
+  ASSERT_GE(with_frontiers.route.waypoints.size(), 2u) << with_frontiers.note;
+  EXPECT_EQ(with_frontiers.goal, "frontier");
+  EXPECT_GT(with_frontiers.route.waypoints.back().position.x(), kLength - 10) << "to the open end";
+  EXPECT_LT(planIn(corridor(true), "particle", config).route.waypoints.size(), 2u) << "sealed: no frontier";
 }
 
 }  // namespace

@@ -11,8 +11,9 @@ namespace mission {
 
 class UnknownInView {
  public:
-  /// `rays` spread evenly over the sphere (a Fibonacci lattice), each followed out to range_m.
-  UnknownInView(int rays, double range_m);
+  /// `rays` spread evenly over the sphere (a Fibonacci lattice) up to max_elevation_deg above
+  /// the horizontal (90 = the whole sphere), each followed out to range_m.
+  UnknownInView(int rays, double range_m, double max_elevation_deg = 90.0);
 
   /// Distinct unknown cells the rays from `p` pass before they hit an occupied cell.
   double count(const mapping::OccupancyMap& map, const Eigen::Vector3d& p) const;
