@@ -79,8 +79,10 @@ class ParticleStrategy : public ExplorationStrategy {
       if (v.gain >= min_gain_ && !visited(v.gap)) worth.push_back(v);
     }
     const int first_frontier_rank = static_cast<int>(result.viewpoints.size()) + 1;
-    for (const Eigen::Vector3d& cell : frontier_goals) {
-      if (!visited(cell.cast<float>())) worth.push_back(frontierGoal(cell, first_frontier_rank + int(worth.size())));
+    for (std::size_t k = 0; k < frontier_goals.size(); ++k) {
+      if (!visited(frontier_goals[k].cast<float>())) {
+        worth.push_back(frontierGoal(frontier_goals[k], first_frontier_rank + static_cast<int>(k)));
+      }
     }
     if (count_unknown) worth = seeingUnknown(state.map, std::move(worth));
     out.compute_ms["view gain"] = watch.lap();
