@@ -23,6 +23,14 @@ mapping::FrontierTracker& FrontierStrategy::tracker(const MapState& state) {
 
 void FrontierStrategy::trackFrontiers(const MapState& state) { tracker(state).update(state.map); }
 
+const std::vector<mapping::FrontierCluster>& FrontierStrategy::currentClusters(const MapState& state) {
+  if (clusters_revision_ != state.map.revision()) {
+    clusters_ = tracker(state).clusters(state.map);
+    clusters_revision_ = state.map.revision();
+  }
+  return clusters_;
+}
+
 std::vector<Eigen::Vector3d> FrontierStrategy::spreadGoals(const MapState& state, const Eigen::Vector3d& vehicle,
                                                            int count, double spacing_m) {
   struct Best {
@@ -30,7 +38,7 @@ std::vector<Eigen::Vector3d> FrontierStrategy::spreadGoals(const MapState& state
     double to_centre;
   };
   std::map<std::array<long, 3>, Best> cubes;
-  for (const mapping::FrontierCluster& cluster : tracker(state).clusters(state.map)) {
+  for (const mapping::FrontierCluster& cluster : currentClusters(state)) {
     for (const Eigen::Vector3d& cell : cluster.cells) {
       if ((cell - vehicle).norm() < params_.min_goal_distance_m) continue;
       const Eigen::Vector3d cube = (cell / spacing_m).array().floor();
@@ -54,7 +62,7 @@ std::vector<Eigen::Vector3d> FrontierStrategy::spreadGoals(const MapState& state
 StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle) {
   StrategyPlan out;
   Stopwatch watch;
-  const std::vector<mapping::FrontierCluster> clusters = tracker(state).clusters(state.map);
+  const std::vector<mapping::FrontierCluster>& clusters = currentClusters(state);
   out.compute_ms["frontiers"] = watch.lap();
 
   // Yamauchi: the nearest frontier the vehicle can reach. Clusters of a growing map are large
