@@ -1,6 +1,7 @@
 #include "planning/cost_matrix.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
 #include <utility>
 
@@ -53,6 +54,18 @@ bool CostMatrix::isEstimated(int i, int j) const {
   return i < j ? estimated[i][j] : estimated[j][i];
 }
 
+void CostMatrix::setLeg(int i, int j, Path p, bool is_estimate, const FlightLimits& limits) {
+  if (i > j) {
+    std::swap(i, j);
+    std::reverse(p.begin(), p.end());
+  }
+  paths[i][j] = std::move(p);
+  estimated[i][j] = is_estimate;
+  const double inf = std::numeric_limits<double>::infinity();
+  time(i, j) = paths[i][j].empty() ? inf : legFlightTime(paths[i][j], yaws[i], yaws[j], limits);
+  time(j, i) = paths[i][j].empty() ? inf : legFlightTime(path(j, i), yaws[j], yaws[i], limits);
+}
+
 CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen::Vector3d>& positions,
                              const std::vector<double>& yaws, int threads,
                              const std::vector<Path>* vehicle_paths) {
@@ -74,17 +87,21 @@ CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen
     }
   }
   const std::vector<std::vector<bool>> screened = screenPairs(planner.params(), positions, yaws);
+  std::atomic<int> queries{0};
   detail::parallelFor(pairs.size(), threads, [&](std::size_t k) {
     const auto [i, j] = pairs[k];
-    const bool estimate = horizon && i > 0;  // legs from the vehicle are flown: always planned
-    if (!screened[i][j] || estimate) {
+    if (!screened[i][j] || horizon) {
       const bool free = planner.isMotionValid(positions[i], positions[j]);
-      if (free || estimate) m.paths[i][j] = {positions[i], positions[j]};
-      m.estimated[i][j] = !free && estimate;
-    } else if (auto p = planner.plan(positions[i], positions[j], pairSeed(planner.params().seed, i, j))) {
+      if (free || horizon) m.paths[i][j] = {positions[i], positions[j]};
+      m.estimated[i][j] = !free && horizon;
+      return;
+    }
+    ++queries;
+    if (auto p = planner.plan(positions[i], positions[j], pairSeed(planner.params().seed, i, j))) {
       m.paths[i][j] = std::move(*p);
     }
   });
+  m.path_queries = queries;
 
   // Goals both reachable from the vehicle but not found from each other: via the vehicle.
   for (auto [i, j] : pairs) {
@@ -93,15 +110,9 @@ CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen
     via.insert(via.end(), m.paths[0][j].begin() + 1, m.paths[0][j].end());
     m.paths[i][j] = std::move(via);
   }
-  const FlightLimits& lim = planner.params().limits;
-  m.time = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
+  m.time = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i < n; ++i) {
-    m.time(i, i) = 0.0;
-    for (int j = 0; j < n; ++j) {
-      if (i == j) continue;
-      const Path p = m.path(i, j);
-      if (!p.empty()) m.time(i, j) = legFlightTime(p, yaws[i], yaws[j], lim);
-    }
+    for (int j = i + 1; j < n; ++j) m.setLeg(i, j, m.paths[i][j], m.estimated[i][j], planner.params().limits);
   }
   return m;
 }

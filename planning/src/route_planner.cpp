@@ -27,11 +27,113 @@ double yawFacing(const Eigen::Vector3d& from, const Eigen::Vector3d& gap, double
   return d.head<2>().norm() > 1e-6 ? std::atan2(d.y(), d.x()) : fallback;
 }
 
-/// Where to fly for one NBV: the reached position first (or all tried when none was reached).
-struct Goal {
-  const nbv::Viewpoint* nbv;
-  std::vector<Eigen::Vector3d> candidates;
+/// The vehicle's way to a goal: the view position it reaches and the path there (nullopt
+/// when none of the `tried` positions was reached).
+struct Reach {
+  Eigen::Vector3d position;
+  std::optional<Path> path;
+  int tried = 0;
 };
+
+/// Plans the vehicle's path to `first`, the goal's view position; where it cannot be reached,
+/// to up to goal_alternatives other positions near the NBV that see its gap. `seed` seeds
+/// the first query, the next ones seed + 1, ...
+Reach reachGoal(const PathPlanner& planner, const Eigen::Vector3d& vehicle, const nbv::Viewpoint& v,
+                const Eigen::Vector3d& first, std::uint32_t seed) {
+  const PlanningParams& params = planner.params();
+  Reach r{first, planner.plan(vehicle, first, seed), 1};
+  if (r.path || params.goal_alternatives <= 0) return r;
+  std::vector<Eigen::Vector3d> more = viewCandidates(planner, v.view_position.cast<double>(), v.gap.cast<double>(),
+                                                     params.goal_search_radius_m, 2 + params.goal_alternatives);
+  more.erase(std::remove(more.begin(), more.end(), first), more.end());
+  more.resize(std::min<std::size_t>(more.size(), std::size_t(params.goal_alternatives)));
+  for (const Eigen::Vector3d& p : more) {
+    ++r.tried;
+    if ((r.path = planner.plan(vehicle, p, seed + std::uint32_t(r.tried - 1)))) {
+      r.position = p;
+      break;
+    }
+  }
+  return r;
+}
+
+std::string unreachable(const PlanningParams& params, int tried) {
+  return "unreachable: no path from the vehicle within " + std::to_string(params.time_budget_s) + " s (" +
+         std::to_string(tried) + " view positions tried)";
+}
+
+/// The heading at a goal: the NBV's own where its view position stands; re-aimed at the gap
+/// where the position was moved.
+double goalYaw(const nbv::Viewpoint& v, const Eigen::Vector3d& position) {
+  return position == v.view_position.cast<double>() ? double(v.yaw)
+                                                    : yawFacing(position, v.gap.cast<double>(), v.yaw);
+}
+
+/// The goals taking part in the order: node 0 is the vehicle, node i > 0 the NBV nbvs[index[i]]
+/// at costs.positions[i].
+struct Nodes {
+  std::vector<int> index{-1};
+  std::vector<int> alive;  ///< nodes still in the order
+  CostMatrix costs;
+};
+
+/// The order over the alive nodes: best gain per second (dropping those not worth the detour
+/// into `dropped`) or minimal flight time.
+std::vector<int> orderNodes(const Nodes& nodes, const std::vector<nbv::Viewpoint>& nbvs,
+                            const PlanningParams& params, std::vector<int>& dropped) {
+  const std::vector<int>& alive = nodes.alive;
+  const int m = int(alive.size());
+  auto node = [&](int a) { return a ? alive[a - 1] : 0; };
+  Eigen::MatrixXd time(m + 1, m + 1);
+  std::vector<double> gains{0.0};
+  for (int a = 0; a <= m; ++a) {
+    for (int b = 0; b <= m; ++b) time(a, b) = nodes.costs.time(node(a), node(b));
+    if (a) gains.push_back(nbvs[nodes.index[node(a)]].gain);
+  }
+  std::vector<int> sub_dropped;
+  std::vector<int> order = params.gain_rate_drop_ratio > 0.0
+              ? orderForGainRate(time, gains, params.gain_rate_drop_ratio, params.exact_order_max,
+                                 params.order_restarts, params.seed, sub_dropped)
+              : orderTour(time, params.exact_order_max, params.order_restarts, params.seed);
+  for (int& a : order) a = node(a);
+  for (int a : sub_dropped) dropped.push_back(node(a));
+  return order;
+}
+
+/// With a horizon the legs from the vehicle start as estimates too (a lower bound where the
+/// straight leg is blocked). Where the order's first leg is one, it is planned, its time
+/// replaces the estimate and the order is made again, or the goal leaves the order if it is
+/// unreachable, until the first leg is a planned one. Each pass plans one leg or drops one
+/// goal, so only the goals the order picks are planned.
+std::vector<int> orderWithPlannedFirstLeg(const PathPlanner& planner, const Eigen::Vector3d& vehicle,
+                                          const std::vector<nbv::Viewpoint>& nbvs, Nodes& nodes,
+                                          RoutePlan& plan, std::vector<int>& rate_dropped) {
+  const PlanningParams& params = planner.params();
+  for (;;) {
+    rate_dropped.clear();
+    std::vector<int> order = orderNodes(nodes, nbvs, params, rate_dropped);
+    if (order.empty() || !nodes.costs.isEstimated(0, order.front())) return order;
+    const int node = order.front(), k = nodes.index[node];
+    Reach r = reachGoal(planner, vehicle, nbvs[k], nodes.costs.positions[node], params.seed + std::uint32_t(97 * k));
+    plan.path_queries += r.tried;
+    if (!r.path) {
+      plan.dropped.push_back({nbvs[k].rank, unreachable(params, r.tried)});
+      nodes.alive.erase(std::find(nodes.alive.begin(), nodes.alive.end(), node));
+      continue;
+    }
+    CostMatrix& c = nodes.costs;
+    if (r.position != c.positions[node]) {  // moved: its legs to the other goals change too
+      c.positions[node] = r.position;
+      c.yaws[node] = goalYaw(nbvs[k], r.position);
+      for (int other = 1; other < c.size(); ++other) {
+        if (other == node) continue;
+        const bool free = planner.isMotionValid(c.positions[node], c.positions[other]);
+        c.setLeg(node, other, {c.positions[node], c.positions[other]}, !free, params.limits);
+      }
+    }
+    c.setLeg(0, node, std::move(*r.path), false, params.limits);
+  }
+}
 
 }  // namespace
 
@@ -95,105 +197,87 @@ RoutePlan planRoute(const mapping::CollisionModel& model, const Eigen::Vector3d&
     // Reuse the planner's message: it says whether it is outside the box or in collision.
     planner.plan(vehicle, vehicle);
   }
+  const bool horizon = params.flown_nbvs > 0;
 
-  // 1+2. Goals and their paths from the vehicle, one NBV per task: the view position if it is
-  // free and sees the gap, else the nearest such position within the search radius; further
-  // candidates are searched only when the vehicle cannot reach the first.
+  // 1. Goals, one NBV per task: the view position if it is free and sees the gap, else the
+  // nearest such position within the search radius. Without a horizon the vehicle's path to
+  // each is planned here too (with alternative positions where it cannot reach the first).
   auto t0 = Clock::now();
-  std::vector<Goal> goals(nbvs.size());
-  std::vector<std::optional<Path>> reach(nbvs.size());
+  std::vector<std::vector<Eigen::Vector3d>> first(nbvs.size());
+  std::vector<Reach> reach(nbvs.size());
   detail::parallelFor(nbvs.size(), params.threads, [&](std::size_t k) {
     const nbv::Viewpoint& v = nbvs[k];
-    const Eigen::Vector3d view = v.view_position.cast<double>(), gap = v.gap.cast<double>();
-    Goal& g = goals[k];
-    g.nbv = &v;
-    g.candidates = viewCandidates(planner, view, gap, params.goal_search_radius_m, 1);
-    for (std::size_t c = 0; c < g.candidates.size(); ++c) {
-      reach[k] = planner.plan(vehicle, g.candidates[c], params.seed + std::uint32_t(97 * k + c));
-      if (reach[k]) {
-        g.candidates = {g.candidates[c]};
-        break;
-      }
-      if (c == 0 && params.goal_alternatives > 0) {
-        const Eigen::Vector3d first = g.candidates[0];
-        std::vector<Eigen::Vector3d> more =
-            viewCandidates(planner, view, gap, params.goal_search_radius_m, 2 + params.goal_alternatives);
-        more.erase(std::remove(more.begin(), more.end(), first), more.end());
-        more.resize(std::min<std::size_t>(more.size(), std::size_t(params.goal_alternatives)));
-        g.candidates.insert(g.candidates.end(), more.begin(), more.end());
-      }
+    first[k] = viewCandidates(planner, v.view_position.cast<double>(), v.gap.cast<double>(),
+                              params.goal_search_radius_m, 1);
+    if (!horizon && !first[k].empty()) {
+      reach[k] = reachGoal(planner, vehicle, v, first[k][0], params.seed + std::uint32_t(97 * k));
     }
   });
   plan.timings.goals_ms = msSince(t0);
+
+  // 2. The legs between the vehicle and the goals.
   t0 = Clock::now();
+  Nodes nodes;
   std::vector<Eigen::Vector3d> positions{vehicle};
   std::vector<double> yaws{vehicle_yaw};
-  std::vector<const nbv::Viewpoint*> node_nbv{nullptr};
   std::vector<Path> vehicle_paths{Path{}};
-  for (std::size_t k = 0; k < goals.size(); ++k) {
-    const Goal& g = goals[k];
-    if (g.candidates.empty()) {
-      plan.dropped.push_back({g.nbv->rank, "no free position within " +
-                                               std::to_string(params.goal_search_radius_m) +
-                                               " m of the view position sees the gap"});
+  for (std::size_t k = 0; k < nbvs.size(); ++k) {
+    plan.path_queries += reach[k].tried;
+    if (first[k].empty()) {
+      plan.dropped.push_back({nbvs[k].rank, "no free position within " + std::to_string(params.goal_search_radius_m) +
+                                                " m of the view position sees the gap"});
       continue;
     }
-    if (!reach[k]) {
-      plan.dropped.push_back({g.nbv->rank, "unreachable: no path from the vehicle within " +
-                                               std::to_string(params.time_budget_s) + " s (" +
-                                               std::to_string(g.candidates.size()) +
-                                               " view positions tried)"});
+    if (!horizon && !reach[k].path) {
+      plan.dropped.push_back({nbvs[k].rank, unreachable(params, reach[k].tried)});
       continue;
     }
-    const Eigen::Vector3d& p = g.candidates.front();
+    const Eigen::Vector3d p = horizon ? first[k][0] : reach[k].position;
+    nodes.index.push_back(int(k));
+    nodes.alive.push_back(int(positions.size()));
     positions.push_back(p);
-    // The NBV's own heading where its view position stands; re-aimed at the gap where moved.
-    yaws.push_back(p == g.nbv->view_position.cast<double>()
-                       ? double(g.nbv->yaw)
-                       : yawFacing(p, g.nbv->gap.cast<double>(), g.nbv->yaw));
-    node_nbv.push_back(g.nbv);
-    vehicle_paths.push_back(std::move(*reach[k]));
+    yaws.push_back(goalYaw(nbvs[k], p));
+    if (!horizon) vehicle_paths.push_back(std::move(*reach[k].path));
   }
-  const CostMatrix costs = computeCostMatrix(planner, positions, yaws, params.threads, &vehicle_paths);
+  nodes.costs = computeCostMatrix(planner, positions, yaws, params.threads, horizon ? nullptr : &vehicle_paths);
+  plan.path_queries += nodes.costs.path_queries;
   plan.timings.paths_ms = msSince(t0);
 
   // 3. Order.
   t0 = Clock::now();
-  std::vector<int> order;
-  if (params.gain_rate_drop_ratio > 0.0) {
-    std::vector<double> gains{0.0};
-    for (std::size_t i = 1; i < node_nbv.size(); ++i) gains.push_back(node_nbv[i]->gain);
-    std::vector<int> dropped;
-    order = orderForGainRate(costs.time, gains, params.gain_rate_drop_ratio, params.exact_order_max,
-                             params.order_restarts, params.seed, dropped);
-    for (int d : dropped) plan.dropped.push_back({node_nbv[d]->rank, "gain per second: not worth the detour"});
-  } else {
-    order = orderTour(costs.time, params.exact_order_max, params.order_restarts, params.seed);
-  }
+  std::vector<int> rate_dropped;
+  const std::vector<int> order = horizon ? orderWithPlannedFirstLeg(planner, vehicle, nbvs, nodes, plan, rate_dropped)
+                                         : orderNodes(nodes, nbvs, params, rate_dropped);
+  for (int d : rate_dropped) plan.dropped.push_back({nbvs[nodes.index[d]].rank, "gain per second: not worth the detour"});
   plan.timings.order_ms = msSince(t0);
 
   // 4. The timed route, up to the horizon; an estimated leg is planned now, and where it
   // cannot be the route ends before it.
   t0 = Clock::now();
+  const CostMatrix& costs = nodes.costs;
   plan.route = startRoute(vehicle, vehicle_yaw);
   plan.ordered = int(order.size());
   int at = 0;
   for (int node : order) {
-    if (params.flown_nbvs > 0 && int(plan.order.size()) == params.flown_nbvs) break;
+    if (horizon && int(plan.order.size()) == params.flown_nbvs) break;
     Path leg = costs.path(at, node);
     if (costs.isEstimated(at, node)) {
-      std::optional<Path> planned = planner.plan(positions[at], positions[node], params.seed + std::uint32_t(node));
+      ++plan.path_queries;
+      std::optional<Path> planned =
+          planner.plan(costs.positions[at], costs.positions[node], params.seed + std::uint32_t(node));
       if (!planned) break;
       leg = std::move(*planned);
     }
-    appendLeg(plan.route, leg, yaws[node], node_nbv[node]->rank, params.limits);
-    plan.order.push_back(node_nbv[node]->rank);
+    const nbv::Viewpoint& v = nbvs[nodes.index[node]];
+    appendLeg(plan.route, leg, costs.yaws[node], v.rank, params.limits);
+    plan.order.push_back(v.rank);
     at = node;
   }
   plan.timings.trajectory_ms = msSince(t0);
   plan.timings.total_ms = msSince(t_start);
-  spdlog::debug("planning: {} NBVs -> route of {} ({} dropped), {:.1f} s flight, {:.1f} ms", nbvs.size(),
-                plan.order.size(), plan.dropped.size(), plan.route.flight_time_s, plan.timings.total_ms);
+  spdlog::debug("planning: {} NBVs -> route of {} ({} dropped, {} path queries), {:.1f} s flight, {:.1f} ms",
+                nbvs.size(), plan.order.size(), plan.dropped.size(), plan.path_queries, plan.route.flight_time_s,
+                plan.timings.total_ms);
   return plan;
 }
 

@@ -130,7 +130,7 @@ TEST(CostMatrix, WithAHorizonCostsBlockedLegsBetweenGoalsWithoutPlanningThem) {
   for (int i = 0; i < m.size(); ++i) {
     for (int j = i + 1; j < m.size(); ++j) {
       const bool free = planner.isMotionValid(positions[i], positions[j]);
-      EXPECT_EQ(m.isEstimated(i, j), !free && i > 0) << i << "-" << j;  // the vehicle's legs are planned
+      EXPECT_EQ(m.isEstimated(i, j), !free) << i << "-" << j;  // the vehicle's legs too
       EXPECT_EQ(m.isEstimated(j, i), m.isEstimated(i, j));
       if (!m.isEstimated(i, j)) continue;
       ++estimated;
@@ -155,6 +155,51 @@ TEST(PlanRoute, WithAHorizonFliesTheFirstNbvsOfTheTourOnPlannedLegs) {
     EXPECT_EQ(int(plan.order.size()), std::min(horizon, reachable)) << horizon;
     EXPECT_EQ(nbvRanks(plan.route), plan.order) << horizon;
     expectCollisionFree(model, plan.route);  // estimated legs within the horizon were planned
+  }
+}
+
+TEST(PlanRoute, WithAHorizonPlansOnlyTheVehicleLegsTheOrderPicks) {
+  const mapping::CollisionModel model(map(), vehicle(), mapping::UnknownPolicy::Pessimistic);
+  PlanningParams p = params();
+  const PathPlanner planner(model, p);
+  const auto nbvs = randomNbvs(planner, 12, 7);
+  const Eigen::Vector3d start = freePoint(planner, 99);
+  const RoutePlan whole = planRoute(model, start, 0.3, nbvs, p);
+  EXPECT_GE(whole.path_queries, whole.ordered);  // without a horizon every vehicle leg is planned
+  p.flown_nbvs = 1;
+  const RoutePlan first = planRoute(model, start, 0.3, nbvs, p);
+  ASSERT_EQ(first.order.size(), 1u);
+  EXPECT_LE(first.path_queries, 3) << "of " << whole.path_queries << " without a horizon";
+  expectCollisionFree(model, first.route);
+}
+
+TEST(PlanRoute, DropsAGoalBehindASealedWallAndFliesToTheNext) {
+  // Two rooms, one wall between them from floor to ceiling: both scanned, neither reaches the other.
+  synthetic::World rooms{{0, 0, 0}, {16, 8, 4}, {{{7.6, 0, 0}, {8.4, 8, 4}}}};
+  const mapping::OccupancyMap sealed = synthetic::scanWorld(rooms, synthetic::scanOrigins(rooms, 4, 2, 2.0), kRays, 0.25);
+  const mapping::CollisionModel model(sealed, vehicle(), mapping::UnknownPolicy::Pessimistic);
+  PlanningParams p = params();
+  p.box_min = rooms.lo, p.box_max = rooms.hi;
+  p.time_budget_s = 0.2;
+  auto goal = [](int rank, const Eigen::Vector3f& view) {
+    nbv::Viewpoint v;
+    v.rank = rank, v.gain = 1.0, v.view_position = view, v.gap = view - Eigen::Vector3f(0, 0, 1.5f);
+    return v;
+  };
+  // Beyond the wall and nearest: the tour of least time starts there.
+  const std::vector<nbv::Viewpoint> nbvs{goal(1, {10, 4, 2}), goal(2, {1, 1, 2}), goal(3, {1, 7, 2})};
+  const Eigen::Vector3d start(6, 4, 2);
+  for (int horizon : {0, 1}) {
+    p.flown_nbvs = horizon;
+    const RoutePlan plan = planRoute(model, start, 0.0, nbvs, p);
+    ASSERT_EQ(plan.dropped.size(), 1u) << horizon;
+    EXPECT_EQ(plan.dropped[0].rank, 1) << horizon;
+    EXPECT_NE(plan.dropped[0].reason.find("unreachable"), std::string::npos) << horizon;
+    ASSERT_FALSE(plan.order.empty()) << horizon;
+    EXPECT_NE(plan.order.front(), 1) << horizon;
+    for (std::size_t i = 1; i < plan.route.waypoints.size(); ++i) {
+      EXPECT_TRUE(model.isSegmentFree(plan.route.waypoints[i - 1].position, plan.route.waypoints[i].position, 0.05));
+    }
   }
 }
 

@@ -17,20 +17,26 @@ struct CostMatrix {
   /// estimated[i][j] for i < j: paths[i][j] is the blocked straight leg, costed but not
   /// planned (params().flown_nbvs > 0); plan it before flying it.
   std::vector<std::vector<bool>> estimated;
+  /// OMPL queries made to fill the matrix.
+  int path_queries = 0;
 
   int size() const { return int(positions.size()); }
   /// The path of the leg i→j (empty if none).
   Path path(int i, int j) const;
   /// True if the leg i→j is an unplanned estimate (see `estimated`).
   bool isEstimated(int i, int j) const;
+  /// Sets the leg i→j (and j→i, flown backwards) with its flight times; an empty path means
+  /// no leg (+inf).
+  void setLeg(int i, int j, Path path, bool is_estimate, const FlightLimits& limits);
 };
 
 /// Plans the pairs in parallel (`threads`), each query seeded by its pair so the result does
-/// not depend on scheduling; a blocked straight leg between goals is planned only for the
-/// screened pairs (params().screen_neighbours), or with a horizon (params().flown_nbvs) not at
-/// all: it is kept as an estimate. A pair of goals without a path falls back to flying through
-/// the vehicle's position (both legs from node 0 are known to be free). `vehicle_paths`, if
-/// given, holds the paths 0→j already planned (entry 0 unused): they are reused, not replanned.
+/// not depend on scheduling; a blocked straight leg is planned only for the screened pairs
+/// (params().screen_neighbours), or with a horizon (params().flown_nbvs) not at all, the
+/// vehicle's legs included: it is kept as an estimate, which the route plans if it flies it.
+/// Without a horizon a pair of goals without a path falls back to flying through the vehicle's
+/// position (both legs from node 0 are known to be free). `vehicle_paths`, if given, holds the
+/// paths 0→j already planned (entry 0 unused): they are reused, not replanned.
 CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen::Vector3d>& positions,
                              const std::vector<double>& yaws, int threads,
                              const std::vector<Path>* vehicle_paths = nullptr);

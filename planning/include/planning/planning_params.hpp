@@ -42,9 +42,10 @@ struct PlanningParams {
   /// 0 plans every pair.
   int screen_neighbours = 6;
   /// A receding horizon: the route ends at the tour's flown_nbvs-th NBV (the vehicle plans
-  /// again from there). The tour is still ordered over every NBV, but a blocked leg between
-  /// two goals is costed at its straight-line flight time instead of being planned, and only
-  /// the legs up to the horizon are planned, after ordering. 0 = the whole tour is flown.
+  /// again from there). The tour is still ordered over every NBV, but a blocked leg (the
+  /// vehicle's too) is costed at its straight-line flight time instead of being planned, and
+  /// only the legs up to the horizon are planned: the first before the order is final, the
+  /// others after. 0 = the whole tour is flown.
   /// The mission sets it from particle.route_nbvs.
   int flown_nbvs = 0;
   /// Threads for the goal search and the cost matrix; 0 = all hardware threads (the results

@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@ struct RoutePlan {
   std::vector<int> order;          ///< NBV ranks in flying order (up to the horizon)
   int ordered = 0;                 ///< NBVs in the tour (beyond the horizon too)
   std::vector<DroppedNbv> dropped;
+  int path_queries = 0;            ///< OMPL queries made (straight legs checked need none)
   /// goals: fixing the goals and planning their paths from the vehicle; paths: the paths
   /// between goals; order: the tour; trajectory: the time parametrisation.
   struct Timings {
@@ -43,8 +45,12 @@ bool seesGap(const mapping::OccupancyMap& map, const Eigen::Vector3d& from, cons
 /// The whole pipeline: NBVs → goals fixed (moved to the nearest free position within the
 /// search radius that still sees the gap, or dropped with the reason) → paths between the
 /// vehicle and all goals (parallel) → order (minimal flight time, or best gain per second)
-/// → the timed route (up to params.flown_nbvs NBVs, where set). Throws std::invalid_argument if the vehicle is outside the box or in
-/// collision, or a parameter is bad.
+/// → the timed route. With a horizon (params.flown_nbvs) the route ends at the tour's
+/// flown_nbvs-th NBV, and blocked legs are costed at their straight-line flight time and
+/// planned only where the route flies them: the vehicle's first leg before the order is final
+/// (an unreachable goal leaves the order there), the later ones as the route is timed.
+/// Throws std::invalid_argument if the vehicle is outside the box or in collision, or a
+/// parameter is bad.
 RoutePlan planRoute(const mapping::CollisionModel& model, const Eigen::Vector3d& vehicle,
                     double vehicle_yaw, const std::vector<nbv::Viewpoint>& nbvs,
                     const PlanningParams& params);
