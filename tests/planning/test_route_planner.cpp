@@ -173,34 +173,70 @@ TEST(PlanRoute, WithAHorizonPlansOnlyTheVehicleLegsTheOrderPicks) {
   expectCollisionFree(model, first.route);
 }
 
-TEST(PlanRoute, DropsAGoalBehindASealedWallAndFliesToTheNext) {
-  // Two rooms, one wall between them from floor to ceiling: both scanned, neither reaches the other.
-  synthetic::World rooms{{0, 0, 0}, {16, 8, 4}, {{{7.6, 0, 0}, {8.4, 8, 4}}}};
-  const mapping::OccupancyMap sealed = synthetic::scanWorld(rooms, synthetic::scanOrigins(rooms, 4, 2, 2.0), kRays, 0.25);
-  const mapping::CollisionModel model(sealed, vehicle(), mapping::UnknownPolicy::Pessimistic);
-  PlanningParams p = params();
-  p.box_min = rooms.lo, p.box_max = rooms.hi;
-  p.time_budget_s = 0.2;
-  auto goal = [](int rank, const Eigen::Vector3f& view) {
+namespace {
+
+/// Two scanned rooms side by side (16 x 8 x 4 m), a wall from floor to ceiling between them at
+/// x = 8 with a door `door` m wide at the far end (y = 8 - door .. 8); 0 = sealed.
+struct TwoRooms {
+  synthetic::World world;
+  mapping::OccupancyMap map;
+  mapping::CollisionModel model;
+  PlanningParams params;
+
+  explicit TwoRooms(double door)
+      : world{{0, 0, 0}, {16, 8, 4}, {{{7.6, 0, 0}, {8.4, 8 - door, 4}}}},
+        map(synthetic::scanWorld(world, synthetic::scanOrigins(world, 4, 2, 2.0), kRays, 0.25)),
+        model(map, vehicle(), mapping::UnknownPolicy::Pessimistic),
+        params(planning_test::params()) {
+    params.box_min = world.lo, params.box_max = world.hi;
+    params.time_budget_s = 0.2;
+  }
+
+  /// An NBV viewing the floor below `view`.
+  static nbv::Viewpoint goal(int rank, const Eigen::Vector3f& view) {
     nbv::Viewpoint v;
     v.rank = rank, v.gain = 1.0, v.view_position = view, v.gap = view - Eigen::Vector3f(0, 0, 1.5f);
     return v;
-  };
+  }
+
+  void expectCollisionFree(const Route& route) const {
+    for (std::size_t i = 1; i < route.waypoints.size(); ++i) {
+      EXPECT_TRUE(model.isSegmentFree(route.waypoints[i - 1].position, route.waypoints[i].position, 0.05)) << i;
+    }
+  }
+};
+
+}  // namespace
+
+TEST(PlanRoute, DropsAGoalBehindASealedWallAndFliesToTheNext) {
+  TwoRooms rooms(0.0);
   // Beyond the wall and nearest: the tour of least time starts there.
-  const std::vector<nbv::Viewpoint> nbvs{goal(1, {10, 4, 2}), goal(2, {1, 1, 2}), goal(3, {1, 7, 2})};
-  const Eigen::Vector3d start(6, 4, 2);
+  const std::vector<nbv::Viewpoint> nbvs{TwoRooms::goal(1, {10, 4, 2}), TwoRooms::goal(2, {1, 1, 2}),
+                                         TwoRooms::goal(3, {1, 7, 2})};
   for (int horizon : {0, 1}) {
-    p.flown_nbvs = horizon;
-    const RoutePlan plan = planRoute(model, start, 0.0, nbvs, p);
+    rooms.params.flown_nbvs = horizon;
+    const RoutePlan plan = planRoute(rooms.model, {6, 4, 2}, 0.0, nbvs, rooms.params);
     ASSERT_EQ(plan.dropped.size(), 1u) << horizon;
     EXPECT_EQ(plan.dropped[0].rank, 1) << horizon;
     EXPECT_NE(plan.dropped[0].reason.find("unreachable"), std::string::npos) << horizon;
     ASSERT_FALSE(plan.order.empty()) << horizon;
     EXPECT_NE(plan.order.front(), 1) << horizon;
-    for (std::size_t i = 1; i < plan.route.waypoints.size(); ++i) {
-      EXPECT_TRUE(model.isSegmentFree(plan.route.waypoints[i - 1].position, plan.route.waypoints[i].position, 0.05));
-    }
+    rooms.expectCollisionFree(plan.route);
   }
+}
+
+TEST(PlanRoute, WithAHorizonOrdersAgainWhenThePlannedLegIsLongerThanItsEstimate) {
+  TwoRooms rooms(3.0);
+  // Through the wall the goal beyond it is 4 m away and first in the tour of least time
+  // (4 + 9 m against 5 + 9 m); through the door it is about 12 m away, and the goal in this
+  // room comes first.
+  const std::vector<nbv::Viewpoint> nbvs{TwoRooms::goal(1, {10, 1, 2}), TwoRooms::goal(2, {1, 1, 2})};
+  rooms.params.flown_nbvs = 1;
+  const RoutePlan plan = planRoute(rooms.model, {6, 1, 2}, 0.0, nbvs, rooms.params);
+  EXPECT_EQ(plan.order, std::vector<int>{2});
+  EXPECT_GE(plan.path_queries, 1) << "the leg through the door was planned";
+  EXPECT_TRUE(plan.dropped.empty());
+  rooms.expectCollisionFree(plan.route);
 }
 
 TEST(PlanRoute, MovesAViewInCollisionAndDropsOneThatCannotBeFixed) {
