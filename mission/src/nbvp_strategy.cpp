@@ -35,7 +35,8 @@ class NbvpStrategy : public ExplorationStrategy {
       : params_(params),
         planning_(std::move(planning)),
         rng_(seed),
-        unknown_in_view_(params_.gain_rays, params_.gain_range_m) {}
+        unknown_in_view_(params_.gain_rays, params_.gain_range_m,
+                         Eigen::AlignedBox3d(planning_.box_min, planning_.box_max)) {}
 
   std::string name() const override { return "nbvp"; }
 

@@ -29,7 +29,7 @@ class ParticleStrategy : public ExplorationStrategy {
         min_gain_(config.mission.min_gain_threshold),
         planning_(withHorizon(config.planning, config.particle.route_nbvs)),
         fallback_(config.frontier, planning_),
-        unknown_in_view_(params_.view_gain_rays, params_.view_gain_range_m, params_.view_gain_max_elevation_deg),
+        unknown_in_view_(params_.view_gain_rays, params_.view_gain_range_m, box, params_.view_gain_max_elevation_deg),
         box_{box.min().cast<float>(), box.max().cast<float>()},
         generator_(nbv::NbvGenerator::create(params_.backend, params_.simulation, box_)) {}
 

@@ -15,7 +15,8 @@ std::uint64_t cellKey(const Eigen::Vector3d& q, double cell) {
 
 }  // namespace
 
-UnknownInView::UnknownInView(int rays, double range_m, double max_elevation_deg) : range_m_(range_m) {
+UnknownInView::UnknownInView(int rays, double range_m, const Eigen::AlignedBox3d& box, double max_elevation_deg)
+    : range_m_(range_m), box_(box) {
   const double golden = M_PI * (3.0 - std::sqrt(5.0));
   const double top = std::sin(max_elevation_deg * M_PI / 180.0);
   for (int i = 0; i < rays; ++i) {
@@ -31,6 +32,7 @@ double UnknownInView::count(const mapping::OccupancyMap& map, const Eigen::Vecto
   for (const Eigen::Vector3d& d : directions_) {
     for (double r = step; r < range_m_; r += step) {
       const Eigen::Vector3d q = p + r * d;
+      if (!box_.contains(q)) break;  // the box is convex: the ray does not come back
       const mapping::Occupancy occ = map.occupancy(q);
       if (occ == mapping::Occupancy::Occupied) break;
       if (occ == mapping::Occupancy::Unknown) seen.insert(cellKey(q, step));

@@ -16,6 +16,8 @@ namespace {
 using Eigen::Vector3d;
 
 constexpr double kLength = 40.0;  // the corridor runs along x over [0, kLength]; 4 m square
+/// The region explored in these tests: the corridor and 10 m beyond its open end.
+const Eigen::AlignedBox3d kBox(Vector3d(-1, -4, -1), Vector3d(kLength + 10, 4, 6));
 
 /// Cells of the box [lo, hi] at the map's 0.25 m resolution, as their centres.
 std::vector<Vector3d> cellCentres(const Vector3d& lo, const Vector3d& hi) {
@@ -55,7 +57,7 @@ mapping::OccupancyMap corridor(bool sealed) {
 /// One round of `planner` in `map`, the vehicle at the corridor's closed end.
 mission::StrategyPlan planIn(const mapping::OccupancyMap& map, const std::string& planner = "nbvp",
                              mission::MissionConfig config = {}) {
-  const Eigen::AlignedBox3d box(Vector3d(-1, -4, -1), Vector3d(kLength + 10, 4, 6));
+  const Eigen::AlignedBox3d box = kBox;
   config.planning.box_min = box.min();
   config.planning.box_max = box.max();
   mapping::CollisionModel collision(map, config.vehicle, mapping::UnknownPolicy::Pessimistic);
@@ -66,13 +68,17 @@ mission::StrategyPlan planIn(const mapping::OccupancyMap& map, const std::string
 
 TEST(UnknownInView, CountsTheUnknownCellsInSightOnly) {
   const mapping::OccupancyMap map = corridor(false);
-  const mission::UnknownInView gain(128, 10.0);
+  const mission::UnknownInView gain(128, 10.0, kBox);
   EXPECT_EQ(gain.count(map, Vector3d(2, 0, 2)), 0.0) << "walled in and known for 10 m around";
   // Near the open end the rays along the corridor leave it; those that meet a wall stop there.
   const double at_end = gain.count(map, Vector3d(kLength - 2, 0, 2));
   EXPECT_GT(at_end, 100.0);
-  EXPECT_LT(at_end, mission::UnknownInView(128, 30.0).count(map, Vector3d(kLength - 2, 0, 2)));
+  EXPECT_LT(at_end, mission::UnknownInView(128, 30.0, kBox).count(map, Vector3d(kLength - 2, 0, 2)));
   EXPECT_EQ(gain.count(corridor(true), Vector3d(kLength - 2, 0, 2)), 0.0) << "sealed: nothing left";
+  // The unknown beyond the explored box is not counted: where the box ends with the
+  // corridor, its open end shows nothing.
+  const Eigen::AlignedBox3d ending(kBox.min(), Vector3d(kLength, 4, 6));
+  EXPECT_EQ(mission::UnknownInView(128, 10.0, ending).count(map, Vector3d(kLength - 2, 0, 2)), 0.0);
   // Without a roof, the unknown above is most of what a view shows; rays below the horizontal
   // see only the few cells the scan's beams ended in without clearing.
   mapping::OccupancyMap roofless;
@@ -81,9 +87,11 @@ TEST(UnknownInView, CountsTheUnknownCellsInSightOnly) {
   scan.origin = Vector3d(0, 0, 1.5);
   scan.misses = cellCentres(Vector3d(-11, -11, 0), Vector3d(11, 11, 2.25));
   roofless.insertScan(scan);
-  const double whole_sphere = gain.count(roofless, Vector3d(0, 0, 1.5));
+  const Eigen::AlignedBox3d open_air(Vector3d(-20, -20, -1), Vector3d(20, 20, 20));
+  const double whole_sphere = mission::UnknownInView(128, 10.0, open_air).count(roofless, Vector3d(0, 0, 1.5));
   EXPECT_GT(whole_sphere, 500.0);
-  EXPECT_LT(mission::UnknownInView(128, 10.0, -1.0).count(roofless, Vector3d(0, 0, 1.5)), 0.1 * whole_sphere);
+  EXPECT_LT(mission::UnknownInView(128, 10.0, open_air, -1.0).count(roofless, Vector3d(0, 0, 1.5)),
+            0.1 * whole_sphere);
 }
 
 TEST(Nbvp, LeadsOnToUnknownBeyondTheGainRangeOfItsSurroundings) {
