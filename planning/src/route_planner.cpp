@@ -122,10 +122,10 @@ std::vector<int> orderWithPlannedFirstLeg(const PathPlanner& planner, const Eige
       continue;
     }
     CostMatrix& c = nodes.costs;
-    if (r.position != c.positions[node]) {  // moved: its legs to the other goals change too
+    if (r.position != c.positions[node]) {  // moved: its legs to the goals still in the order change too
       c.positions[node] = r.position;
       c.yaws[node] = goalYaw(nbvs[k], r.position);
-      for (int other = 1; other < c.size(); ++other) {
+      for (int other : nodes.alive) {
         if (other == node) continue;
         const bool free = planner.isMotionValid(c.positions[node], c.positions[other]);
         c.setLeg(node, other, {c.positions[node], c.positions[other]}, !free, params.limits);
