@@ -31,6 +31,7 @@ json snapshotJson(const MissionSnapshot& s) {
   }
   return {{"planner", r.planner}, {"world", r.world}, {"seed", r.seed},
           {"path_length_m", r.path_length_m}, {"rounds", r.rounds}, {"replans", r.replans},
+          {"rounds_planned_ahead", r.rounds_planned_ahead}, {"rounds_discarded", r.rounds_discarded},
           {"collisions", r.collisions}, {"time_s", r.time_s}, {"compute_ms", r.compute_ms},
           {"round_ms", r.round_ms}, {"rounds_by_goal", r.rounds_by_goal}, {"coverage", coverage}, {"trajectory", trajectory},
           {"covered", s.covered}, {"empty_rounds", s.empty_rounds}};
@@ -45,6 +46,8 @@ MissionSnapshot snapshotFromJson(const json& j) {
   r.path_length_m = j.at("path_length_m").get<double>();
   r.rounds = j.at("rounds").get<int>();
   r.replans = j.at("replans").get<int>();
+  r.rounds_planned_ahead = j.at("rounds_planned_ahead").get<int>();
+  r.rounds_discarded = j.at("rounds_discarded").get<int>();
   r.collisions = j.at("collisions").get<std::vector<Contact>>();
   r.time_s = j.at("time_s").get<std::map<std::string, double>>();
   r.compute_ms = j.at("compute_ms").get<std::map<std::string, double>>();

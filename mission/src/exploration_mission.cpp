@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <optional>
 #include <random>
 
 #include "mapping/collision_model.hpp"
@@ -98,10 +100,19 @@ class Flight {
   using TurnBack = std::function<bool(const Eigen::Vector3d& position, double t)>;
   void setTurnBack(TurnBack turn_back) { turn_back_ = std::move(turn_back); }
 
+  /// The next round, computed while a route is flown: `start` is called once, when what is
+  /// left of the route takes no longer than `lead_s`, with the map as it then stands and the
+  /// vehicle's state where the route ends.
+  struct RoundAhead {
+    double lead_s = 0.0;
+    std::function<void(const VehicleState& route_end)> start;
+  };
+
   /// Flies `route` (its first waypoint is where the vehicle is) while scanning. Returns false
   /// when re-validation found the rest of the route blocked, or the turn-back rule fired,
   /// and the vehicle stopped.
-  bool fly(const planning::Route& route, const char* phase, bool revalidate = true) {
+  bool fly(const planning::Route& route, const char* phase, bool revalidate = true,
+           const RoundAhead* ahead = nullptr) {
     std::vector<sim_world::TimedWaypoint> legs;
     for (std::size_t i = 1; i < route.waypoints.size(); ++i) {
       const planning::Waypoint& w = route.waypoints[i];
@@ -132,6 +143,12 @@ class Flight {
           completed = false;
           break;
         }
+      }
+      if (ahead && traj.endTime() - ts <= ahead->lead_s) {
+        fuse();
+        const planning::Waypoint& end = route.waypoints.back();
+        ahead->start({end.position, end.yaw, traj.endTime()});
+        ahead = nullptr;
       }
     }
     const double t_end = completed ? traj.endTime() : ts;
@@ -460,6 +477,43 @@ MissionResult ExplorationMission::run(const MissionProgress& progress, const Che
     return mp.flight_time_budget_s - mp.reserve_s - t <= timeHome(p);
   };
   flight.setTurnBack(onlyTimeToGetHome);
+  // One round: the strategy's decision from `from`, with its compute time recorded.
+  struct Round {
+    StrategyPlan plan;
+    double started_t = 0.0;  ///< mission time at which it began, s
+    double ms = 0.0;         ///< its wall time
+  };
+  auto planRound = [&](const VehicleState& from, const char* when) {
+    MapState state{map_, flight.collision(), cloud_, box};
+    Round round{{}, flight.t(), 0.0};
+    Stopwatch watch;
+    try {
+      round.plan = strategy->plan(state, from);
+    } catch (const std::invalid_argument& e) {  // e.g. the vehicle's position is no longer free
+      round.plan.note = std::string("round failed: ") + e.what();
+    }
+    round.ms = watch.lap();
+    ++result.rounds;
+    result.round_ms.push_back(round.ms);
+    ++result.rounds_by_goal[round.plan.empty() ? "none" : round.plan.goal];
+    for (const auto& [stage, stage_ms] : round.plan.compute_ms) result.compute_ms[stage] += stage_ms;
+    spdlog::info("[{:7.1f} s] round {}{}: {} ({:.0f} ms)", flight.t(), result.rounds, when, round.plan.note,
+                 round.ms);
+    return round;
+  };
+  // The round planned while the last route was flown, from where it ends (its compute time
+  // overlapped the flight; the vehicle waits only for what is left of it).
+  std::optional<Round> ahead;
+  Flight::RoundAhead plan_ahead;
+  plan_ahead.start = [&](const VehicleState& route_end) {
+    ahead = planRound(route_end, " (planned ahead)");
+    ++result.rounds_planned_ahead;
+  };
+  auto discardAhead = [&] {
+    if (ahead) ++result.rounds_discarded;
+    ahead.reset();
+  };
+
   int failures = resume_ ? resume_->empty_rounds : 0;
   double next_checkpoint_t = flight.t() + config_.loop.checkpoint_interval_s;
   while (result.termination.empty()) {
@@ -467,7 +521,7 @@ MissionResult ExplorationMission::run(const MissionProgress& progress, const Che
       result.termination = "coverage target reached";
     } else if (onlyTimeToGetHome(flight.pose().position, flight.t())) {
       result.termination = "flight-time budget";
-    } else if (result.rounds >= mp.max_rounds) {
+    } else if (result.rounds >= mp.max_rounds && !ahead) {
       result.termination = "round limit";
     }
     if (!result.termination.empty()) break;
@@ -475,30 +529,26 @@ MissionResult ExplorationMission::run(const MissionProgress& progress, const Che
       next_checkpoint_t = flight.t() + config_.loop.checkpoint_interval_s;
       MissionSnapshot snapshot{result, flight.coverage().coveredSamples(), failures};
       snapshot.result.flight_time_s = flight.t();
+      if (ahead) ++snapshot.result.rounds_discarded;  // a resumed run plans that round again
       checkpoint(snapshot);
     }
 
     enter(MissionPhase::Plan);
+    const Eigen::Vector3d before_escape = flight.pose().position;
     if (!flight.escapeToFreeSpace(config_.loop.escape_radius_m)) {
       result.termination = "stuck: no free space within reach";
       break;
     }
-    MapState state{map_, flight.collision(), cloud_, box};
-    const VehicleState vehicle{flight.pose().position, flight.pose().yaw, flight.t()};
-    Stopwatch watch;
-    StrategyPlan plan;
-    try {
-      plan = strategy->plan(state, vehicle);
-    } catch (const std::invalid_argument& e) {  // e.g. the vehicle's position is no longer free
-      plan.note = std::string("round failed: ") + e.what();
+    if (flight.pose().position != before_escape) discardAhead();  // it starts where the vehicle no longer is
+    Round round;
+    if (ahead) {
+      round = std::move(*ahead);
+      ahead.reset();
+    } else {
+      round = planRound({flight.pose().position, flight.pose().yaw, flight.t()}, "");
     }
-    const double ms = watch.lap();
-    ++result.rounds;
-    result.round_ms.push_back(ms);
-    ++result.rounds_by_goal[plan.empty() ? "none" : plan.goal];
-    for (const auto& [stage, stage_ms] : plan.compute_ms) result.compute_ms[stage] += stage_ms;
-    spdlog::info("[{:7.1f} s] round {}: {} ({:.0f} ms)", flight.t(), result.rounds, plan.note, ms);
-    flight.hover(ms / 1000.0, "waiting for rounds");
+    flight.hover(round.started_t + round.ms / 1000.0 - flight.t(), "waiting for rounds");
+    const StrategyPlan& plan = round.plan;
     if (!plan.viewpoints.empty()) result.last_viewpoints = plan.viewpoints;
     if (plan.empty()) {
       if (++failures >= config_.loop.max_empty_rounds) result.termination = "no gain left: " + plan.note;
@@ -507,8 +557,11 @@ MissionResult ExplorationMission::run(const MissionProgress& progress, const Che
     failures = 0;
     result.last_route = plan.route;
     enter(MissionPhase::Fly);
-    if (!flight.fly(plan.route, "flying") && !onlyTimeToGetHome(flight.pose().position, flight.t())) {
-      ++result.replans;  // blocked, not cut short by the budget
+    plan_ahead.lead_s = config_.loop.plan_ahead_factor * round.ms / 1000.0;
+    const bool may_plan_ahead = config_.loop.plan_ahead_factor > 0.0 && result.rounds < mp.max_rounds;
+    if (!flight.fly(plan.route, "flying", /*revalidate=*/true, may_plan_ahead ? &plan_ahead : nullptr)) {
+      discardAhead();  // the route did not end where the round was planned from
+      if (!onlyTimeToGetHome(flight.pose().position, flight.t())) ++result.replans;  // blocked, not cut short by the budget
     }
   }
   spdlog::info("[{:7.1f} s] exploration ends: {}", flight.t(), result.termination);

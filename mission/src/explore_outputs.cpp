@@ -78,6 +78,8 @@ nlohmann::json summaryJson(const MissionResult& r) {
           {"rounds", r.rounds},
           {"rounds_by_goal", r.rounds_by_goal},
           {"replans", r.replans},
+          {"rounds_planned_ahead", r.rounds_planned_ahead},
+          {"rounds_discarded", r.rounds_discarded},
           {"compute_ms", r.compute_ms},
           {"round_ms", {{"mean", mean_round}, {"max", max_round}}},
           {"mission_time_s", r.time_s},

@@ -91,7 +91,11 @@ void bindConfig(ConfigSection& s, LoopParams& p) {
            "rounds in a row with nowhere to go that end exploration", "", Range::atLeast(1))
       .add("checkpoint_interval_s", p.checkpoint_interval_s,
            "mission time between checkpoints that `nbv explore --resume` goes on from; 0 = none", "s",
-           Range::nonNegative());
+           Range::nonNegative())
+      .add("plan_ahead_factor", p.plan_ahead_factor,
+           "the next round is computed while the route's end is flown, from where it ends, when the "
+           "rest takes this times the last round's compute time; 0 = rounds are computed hovering",
+           "", Range::nonNegative());
 }
 
 void bindConfig(ConfigSection& s, planning::PlanningParams& p) {

@@ -92,6 +92,34 @@ TEST(DefaultMission, CoversNinetyPercentOfASmallWorldOnTheCpu) {
   EXPECT_TRUE(r.landed_home);
 }
 
+double secondsOfRounds(const mission::MissionResult& r) {
+  double s = 0.0;
+  for (double ms : r.round_ms) s += ms / 1000.0;
+  return s;
+}
+
+// Compute is charged to mission time, but rounds run while the vehicle flies: the next round
+// is computed during the end of the route before it, and the vehicle waits only for what is
+// left of it. With planning ahead off it hovers for every round in full.
+TEST(RoundsAhead, TheVehicleWaitsOnlyForWhatARoundHasLeft) {
+  mission::MissionConfig c = smallConfig();
+  c.loop.plan_ahead_factor = 0.0;
+  const mission::MissionResult hovering = mission::ExplorationMission(c, smallWorld(), "particle").run();
+  EXPECT_EQ(hovering.rounds_planned_ahead, 0);
+  EXPECT_NEAR(hovering.time_s.at("waiting for rounds"), secondsOfRounds(hovering), 1e-6);
+
+  c.loop.plan_ahead_factor = 1.5;
+  const mission::MissionResult ahead = mission::ExplorationMission(c, smallWorld(), "particle").run();
+  expectSafeAndHome(ahead);
+  ASSERT_GE(ahead.rounds, 3);
+  // Every round after the first that followed a whole route was computed on the way.
+  EXPECT_GE(ahead.rounds_planned_ahead, ahead.rounds / 2) << ahead.rounds;
+  EXPECT_LE(ahead.rounds_discarded, ahead.rounds_planned_ahead);
+  const double waited = ahead.time_s.count("waiting for rounds") ? ahead.time_s.at("waiting for rounds") : 0.0;
+  EXPECT_LT(waited, 0.5 * secondsOfRounds(ahead)) << secondsOfRounds(ahead);
+  EXPECT_EQ(mission::summaryJson(ahead)["rounds_planned_ahead"], ahead.rounds_planned_ahead);
+}
+
 TEST(Termination, CoverageTargetEndsTheMission) {
   mission::MissionConfig c = smallConfig();
   c.mission.coverage_target = 0.05;

@@ -49,6 +49,11 @@ struct LoopParams {
   double escape_radius_m = 3.0;        ///< how far the vehicle may move to leave space seen late, m
   int max_empty_rounds = 2;            ///< rounds in a row with nowhere to go that end the mission
   double checkpoint_interval_s = 30.0; ///< mission time between checkpoints (`nbv explore --resume`), s; 0 = none
+  /// The next round is computed while the vehicle flies the end of its route, from where the
+  /// route ends, beginning when the rest of the route takes this times the last round's
+  /// compute time; the vehicle then waits only for what the round has left. 0 = each round
+  /// is computed at the route's end, the vehicle hovering.
+  double plan_ahead_factor = 1.5;
 };
 
 /// The particle NBVs of Adler et al., with the frontier strategy as a fallback for regions
