@@ -510,7 +510,9 @@ MissionResult ExplorationMission::run(const MissionProgress& progress, const Che
     ++result.rounds_planned_ahead;
   };
   auto discardAhead = [&] {
-    if (ahead) ++result.rounds_discarded;
+    if (!ahead) return;
+    strategy->forget(ahead->plan);
+    ++result.rounds_discarded;
     ahead.reset();
   };
 

@@ -40,6 +40,7 @@ class ParticleStrategy : public ExplorationStrategy {
     StrategyPlan out;
     Stopwatch watch;
     ++round_;
+    visited_before_plan_ = visited_.size();
     // The fallback's frontiers follow the map every round. The update reads the map alone, so
     // it runs beside the NBV round, which reads neither map nor tracker (on the GPU backend
     // the host would only wait there); "frontiers" is the time the round waits for it after.
@@ -153,6 +154,8 @@ class ParticleStrategy : public ExplorationStrategy {
     fell_back_ = " (after " + failed + " failed at round " + std::to_string(round_) + ")";
   }
 
+  void forget(const StrategyPlan&) override { visited_.resize(visited_before_plan_); }
+
   bool visited(const Eigen::Vector3f& gap) const {
     return std::any_of(visited_.begin(), visited_.end(), [&](const Eigen::Vector3f& v) {
       return (v - gap).norm() < params_.visited_gap_radius_m;
@@ -176,6 +179,7 @@ class ParticleStrategy : public ExplorationStrategy {
   std::unique_ptr<nbv::NbvGenerator> generator_;
   int round_ = 0;
   std::vector<Eigen::Vector3f> visited_;  ///< gaps of the NBVs flown to
+  std::size_t visited_before_plan_ = 0;   ///< visited_'s size before the latest plan
   std::string fell_back_;  ///< said in backend() once the CPU took over
 };
 

@@ -1,6 +1,9 @@
 // The particle strategy's receding horizon on a ground plane with one hole: it flies to the
-// hole's NBV and no further, and does not send the vehicle back to a gap it has flown to.
+// hole's NBV and no further, and does not send the vehicle back to a gap it has flown to
+// (unless the loop did not fly that plan).
 #include <gtest/gtest.h>
+
+#include <memory>
 
 #include "mapping/collision_model.hpp"
 #include "mapping/fused_cloud.hpp"
@@ -33,22 +36,29 @@ mission::MissionConfig config() {
   return c;
 }
 
-TEST(ParticleStrategy, FliesToTheFirstNbvAndNotBackToAGapItFlewTo) {
-  const Eigen::AlignedBox3d box(Vector3d(0, 0, 0), Vector3d(16, 16, 10));
-  mission::MissionConfig c = config();
-  c.planning.box_min = box.min();
-  c.planning.box_max = box.max();
-  const std::vector<Eigen::Vector3f> ground = groundWithHole(nbv::colliderMinDistance(c.particle.simulation));
-  mapping::OccupancyMap map;
-  map.insertOccupiedOnly(ground);
-  mapping::FusedCloud cloud;
-  cloud.insert(ground);
-  // Unknown space counts as free so that routes exist in a map that knows only the ground.
-  mapping::CollisionModel collision(map, c.vehicle, mapping::UnknownPolicy::Optimistic);
-  mission::MapState state{map, collision, cloud, box};
-  const auto particle = mission::makeStrategy("particle", c, box);
-  const mission::VehicleState vehicle{Vector3d(3, 3, 6), 0.0, 0.0};
+/// The ground with its hole in the map and the cloud, and the vehicle above a corner.
+class HoleInTheGround : public ::testing::Test {
+ protected:
+  HoleInTheGround() {
+    c.planning.box_min = box.min();
+    c.planning.box_max = box.max();
+    const std::vector<Eigen::Vector3f> ground = groundWithHole(nbv::colliderMinDistance(c.particle.simulation));
+    map.insertOccupiedOnly(ground);
+    cloud.insert(ground);
+  }
 
+  const Eigen::AlignedBox3d box{Vector3d(0, 0, 0), Vector3d(16, 16, 10)};
+  mission::MissionConfig c = config();
+  mapping::OccupancyMap map;
+  mapping::FusedCloud cloud;
+  // Unknown space counts as free so that routes exist in a map that knows only the ground.
+  mapping::CollisionModel collision{map, c.vehicle, mapping::UnknownPolicy::Optimistic};
+  mission::MapState state{map, collision, cloud, box};
+  std::unique_ptr<mission::ExplorationStrategy> particle = mission::makeStrategy("particle", c, box);
+  const mission::VehicleState vehicle{Vector3d(3, 3, 6), 0.0, 0.0};
+};
+
+TEST_F(HoleInTheGround, FliesToTheFirstNbvAndNotBackToAGapItFlewTo) {
   const mission::StrategyPlan first = particle->plan(state, vehicle);
   ASSERT_GE(first.route.waypoints.size(), 2u) << first.note;
   ASSERT_FALSE(first.viewpoints.empty());
@@ -64,6 +74,21 @@ TEST(ParticleStrategy, FliesToTheFirstNbvAndNotBackToAGapItFlewTo) {
   EXPECT_LT((second.viewpoints.front().gap - first.viewpoints.front().gap).norm(), c.particle.visited_gap_radius_m);
   EXPECT_LT(second.route.waypoints.size(), 2u) << second.note;
   EXPECT_NE(second.note.find("no NBV worth flying to"), std::string::npos) << second.note;
+}
+
+// A plan the loop did not fly (the route before it was cut short) leaves no memory: its gap
+// is flown to by the next plan.
+TEST_F(HoleInTheGround, AForgottenPlanLeavesItsGapToFlyTo) {
+  // The particles kept from the first round pass the hole less often in the second: any gain
+  // is worth flying to here, so that only the memory of flown gaps decides.
+  c.mission.min_gain_threshold = 1.0;
+  particle = mission::makeStrategy("particle", c, box);
+  const mission::StrategyPlan first = particle->plan(state, vehicle);
+  ASSERT_GE(first.route.waypoints.size(), 2u) << first.note;
+  particle->forget(first);
+  const mission::StrategyPlan again = particle->plan(state, vehicle);
+  ASSERT_GE(again.route.waypoints.size(), 2u) << again.note;
+  EXPECT_LT((again.route.waypoints.back().position - first.route.waypoints.back().position).norm(), 1.0);
 }
 
 }  // namespace
