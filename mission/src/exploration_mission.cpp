@@ -144,7 +144,8 @@ class Flight {
           break;
         }
       }
-      if (ahead && traj.endTime() - ts <= ahead->lead_s) {
+      // At the last scan at the latest: a lead shorter than the scan period would pass between two.
+      if (ahead && (traj.endTime() - ts <= ahead->lead_s || ts + period >= traj.endTime())) {
         fuse();
         const planning::Waypoint& end = route.waypoints.back();
         ahead->start({end.position, end.yaw, traj.endTime()});
