@@ -112,7 +112,8 @@ void bindConfig(ConfigSection& s, planning::PlanningParams& p) {
       .add("goal_alternatives", p.goal_alternatives,
            "alternative view positions tried for an unreachable NBV", "", Range::atLeast(0))
       .add("gain_rate_drop_ratio", p.gain_rate_drop_ratio,
-           "drop an NBV when the tour's gain per second rises by more than this ratio; 0 = keep all",
+           "drop an NBV when the tour's gain per second rises by more than this ratio (`nbv plan`; "
+           "exploration's particle routes take particle.gain_rate_drop_ratio); 0 = keep all",
            "", Range::nonNegative())
       .add("exact_order_max", p.exact_order_max, "tours up to this size are ordered exactly",
            "NBVs", Range::between(1, 16))
@@ -254,6 +255,10 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
            "cells", Range::nonNegative())
       .add("route_by_unknown_in_view", p.route_by_unknown_in_view,
            "the route weighs NBVs by the unknown cells their views see, not by particles")
+      .add("gain_rate_drop_ratio", p.gain_rate_drop_ratio,
+           "planning.gain_rate_drop_ratio for this strategy's routes (planning's own serves `nbv "
+           "plan`); 0 = keep every reachable goal",
+           "", Range::nonNegative())
       .add("frontier_goals", p.frontier_goals,
            "frontier cells spread over the map that join the NBVs as goals each round (needs "
            "route_by_unknown_in_view); 0 = frontiers only as the fallback", "", Range::atLeast(0))

@@ -14,8 +14,10 @@ namespace mission {
 
 namespace {
 
-planning::PlanningParams withHorizon(planning::PlanningParams p, int route_nbvs) {
-  p.flown_nbvs = route_nbvs;
+/// The mission's planning parameters as this strategy's routes take them.
+planning::PlanningParams forRoutes(planning::PlanningParams p, const ParticleStrategyParams& particle) {
+  p.flown_nbvs = particle.route_nbvs;
+  p.gain_rate_drop_ratio = particle.gain_rate_drop_ratio;
   return p;
 }
 
@@ -27,7 +29,7 @@ class ParticleStrategy : public ExplorationStrategy {
   ParticleStrategy(const MissionConfig& config, const Eigen::AlignedBox3d& box)
       : params_(config.particle),
         min_gain_(config.mission.min_gain_threshold),
-        planning_(withHorizon(config.planning, config.particle.route_nbvs)),
+        planning_(forRoutes(config.planning, config.particle)),
         fallback_(config.frontier, planning_),
         unknown_in_view_(params_.view_gain_rays, params_.view_gain_range_m, box, params_.view_gain_max_elevation_deg),
         box_{box.min().cast<float>(), box.max().cast<float>()},

@@ -183,9 +183,10 @@ TEST_F(ConfigFile, OutOfRangeValuesAreRejectedWithTheKeyPath) {
                 .find("mission: reserve_s (1000) must be less than flight_time_budget_s (900)"),
             std::string::npos);
   EXPECT_EQ(rejection("mission:\n  reserve_s: 1000\n  flight_time_budget_s: 1200\n"), "");
-  EXPECT_NE(rejection("particle:\n  frontier_goals: 12\n").find("particle: frontier_goals (12) needs route_by_unknown_in_view"),
+  EXPECT_NE(rejection("particle:\n  route_by_unknown_in_view: false\n")
+                .find("particle: frontier_goals (12) needs route_by_unknown_in_view"),
             std::string::npos);
-  EXPECT_EQ(rejection("particle:\n  frontier_goals: 12\n  route_by_unknown_in_view: true\n"), "");
+  EXPECT_EQ(rejection("particle:\n  route_by_unknown_in_view: false\n  frontier_goals: 0\n"), "");
   EXPECT_NE(rejection("export:\n  min_altitude_m: 50\n  max_altitude_m: 30\n")
                 .find("export: min_altitude_m (50) must be below max_altitude_m (30)"),
             std::string::npos);

@@ -117,7 +117,7 @@ TEST(ParticleStrategy, FrontierGoalsLeadWhereTheCloudHasNoGap) {
   mission::MissionConfig config;
   config.particle.backend = nbv::Backend::Cpu;
   config.particle.frontier_fallback = false;
-  config.particle.route_by_unknown_in_view = true;
+  config.particle.frontier_goals = 0;
   config.particle.simulation.particle_count = 256;
   config.particle.simulation.max_steps = 200;
   config.particle.simulation.max_time_ms = 0.0;

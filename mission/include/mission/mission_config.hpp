@@ -84,22 +84,26 @@ struct ParticleStrategyParams {
   /// cells; 0 = no check.
   double min_unknown_in_view = 20.0;
   /// What the route weighs an NBV by: the particles through its gap (the paper's gain), or the
-  /// unknown cells its view position sees (with planning.gain_rate_drop_ratio > 0, NBVs whose
-  /// gain per second of detour is too low are then dropped by what they would show).
-  bool route_by_unknown_in_view = false;
+  /// unknown cells its view position sees (with gain_rate_drop_ratio > 0, NBVs whose gain per
+  /// second of detour is too low are then dropped by what they would show).
+  bool route_by_unknown_in_view = true;
+  /// planning.gain_rate_drop_ratio for this strategy's routes (planning's own is `nbv plan`'s,
+  /// whose tours weigh NBVs by particles): a goal is dropped when the tour's gain per second
+  /// rises by more than this ratio without it. 0 = every reachable goal is kept.
+  double gain_rate_drop_ratio = 0.5;
   /// Frontier information beside the particles (needs route_by_unknown_in_view): each round
   /// this many frontier cells spread over the map (one per cube of frontier_goal_spacing_m,
   /// the nearest first) join the NBVs as goals, weighed alike by the unknown cells their
   /// views see. The particles find gaps in the cloud; a region that has no points yet has no
   /// gap. 0 = none (frontiers only as the fallback).
-  int frontier_goals = 0;
+  int frontier_goals = 12;
   double frontier_goal_spacing_m = 8.0;  ///< edge of the cubes frontier goals are spread over, m
   int view_gain_rays = 128;         ///< rays cast from a view position to count unknown cells
   double view_gain_range_m = 10.0;  ///< unknown cells further than this are not counted, m
   /// Rays that count a view's unknown rise no higher than this above the horizontal: a
   /// scanner facing down sees nothing above it, and the unknown sky over the flown region is
   /// no gain. deg; 90 = the whole sphere (as nbvp counts).
-  double view_gain_max_elevation_deg = 90.0;
+  double view_gain_max_elevation_deg = 0.0;
   /// Fault injection: at this round (1 = the first) the backend fails as a GPU that drops out
   /// mid-run would; the strategy falls back to the CPU backend and carries on. 0 = never.
   int inject_backend_failure_round = 0;
