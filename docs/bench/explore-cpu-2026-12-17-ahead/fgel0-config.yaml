@@ -1,0 +1,20 @@
+# Issue 7's table on a machine of few cores:
+#   JOBS=N scripts/explore-bench.sh OUT WORLDS SEEDS particle,frontier,nbvp -- --config bench/explore_light.yaml
+# The default mission with a lighter scanner (271 beams at 20 Hz instead of 1081 at 40 Hz) and
+# coverage sampling, as in bench/explore_noise.yaml but without its faults; the same sensor,
+# vehicle and map for every planner.
+sensors:
+  hokuyo2d:
+    beams: 271
+    rate_hz: 20
+particle:
+  route_by_unknown_in_view: true
+  frontier_goals: 12
+  view_gain_max_elevation_deg: 0
+  simulation:
+    cpu_threads: 1
+coverage:
+  samples_per_m2: 2
+  voxel_size: 1
+planning:
+  gain_rate_drop_ratio: 0.5
