@@ -44,8 +44,8 @@ struct MissionResult {
   std::vector<Contact> collisions;  ///< contacts of the vehicle's sphere with the ground truth
   std::string termination;      ///< why exploration ended
   bool landed_home = false;
-  /// Where mission time went, s: flying routes, hovering while a round computes, and the
-  /// phases take-off, initial scan, return and landing.
+  /// Where mission time went, s: flying routes, hovering for rounds ("waiting for rounds"), and
+  /// the phases take-off, initial scan, return and landing.
   std::map<std::string, double> time_s;
   std::map<std::string, double> compute_ms;  ///< wall time by stage, summed over rounds
   std::vector<double> round_ms;              ///< wall time of each round
@@ -74,7 +74,9 @@ using CheckpointSink = std::function<void(const MissionSnapshot& snapshot)>;
 /// plan with the strategy, fly while scanning, re-validate the rest of the route when the map
 /// changes, replan when it is blocked} until the coverage target, no gain, or the flight-time
 /// budget (keeping the reserve to get home), then return home and land. Compute time of each
-/// round is charged to mission time: the vehicle hovers while a round computes.
+/// round is charged to mission time: the next round runs while the vehicle flies the end of
+/// its route (loop.plan_ahead_factor), and the vehicle hovers for what is left of it, or for
+/// all of it when there was no route to fly (the first round, after a cut-short route).
 class ExplorationMission {
  public:
   ExplorationMission(MissionConfig config, sim_world::World world, std::string planner);

@@ -61,8 +61,8 @@ struct LoopParams {
 struct ParticleStrategyParams {
   nbv::Backend backend = nbv::Backend::Auto;
   /// nbv's defaults, but a round's simulation ends after 0.8 s of wall time with the ranking
-  /// it has, so that a CPU round with its colliders and route stays near 1 s (the vehicle
-  /// hovers while it computes; the GPU converges long before).
+  /// it has, so that a CPU round with its colliders and route stays near 1 s (it runs while
+  /// the vehicle flies the end of its route; the GPU converges long before).
   nbv::SimulationParams simulation = [] {
     nbv::SimulationParams p;
     p.max_time_ms = 800.0;
