@@ -124,7 +124,9 @@ class Flight {
     const sim_world::Trajectory traj = vehicle_.fly(pose_, legs, rng_());
     const planning::RouteValidator validator(collision_, collision_.resolution() / 2);
     const double period = 1.0 / sensor_->rateHz();
-    double next_check = t0 + config_.loop.revalidate_interval_s;
+    // The first check is at the start: a round planned ahead saw the map as it was before the
+    // end of the last route.
+    double next_check = t0;
     bool completed = true;
     double ts = t0;
     for (; ts < traj.endTime(); ts += period) {
