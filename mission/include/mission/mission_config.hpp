@@ -97,7 +97,7 @@ struct ParticleStrategyParams {
   /// views see. The particles find gaps in the cloud; a region that has no points yet has no
   /// gap. 0 = none (frontiers only as the fallback).
   int frontier_goals = 12;
-  double frontier_goal_spacing_m = 8.0;  ///< edge of the cubes frontier goals are spread over, m
+  double frontier_goal_spacing_m = 16.0;  ///< edge of the cubes frontier goals are spread over, m
   int view_gain_rays = 128;         ///< rays cast from a view position to count unknown cells
   double view_gain_range_m = 10.0;  ///< unknown cells further than this are not counted, m
   /// Rays that count a view's unknown rise no higher than this above the horizontal: a
