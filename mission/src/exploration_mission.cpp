@@ -514,7 +514,7 @@ MissionResult ExplorationMission::run(const MissionProgress& progress, const Che
   };
   auto discardAhead = [&] {
     if (!ahead) return;
-    strategy->forget(ahead->plan);
+    strategy->forgetLatestPlan();  // no round is planned between it and its discard
     ++result.rounds_discarded;
     ahead.reset();
   };

@@ -156,7 +156,7 @@ class ParticleStrategy : public ExplorationStrategy {
     fell_back_ = " (after " + failed + " failed at round " + std::to_string(round_) + ")";
   }
 
-  void forget(const StrategyPlan&) override { visited_.resize(visited_before_plan_); }
+  void forgetLatestPlan() override { visited_.resize(visited_before_plan_); }
 
   bool visited(const Eigen::Vector3f& gap) const {
     return std::any_of(visited_.begin(), visited_.end(), [&](const Eigen::Vector3f& v) {

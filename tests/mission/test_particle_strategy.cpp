@@ -85,7 +85,7 @@ TEST_F(HoleInTheGround, AForgottenPlanLeavesItsGapToFlyTo) {
   particle = mission::makeStrategy("particle", c, box);
   const mission::StrategyPlan first = particle->plan(state, vehicle);
   ASSERT_GE(first.route.waypoints.size(), 2u) << first.note;
-  particle->forget(first);
+  particle->forgetLatestPlan();
   const mission::StrategyPlan again = particle->plan(state, vehicle);
   ASSERT_GE(again.route.waypoints.size(), 2u) << again.note;
   EXPECT_LT((again.route.waypoints.back().position - first.route.waypoints.back().position).norm(), 1.0);

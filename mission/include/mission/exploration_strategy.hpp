@@ -50,9 +50,9 @@ class ExplorationStrategy {
   /// Where its computation runs ("cpu", "cuda (NVIDIA H100 ...)").
   virtual std::string backend() const { return "cpu"; }
   virtual StrategyPlan plan(MapState& state, const VehicleState& vehicle) = 0;
-  /// The loop will not fly `plan`, the latest plan (the route it was planned to follow was cut
-  /// short): what the strategy remembered of it as flown is forgotten.
-  virtual void forget(const StrategyPlan& plan) { (void)plan; }
+  /// The loop will not fly the latest plan (the route it was planned to follow was cut short):
+  /// what the strategy remembered of it as flown is forgotten.
+  virtual void forgetLatestPlan() {}
 };
 
 }  // namespace mission
