@@ -110,10 +110,11 @@ BENCHMARK(BM_FindFrontiers)->Unit(benchmark::kMillisecond);
 // The same box kept up to date by a FrontierTracker: the clusters after the flight's last
 // scan, the tracker having seen the map after the one before (what a round of the frontier
 // strategy costs, against findFrontiers from scratch above).
-// Argument 1: the update alone (FrontierTracker::update), as the particle strategy makes it
-// every round, without clustering.
+// Argument (mode) 1: the update alone (FrontierTracker::update), without clustering; 2: the
+// update and the cells spread one per 16 m cube (FrontierTracker::spreadCells), as the particle
+// strategy takes its frontier goals every round.
 void BM_FrontierTrackerAfterOneScan(benchmark::State& state) {
-  const bool update_only = state.range(0) == 1;
+  const int mode = int(state.range(0));
   const Eigen::AlignedBox3d box(Eigen::Vector3d(-32, -32, 0), Eigen::Vector3d(32, 32, 32));
   std::size_t clusters = 0, cells = 0;
   // Made and freed while the timing is paused: freeing the tree and the grid costs more than
@@ -129,8 +130,12 @@ void BM_FrontierTrackerAfterOneScan(benchmark::State& state) {
     tracker->clusters(*map);
     map->insertScan(scans().back());
     state.ResumeTiming();
-    if (update_only) {
+    if (mode == 1) {
       tracker->update(*map);
+      continue;
+    }
+    if (mode == 2) {
+      benchmark::DoNotOptimize(tracker->spreadCells(*map, 16.0, Eigen::Vector3d::Zero(), 4.0));
       continue;
     }
     const auto found = tracker->clusters(*map);
@@ -140,7 +145,7 @@ void BM_FrontierTrackerAfterOneScan(benchmark::State& state) {
   state.counters["clusters"] = double(clusters);
   state.counters["largest"] = double(cells);
 }
-BENCHMARK(BM_FrontierTrackerAfterOneScan)->ArgName("update_only")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrontierTrackerAfterOneScan)->ArgName("mode")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_FusedCloudInsert(benchmark::State& state) {
   for (auto _ : state) {

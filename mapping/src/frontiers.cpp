@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 namespace mapping {
 
@@ -46,6 +49,13 @@ class FrontierTracker::Grid {
     // Revision 0 of every map is the empty map (a loaded one starts at 1 with no log before).
     class_.assign(cells, Occupancy::Unknown);
     flags_.assign(cells, 0);
+    // The 26 neighbours as index offsets (an inner cell's neighbours all lie in the grid, and
+    // the rim is never frontier).
+    const std::ptrdiff_t sx = 1, sy = dim_[0], sz = std::ptrdiff_t(dim_[0]) * dim_[1];
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (dx || dy || dz) around_.push_back(dx * sx + dy * sy + dz * sz);
   }
 
   void update(const OccupancyMap& map) {
@@ -63,8 +73,52 @@ class FrontierTracker::Grid {
     return cluster(map);
   }
 
+  std::vector<Eigen::Vector3d> spreadCells(const OccupancyMap& map, double spacing_m,
+                                           const Eigen::Vector3d& keep_out_centre, double keep_out_radius) {
+    if (!(spacing_m > 0.0))
+      throw std::invalid_argument("spreadCells: the spacing must be > 0 m, got " + std::to_string(spacing_m));
+    update(map);
+    const Cubes cubes(map, *this, spacing_m);
+    // Each cube's nearest cell first; only where that one lies in a cluster too small (rare:
+    // specks of noise) are the cube's other cells ranked and tried.
+    std::vector<Candidate> nearest(cubes.count(), Candidate{0, std::numeric_limits<double>::infinity(), kNone});
+    const double keep_out2 = keep_out_radius * keep_out_radius;
+    const auto keptOut = [&](const std::array<int, 3>& xyz) {
+      return keep_out_radius > 0.0 && (cubes.position(xyz) - keep_out_centre).squaredNorm() < keep_out2;
+    };
+    for (const std::size_t i : listed_) {
+      const std::array<int, 3> xyz = coords(i);
+      if (keptOut(xyz)) continue;
+      const Candidate c = cubes.of(i, xyz);
+      if (c.distance2 < nearest[c.cube].distance2) nearest[c.cube] = c;
+    }
+    std::vector<std::size_t> chosen(cubes.count(), kNone);
+    std::vector<bool> retry(cubes.count(), false);
+    std::vector<std::size_t> queue;
+    for (const Candidate& c : nearest) {
+      if (c.cell == kNone) continue;
+      if (inCluster(c.cell, queue)) chosen[c.cube] = c.cell; else retry[c.cube] = true;
+    }
+    std::vector<Candidate> others;
+    for (const std::size_t i : listed_) {
+      const std::array<int, 3> xyz = coords(i);
+      if (keptOut(xyz)) continue;
+      const Candidate c = cubes.of(i, xyz);
+      if (retry[c.cube]) others.push_back(c);
+    }
+    std::sort(others.begin(), others.end());
+    for (const Candidate& c : others) {
+      if (retry[c.cube] && inCluster(c.cell, queue)) chosen[c.cube] = c.cell, retry[c.cube] = false;
+    }
+    std::vector<Eigen::Vector3d> cells;
+    for (const std::size_t i : chosen)
+      if (i != kNone) cells.push_back(centre(map, i));
+    return cells;
+  }
+
  private:
   enum Flag : std::uint8_t { kFrontier = 1, kListed = 2, kTaken = 4 };
+  static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 
   std::size_t index(int x, int y, int z) const {
     return (std::size_t(z) * std::size_t(dim_[1]) + std::size_t(y)) * std::size_t(dim_[0]) + std::size_t(x);
@@ -154,36 +208,16 @@ class FrontierTracker::Grid {
 
   /// 26-connected components of the frontier cells, grown breadth-first in grid order, largest first.
   std::vector<FrontierCluster> cluster(const OccupancyMap& map) {
-    // The 26 neighbours as index offsets (an inner cell's neighbours all lie in the grid, and
-    // the rim is never frontier).
-    std::vector<std::ptrdiff_t> around;
-    const std::ptrdiff_t sx = 1, sy = dim_[0], sz = std::ptrdiff_t(dim_[0]) * dim_[1];
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          if (dx || dy || dz) around.push_back(dx * sx + dy * sy + dz * sz);
     std::vector<FrontierCluster> clusters;
     std::vector<std::size_t> queue;
     for (const std::size_t seed : listed_) {
       if (flags_[seed] & kTaken) continue;
-      flags_[seed] |= kTaken;
-      queue.assign(1, seed);
-      for (std::size_t q = 0; q < queue.size(); ++q) {
-        for (const std::ptrdiff_t d : around) {
-          const std::size_t n = std::size_t(std::ptrdiff_t(queue[q]) + d);
-          if ((flags_[n] & (kFrontier | kTaken)) == kFrontier) {
-            flags_[n] |= kTaken;
-            queue.push_back(n);
-          }
-        }
-      }
+      grow(seed, std::numeric_limits<std::size_t>::max(), queue);
       if (queue.size() < params_.min_cluster_size) continue;
       FrontierCluster c;
       c.cells.reserve(queue.size());
       for (const std::size_t i : queue) {
-        const auto [x, y, z] = coords(i);
-        const Eigen::Vector3d p = map.keyToCoord(octomap::OcTreeKey(
-            octomap::key_type(x + origin_[0]), octomap::key_type(y + origin_[1]), octomap::key_type(z + origin_[2])));
+        const Eigen::Vector3d p = centre(map, i);
         c.cells.push_back(p);
         c.centroid += p;
         c.bounds.extend(p);
@@ -197,11 +231,90 @@ class FrontierTracker::Grid {
     return clusters;
   }
 
+  /// A cell as a candidate of its cube: ordered by cube, distance to the cube's centre, grid order.
+  struct Candidate {
+    std::size_t cube;
+    double distance2;  ///< to the cube's centre, m²
+    std::size_t cell;
+    bool operator<(const Candidate& o) const { return std::tie(cube, distance2, cell) < std::tie(o.cube, o.distance2, o.cell); }
+  };
+
+  /// The cubes of spacing_m over the grid, by axis: each grid column's centre, cube and offset
+  /// from the cube's centre, so that a cell costs three lookups.
+  class Cubes {
+   public:
+    Cubes(const OccupancyMap& map, const Grid& grid, double spacing) {
+      for (int a = 0; a < 3; ++a) {
+        for (int x = 0; x < grid.dim_[a]; ++x) {
+          octomap::OcTreeKey key(octomap::key_type(grid.origin_[0]), octomap::key_type(grid.origin_[1]),
+                                 octomap::key_type(grid.origin_[2]));
+          key[a] = octomap::key_type(grid.origin_[a] + x);
+          const double c = map.keyToCoord(key)[a];
+          const long cube = long(std::floor(c / spacing));
+          coord_[a].push_back(c);
+          cube_[a].push_back(cube);
+          offset_[a].push_back(c - (double(cube) + 0.5) * spacing);
+        }
+        count_[a] = std::size_t(cube_[a].back() - cube_[a].front() + 1);
+      }
+    }
+    std::size_t count() const { return count_[0] * count_[1] * count_[2]; }
+    Eigen::Vector3d position(const std::array<int, 3>& xyz) const {
+      return {coord_[0][xyz[0]], coord_[1][xyz[1]], coord_[2][xyz[2]]};
+    }
+    Candidate of(std::size_t cell, const std::array<int, 3>& xyz) const {
+      std::size_t cube = 0;
+      double d2 = 0;
+      for (int a = 2; a >= 0; --a) {
+        cube = cube * count_[a] + std::size_t(cube_[a][xyz[a]] - cube_[a].front());
+        d2 += offset_[a][xyz[a]] * offset_[a][xyz[a]];
+      }
+      return {cube, d2, cell};
+    }
+
+   private:
+    std::array<std::vector<double>, 3> coord_;  ///< cell centres, m
+    std::array<std::vector<long>, 3> cube_;
+    std::array<std::vector<double>, 3> offset_;  ///< from the cube's centre, m
+    std::array<std::size_t, 3> count_{};
+  };
+
+  /// Grows the cluster of frontier cell `seed` breadth-first into `queue`, up to `limit`
+  /// cells, marking them taken.
+  void grow(std::size_t seed, std::size_t limit, std::vector<std::size_t>& queue) {
+    flags_[seed] |= kTaken;
+    queue.assign(1, seed);
+    for (std::size_t q = 0; q < queue.size() && queue.size() < limit; ++q) {
+      for (const std::ptrdiff_t d : around_) {
+        const std::size_t n = std::size_t(std::ptrdiff_t(queue[q]) + d);
+        if ((flags_[n] & (kFrontier | kTaken)) == kFrontier) {
+          flags_[n] |= kTaken;
+          queue.push_back(n);
+        }
+      }
+    }
+  }
+
+  /// True if frontier cell i lies in a cluster of at least min_cluster_size cells: its cluster
+  /// grown only that far.
+  bool inCluster(std::size_t i, std::vector<std::size_t>& queue) {
+    grow(i, params_.min_cluster_size, queue);
+    for (const std::size_t n : queue) flags_[n] &= std::uint8_t(~kTaken);
+    return queue.size() >= params_.min_cluster_size;
+  }
+
+  Eigen::Vector3d centre(const OccupancyMap& map, std::size_t i) const {
+    const auto [x, y, z] = coords(i);
+    return map.keyToCoord(octomap::OcTreeKey(octomap::key_type(x + origin_[0]), octomap::key_type(y + origin_[1]),
+                                             octomap::key_type(z + origin_[2])));
+  }
+
   FrontierParams params_;
   std::array<int, 3> origin_{}, dim_{};
   std::vector<Occupancy> class_;
   std::vector<std::uint8_t> flags_;
   std::vector<std::size_t> listed_;  ///< frontier cells (and, until the next update, former ones)
+  std::vector<std::ptrdiff_t> around_;  ///< the 26 neighbours' index offsets
   std::uint64_t revision_ = 0;  ///< of the map the grid shows
 };
 
@@ -219,6 +332,12 @@ FrontierTracker& FrontierTracker::operator=(FrontierTracker&&) noexcept = defaul
 void FrontierTracker::update(const OccupancyMap& map) { grid_->update(map); }
 
 std::vector<FrontierCluster> FrontierTracker::clusters(const OccupancyMap& map) { return grid_->clusters(map); }
+
+std::vector<Eigen::Vector3d> FrontierTracker::spreadCells(const OccupancyMap& map, double spacing_m,
+                                                          const Eigen::Vector3d& keep_out_centre,
+                                                          double keep_out_radius) {
+  return grid_->spreadCells(map, spacing_m, keep_out_centre, keep_out_radius);
+}
 
 std::vector<FrontierCluster> findFrontiers(const OccupancyMap& map, const Eigen::AlignedBox3d& box,
                                            const FrontierParams& params) {

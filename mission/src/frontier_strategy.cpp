@@ -1,10 +1,8 @@
 #include "frontier_strategy.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
-#include <map>
 
 #include "planning/path_planner.hpp"
 #include "planning/route_planner.hpp"
@@ -23,33 +21,10 @@ mapping::FrontierTracker& FrontierStrategy::tracker(const MapState& state) {
 
 void FrontierStrategy::trackFrontiers(const MapState& state) { tracker(state).update(state.map); }
 
-const std::vector<mapping::FrontierCluster>& FrontierStrategy::currentClusters(const MapState& state) {
-  if (clusters_revision_ != state.map.revision()) {
-    clusters_ = tracker(state).clusters(state.map);
-    clusters_revision_ = state.map.revision();
-  }
-  return clusters_;
-}
-
 std::vector<Eigen::Vector3d> FrontierStrategy::spreadGoals(const MapState& state, const Eigen::Vector3d& vehicle,
                                                            int count, double spacing_m) {
-  struct Best {
-    Eigen::Vector3d cell;
-    double to_centre;
-  };
-  std::map<std::array<long, 3>, Best> cubes;
-  for (const mapping::FrontierCluster& cluster : currentClusters(state)) {
-    for (const Eigen::Vector3d& cell : cluster.cells) {
-      if ((cell - vehicle).norm() < params_.min_goal_distance_m) continue;
-      const Eigen::Vector3d cube = (cell / spacing_m).array().floor();
-      const double to_centre = (cell - (cube.array() + 0.5).matrix() * spacing_m).norm();
-      const std::array<long, 3> key{long(cube.x()), long(cube.y()), long(cube.z())};
-      const auto [it, fresh] = cubes.try_emplace(key, Best{cell, to_centre});
-      if (!fresh && to_centre < it->second.to_centre) it->second = Best{cell, to_centre};
-    }
-  }
-  std::vector<Eigen::Vector3d> goals;
-  for (const auto& [key, best] : cubes) goals.push_back(best.cell);
+  std::vector<Eigen::Vector3d> goals =
+      tracker(state).spreadCells(state.map, spacing_m, vehicle, params_.min_goal_distance_m);
   const auto nearer = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return (a - vehicle).squaredNorm() < (b - vehicle).squaredNorm();
   };
@@ -62,7 +37,7 @@ std::vector<Eigen::Vector3d> FrontierStrategy::spreadGoals(const MapState& state
 StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle) {
   StrategyPlan out;
   Stopwatch watch;
-  const std::vector<mapping::FrontierCluster>& clusters = currentClusters(state);
+  const std::vector<mapping::FrontierCluster> clusters = tracker(state).clusters(state.map);
   out.compute_ms["frontiers"] = watch.lap();
 
   // Yamauchi: the nearest frontier the vehicle can reach. Clusters of a growing map are large

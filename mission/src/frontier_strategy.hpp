@@ -1,5 +1,4 @@
 #pragma once
-#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -28,15 +27,10 @@ class FrontierStrategy : public ExplorationStrategy {
  private:
   /// The tracker of the mission's box, made at the first call.
   mapping::FrontierTracker& tracker(const MapState& state);
-  /// The tracker's clusters of the map now, clustered once per map revision: a round of a
-  /// strategy that spreads goals and then falls back here asks twice of the same map.
-  const std::vector<mapping::FrontierCluster>& currentClusters(const MapState& state);
 
   FrontierStrategyParams params_;
   planning::PlanningParams planning_;
   std::optional<mapping::FrontierTracker> frontiers_;  ///< made at the first round, kept up to date
-  std::vector<mapping::FrontierCluster> clusters_;
-  std::optional<std::uint64_t> clusters_revision_;  ///< of the map clusters_ are of
 };
 
 }  // namespace mission

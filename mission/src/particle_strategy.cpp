@@ -1,7 +1,9 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <future>
+#include <optional>
 #include <stdexcept>
 
 #include "frontier_strategy.hpp"
@@ -43,16 +45,14 @@ class ParticleStrategy : public ExplorationStrategy {
     Stopwatch watch;
     ++round_;
     visited_before_plan_ = visited_.size();
-    // The fallback's frontiers follow the map every round. The update reads the map alone, so
-    // it runs beside the NBV round, which reads neither map nor tracker (on the GPU backend
-    // the host would only wait there); "frontiers" is the time the round waits for it after.
+    // The fallback's frontiers follow the map every round, and the frontier goals are made
+    // ready for the route. Both read the map alone, so they run beside the NBV round, which
+    // reads neither map nor tracker (on the GPU backend the host would only wait there);
+    // "frontiers" is the time the round waits for them after.
     std::future<void> frontiers;
-    std::vector<Eigen::Vector3d> frontier_goals;
+    std::vector<nbv::Viewpoint> frontier_goals;
     if (params_.frontier_goals > 0) {
-      frontiers = std::async(std::launch::async, [&] {
-        frontier_goals = fallback_.spreadGoals(state, vehicle.position, params_.frontier_goals,
-                                               params_.frontier_goal_spacing_m);
-      });
+      frontiers = std::async(std::launch::async, [&] { frontier_goals = frontierGoals(state, vehicle); });
     } else if (params_.frontier_fallback) {
       frontiers = std::async(std::launch::async, [&] { fallback_.trackFrontiers(state); });
     }
@@ -76,25 +76,30 @@ class ParticleStrategy : public ExplorationStrategy {
 
     // Worth flying to: enough particles, a gap not flown to before, a view that still shows
     // unknown space. Frontier goals rank after the NBVs.
-    const bool count_unknown = params_.min_unknown_in_view > 0.0 || params_.route_by_unknown_in_view;
     std::vector<nbv::Viewpoint> worth;
     for (const nbv::Viewpoint& v : result.viewpoints) {
       if (v.gain >= min_gain_ && !visited(v.gap)) worth.push_back(v);
     }
+    if (params_.min_unknown_in_view > 0.0 || params_.route_by_unknown_in_view) {
+      worth = seeingUnknown(state.map, std::move(worth));
+    }
     const int first_frontier_rank = static_cast<int>(result.viewpoints.size()) + 1;
     for (std::size_t k = 0; k < frontier_goals.size(); ++k) {
-      if (!visited(frontier_goals[k].cast<float>())) {
-        worth.push_back(frontierGoal(frontier_goals[k], first_frontier_rank + static_cast<int>(k)));
-      }
+      frontier_goals[k].rank = first_frontier_rank + static_cast<int>(k);
+      worth.push_back(frontier_goals[k]);
     }
-    if (count_unknown) worth = seeingUnknown(state.map, std::move(worth));
     out.compute_ms["view gain"] = watch.lap();
     out.best_gain = result.viewpoints.empty() ? 0.0 : result.viewpoints.front().gain;
     out.viewpoints = result.viewpoints;
     if (!worth.empty()) {
       const planning::RoutePlan route =
           planning::planRoute(state.collision, vehicle.position, vehicle.yaw, worth, planning_);
-      out.compute_ms["route"] = watch.lap();
+      // The route by its stages: fixing view positions, the legs between them, the order
+      // (with the vehicle's first leg planned) and the timing.
+      const double route_ms = watch.lap();
+      out.compute_ms["route goals"] = route.timings.goals_ms;
+      out.compute_ms["route legs"] = route.timings.paths_ms;
+      out.compute_ms["route order"] = route_ms - route.timings.goals_ms - route.timings.paths_ms;
       out.route = route.route;
       out.goal = !route.order.empty() && route.order.front() >= first_frontier_rank ? "frontier" : "nbvs";
       rememberVisited(out.route, worth);
@@ -135,13 +140,37 @@ class ParticleStrategy : public ExplorationStrategy {
     return seeing;
   }
 
-  /// A frontier cell as a goal: seen from where it is (the route moves the view to free space
-  /// that sees it); its gain is set by the unknown its view sees.
-  static nbv::Viewpoint frontierGoal(const Eigen::Vector3d& cell, int rank) {
+  /// The frontier goals of this round, ready for the route, ranks still to be given: spread
+  /// over the map and not flown to; each seen from the free position nearest its cell that
+  /// sees it (as the route would move it) and weighed by the unknown that view shows.
+  std::vector<nbv::Viewpoint> frontierGoals(const MapState& state, const VehicleState& vehicle) {
+    const planning::PathPlanner planner(state.collision, planning_);
+    std::vector<std::future<std::optional<nbv::Viewpoint>>> placing;
+    for (const Eigen::Vector3d& cell : fallback_.spreadGoals(state, vehicle.position, params_.frontier_goals,
+                                                             params_.frontier_goal_spacing_m)) {
+      if (visited(cell.cast<float>())) continue;
+      placing.push_back(std::async(std::launch::async, [&planner, cell, radius = planning_.goal_search_radius_m] {
+        return frontierGoal(planner, cell, radius);
+      }));
+    }
+    std::vector<nbv::Viewpoint> goals;
+    for (auto& p : placing) {
+      if (std::optional<nbv::Viewpoint> goal = p.get()) goals.push_back(*goal);
+    }
+    return seeingUnknown(state.map, std::move(goals));
+  }
+
+  /// A frontier cell as a goal, seen from the free position within `radius` nearest it that
+  /// sees it, facing it; nullopt where there is none.
+  static std::optional<nbv::Viewpoint> frontierGoal(const planning::PathPlanner& planner, const Eigen::Vector3d& cell,
+                                                    double radius) {
+    const std::vector<Eigen::Vector3d> view = planning::viewCandidates(planner, cell, cell, radius, 1);
+    if (view.empty()) return std::nullopt;
     nbv::Viewpoint v;
-    v.rank = rank;
     v.gap = cell.cast<float>();
-    v.view_position = v.gap;
+    v.view_position = view.front().cast<float>();
+    const Eigen::Vector3d look = cell - view.front();
+    if (look.head<2>().norm() > 1e-6) v.yaw = static_cast<float>(std::atan2(look.y(), look.x()));
     return v;
   }
 

@@ -90,10 +90,15 @@ CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen
   std::atomic<int> queries{0};
   detail::parallelFor(pairs.size(), threads, [&](std::size_t k) {
     const auto [i, j] = pairs[k];
-    if (!screened[i][j] || horizon) {
-      const bool free = planner.isMotionValid(positions[i], positions[j]);
-      if (free || horizon) m.paths[i][j] = {positions[i], positions[j]};
-      m.estimated[i][j] = !free && horizon;
+    if (horizon) {
+      // A straight leg costs the same whether it is blocked or not, so none is checked here:
+      // the route checks the few it flies.
+      m.paths[i][j] = {positions[i], positions[j]};
+      m.estimated[i][j] = true;
+      return;
+    }
+    if (!screened[i][j]) {
+      if (planner.isMotionValid(positions[i], positions[j])) m.paths[i][j] = {positions[i], positions[j]};
       return;
     }
     ++queries;

@@ -100,11 +100,11 @@ std::vector<int> orderNodes(const Nodes& nodes, const std::vector<nbv::Viewpoint
   return order;
 }
 
-/// With a horizon the legs from the vehicle start as estimates too (a lower bound where the
-/// straight leg is blocked). Where the order's first leg is one, it is planned, its time
-/// replaces the estimate and the order is made again, or the goal leaves the order if it is
-/// unreachable, until the first leg is a planned one. Each pass plans one leg or drops one
-/// goal, so only the goals the order picks are planned.
+/// With a horizon the legs from the vehicle start as estimates too (their straight lines).
+/// The order's first leg is checked: where it is free, the order stands; where it is
+/// blocked, it is planned, its time replaces the estimate and the order is made again, or
+/// the goal leaves the order if it is unreachable, until the first leg is a planned one. Each
+/// pass plans one leg or drops one goal, so only the goals the order picks are planned.
 std::vector<int> orderWithPlannedFirstLeg(const PathPlanner& planner, const Eigen::Vector3d& vehicle,
                                           const std::vector<nbv::Viewpoint>& nbvs, Nodes& nodes,
                                           RoutePlan& plan, std::vector<int>& rate_dropped) {
@@ -114,21 +114,23 @@ std::vector<int> orderWithPlannedFirstLeg(const PathPlanner& planner, const Eige
     std::vector<int> order = orderNodes(nodes, nbvs, params, rate_dropped);
     if (order.empty() || !nodes.costs.isEstimated(0, order.front())) return order;
     const int node = order.front(), k = nodes.index[node];
-    Reach r = reachGoal(planner, vehicle, nbvs[k], nodes.costs.positions[node], params.seed + std::uint32_t(97 * k));
+    CostMatrix& c = nodes.costs;
+    if (planner.isMotionValid(vehicle, c.positions[node])) {  // the estimate was the leg: the order stands
+      c.setLeg(0, node, {vehicle, c.positions[node]}, false, params.limits);
+      return order;
+    }
+    Reach r = reachGoal(planner, vehicle, nbvs[k], c.positions[node], params.seed + std::uint32_t(97 * k));
     plan.path_queries += r.tried;
     if (!r.path) {
       plan.dropped.push_back({nbvs[k].rank, unreachable(params, r.tried)});
       nodes.alive.erase(std::find(nodes.alive.begin(), nodes.alive.end(), node));
       continue;
     }
-    CostMatrix& c = nodes.costs;
     if (r.position != c.positions[node]) {  // moved: its legs to the goals still in the order change too
       c.positions[node] = r.position;
       c.yaws[node] = goalYaw(nbvs[k], r.position);
       for (int other : nodes.alive) {
-        if (other == node) continue;
-        const bool free = planner.isMotionValid(c.positions[node], c.positions[other]);
-        c.setLeg(node, other, {c.positions[node], c.positions[other]}, !free, params.limits);
+        if (other != node) c.setLeg(node, other, {c.positions[node], c.positions[other]}, true, params.limits);
       }
     }
     c.setLeg(0, node, std::move(*r.path), false, params.limits);
@@ -261,7 +263,7 @@ RoutePlan planRoute(const mapping::CollisionModel& model, const Eigen::Vector3d&
   for (int node : order) {
     if (horizon && int(plan.order.size()) == params.flown_nbvs) break;
     Path leg = costs.path(at, node);
-    if (costs.isEstimated(at, node)) {
+    if (costs.isEstimated(at, node) && !planner.isMotionValid(costs.positions[at], costs.positions[node])) {
       ++plan.path_queries;
       std::optional<Path> planned =
           planner.plan(costs.positions[at], costs.positions[node], params.seed + std::uint32_t(node));

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -164,4 +165,68 @@ TEST(FrontierTracker, EqualsFindFrontiersAfterEveryScan) {
     }
     EXPECT_GT(compared, 1000u);
   }
+}
+
+namespace {
+
+/// spreadCells by its definition, from the clusters: per cube the cell nearest its centre,
+/// equal distances to the first in grid order (z, then y, then x).
+std::vector<Eigen::Vector3d> spreadFromClusters(const std::vector<mapping::FrontierCluster>& clusters, double spacing,
+                                                const Eigen::Vector3d& keep_out, double keep_out_radius) {
+  using Key = std::tuple<long, long, long>;
+  const auto gridOrder = [](const Eigen::Vector3d& c) { return std::make_tuple(c.z(), c.y(), c.x()); };
+  std::map<Key, std::pair<double, Eigen::Vector3d>> best;
+  for (const auto& cluster : clusters)
+    for (const Eigen::Vector3d& c : cluster.cells) {
+      if ((c - keep_out).norm() < keep_out_radius) continue;
+      const Eigen::Vector3d cube = (c / spacing).array().floor();
+      const double d2 = (c - (cube.array() + 0.5).matrix() * spacing).squaredNorm();
+      const Key key{long(cube.z()), long(cube.y()), long(cube.x())};
+      const auto [it, fresh] = best.try_emplace(key, d2, c);
+      if (!fresh && (d2 < it->second.first || (d2 == it->second.first && gridOrder(c) < gridOrder(it->second.second))))
+        it->second = {d2, c};
+    }
+  std::vector<Eigen::Vector3d> cells;
+  for (const auto& [key, b] : best) cells.push_back(b.second);
+  return cells;
+}
+
+}  // namespace
+
+// Spread over a scanned map, the cells are those chosen from the clusters, cube by cube, with
+// and without a ball kept out, after every scan.
+TEST(FrontierTracker, SpreadCellsAreTheClustersNearestCubeCentres) {
+  mapping::MapParams mp;
+  mp.max_range = 20.0;
+  mapping::OccupancyMap map(mp);
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(-8, -6, 0), Eigen::Vector3d(6, 6, 8));
+  mapping::FrontierTracker tracker(map, box);
+  const Eigen::Vector3d vehicle(0, 0, 2);
+  std::size_t compared = 0;
+  for (const auto& s : mapping::test::flight(8, 4)) {
+    map.insertScan(s);
+    const auto clusters = mapping::findFrontiers(map, box);
+    for (const double spacing : {2.0, 3.0}) {
+      for (const double keep_out : {0.0, 4.0}) {
+        const auto expected = spreadFromClusters(clusters, spacing, vehicle, keep_out);
+        ASSERT_EQ(tracker.spreadCells(map, spacing, vehicle, keep_out), expected) << spacing << " " << keep_out;
+        compared += expected.size();
+      }
+    }
+  }
+  EXPECT_GT(compared, 100u);
+}
+
+// A speck of frontier (a cluster below min_cluster_size) nearer a cube's centre gives way to
+// the cluster beside it; kept out, the cluster leaves its cube empty; a bad spacing is an error.
+TEST(FrontierTracker, SpreadCellsSkipSpecksAndTheBallKeptOut) {
+  const mapping::OccupancyMap map = handMadeMap({{{0, 0, 0}, {1, 1, 1}}, {{4, 4, 4}, {4, 4, 4}}});
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(-2, -2, -2), Eigen::Vector3d(8, 8, 8));
+  mapping::FrontierTracker tracker(map, box);
+  const Eigen::Vector3d far_away(100, 100, 100);
+  const auto cells = tracker.spreadCells(map, 8.0, far_away, 1.0);
+  ASSERT_EQ(cells.size(), 1u);
+  EXPECT_EQ(cells[0], Eigen::Vector3d(1.5, 1.5, 1.5));
+  EXPECT_TRUE(tracker.spreadCells(map, 8.0, Eigen::Vector3d(1, 1, 1), 3.0).empty());
+  EXPECT_THROW(tracker.spreadCells(map, 0.0, far_away, 1.0), std::invalid_argument);
 }

@@ -118,7 +118,7 @@ TEST(PlanRoute, VisitsEveryReachableNbvOnACollisionFreeTimedRoute) {
   }
 }
 
-TEST(CostMatrix, WithAHorizonCostsBlockedLegsBetweenGoalsWithoutPlanningThem) {
+TEST(CostMatrix, WithAHorizonCostsEveryLegByItsStraightLineWithoutCheckingIt) {
   const mapping::CollisionModel model(map(), vehicle(), mapping::UnknownPolicy::Pessimistic);
   PlanningParams p = params();
   p.flown_nbvs = 1;
@@ -126,19 +126,18 @@ TEST(CostMatrix, WithAHorizonCostsBlockedLegsBetweenGoalsWithoutPlanningThem) {
   std::vector<Eigen::Vector3d> positions;
   for (unsigned s = 0; s < 10; ++s) positions.push_back(freePoint(planner, 40 + s));
   const CostMatrix m = computeCostMatrix(planner, positions, std::vector<double>(positions.size(), 0.0), 2);
-  int estimated = 0;
+  EXPECT_EQ(m.path_queries, 0);
+  int blocked = 0;
   for (int i = 0; i < m.size(); ++i) {
     for (int j = i + 1; j < m.size(); ++j) {
-      const bool free = planner.isMotionValid(positions[i], positions[j]);
-      EXPECT_EQ(m.isEstimated(i, j), !free) << i << "-" << j;  // the vehicle's legs too
-      EXPECT_EQ(m.isEstimated(j, i), m.isEstimated(i, j));
-      if (!m.isEstimated(i, j)) continue;
-      ++estimated;
+      EXPECT_TRUE(m.isEstimated(i, j)) << i << "-" << j;  // the vehicle's legs too
+      EXPECT_TRUE(m.isEstimated(j, i)) << j << "-" << i;
       EXPECT_EQ(m.path(i, j), (Path{positions[i], positions[j]}));
-      EXPECT_TRUE(std::isfinite(m.time(i, j)));
+      EXPECT_DOUBLE_EQ(m.time(i, j), legFlightTime(m.path(i, j), 0.0, 0.0, p.limits));
+      blocked += !planner.isMotionValid(positions[i], positions[j]);
     }
   }
-  EXPECT_GT(estimated, 0) << "the room's clutter blocks some straight legs";
+  EXPECT_GT(blocked, 0) << "the room's clutter blocks some straight legs, costed as the others";
 }
 
 TEST(PlanRoute, WithAHorizonFliesTheFirstNbvsOfTheTourOnPlannedLegs) {

@@ -14,8 +14,8 @@ struct CostMatrix {
   Eigen::MatrixXd time;
   /// paths[i][j] for i < j (the leg j→i flies it backwards); empty if none.
   std::vector<std::vector<Path>> paths;
-  /// estimated[i][j] for i < j: paths[i][j] is the blocked straight leg, costed but not
-  /// planned (params().flown_nbvs > 0); plan it before flying it.
+  /// estimated[i][j] for i < j: paths[i][j] is the straight leg, costed but neither checked
+  /// nor planned (params().flown_nbvs > 0); check it, and plan it where blocked, before flying it.
   std::vector<std::vector<bool>> estimated;
   /// OMPL queries made to fill the matrix.
   int path_queries = 0;
@@ -32,8 +32,9 @@ struct CostMatrix {
 
 /// Plans the pairs in parallel (`threads`), each query seeded by its pair so the result does
 /// not depend on scheduling; a blocked straight leg is planned only for the screened pairs
-/// (params().screen_neighbours), or with a horizon (params().flown_nbvs) not at all, the
-/// vehicle's legs included: it is kept as an estimate, which the route plans if it flies it.
+/// (params().screen_neighbours). With a horizon (params().flown_nbvs) no leg is checked or
+/// planned, the vehicle's included: each is its straight line, an estimate (a lower bound
+/// where it is blocked), which the route checks and plans if it flies it.
 /// Without a horizon a pair of goals without a path falls back to flying through the vehicle's
 /// position (both legs from node 0 are known to be free). `vehicle_paths`, if given, holds the
 /// paths 0→j already planned (entry 0 unused): they are reused, not replanned.
