@@ -25,7 +25,8 @@ planning::PlanningParams forRoutes(planning::PlanningParams p, const ParticleStr
 
 /// Particle NBVs first; frontiers where the particles find nothing worth the flight. The
 /// route is flown up to its first route_nbvs NBVs (a receding horizon), and a gap is not flown
-/// to twice nor when its view shows no unknown space any more.
+/// to twice, nor when its view shows no unknown space any more, nor for a few rounds after
+/// the route found no path to it.
 class ParticleStrategy : public ExplorationStrategy {
  public:
   ParticleStrategy(const MissionConfig& config, const Eigen::AlignedBox3d& box)
@@ -45,6 +46,7 @@ class ParticleStrategy : public ExplorationStrategy {
     Stopwatch watch;
     ++round_;
     visited_before_plan_ = visited_.size();
+    unreachable_before_plan_ = unreachable_.size();
     // The fallback's frontiers follow the map every round, and the frontier goals are made
     // ready for the route. Both read the map alone, so they run beside the NBV round, which
     // reads neither map nor tracker (on the GPU backend the host would only wait there);
@@ -78,7 +80,7 @@ class ParticleStrategy : public ExplorationStrategy {
     // unknown space. Frontier goals rank after the NBVs.
     std::vector<nbv::Viewpoint> worth;
     for (const nbv::Viewpoint& v : result.viewpoints) {
-      if (v.gain >= min_gain_ && !visited(v.gap)) worth.push_back(v);
+      if (v.gain >= min_gain_ && !leftOut(v.gap)) worth.push_back(v);
     }
     if (params_.min_unknown_in_view > 0.0 || params_.route_by_unknown_in_view) {
       worth = seeingUnknown(state.map, std::move(worth));
@@ -102,14 +104,14 @@ class ParticleStrategy : public ExplorationStrategy {
       out.compute_ms["route order"] = route_ms - route.timings.goals_ms - route.timings.paths_ms;
       out.route = route.route;
       out.goal = !route.order.empty() && route.order.front() >= first_frontier_rank ? "frontier" : "nbvs";
-      rememberVisited(out.route, worth);
+      remember(route, worth);
       out.note = std::to_string(route.ordered) + " of " + std::to_string(worth.size()) + " NBVs ordered, " +
                  std::to_string(route.order.size()) + " flown to (" + result.backend + ", " +
                  std::to_string(result.steps) + " steps)";
     }
     if (!out.empty()) return out;
     if (!params_.frontier_fallback) {
-      out.note = "no NBV worth flying to (gain, gaps flown to, unknown in view)";
+      out.note = "no NBV worth flying to (gain, gaps flown to or found unreachable, unknown in view)";
       return out;
     }
     StrategyPlan frontier = fallback_.plan(state, vehicle);
@@ -148,7 +150,7 @@ class ParticleStrategy : public ExplorationStrategy {
     std::vector<std::future<std::optional<nbv::Viewpoint>>> placing;
     for (const Eigen::Vector3d& cell : fallback_.spreadGoals(state, vehicle.position, params_.frontier_goals,
                                                              params_.frontier_goal_spacing_m)) {
-      if (visited(cell.cast<float>())) continue;
+      if (leftOut(cell.cast<float>())) continue;
       placing.push_back(std::async(std::launch::async, [&planner, cell, radius = planning_.goal_search_radius_m] {
         return frontierGoal(planner, cell, radius);
       }));
@@ -185,19 +187,31 @@ class ParticleStrategy : public ExplorationStrategy {
     fell_back_ = " (after " + failed + " failed at round " + std::to_string(round_) + ")";
   }
 
-  void forgetLatestPlan() override { visited_.resize(visited_before_plan_); }
-
-  bool visited(const Eigen::Vector3f& gap) const {
-    return std::any_of(visited_.begin(), visited_.end(), [&](const Eigen::Vector3f& v) {
-      return (v - gap).norm() < params_.visited_gap_radius_m;
-    });
+  void forgetLatestPlan() override {
+    visited_.resize(visited_before_plan_);
+    unreachable_.resize(unreachable_before_plan_);
   }
 
-  void rememberVisited(const planning::Route& route, const std::vector<nbv::Viewpoint>& nbvs) {
-    for (const planning::Waypoint& w : route.waypoints) {
-      if (!w.nbv_rank) continue;
-      const auto nbv = std::find_if(nbvs.begin(), nbvs.end(), [&](const nbv::Viewpoint& v) { return v.rank == *w.nbv_rank; });
-      if (nbv != nbvs.end()) visited_.push_back(nbv->gap);
+  /// A gap not to fly to this round: near one flown to, or one found unreachable within the
+  /// last unreachable_rest_rounds rounds.
+  bool leftOut(const Eigen::Vector3f& gap) const {
+    const auto near = [&](const Eigen::Vector3f& v) { return (v - gap).norm() < params_.visited_gap_radius_m; };
+    return std::any_of(visited_.begin(), visited_.end(), near) ||
+           std::any_of(unreachable_.begin(), unreachable_.end(), [&](const UnreachableGap& u) {
+             return round_ - u.round <= params_.unreachable_rest_rounds && near(u.gap);
+           });
+  }
+
+  /// Notes the gaps of the goals the route flies to and of those it found no path to.
+  void remember(const planning::RoutePlan& route, const std::vector<nbv::Viewpoint>& goals) {
+    const auto gapOf = [&](int rank) {
+      return std::find_if(goals.begin(), goals.end(), [&](const nbv::Viewpoint& v) { return v.rank == rank; })->gap;
+    };
+    for (const planning::Waypoint& w : route.route.waypoints) {
+      if (w.nbv_rank) visited_.push_back(gapOf(*w.nbv_rank));
+    }
+    for (const planning::DroppedNbv& d : route.dropped) {
+      if (d.unreachable) unreachable_.push_back({gapOf(d.rank), round_});
     }
   }
 
@@ -210,7 +224,12 @@ class ParticleStrategy : public ExplorationStrategy {
   std::unique_ptr<nbv::NbvGenerator> generator_;
   int round_ = 0;
   std::vector<Eigen::Vector3f> visited_;  ///< gaps of the NBVs flown to
-  std::size_t visited_before_plan_ = 0;   ///< visited_'s size before the latest plan
+  struct UnreachableGap {
+    Eigen::Vector3f gap;
+    int round;  ///< found unreachable in
+  };
+  std::vector<UnreachableGap> unreachable_;
+  std::size_t visited_before_plan_ = 0, unreachable_before_plan_ = 0;  ///< sizes before the latest plan
   std::string fell_back_;  ///< said in backend() once the CPU took over
 };
 

@@ -122,7 +122,7 @@ std::vector<int> orderWithPlannedFirstLeg(const PathPlanner& planner, const Eige
     Reach r = reachGoal(planner, vehicle, nbvs[k], c.positions[node], params.seed + std::uint32_t(97 * k));
     plan.path_queries += r.tried;
     if (!r.path) {
-      plan.dropped.push_back({nbvs[k].rank, unreachable(params, r.tried)});
+      plan.dropped.push_back({nbvs[k].rank, unreachable(params, r.tried), true});
       nodes.alive.erase(std::find(nodes.alive.begin(), nodes.alive.end(), node));
       continue;
     }
@@ -231,7 +231,7 @@ RoutePlan planRoute(const mapping::CollisionModel& model, const Eigen::Vector3d&
       continue;
     }
     if (!horizon && !reach[k].path) {
-      plan.dropped.push_back({nbvs[k].rank, unreachable(params, reach[k].tried)});
+      plan.dropped.push_back({nbvs[k].rank, unreachable(params, reach[k].tried), true});
       continue;
     }
     const Eigen::Vector3d p = horizon ? first[k][0] : reach[k].position;

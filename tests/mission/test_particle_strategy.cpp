@@ -91,4 +91,33 @@ TEST_F(HoleInTheGround, AForgottenPlanLeavesItsGapToFlyTo) {
   EXPECT_LT((again.route.waypoints.back().position - first.route.waypoints.back().position).norm(), 1.0);
 }
 
+// A vehicle shut in a closed room finds no path to the hole's NBV: the gap rests for
+// unreachable_rest_rounds rounds (no route is planned to it), then it is tried again.
+TEST_F(HoleInTheGround, AGapWithNoPathRestsThenIsTriedAgain) {
+  std::vector<Eigen::Vector3f> walls;
+  const Eigen::Vector3f lo(1, 1, 4), hi(5, 5, 8);
+  for (float x = lo.x(); x <= hi.x(); x += 0.2f)
+    for (float y = lo.y(); y <= hi.y(); y += 0.2f)
+      for (float z = lo.z(); z <= hi.z(); z += 0.2f) {
+        const Eigen::Vector3f p(x, y, z);
+        const bool face = (p - lo).cwiseAbs().minCoeff() < 0.1f || (p - hi).cwiseAbs().minCoeff() < 0.1f;
+        if (face) walls.push_back(p);
+      }
+  map.insertOccupiedOnly(walls);  // in the map only: the particles see the ground alone
+  collision.sync();
+  c.mission.min_gain_threshold = 1.0;
+  c.particle.unreachable_rest_rounds = 1;
+  particle = mission::makeStrategy("particle", c, box);
+  const auto routed = [](const mission::StrategyPlan& p) { return p.compute_ms.count("route order") == 1; };
+
+  const mission::StrategyPlan first = particle->plan(state, vehicle);
+  EXPECT_TRUE(routed(first)) << first.note;
+  EXPECT_LT(first.route.waypoints.size(), 2u) << "no way out of the room";
+  const mission::StrategyPlan second = particle->plan(state, vehicle);
+  EXPECT_FALSE(routed(second)) << second.note;
+  EXPECT_NE(second.note.find("found unreachable"), std::string::npos) << second.note;
+  const mission::StrategyPlan third = particle->plan(state, vehicle);
+  EXPECT_TRUE(routed(third)) << "the rest is over: " << third.note;
+}
+
 }  // namespace

@@ -78,6 +78,11 @@ struct ParticleStrategyParams {
   /// scanner cannot close from its view position (ground hidden under an overhang) would
   /// otherwise draw the vehicle back every round. m; 0 = no memory.
   double visited_gap_radius_m = 3.0;
+  /// A goal the route found no path to is left out of this many rounds after (its gap, and
+  /// those within visited_gap_radius_m): each try costs the planner's whole time budget for
+  /// every view position tried, and a pocket the map closes off stays closed for a while.
+  /// 0 = tried every round.
+  int unreachable_rest_rounds = 5;
   /// An NBV whose view position sees fewer unknown cells than this (counted as nbvp counts a
   /// node's gain: view_gain_rays rays out to view_gain_range_m) is not flown to: the particles
   /// still pass through a gap whose ground the scanner has already seen all it can of.

@@ -16,6 +16,7 @@ namespace planning {
 struct DroppedNbv {
   int rank = 0;
   std::string reason;
+  bool unreachable = false;  ///< no path from the vehicle was found (not a matter of view or gain)
 };
 
 /// The outcome of planRoute.
