@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 
 #include "planning/path_planner.hpp"
 #include "planning/route_planner.hpp"
@@ -77,8 +76,7 @@ StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle
       if ((goal - vehicle.position).norm() < params_.min_goal_distance_m / 2) continue;
       const std::optional<planning::Path> path = planner.plan(vehicle.position, goal);
       if (!path) continue;
-      const Eigen::Vector3d look = c.cell - goal;
-      const double yaw = look.head<2>().norm() > 1e-6 ? std::atan2(look.y(), look.x()) : vehicle.yaw;
+      const double yaw = planning::yawFacing(goal, c.cell, vehicle.yaw);
       out.route = planning::startRoute(vehicle.position, vehicle.yaw);
       planning::appendLeg(out.route, *path, yaw, std::nullopt, planning_.limits);
       out.best_gain = static_cast<double>(clusters[c.cluster].size());

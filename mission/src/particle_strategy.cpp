@@ -1,7 +1,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <cmath>
 #include <future>
 #include <optional>
 #include <stdexcept>
@@ -171,8 +170,7 @@ class ParticleStrategy : public ExplorationStrategy {
     nbv::Viewpoint v;
     v.gap = cell.cast<float>();
     v.view_position = view.front().cast<float>();
-    const Eigen::Vector3d look = cell - view.front();
-    if (look.head<2>().norm() > 1e-6) v.yaw = static_cast<float>(std::atan2(look.y(), look.x()));
+    v.yaw = static_cast<float>(planning::yawFacing(view.front(), cell, v.yaw));
     return v;
   }
 

@@ -22,11 +22,6 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-double yawFacing(const Eigen::Vector3d& from, const Eigen::Vector3d& gap, double fallback) {
-  const Eigen::Vector3d d = gap - from;
-  return d.head<2>().norm() > 1e-6 ? std::atan2(d.y(), d.x()) : fallback;
-}
-
 /// The vehicle's way to a goal: the view position it reaches and the path there (nullopt
 /// when none of the `tried` positions was reached).
 struct Reach {
@@ -138,6 +133,11 @@ std::vector<int> orderWithPlannedFirstLeg(const PathPlanner& planner, const Eige
 }
 
 }  // namespace
+
+double yawFacing(const Eigen::Vector3d& from, const Eigen::Vector3d& target, double fallback) {
+  const Eigen::Vector3d d = target - from;
+  return d.head<2>().norm() > 1e-6 ? std::atan2(d.y(), d.x()) : fallback;
+}
 
 bool seesGap(const mapping::OccupancyMap& map, const Eigen::Vector3d& from, const Eigen::Vector3d& gap) {
   const double res = map.resolution();

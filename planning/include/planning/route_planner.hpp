@@ -40,6 +40,10 @@ std::vector<Eigen::Vector3d> viewCandidates(const PathPlanner& planner, const Ei
                                             const Eigen::Vector3d& gap, double radius,
                                             int max_count);
 
+/// The heading from `from` toward `target`, rad; `fallback` where the target lies straight
+/// above or below.
+double yawFacing(const Eigen::Vector3d& from, const Eigen::Vector3d& target, double fallback);
+
 /// True if no occupied cell lies on the segment from `from` to within one cell of `gap`.
 bool seesGap(const mapping::OccupancyMap& map, const Eigen::Vector3d& from, const Eigen::Vector3d& gap);
 
