@@ -83,15 +83,16 @@ class FrontierTracker::Grid {
     // specks of noise) are the cube's other cells ranked and tried.
     std::vector<Candidate> nearest(cubes.count(), Candidate{0, std::numeric_limits<double>::infinity(), kNone});
     const double keep_out2 = keep_out_radius * keep_out_radius;
-    const auto keptOut = [&](const std::array<int, 3>& xyz) {
-      return keep_out_radius > 0.0 && (cubes.position(xyz) - keep_out_centre).squaredNorm() < keep_out2;
+    const auto forEachCandidate = [&](const auto& visit) {  // the frontier cells outside the ball
+      for (const std::size_t i : listed_) {
+        const std::array<int, 3> xyz = coords(i);
+        if (keep_out_radius > 0.0 && (cubes.position(xyz) - keep_out_centre).squaredNorm() < keep_out2) continue;
+        visit(cubes.of(i, xyz));
+      }
     };
-    for (const std::size_t i : listed_) {
-      const std::array<int, 3> xyz = coords(i);
-      if (keptOut(xyz)) continue;
-      const Candidate c = cubes.of(i, xyz);
+    forEachCandidate([&](const Candidate& c) {
       if (c.distance2 < nearest[c.cube].distance2) nearest[c.cube] = c;
-    }
+    });
     std::vector<std::size_t> chosen(cubes.count(), kNone);
     std::vector<bool> retry(cubes.count(), false);
     std::vector<std::size_t> queue;
@@ -100,12 +101,9 @@ class FrontierTracker::Grid {
       if (inCluster(c.cell, queue)) chosen[c.cube] = c.cell; else retry[c.cube] = true;
     }
     std::vector<Candidate> others;
-    for (const std::size_t i : listed_) {
-      const std::array<int, 3> xyz = coords(i);
-      if (keptOut(xyz)) continue;
-      const Candidate c = cubes.of(i, xyz);
+    forEachCandidate([&](const Candidate& c) {
       if (retry[c.cube]) others.push_back(c);
-    }
+    });
     std::sort(others.begin(), others.end());
     for (const Candidate& c : others) {
       if (retry[c.cube] && inCluster(c.cell, queue)) chosen[c.cube] = c.cell, retry[c.cube] = false;

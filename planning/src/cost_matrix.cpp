@@ -86,26 +86,28 @@ CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen
       }
     }
   }
-  const std::vector<std::vector<bool>> screened = screenPairs(planner.params(), positions, yaws);
   std::atomic<int> queries{0};
-  detail::parallelFor(pairs.size(), threads, [&](std::size_t k) {
-    const auto [i, j] = pairs[k];
-    if (horizon) {
-      // A straight leg costs the same whether it is blocked or not, so none is checked here:
-      // the route checks the few it flies.
+  if (horizon) {
+    // A straight leg costs the same whether it is blocked or not, so none is checked here:
+    // the route checks the few it flies.
+    for (const auto& [i, j] : pairs) {
       m.paths[i][j] = {positions[i], positions[j]};
       m.estimated[i][j] = true;
-      return;
     }
-    if (!screened[i][j]) {
-      if (planner.isMotionValid(positions[i], positions[j])) m.paths[i][j] = {positions[i], positions[j]};
-      return;
-    }
-    ++queries;
-    if (auto p = planner.plan(positions[i], positions[j], pairSeed(planner.params().seed, i, j))) {
-      m.paths[i][j] = std::move(*p);
-    }
-  });
+  } else {
+    const std::vector<std::vector<bool>> screened = screenPairs(planner.params(), positions, yaws);
+    detail::parallelFor(pairs.size(), threads, [&](std::size_t k) {
+      const auto [i, j] = pairs[k];
+      if (!screened[i][j]) {
+        if (planner.isMotionValid(positions[i], positions[j])) m.paths[i][j] = {positions[i], positions[j]};
+        return;
+      }
+      ++queries;
+      if (auto p = planner.plan(positions[i], positions[j], pairSeed(planner.params().seed, i, j))) {
+        m.paths[i][j] = std::move(*p);
+      }
+    });
+  }
   m.path_queries = queries;
 
   // Goals both reachable from the vehicle but not found from each other: via the vehicle.
