@@ -2,11 +2,13 @@
 // issue's goal — paths to and order of 16 NBVs in a 64³ m urban-like map, ≤ 100 ms.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
 #include "../tests/planning/synthetic_world.hpp"
 #include "planning/route_planner.hpp"
+#include "planning/tour_order.hpp"
 
 namespace {
 
@@ -129,5 +131,32 @@ void BM_PlanRoute16Nbvs(benchmark::State& state) {
   state.counters["nbvs_in_route"] = kept / n;
 }
 BENCHMARK(BM_PlanRoute16Nbvs)->Arg(0)->Arg(1)->ArgName("flown_nbvs")->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+/// The order stage of a mission round: the vehicle and N goals over the 64 m box (straight
+/// legs at 3 m/s), gains spread as the unknown in view spreads (20 to 3000 cells, log-uniform),
+/// the particle strategy's drop ratio 0.5. Argument: N (a round has up to 15 NBVs and 12
+/// frontier goals). Counters: goals kept and dropped.
+void BM_OrderForGainRate(benchmark::State& state) {
+  const int n = int(state.range(0));
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-30, 30), uz(3, 25), lg(std::log(20.0), std::log(3000.0));
+  std::vector<Eigen::Vector3d> at{{0, 0, 10}};
+  std::vector<double> gains{0.0};
+  for (int i = 0; i < n; ++i) at.emplace_back(u(rng), u(rng), uz(rng)), gains.push_back(std::exp(lg(rng)));
+  Eigen::MatrixXd time(n + 1, n + 1);
+  for (int a = 0; a <= n; ++a) {
+    for (int b = 0; b <= n; ++b) time(a, b) = (at[a] - at[b]).norm() / 3.0;
+  }
+  const planning::PlanningParams p;
+  std::size_t kept = 0, dropped_count = 0;
+  for (auto _ : state) {
+    std::vector<int> dropped;
+    kept += planning::orderForGainRate(time, gains, 0.5, p.exact_order_max, p.order_restarts, p.seed, dropped).size();
+    dropped_count += dropped.size();
+  }
+  state.counters["kept"] = double(kept) / double(state.iterations());
+  state.counters["dropped"] = double(dropped_count) / double(state.iterations());
+}
+BENCHMARK(BM_OrderForGainRate)->Arg(8)->Arg(16)->Arg(27)->ArgName("goals")->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -155,6 +155,7 @@ std::vector<int> orderForGainRate(const Eigen::MatrixXd& cost, const std::vector
                                   double drop_ratio, int exact_max, int restarts,
                                   std::uint32_t seed, std::vector<int>& dropped) {
   std::vector<int> tour = orderTour(cost, exact_max, restarts, seed);
+  bool reorder = false;
   while (tour.size() > 1 && drop_ratio > 0.0) {
     const double total = tourCost(cost, tour);
     double gain = 0.0;
@@ -173,9 +174,13 @@ std::vector<int> orderForGainRate(const Eigen::MatrixXd& cost, const std::vector
     if (!(worst < drop_ratio * gain / total)) break;
     dropped.push_back(tour[drop]);
     tour.erase(tour.begin() + drop);
-    tour = orderSubset(cost, tour, exact_max, restarts, seed);
+    // The tour spliced is a good start: local moves re-order it between drops, and the kept
+    // nodes are ordered afresh once at the end (a full order after every drop cost more than
+    // the rest of the round's route).
+    improve(cost, tour);
+    reorder = true;
   }
-  return tour;
+  return reorder ? orderSubset(cost, tour, exact_max, restarts, seed) : tour;
 }
 
 }  // namespace planning

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -105,6 +106,31 @@ TEST(TourOrder, GainRateDropsTheNbvNotWorthTheDetour) {
   // Ratio 0 keeps everything.
   gains[4] = 0.5;
   EXPECT_EQ(orderForGainRate(c, gains, 0.0, 12, 0, 1, dropped).size(), 4u);
+}
+
+TEST(TourOrder, GainRateOrdersTheKeptNbvsOptimally) {
+  // Between drops the tour is only re-ordered by local moves; the kept NBVs are then ordered
+  // afresh, so their tour is the optimal one over them.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> lg(0.0, 5.0);
+  int instances_with_drops = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::MatrixXd c = randomInstance(15, rng);
+    std::vector<double> gains{0.0};
+    for (int i = 1; i <= 15; ++i) gains.push_back(std::exp(lg(rng)));
+    std::vector<int> dropped;
+    const std::vector<int> kept = orderForGainRate(c, gains, 0.5, 16, 0, 1, dropped);
+    ASSERT_EQ(kept.size() + dropped.size(), 15u);
+    instances_with_drops += !dropped.empty();
+    std::vector<int> nodes = kept;
+    std::sort(nodes.begin(), nodes.end());
+    Eigen::MatrixXd sub(nodes.size() + 1, nodes.size() + 1);
+    for (std::size_t a = 0; a <= nodes.size(); ++a) {
+      for (std::size_t b = 0; b <= nodes.size(); ++b) sub(a, b) = c(a ? nodes[a - 1] : 0, b ? nodes[b - 1] : 0);
+    }
+    EXPECT_NEAR(tourCost(c, kept), tourCost(sub, heldKarpTour(sub)), 1e-9) << "trial " << trial;
+  }
+  EXPECT_GE(instances_with_drops, 10);
 }
 
 TEST(TourOrder, EdgeCasesAndBadInput) {

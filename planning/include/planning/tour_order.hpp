@@ -26,7 +26,8 @@ std::vector<int> orderTour(const Eigen::MatrixXd& cost, int exact_max, int resta
 
 /// Gain for time. A node's marginal rate is its gain over its detour (the time saved by
 /// splicing it out of the tour). While the lowest marginal rate is below `drop_ratio` times the
-/// tour's mean rate (total gain / total time), that node is dropped and the rest re-ordered.
+/// tour's mean rate (total gain / total time), that node is dropped and the rest re-ordered
+/// by 2-opt and Or-opt moves; the kept nodes are then ordered as orderTour() orders them.
 /// gains[i] is node i's gain (gains[0] ignored). Returns the kept nodes in order; `dropped`
 /// receives the others, in the order they were dropped.
 std::vector<int> orderForGainRate(const Eigen::MatrixXd& cost, const std::vector<double>& gains,
