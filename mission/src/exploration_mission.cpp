@@ -408,6 +408,216 @@ void returnHome(Flight& flight, const MissionConfig& config, const Eigen::Vector
   retrace(flight, config, above_home, rest, /*until_path_home=*/false);
 }
 
+/// One round: the strategy's decision, with its compute time.
+struct Round {
+  StrategyPlan plan;
+  double started_t = 0.0;  ///< mission time at which it began, s
+  double ms = 0.0;         ///< its wall time
+};
+
+/// One run of the loop, and what its steps share: the result, the vehicle in flight, the
+/// strategy and the round planned ahead.
+class ExplorationRun {
+ public:
+  ExplorationRun(const MissionConfig& config, const std::string& planner, const sim_world::World& world,
+                 mapping::OccupancyMap& map, mapping::FusedCloud& cloud, const MissionProgress& progress)
+      : config_(config),
+        mp_(config.mission),
+        box_(world.box()),
+        map_(map),
+        cloud_(cloud),
+        strategy_(makeStrategy(planner, config, box_)),
+        result_(named(planner, world.name(), config.mission.seed)),
+        flight_(config, world, map, cloud, result_, progress),
+        home_(flight_.pose().position),
+        above_home_(home_.x(), home_.y(),
+                    std::min(home_.z() + mp_.takeoff_altitude_m,
+                             box_.max().z() - config.vehicle.boundingRadius() - config.vehicle.safety_margin)) {
+    plan_ahead_.start = [this](const VehicleState& route_end) {
+      ahead_ = planRound(route_end, " (planned ahead)");
+      ++result_.rounds_planned_ahead;
+    };
+  }
+
+  MissionResult run(const std::optional<MissionSnapshot>& resume, const CheckpointSink& checkpoint) {
+    if (resume) {
+      resumeFrom(*resume);
+    } else {
+      takeOffAndScan();
+    }
+    flight_.setTurnBack([this](const Eigen::Vector3d& p, double t) { return onlyTimeToGetHome(p, t); });
+    next_checkpoint_t_ = flight_.t() + config_.loop.checkpoint_interval_s;
+    while (result_.termination.empty()) {
+      result_.termination = stopRule();
+      if (!result_.termination.empty()) break;
+      checkpointIfDue(checkpoint);
+      result_.termination = exploreRound();
+    }
+    spdlog::info("[{:7.1f} s] exploration ends: {}", flight_.t(), result_.termination);
+    returnAndLand();
+    return std::move(result_);
+  }
+
+ private:
+  static MissionResult named(const std::string& planner, const std::string& world, std::uint64_t seed) {
+    MissionResult r;
+    r.planner = planner;
+    r.world = world;
+    r.seed = seed;
+    return r;
+  }
+
+  void enter(MissionPhase phase) const {
+    spdlog::info("[{:7.1f} s] {} (surface coverage {:.1f}%)", flight_.t(), toString(phase),
+                 100.0 * result_.coverage.last().surface);
+  }
+
+  void takeOffAndScan() {
+    const planning::FlightLimits& lim = config_.planning.limits;
+    // The take-off column is clear (the operator chose it; the worlds guarantee it), though the
+    // downward scanner sees it only from above: the climb is not re-validated.
+    enter(MissionPhase::TakeOff);
+    flight_.fly(straightRoute(flight_.pose(), {above_home_}, {flight_.pose().yaw}, lim), "take-off",
+                /*revalidate=*/false);
+    // The downward scanner never sees the space the vehicle climbed into: it stays free.
+    flight_.collision().setFreeBubble(above_home_, config_.loop.free_bubble_radius_m);
+    enter(MissionPhase::InitialScan);
+    const double yaw0 = flight_.pose().yaw;
+    flight_.fly(straightRoute(flight_.pose(), {above_home_, above_home_, above_home_},
+                              {yaw0 + 2.0 * M_PI / 3, yaw0 + 4.0 * M_PI / 3, yaw0}, lim),
+                "initial scan");
+  }
+
+  void resumeFrom(const MissionSnapshot& snapshot) {
+    result_ = snapshot.result;
+    flight_.resume(snapshot);
+    flight_.collision().setFreeBubble(above_home_, config_.loop.free_bubble_radius_m);
+    failures_ = snapshot.empty_rounds;
+    spdlog::info("[{:7.1f} s] resumed after round {} (surface coverage {:.1f}%)", flight_.t(), result_.rounds,
+                 100.0 * result_.coverage.last().surface);
+  }
+
+  /// Time to get home from p and land, with the straight line as a lower bound of the path.
+  double timeHome(const Eigen::Vector3d& p) const {
+    const planning::FlightLimits& lim = config_.planning.limits;
+    return planning::segmentFlightTime((p - above_home_).norm() * config_.loop.home_path_factor, lim) +
+           planning::segmentFlightTime(mp_.takeoff_altitude_m, lim);
+  }
+
+  /// The budget rule, between rounds and along every route: only the way home is left.
+  bool onlyTimeToGetHome(const Eigen::Vector3d& p, double t) const {
+    return mp_.flight_time_budget_s - mp_.reserve_s - t <= timeHome(p);
+  }
+
+  /// Why exploration ends before the next round; empty while it goes on.
+  std::string stopRule() const {
+    if (result_.coverage.last().surface >= mp_.coverage_target) return "coverage target reached";
+    if (onlyTimeToGetHome(flight_.pose().position, flight_.t())) return "flight-time budget";
+    if (result_.rounds >= mp_.max_rounds && !ahead_) return "round limit";
+    return {};
+  }
+
+  void checkpointIfDue(const CheckpointSink& checkpoint) {
+    if (!checkpoint || config_.loop.checkpoint_interval_s <= 0 || flight_.t() < next_checkpoint_t_) return;
+    next_checkpoint_t_ = flight_.t() + config_.loop.checkpoint_interval_s;
+    MissionSnapshot snapshot{result_, flight_.coverage().coveredSamples(), failures_};
+    snapshot.result.flight_time_s = flight_.t();
+    if (ahead_) ++snapshot.result.rounds_discarded;  // a resumed run plans that round again
+    checkpoint(snapshot);
+  }
+
+  /// The strategy's decision from `from`, with its compute time recorded.
+  Round planRound(const VehicleState& from, const char* when) {
+    MapState state{map_, flight_.collision(), cloud_, box_};
+    Round round{{}, flight_.t(), 0.0};
+    Stopwatch watch;
+    try {
+      round.plan = strategy_->plan(state, from);
+    } catch (const std::invalid_argument& e) {  // e.g. the vehicle's position is no longer free
+      round.plan.note = std::string("round failed: ") + e.what();
+    }
+    round.ms = watch.lap();
+    ++result_.rounds;
+    result_.round_ms.push_back(round.ms);
+    ++result_.rounds_by_goal[round.plan.empty() ? "none" : round.plan.goal];
+    for (const auto& [stage, stage_ms] : round.plan.compute_ms) result_.compute_ms[stage] += stage_ms;
+    spdlog::info("[{:7.1f} s] round {}{}: {} ({:.0f} ms)", flight_.t(), result_.rounds, when, round.plan.note,
+                 round.ms);
+    return round;
+  }
+
+  void discardAhead() {
+    if (!ahead_) return;
+    strategy_->forgetLatestPlan();  // no round is planned between it and its discard
+    ++result_.rounds_discarded;
+    ahead_.reset();
+  }
+
+  /// The round planned while the last route was flown, from where it ends (its compute time
+  /// overlapped the flight; the vehicle waits only for what is left of it), else a new one.
+  Round nextRound() {
+    if (!ahead_) return planRound({flight_.pose().position, flight_.pose().yaw, flight_.t()}, "");
+    Round round = std::move(*ahead_);
+    ahead_.reset();
+    return round;
+  }
+
+  /// One round and the flight of its route; why exploration ends, or empty.
+  std::string exploreRound() {
+    enter(MissionPhase::Plan);
+    const Eigen::Vector3d before_escape = flight_.pose().position;
+    if (!flight_.escapeToFreeSpace(config_.loop.escape_radius_m)) return "stuck: no free space within reach";
+    if (flight_.pose().position != before_escape) discardAhead();  // it starts where the vehicle no longer is
+    const Round round = nextRound();
+    flight_.hover(round.started_t + round.ms / 1000.0 - flight_.t(), "waiting for rounds");
+    const StrategyPlan& plan = round.plan;
+    if (!plan.viewpoints.empty()) result_.last_viewpoints = plan.viewpoints;
+    if (plan.empty()) {
+      return ++failures_ >= config_.loop.max_empty_rounds ? "no gain left: " + plan.note : std::string();
+    }
+    failures_ = 0;
+    result_.last_route = plan.route;
+    enter(MissionPhase::Fly);
+    plan_ahead_.lead_s = config_.loop.plan_ahead_factor * round.ms / 1000.0;
+    const bool may_plan_ahead = config_.loop.plan_ahead_factor > 0.0 && result_.rounds < mp_.max_rounds;
+    if (!flight_.fly(plan.route, "flying", /*revalidate=*/true, may_plan_ahead ? &plan_ahead_ : nullptr)) {
+      discardAhead();  // the route did not end where the round was planned from
+      if (!onlyTimeToGetHome(flight_.pose().position, flight_.t())) ++result_.replans;  // blocked, not cut short by the budget
+    }
+    return {};
+  }
+
+  void returnAndLand() {
+    enter(MissionPhase::ReturnHome);
+    flight_.setTurnBack({});  // the way home is what the reserve is kept for
+    flight_.escapeToFreeSpace(config_.loop.escape_radius_m);
+    returnHome(flight_, config_, above_home_, result_);
+    enter(MissionPhase::Land);
+    // The last metre meets the ground within the safety margin: landing is not re-validated
+    // (the vehicle descends the column it took off from).
+    flight_.fly(straightRoute(flight_.pose(), {home_}, {flight_.pose().yaw}, config_.planning.limits), "landing",
+                /*revalidate=*/false);
+    result_.landed_home = (flight_.pose().position - home_).norm() < 0.5;
+    result_.flight_time_s = flight_.t();
+    result_.backend = strategy_->backend();
+    enter(MissionPhase::Done);
+  }
+
+  const MissionConfig& config_;
+  const MissionParams& mp_;
+  const Eigen::AlignedBox3d box_;
+  mapping::OccupancyMap& map_;
+  mapping::FusedCloud& cloud_;
+  std::unique_ptr<ExplorationStrategy> strategy_;
+  MissionResult result_;
+  Flight flight_;  // fills result_
+  const Eigen::Vector3d home_, above_home_;
+  std::optional<Round> ahead_;
+  Flight::RoundAhead plan_ahead_;
+  int failures_ = 0;  ///< rounds in a row with nowhere to go
+  double next_checkpoint_t_ = 0.0;
+};
+
 }  // namespace
 
 ExplorationMission::ExplorationMission(MissionConfig config, sim_world::World world,
@@ -431,160 +641,8 @@ void ExplorationMission::resumeFrom(MissionSnapshot snapshot, mapping::Occupancy
 }
 
 MissionResult ExplorationMission::run(const MissionProgress& progress, const CheckpointSink& checkpoint) {
-  MissionResult result;
-  result.planner = planner_;
-  result.world = world_.name();
-  result.seed = config_.mission.seed;
-  const MissionParams& mp = config_.mission;
-  const planning::FlightLimits& lim = config_.planning.limits;
-  const Eigen::AlignedBox3d box = world_.box();
-  auto strategy = makeStrategy(planner_, config_, box);
-  Flight flight(config_, world_, map_, cloud_, result, progress);
-  auto enter = [&](MissionPhase phase) {
-    spdlog::info("[{:7.1f} s] {} (surface coverage {:.1f}%)", flight.t(), toString(phase),
-                 100.0 * result.coverage.last().surface);
-  };
-
-  const Eigen::Vector3d home = flight.pose().position;
-  const double ceiling = box.max().z() - config_.vehicle.boundingRadius() - config_.vehicle.safety_margin;
-  const Eigen::Vector3d above_home(home.x(), home.y(),
-                                   std::min(home.z() + mp.takeoff_altitude_m, ceiling));
-  if (resume_) {
-    result = resume_->result;
-    flight.resume(*resume_);
-    flight.collision().setFreeBubble(above_home, config_.loop.free_bubble_radius_m);
-    spdlog::info("[{:7.1f} s] resumed after round {} (surface coverage {:.1f}%)", flight.t(), result.rounds,
-                 100.0 * result.coverage.last().surface);
-  } else {
-    // The take-off column is clear (the operator chose it; the worlds guarantee it), though the
-    // downward scanner sees it only from above: the climb is not re-validated.
-    enter(MissionPhase::TakeOff);
-    flight.fly(straightRoute(flight.pose(), {above_home}, {flight.pose().yaw}, lim), "take-off",
-               /*revalidate=*/false);
-    // The downward scanner never sees the space the vehicle climbed into: it stays free.
-    flight.collision().setFreeBubble(above_home, config_.loop.free_bubble_radius_m);
-    enter(MissionPhase::InitialScan);
-    const double yaw0 = flight.pose().yaw;
-    flight.fly(straightRoute(flight.pose(), {above_home, above_home, above_home},
-                             {yaw0 + 2.0 * M_PI / 3, yaw0 + 4.0 * M_PI / 3, yaw0}, lim),
-               "initial scan");
-  }
-
-  // Time to get home from p and land, with the straight line as a lower bound of the path.
-  auto timeHome = [&](const Eigen::Vector3d& p) {
-    return planning::segmentFlightTime((p - above_home).norm() * config_.loop.home_path_factor, lim) +
-           planning::segmentFlightTime(mp.takeoff_altitude_m, lim);
-  };
-  // The budget rule, between rounds and along every route: only the way home is left.
-  const auto onlyTimeToGetHome = [&](const Eigen::Vector3d& p, double t) {
-    return mp.flight_time_budget_s - mp.reserve_s - t <= timeHome(p);
-  };
-  flight.setTurnBack(onlyTimeToGetHome);
-  // One round: the strategy's decision from `from`, with its compute time recorded.
-  struct Round {
-    StrategyPlan plan;
-    double started_t = 0.0;  ///< mission time at which it began, s
-    double ms = 0.0;         ///< its wall time
-  };
-  auto planRound = [&](const VehicleState& from, const char* when) {
-    MapState state{map_, flight.collision(), cloud_, box};
-    Round round{{}, flight.t(), 0.0};
-    Stopwatch watch;
-    try {
-      round.plan = strategy->plan(state, from);
-    } catch (const std::invalid_argument& e) {  // e.g. the vehicle's position is no longer free
-      round.plan.note = std::string("round failed: ") + e.what();
-    }
-    round.ms = watch.lap();
-    ++result.rounds;
-    result.round_ms.push_back(round.ms);
-    ++result.rounds_by_goal[round.plan.empty() ? "none" : round.plan.goal];
-    for (const auto& [stage, stage_ms] : round.plan.compute_ms) result.compute_ms[stage] += stage_ms;
-    spdlog::info("[{:7.1f} s] round {}{}: {} ({:.0f} ms)", flight.t(), result.rounds, when, round.plan.note,
-                 round.ms);
-    return round;
-  };
-  // The round planned while the last route was flown, from where it ends (its compute time
-  // overlapped the flight; the vehicle waits only for what is left of it).
-  std::optional<Round> ahead;
-  Flight::RoundAhead plan_ahead;
-  plan_ahead.start = [&](const VehicleState& route_end) {
-    ahead = planRound(route_end, " (planned ahead)");
-    ++result.rounds_planned_ahead;
-  };
-  auto discardAhead = [&] {
-    if (!ahead) return;
-    strategy->forgetLatestPlan();  // no round is planned between it and its discard
-    ++result.rounds_discarded;
-    ahead.reset();
-  };
-
-  int failures = resume_ ? resume_->empty_rounds : 0;
-  double next_checkpoint_t = flight.t() + config_.loop.checkpoint_interval_s;
-  while (result.termination.empty()) {
-    if (result.coverage.last().surface >= mp.coverage_target) {
-      result.termination = "coverage target reached";
-    } else if (onlyTimeToGetHome(flight.pose().position, flight.t())) {
-      result.termination = "flight-time budget";
-    } else if (result.rounds >= mp.max_rounds && !ahead) {
-      result.termination = "round limit";
-    }
-    if (!result.termination.empty()) break;
-    if (checkpoint && config_.loop.checkpoint_interval_s > 0 && flight.t() >= next_checkpoint_t) {
-      next_checkpoint_t = flight.t() + config_.loop.checkpoint_interval_s;
-      MissionSnapshot snapshot{result, flight.coverage().coveredSamples(), failures};
-      snapshot.result.flight_time_s = flight.t();
-      if (ahead) ++snapshot.result.rounds_discarded;  // a resumed run plans that round again
-      checkpoint(snapshot);
-    }
-
-    enter(MissionPhase::Plan);
-    const Eigen::Vector3d before_escape = flight.pose().position;
-    if (!flight.escapeToFreeSpace(config_.loop.escape_radius_m)) {
-      result.termination = "stuck: no free space within reach";
-      break;
-    }
-    if (flight.pose().position != before_escape) discardAhead();  // it starts where the vehicle no longer is
-    Round round;
-    if (ahead) {
-      round = std::move(*ahead);
-      ahead.reset();
-    } else {
-      round = planRound({flight.pose().position, flight.pose().yaw, flight.t()}, "");
-    }
-    flight.hover(round.started_t + round.ms / 1000.0 - flight.t(), "waiting for rounds");
-    const StrategyPlan& plan = round.plan;
-    if (!plan.viewpoints.empty()) result.last_viewpoints = plan.viewpoints;
-    if (plan.empty()) {
-      if (++failures >= config_.loop.max_empty_rounds) result.termination = "no gain left: " + plan.note;
-      continue;
-    }
-    failures = 0;
-    result.last_route = plan.route;
-    enter(MissionPhase::Fly);
-    plan_ahead.lead_s = config_.loop.plan_ahead_factor * round.ms / 1000.0;
-    const bool may_plan_ahead = config_.loop.plan_ahead_factor > 0.0 && result.rounds < mp.max_rounds;
-    if (!flight.fly(plan.route, "flying", /*revalidate=*/true, may_plan_ahead ? &plan_ahead : nullptr)) {
-      discardAhead();  // the route did not end where the round was planned from
-      if (!onlyTimeToGetHome(flight.pose().position, flight.t())) ++result.replans;  // blocked, not cut short by the budget
-    }
-  }
-  spdlog::info("[{:7.1f} s] exploration ends: {}", flight.t(), result.termination);
-
-  enter(MissionPhase::ReturnHome);
-  flight.setTurnBack({});  // the way home is what the reserve is kept for
-  flight.escapeToFreeSpace(config_.loop.escape_radius_m);
-  returnHome(flight, config_, above_home, result);
-  enter(MissionPhase::Land);
-  // The last metre meets the ground within the safety margin: landing is not re-validated
-  // (the vehicle descends the column it took off from).
-  flight.fly(straightRoute(flight.pose(), {home}, {flight.pose().yaw}, lim), "landing",
-             /*revalidate=*/false);
-  result.landed_home = (flight.pose().position - home).norm() < 0.5;
-  result.flight_time_s = flight.t();
-  result.backend = strategy->backend();
-  enter(MissionPhase::Done);
-  return result;
+  ExplorationRun run(config_, planner_, world_, map_, cloud_, progress);
+  return run.run(resume_, checkpoint);
 }
 
 }  // namespace mission

@@ -1,14 +1,16 @@
 // The particle strategy's receding horizon on a ground plane with one hole: it flies to the
 // hole's NBV and no further, and does not send the vehicle back to a gap it has flown to
-// (unless the loop did not fly that plan).
+// (unless the loop did not fly that plan), nor to one whose view shows too little unknown.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 
 #include "mapping/collision_model.hpp"
 #include "mapping/fused_cloud.hpp"
 #include "mapping/occupancy_map.hpp"
 #include "mission/strategies.hpp"
+#include "mission/unknown_in_view.hpp"
 
 namespace {
 
@@ -118,6 +120,37 @@ TEST_F(HoleInTheGround, AGapWithNoPathRestsThenIsTriedAgain) {
   EXPECT_NE(second.note.find("found unreachable"), std::string::npos) << second.note;
   const mission::StrategyPlan third = particle->plan(state, vehicle);
   EXPECT_TRUE(routed(third)) << "the rest is over: " << third.note;
+}
+
+// An NBV whose view shows fewer than min_unknown_in_view unknown cells is not flown to (the
+// particles still pass a gap whose ground the scanner has seen all it can of); one that shows
+// that many is.
+TEST_F(HoleInTheGround, AViewShowingTooLittleUnknownIsNotFlownTo) {
+  c.particle.frontier_goals = 0;  // the hole's NBV alone
+  const auto planWithThreshold = [&](double min_unknown) {
+    c.particle.min_unknown_in_view = min_unknown;
+    particle = mission::makeStrategy("particle", c, box);
+    cloud = mapping::FusedCloud();  // the new strategy's particles are given every collider
+    cloud.insert(groundWithHole(nbv::colliderMinDistance(c.particle.simulation)));
+    return particle->plan(state, vehicle);
+  };
+  const mission::StrategyPlan flown = planWithThreshold(0.0);
+  ASSERT_GE(flown.route.waypoints.size(), 2u) << flown.note;
+  const mission::UnknownInView unknown(c.particle.view_gain_rays, c.particle.view_gain_range_m, box,
+                                       c.particle.view_gain_max_elevation_deg);
+  const int rank = flown.route.waypoints.back().nbv_rank.value_or(0);
+  const auto goal = std::find_if(flown.viewpoints.begin(), flown.viewpoints.end(),
+                                 [&](const nbv::Viewpoint& v) { return v.rank == rank; });
+  ASSERT_NE(goal, flown.viewpoints.end()) << "the route ends at an NBV";
+  const double shown = unknown.count(map, goal->view_position.cast<double>());
+  ASSERT_GT(shown, 0.0);
+
+  // Margins of a factor 2: another round's particles may pick a neighbouring cell of the hole.
+  const mission::StrategyPlan enough = planWithThreshold(shown / 2);
+  EXPECT_GE(enough.route.waypoints.size(), 2u) << enough.note;
+  const mission::StrategyPlan too_little = planWithThreshold(2 * shown);
+  EXPECT_LT(too_little.route.waypoints.size(), 2u) << too_little.note;
+  EXPECT_NE(too_little.note.find("unknown in view"), std::string::npos) << too_little.note;
 }
 
 }  // namespace
