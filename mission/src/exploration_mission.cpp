@@ -438,6 +438,8 @@ class ExplorationRun {
       ++result_.rounds_planned_ahead;
     };
   }
+  ExplorationRun(const ExplorationRun&) = delete;  // plan_ahead_ and flight_ point into this one
+  ExplorationRun& operator=(const ExplorationRun&) = delete;
 
   MissionResult run(const std::optional<MissionSnapshot>& resume, const CheckpointSink& checkpoint) {
     if (resume) {
