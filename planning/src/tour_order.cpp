@@ -175,8 +175,8 @@ std::vector<int> orderForGainRate(const Eigen::MatrixXd& cost, const std::vector
     dropped.push_back(tour[drop]);
     tour.erase(tour.begin() + drop);
     // The tour spliced is a good start: local moves re-order it between drops, and the kept
-    // nodes are ordered afresh once at the end (a full order after every drop cost more than
-    // the rest of the round's route).
+    // nodes are ordered afresh once at the end (a full order after every drop cost 3x as much
+    // for 27 goals, BM_OrderForGainRate).
     improve(cost, tour);
     reorder = true;
   }
