@@ -192,17 +192,22 @@ void mergePartition(std::vector<Worker>& workers, std::size_t p, float hit,
   me.merged_occupied.forEach([&](std::uint64_t c) { me.updates.push_back({detail::mortonOfPacked(c), hit}); });
 }
 
+using HitScans = OccupancyMap::HitScans;
+
 /// The depth-first pass applying a batch sorted by Morton code: each touched inner node is
 /// visited once, then pruned or given its children's maximum, as OctoMap's updateNode does
 /// on every call (lazy_eval = false).
 class BatchUpdater {
  public:
-  BatchUpdater(octomap::OcTree& tree, std::vector<LeafChange>& changes)
+  /// `hit_scans` counts, per cell not yet pinned, the scans it returned beams in; null: no pins.
+  BatchUpdater(octomap::OcTree& tree, std::vector<LeafChange>& changes, HitScans* hit_scans, int pin_after)
       : tree_(tree),
         changes_(changes),
         min_(tree.getClampingThresMinLog()),
         max_(tree.getClampingThresMaxLog()),
-        occupied_from_(tree.getOccupancyThresLog()) {}
+        occupied_from_(tree.getOccupancyThresLog()),
+        hit_scans_(hit_scans),
+        pin_after_(pin_after) {}
 
   template <class U>
   void run(octomap::OcTreeNode* node, bool just_created, const U* begin, const U* end,
@@ -242,18 +247,20 @@ class BatchUpdater {
   bool allSaturated(const octomap::OcTreeNode* node, const U* begin, const U* end) const {
     const float v = node->getLogOdds();
     return std::all_of(begin, end, [&](const U& u) {
-      return (u.log_odds >= 0 && v >= max_) || (u.log_odds <= 0 && v <= min_);
+      return (v >= max_ && (u.log_odds >= 0 || hit_scans_)) || (u.log_odds <= 0 && v <= min_);
     });
   }
 
   template <class U>
   void updateLeaf(octomap::OcTreeNode* leaf, bool just_created, const U* u) {
     const float before = leaf->getLogOdds();
+    if (hit_scans_ && !just_created && before >= max_) return;  // pinned (or saturated by hits)
     const Occupancy class_before = just_created ? Occupancy::Unknown : classify(leaf, occupied_from_);
     // OccupancyOcTreeBase::updateNodeLogOdds: add, then clamp.
     leaf->addValue(u->log_odds);
     if (leaf->getLogOdds() < min_) leaf->setLogOdds(min_);
     if (leaf->getLogOdds() > max_) leaf->setLogOdds(max_);
+    if (hit_scans_ && u->log_odds > 0) pinIfHitEnough(leaf, u->morton);
     if (!just_created && leaf->getLogOdds() == before) return;
     ++value_changes_;
     const Occupancy class_after = classify(leaf, occupied_from_);
@@ -261,9 +268,22 @@ class BatchUpdater {
       changes_.push_back({detail::keyOfMorton(u->morton), class_before, class_after});
   }
 
+  void pinIfHitEnough(octomap::OcTreeNode* leaf, std::uint64_t morton) {
+    if (leaf->getLogOdds() >= max_) {
+      hit_scans_->erase(morton);
+      return;
+    }
+    const auto it = hit_scans_->try_emplace(morton, 0).first;
+    if (++it->second < pin_after_) return;
+    leaf->setLogOdds(max_);
+    hit_scans_->erase(it);
+  }
+
   octomap::OcTree& tree_;
   std::vector<LeafChange>& changes_;
   float min_, max_, occupied_from_;
+  HitScans* hit_scans_;
+  int pin_after_;
   std::size_t value_changes_ = 0;
 };
 
@@ -298,6 +318,9 @@ void MapParams::validate() const {
                                   str(box_min) + " and " + str(box_max));
   }
   if (threads < 0) throw std::invalid_argument("MapParams.threads must be >= 0, got " + std::to_string(threads));
+  if (pin_after_hit_scans < 0 || pin_after_hit_scans > 255)
+    throw std::invalid_argument("MapParams.pin_after_hit_scans must be in [0, 255], got " +
+                                std::to_string(pin_after_hit_scans));
   if (!(fused_voxel > 0.0)) throw std::invalid_argument("MapParams.fused_voxel must be > 0 m, got " + std::to_string(fused_voxel));
   if (!(collider_voxel > 0.0))
     throw std::invalid_argument("MapParams.collider_voxel must be > 0 m, got " + std::to_string(collider_voxel));
@@ -435,7 +458,8 @@ InsertStats OccupancyMap::apply(InsertStats stats) {
   detail::radixSortByMorton(updates, scratch_->sort_buffer);
   std::vector<LeafChange>& changes = scratch_->changes;
   changes.clear();
-  BatchUpdater updater(*tree_, changes);
+  BatchUpdater updater(*tree_, changes, params_.pin_after_hit_scans > 0 ? &hit_scans_ : nullptr,
+                       params_.pin_after_hit_scans);
   bool created = false;
   octomap::OcTreeNode* root = tree_->rootForUpdate(created);
   updater.run(root, created, updates.data(), updates.data() + updates.size(), 0);

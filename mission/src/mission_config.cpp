@@ -141,6 +141,9 @@ void bindConfig(ConfigSection& s, mapping::MapParams& p) {
       .add("clamp_max", p.clamp_max, "upper occupancy clamp", "", Range::between(0.0, 1.0))
       .add("occupancy_threshold", p.occupancy_threshold, "occupied above this probability", "",
            Range::between(0.0, 1.0))
+      .add("pin_after_hit_scans", p.pin_after_hit_scans,
+           "a cell that returned beams in this many scans is never cleared again (thin structures "
+           "stay in the map); 0 = OctoMap's rule", "scans", Range::between(0, 255))
       .add("threads", p.threads, "ray-casting threads; 0 = all hardware threads", "",
            Range::atLeast(0))
       .add("fused_voxel", p.fused_voxel, "de-duplication voxel of the fused cloud", "m",

@@ -22,6 +22,7 @@ mapping::MapParams params(double max_range = 30.0, int threads = 0) {
   p.no_return_clear_range = std::max(0.0, max_range);
   p.threads = threads;
   p.min_beams_per_thread = 64;  // make the small test scans use the threads
+  p.pin_after_hit_scans = 0;    // OctoMap's rule, which the equality tests compare with
   return p;
 }
 
@@ -80,6 +81,42 @@ TEST(OccupancyMap, RayClearsFreeSpaceAndMarksItsHit) {
   EXPECT_EQ(map.occupancy({-5.0, -5.0, 5.0}), Occupancy::Unknown);
   EXPECT_FALSE(map.isKnown({-5.0, -5.0, 5.0}));
   EXPECT_TRUE(map.isKnown({0.0, 0.0, 5.0}));
+}
+
+// A scaffold pole 8 cm thick stands in a 25 cm cell, 3 m in front of a wall. The first scans
+// hit the pole; the later ones pass beside it through its cell to the wall.
+TEST(OccupancyMap, AThinStructureHitInEnoughScansIsNotErasedByBeamsPassingBesideIt) {
+  const Eigen::Vector3d pole(3.125, 0.125, 2.125), sensor(0.0, 0.125, 2.125);
+  auto scanToward = [&](double dy) {  // a beam toward the wall x = 6 through the pole's cell
+    mapping::Scan s;
+    s.origin = sensor;
+    const Eigen::Vector3d through = pole + Eigen::Vector3d(0, dy, 0);
+    s.hits.push_back(sensor + (through - sensor) * (6.0 / through.x()));
+    return s;
+  };
+  mapping::Scan hit, double_hit;  // one beam on the pole; two beams on it in one scan
+  hit.origin = double_hit.origin = sensor;
+  hit.hits = {pole - Eigen::Vector3d(0.04, 0, 0)};
+  double_hit.hits = {hit.hits[0], pole - Eigen::Vector3d(0.03, 0.03, 0)};
+  struct Case {
+    int pin_after;
+    std::vector<mapping::Scan> hitting;
+    Occupancy after;
+  };
+  for (const Case& c : {Case{0, {hit, hit, hit}, Occupancy::Free}, Case{1, {hit}, Occupancy::Occupied},
+                        Case{2, {double_hit}, Occupancy::Free}, Case{2, {hit, hit}, Occupancy::Occupied}}) {
+    SCOPED_TRACE("pin_after_hit_scans " + std::to_string(c.pin_after) + ", " +
+                 std::to_string(c.hitting.size()) + " scans hit it");
+    mapping::MapParams p;
+    p.pin_after_hit_scans = c.pin_after;
+    OccupancyMap map(p);
+    for (const mapping::Scan& s : c.hitting) map.insertScan(s);
+    for (int k = 0; k < 12; ++k) map.insertScan(scanToward(k % 2 ? 0.09 : -0.09));
+    EXPECT_EQ(map.occupancy(pole), c.after);
+    // The wall behind stays occupied and the space before the pole free either way.
+    EXPECT_EQ(map.occupancy(scanToward(0.09).hits[0]), Occupancy::Occupied);
+    EXPECT_EQ(map.occupancy({1.5, 0.125, 2.125}), Occupancy::Free);
+  }
 }
 
 TEST(OccupancyMap, RejectsBadParameters) {

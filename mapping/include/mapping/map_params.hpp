@@ -39,6 +39,14 @@ struct MapParams {
   double clamp_max = 0.971;
   /// A leaf is occupied at or above this probability, free below it (OctoMap's rule).
   double occupancy_threshold = 0.5;
+  /// A cell that returned beams in this many scans (insertions) is pinned at clamp_max: no
+  /// beam clears it again, and one reaching clamp_max by its log-odds is pinned too. A thin
+  /// structure (a scaffold pole, a wire) fills a fraction of its cell; the beams passing beside
+  /// it through the cell would erase it from the map, and the vehicle would fly into it. Over
+  /// a flight past a scaffold (docs/benchmarks.md) 1 left no pole cell free, 2 left some. The
+  /// worlds are static; with a noisy sensor a stray hit is pinned as well (a margin of
+  /// caution). 0 = OctoMap's rule: every cell stays updatable.
+  int pin_after_hit_scans = 1;
   /// Updates are confined to this axis-aligned box (cells outside are never touched), m.
   Eigen::Vector3d box_min = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
   Eigen::Vector3d box_max = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());

@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "mapping/map_params.hpp"
@@ -58,12 +59,15 @@ struct InsertStats {
 /// OctoMap's own DDA (computeRayKeys), the cells are de-duplicated in a flat hash set, sorted
 /// in Morton (tree) order and applied in one depth-first pass that visits each touched inner
 /// node once. Per scan every cell gets at most one update and occupied wins over free, as in
-/// OctoMap. The resulting tree is equal to insertPointCloud's (same origin, same maxrange)
+/// OctoMap. With pin_after_hit_scans = 0 the resulting tree is equal to insertPointCloud's (same origin, same maxrange)
 /// leaf by leaf, log-odds bit for bit (tests/mapping/test_occupancy_map.cpp); with a box or
 /// per-beam origins it is defined by the same rule (OctoMap's own BBX mode instead drops
 /// beams that end outside the box).
 class OccupancyMap {
  public:
+  /// Per cell (by Morton code) not yet pinned, the scans it returned beams in.
+  using HitScans = std::unordered_map<std::uint64_t, std::uint8_t>;
+
   explicit OccupancyMap(const MapParams& params = {});
   /// Default parameters with this leaf edge, m (> 0).
   explicit OccupancyMap(double resolution);
@@ -129,6 +133,7 @@ class OccupancyMap {
   std::uint64_t log_floor_ = 0;  ///< changes after this revision are all in log_
   ChangeListener listener_;
   std::unique_ptr<Scratch> scratch_;  ///< buffers reused from scan to scan
+  HitScans hit_scans_;  ///< MapParams::pin_after_hit_scans
 };
 
 }  // namespace mapping
