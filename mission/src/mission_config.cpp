@@ -115,6 +115,9 @@ void bindConfig(ConfigSection& s, planning::PlanningParams& p) {
            "drop an NBV when the tour's gain per second rises by more than this ratio (`nbv plan`; "
            "exploration's particle routes take particle.gain_rate_drop_ratio); 0 = keep all",
            "", Range::nonNegative())
+      .add("first_goal_by_gain_rate", p.first_goal_by_gain_rate,
+           "the route starts at the goal whose own leg has the best gain per second (`nbv plan`; "
+           "exploration's particle routes take particle.first_goal_by_gain_rate)")
       .add("exact_order_max", p.exact_order_max, "tours up to this size are ordered exactly",
            "NBVs", Range::between(1, 16))
       .add("order_restarts", p.order_restarts, "random restarts of the heuristic order", "",
@@ -265,6 +268,8 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
            "planning.gain_rate_drop_ratio for this strategy's routes (planning's own serves `nbv "
            "plan`); 0 = keep every reachable goal",
            "", Range::nonNegative())
+      .add("first_goal_by_gain_rate", p.first_goal_by_gain_rate,
+           "planning.first_goal_by_gain_rate for this strategy's routes (planning's own serves `nbv plan`)")
       .add("frontier_goals", p.frontier_goals,
            "frontier cells spread over the map that join the NBVs as goals each round (needs "
            "route_by_unknown_in_view); 0 = frontiers only as the fallback", "", Range::atLeast(0))

@@ -19,6 +19,7 @@ namespace {
 planning::PlanningParams forRoutes(planning::PlanningParams p, const ParticleStrategyParams& particle) {
   p.flown_nbvs = particle.route_nbvs;
   p.gain_rate_drop_ratio = particle.gain_rate_drop_ratio;
+  p.first_goal_by_gain_rate = particle.first_goal_by_gain_rate;
   return p;
 }
 

@@ -18,6 +18,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// The shortest leg time the first goal's gain rate is taken over, s: about what a stop and a
+/// turn take, so that a goal beside the vehicle is not first for its nearness alone.
+constexpr double kMinLegTimeS = 0.5;
+
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -73,7 +77,7 @@ struct Nodes {
 };
 
 /// The order over the alive nodes: best gain per second (dropping those not worth the detour
-/// into `dropped`) or minimal flight time.
+/// into `dropped`) or minimal flight time; first, where asked, the goal whose own leg pays best.
 std::vector<int> orderNodes(const Nodes& nodes, const std::vector<nbv::Viewpoint>& nbvs,
                             const PlanningParams& params, std::vector<int>& dropped) {
   const std::vector<int>& alive = nodes.alive;
@@ -90,6 +94,7 @@ std::vector<int> orderNodes(const Nodes& nodes, const std::vector<nbv::Viewpoint
               ? orderForGainRate(time, gains, params.gain_rate_drop_ratio, params.exact_order_max,
                                  params.order_restarts, params.seed, sub_dropped)
               : orderTour(time, params.exact_order_max, params.order_restarts, params.seed);
+  if (params.first_goal_by_gain_rate) startAtBestGainRate(time, gains, kMinLegTimeS, order);
   for (int& a : order) a = node(a);
   for (int a : sub_dropped) dropped.push_back(node(a));
   return order;

@@ -183,4 +183,12 @@ std::vector<int> orderForGainRate(const Eigen::MatrixXd& cost, const std::vector
   return reorder ? orderSubset(cost, tour, exact_max, restarts, seed) : tour;
 }
 
+void startAtBestGainRate(const Eigen::MatrixXd& cost, const std::vector<double>& gains,
+                         double min_leg_time, std::vector<int>& order) {
+  if (order.empty()) return;
+  auto rate = [&](int v) { return gains[v] / std::max(cost(0, v), min_leg_time); };
+  const auto best = std::max_element(order.begin(), order.end(), [&](int a, int b) { return rate(a) < rate(b); });
+  std::rotate(order.begin(), best, std::next(best));
+}
+
 }  // namespace planning

@@ -133,6 +133,24 @@ TEST(TourOrder, GainRateOrdersTheKeptNbvsOptimally) {
   EXPECT_GE(instances_with_drops, 10);
 }
 
+TEST(TourOrder, TheFirstGoalIsTheOneWhoseLegPaysBest) {
+  // Legs from the vehicle of 5, 10, 15 and 0 s; node 4 stands at the vehicle.
+  Eigen::MatrixXd c = Eigen::MatrixXd::Constant(5, 5, 1.0);
+  c(0, 1) = 5, c(0, 2) = 10, c(0, 3) = 15, c(0, 4) = 0;
+  std::vector<double> gains{0, 1, 10, 10, 0.2};  // per second: 0.2, 1, 0.67, 0.4 (over 0.5 s)
+  std::vector<int> order{4, 1, 2, 3};
+  startAtBestGainRate(c, gains, 0.5, order);
+  EXPECT_EQ(order, (std::vector<int>{2, 4, 1, 3}));  // the rest keep their order
+  // The node at the vehicle wins once its gain over the shortest leg time is the best.
+  gains[4] = 1.0;
+  order = {1, 2, 3, 4};
+  startAtBestGainRate(c, gains, 0.5, order);
+  EXPECT_EQ(order, (std::vector<int>{4, 1, 2, 3}));
+  order.clear();
+  startAtBestGainRate(c, gains, 0.5, order);
+  EXPECT_TRUE(order.empty());
+}
+
 TEST(TourOrder, EdgeCasesAndBadInput) {
   EXPECT_TRUE(heldKarpTour(Eigen::MatrixXd::Zero(1, 1)).empty());
   EXPECT_THROW(heldKarpTour(Eigen::MatrixXd::Zero(18, 18)), std::invalid_argument);

@@ -96,6 +96,10 @@ struct ParticleStrategyParams {
   /// whose tours weigh NBVs by particles): a goal is dropped when the tour's gain per second
   /// rises by more than this ratio without it. 0 = every reachable goal is kept.
   double gain_rate_drop_ratio = 0.5;
+  /// planning.first_goal_by_gain_rate for this strategy's routes: the horizon flies the
+  /// route's first goal and plans again, so the first should be the goal that pays most for
+  /// its leg, not the start of the shortest tour.
+  bool first_goal_by_gain_rate = true;
   /// Frontier information beside the particles (needs route_by_unknown_in_view): each round
   /// this many frontier cells spread over the map (one per cube of frontier_goal_spacing_m,
   /// the nearest first) join the NBVs as goals, weighed alike by the unknown cells their

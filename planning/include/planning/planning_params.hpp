@@ -31,6 +31,12 @@ struct PlanningParams {
   /// of the route's mean gain per second is dropped (the worst first, re-ordering after each
   /// drop). 0 keeps every reachable NBV; 1 keeps only those that pay their way on average.
   double gain_rate_drop_ratio = 0.0;
+  /// The route starts at the goal of highest gain per second of its own leg from the vehicle;
+  /// the other goals keep the tour's order. With a receding horizon only the first goals are
+  /// flown before the next plan, and the tour that is shortest overall may start with a leg
+  /// that shows little (a near goal of small gain). Off for a tour flown whole (`nbv plan`).
+  /// The mission sets it from particle.first_goal_by_gain_rate.
+  bool first_goal_by_gain_rate = false;
   /// Tours of up to this many NBVs are ordered exactly (Held–Karp, 1..16); larger ones by
   /// nearest-neighbour construction + 2-opt + Or-opt.
   int exact_order_max = 12;

@@ -34,4 +34,10 @@ std::vector<int> orderForGainRate(const Eigen::MatrixXd& cost, const std::vector
                                   double drop_ratio, int exact_max, int restarts,
                                   std::uint32_t seed, std::vector<int>& dropped);
 
+/// Moves to the front of `order` the node of highest gain per second of its leg from node 0
+/// (a leg counts at least min_leg_time, so that a node at the vehicle does not win by its
+/// zero time alone); the other nodes keep their order.
+void startAtBestGainRate(const Eigen::MatrixXd& cost, const std::vector<double>& gains,
+                         double min_leg_time, std::vector<int>& order);
+
 }  // namespace planning
