@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <optional>
@@ -50,6 +51,21 @@ sim_world::VehicleParams vehicleParams(const MissionConfig& c) {
   v.amax = c.planning.limits.amax;
   v.yaw_rate = c.planning.limits.yaw_rate;
   return v;
+}
+
+/// The points of a cubic lattice of this step within `radius` of the origin, nearest first.
+std::vector<Eigen::Vector3d> latticeNearestFirst(double radius, double step) {
+  std::vector<Eigen::Vector3d> offsets;
+  const int n = static_cast<int>(std::ceil(radius / step));
+  for (int x = -n; x <= n; ++x)
+    for (int y = -n; y <= n; ++y)
+      for (int z = -n; z <= n; ++z) {
+        const Eigen::Vector3d o = step * Eigen::Vector3d(x, y, z);
+        if (o.norm() <= radius) offsets.push_back(o);
+      }
+  std::stable_sort(offsets.begin(), offsets.end(),
+                   [](const auto& a, const auto& b) { return a.squaredNorm() < b.squaredNorm(); });
+  return offsets;
 }
 
 /// The simulated vehicle in the world: flies timed routes while its sensor scans, and fuses
@@ -174,32 +190,31 @@ class Flight {
     return collision_.isFree(pose_.position);
   }
 
-  /// One move of escapeToFreeSpace; false when no free position lies within `radius`.
+  /// One move of escapeToFreeSpace; false when no free position lies within `radius`. It goes
+  /// to the nearest position that is free with one map cell to spare where there is one: a
+  /// position just free is closed again by the next hits on the surface beside it (a cell a
+  /// beam returned from stays occupied, MapParams::pin_after_hit_scans).
   bool moveToNearestFree(double radius) {
-    mapping::VehicleShape body = config_.vehicle;
+    mapping::VehicleShape body = config_.vehicle, spare = config_.vehicle;
     body.safety_margin = 0.0;
-    const mapping::CollisionModel body_only = collision_.withShape(body);
     const double step = map_.resolution();
-    std::vector<Eigen::Vector3d> offsets;
-    const int n = static_cast<int>(std::ceil(radius / step));
-    for (int x = -n; x <= n; ++x)
-      for (int y = -n; y <= n; ++y)
-        for (int z = -n; z <= n; ++z) {
-          const Eigen::Vector3d o = step * Eigen::Vector3d(x, y, z);
-          if (o.norm() <= radius) offsets.push_back(o);
-        }
-    std::sort(offsets.begin(), offsets.end(),
-              [](const auto& a, const auto& b) { return a.squaredNorm() < b.squaredNorm(); });
-    for (const Eigen::Vector3d& o : offsets) {
-      const Eigen::Vector3d p = pose_.position + o;
-      if (!collision_.isFree(p) || !body_only.isSegmentFree(pose_.position, p, step / 2)) continue;
-      spdlog::warn("[{:7.1f} s] position no longer free: moving {:.2f} m to free space", pose_.t,
-                   o.norm());
-      planning::Route route = planning::startRoute(pose_.position, pose_.yaw);
-      planning::appendLeg(route, {pose_.position, p}, pose_.yaw, std::nullopt,
-                          config_.planning.limits);
-      fly(route, "flying", /*revalidate=*/false);
-      return true;
+    spare.safety_margin += step;
+    const mapping::CollisionModel body_only = collision_.withShape(body);
+    const mapping::CollisionModel with_spare = collision_.withShape(spare);
+    const std::vector<Eigen::Vector3d> offsets = latticeNearestFirst(radius, step);
+    const std::array<const mapping::CollisionModel*, 2> targets{&with_spare, &collision_};
+    for (const mapping::CollisionModel* target : targets) {
+      for (const Eigen::Vector3d& o : offsets) {
+        const Eigen::Vector3d p = pose_.position + o;
+        if (!target->isFree(p) || !body_only.isSegmentFree(pose_.position, p, step / 2)) continue;
+        spdlog::warn("[{:7.1f} s] position no longer free: moving {:.2f} m to free space", pose_.t,
+                     o.norm());
+        planning::Route route = planning::startRoute(pose_.position, pose_.yaw);
+        planning::appendLeg(route, {pose_.position, p}, pose_.yaw, std::nullopt,
+                            config_.planning.limits);
+        fly(route, "flying", /*revalidate=*/false);
+        return true;
+      }
     }
     return false;
   }

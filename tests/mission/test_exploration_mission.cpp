@@ -2,6 +2,7 @@
 // ends for a stated reason and lands at home; each termination rule fires when it should.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -216,6 +217,28 @@ TEST(Faults, AContactIsRecordedWithItsPhaseAndWhatTheMapSaid) {
   EXPECT_EQ(summary["collisions"], r.collisions.size());
   EXPECT_EQ(summary["contacts"][0]["phase"], "take-off");
   EXPECT_EQ(summary["contacts"][0]["map_free"], first.map_free);
+}
+
+// A wall 0.9 m beside the take-off column: once scanned, the cells on its face lie within the
+// vehicle's 0.8 m (radius and margin), and the vehicle moves off to where it is free with a
+// map cell to spare, so that the next hits on the face do not close it in again.
+TEST(Escape, AVehicleTooCloseToAWallMovesOffWithACellToSpare) {
+  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
+  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(-12, -8.1, 0), Vector3d(-6, -7.9, 12))));
+  const sim_world::World world = sim_world::World::fromMesh(
+      "wall beside home", mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)), Vector3d(-9, -9, 0));
+  mission::MissionConfig c = smallConfig();
+  c.mission.max_rounds = 1;
+  c.loop.free_bubble_radius_m = 3.0;  // room around the climb's top, which one scan leaves unknown
+  mission::ExplorationMission run(c, world, "frontier");
+  const mission::MissionResult r = run.run();
+  EXPECT_TRUE(r.collisions.empty());
+  EXPECT_EQ(r.termination.find("stuck"), std::string::npos) << r.termination;
+  // The face's cells start 0.75 m from the column: just free is 0.25 m off it, with a cell to
+  // spare 0.5 m.
+  double farthest = 0.0;
+  for (const sim_world::Pose& p : r.trajectory) farthest = std::max(farthest, -9.0 - p.position.y());
+  EXPECT_NEAR(farthest, 0.5, 0.02);
 }
 
 TEST(Termination, UnknownPlannerIsAClearError) {
