@@ -62,10 +62,14 @@ struct ParticleStrategyParams {
   nbv::Backend backend = nbv::Backend::Auto;
   /// nbv's defaults, but a round's simulation ends after 0.8 s of wall time with the ranking
   /// it has, so that a CPU round with its colliders and route stays near 1 s (it runs while
-  /// the vehicle flies the end of its route; the GPU converges long before).
+  /// the vehicle flies the end of its route), and after 1000 steps, where the paper's ranking
+  /// is stable (Fig. 7). Only the GPU gets that far: 25 flights on an H100 with 1000 steps
+  /// covered as much as with 2000 (91.2 against 90.0 %, 95 % reached in 11 against 8) in
+  /// rounds 13 ms shorter (docs/benchmarks.md). The CPU stops at 150-220 steps.
   nbv::SimulationParams simulation = [] {
     nbv::SimulationParams p;
     p.max_time_ms = 800.0;
+    p.max_steps = 1000;
     return p;
   }();
   bool frontier_fallback = true;  ///< fly to frontiers when no NBV is worth it
