@@ -25,6 +25,14 @@ sim_world::World smallWorld() {
                                     Vector3d(-9, -9, 0));
 }
 
+/// smallWorld's ground slab, box and home (-9, -9, 0), with one block instead of its two.
+sim_world::World groundAnd(const std::string& name, const AlignedBox3d& block) {
+  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
+  mesh.append(sim_world::makeBox(block));
+  return sim_world::World::fromMesh(name, mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)),
+                                    Vector3d(-9, -9, 0));
+}
+
 mission::MissionConfig smallConfig() {
   mission::MissionConfig c;
   c.mission.flight_time_budget_s = 150.0;
@@ -153,10 +161,7 @@ TEST(Termination, BudgetEndsTheMissionWithTheReserveKept) {
 
 TEST(Termination, ASealedPocketEndsWithAReasonNotAHang) {
   // A closed hollow box: its inside stays unknown and unreachable for good.
-  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
-  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(-3, -3, 0), Vector3d(3, 3, 4))));
-  const auto world = sim_world::World::fromMesh("pocket", mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)),
-                                                Vector3d(-9, -9, 0));
+  const auto world = groundAnd("pocket", AlignedBox3d(Vector3d(-3, -3, 0), Vector3d(3, 3, 4)));
   mission::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1000;
   c.mission.flight_time_budget_s = 900.0;
@@ -199,10 +204,7 @@ TEST(Faults, PlannerTimeOutsEndTheMissionSafelyAtHome) {
 // The climb is not re-validated (the operator vouches for the take-off column): a beam over
 // home that the operator missed is hit, and the contact says when, where and in which phase.
 TEST(Faults, AContactIsRecordedWithItsPhaseAndWhatTheMapSaid) {
-  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
-  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(-11, -11, 4), Vector3d(-7, -7, 4.5))));
-  const sim_world::World world = sim_world::World::fromMesh(
-      "beam over home", mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)), Vector3d(-9, -9, 0));
+  const sim_world::World world = groundAnd("beam over home", AlignedBox3d(Vector3d(-11, -11, 4), Vector3d(-7, -7, 4.5)));
   mission::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1;
   mission::ExplorationMission run(c, world, "frontier");
@@ -223,10 +225,7 @@ TEST(Faults, AContactIsRecordedWithItsPhaseAndWhatTheMapSaid) {
 // vehicle's 0.8 m (radius and margin), and the vehicle moves off to where it is free with a
 // map cell to spare, so that the next hits on the face do not close it in again.
 TEST(Escape, AVehicleTooCloseToAWallMovesOffWithACellToSpare) {
-  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
-  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(-12, -8.1, 0), Vector3d(-6, -7.9, 12))));
-  const sim_world::World world = sim_world::World::fromMesh(
-      "wall beside home", mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)), Vector3d(-9, -9, 0));
+  const sim_world::World world = groundAnd("wall beside home", AlignedBox3d(Vector3d(-12, -8.1, 0), Vector3d(-6, -7.9, 12)));
   mission::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1;
   c.loop.free_bubble_radius_m = 3.0;  // room around the climb's top, which one scan leaves unknown
