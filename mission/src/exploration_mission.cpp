@@ -12,6 +12,7 @@
 #include "mapping/collision_model.hpp"
 #include "mission/strategies.hpp"
 #include "planning/path_planner.hpp"
+#include "planning/route_planner.hpp"
 #include "planning/route_validator.hpp"
 #include "planning/trajectory.hpp"
 #include "sim_world/coverage.hpp"
@@ -51,21 +52,6 @@ sim_world::VehicleParams vehicleParams(const MissionConfig& c) {
   v.amax = c.planning.limits.amax;
   v.yaw_rate = c.planning.limits.yaw_rate;
   return v;
-}
-
-/// The points of a cubic lattice of this step within `radius` of the origin, nearest first.
-std::vector<Eigen::Vector3d> latticeNearestFirst(double radius, double step) {
-  std::vector<Eigen::Vector3d> offsets;
-  const int n = static_cast<int>(std::ceil(radius / step));
-  for (int x = -n; x <= n; ++x)
-    for (int y = -n; y <= n; ++y)
-      for (int z = -n; z <= n; ++z) {
-        const Eigen::Vector3d o = step * Eigen::Vector3d(x, y, z);
-        if (o.norm() <= radius) offsets.push_back(o);
-      }
-  std::stable_sort(offsets.begin(), offsets.end(),
-                   [](const auto& a, const auto& b) { return a.squaredNorm() < b.squaredNorm(); });
-  return offsets;
 }
 
 /// The simulated vehicle in the world: flies timed routes while its sensor scans, and fuses
@@ -201,7 +187,8 @@ class Flight {
     spare.safety_margin += step;
     const mapping::CollisionModel body_only = collision_.withShape(body);
     const mapping::CollisionModel with_spare = collision_.withShape(spare);
-    const std::vector<Eigen::Vector3d> offsets = latticeNearestFirst(radius, step);
+    // Not the position itself: escapeToFreeSpace moves only from a position that is not free.
+    const std::vector<Eigen::Vector3d> offsets = planning::latticeOffsets(radius, step);
     const std::array<const mapping::CollisionModel*, 2> targets{&with_spare, &collision_};
     for (const mapping::CollisionModel* target : targets) {
       for (const Eigen::Vector3d& o : offsets) {

@@ -139,6 +139,22 @@ std::vector<int> orderWithPlannedFirstLeg(const PathPlanner& planner, const Eige
 
 }  // namespace
 
+std::vector<Eigen::Vector3d> latticeOffsets(double radius, double step) {
+  const int r = int(std::floor(radius / step));
+  std::vector<Eigen::Vector3d> offsets;
+  for (int i = -r; i <= r; ++i) {
+    for (int j = -r; j <= r; ++j) {
+      for (int k = -r; k <= r; ++k) {
+        const Eigen::Vector3d o = step * Eigen::Vector3d(i, j, k);
+        if ((i || j || k) && o.norm() <= radius) offsets.push_back(o);
+      }
+    }
+  }
+  std::stable_sort(offsets.begin(), offsets.end(),
+                   [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.norm() < b.norm(); });
+  return offsets;
+}
+
 double yawFacing(const Eigen::Vector3d& from, const Eigen::Vector3d& target, double fallback) {
   const Eigen::Vector3d d = target - from;
   return d.head<2>().norm() > 1e-6 ? std::atan2(d.y(), d.x()) : fallback;
@@ -176,19 +192,7 @@ std::vector<Eigen::Vector3d> viewCandidates(const PathPlanner& planner, const Ei
   if (accept(view) || radius <= 0.0) return out;
   // A lattice no finer than a map cell and at most ~5 steps per radius, nearest first.
   const double step = std::max(planner.model().resolution(), radius / 5.0);
-  const int r = int(std::floor(radius / step));
-  std::vector<Eigen::Vector3d> offsets;
-  for (int i = -r; i <= r; ++i) {
-    for (int j = -r; j <= r; ++j) {
-      for (int k = -r; k <= r; ++k) {
-        const Eigen::Vector3d o = step * Eigen::Vector3d(i, j, k);
-        if ((i || j || k) && o.norm() <= radius) offsets.push_back(o);
-      }
-    }
-  }
-  std::stable_sort(offsets.begin(), offsets.end(),
-                   [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.norm() < b.norm(); });
-  for (const Eigen::Vector3d& o : offsets) {
+  for (const Eigen::Vector3d& o : latticeOffsets(radius, step)) {
     if (accept(view + o)) break;
   }
   return out;

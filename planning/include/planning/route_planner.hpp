@@ -33,6 +33,10 @@ struct RoutePlan {
   } timings;
 };
 
+/// The points of a cubic lattice of this step (m, > 0) within `radius` of the origin, the
+/// origin left out, nearest first (ties in x, y, z order).
+std::vector<Eigen::Vector3d> latticeOffsets(double radius, double step);
+
 /// Candidate view positions for a gap, nearest to `view` first: in the box, free, and with a
 /// line of sight to `gap` through no occupied cell; `view` itself first if it qualifies.
 /// Searches a lattice within `radius`; at most `max_count` are returned.
