@@ -268,15 +268,13 @@ class BatchUpdater {
       changes_.push_back({detail::keyOfMorton(u->morton), class_before, class_after});
   }
 
+  /// Counts only where more than one scan is needed: a single hit pins at once.
   void pinIfHitEnough(octomap::OcTreeNode* leaf, std::uint64_t morton) {
-    if (leaf->getLogOdds() >= max_) {
+    if (pin_after_ > 1) {
+      if (leaf->getLogOdds() < max_ && ++(*hit_scans_)[morton] < pin_after_) return;
       hit_scans_->erase(morton);
-      return;
     }
-    const auto it = hit_scans_->try_emplace(morton, 0).first;
-    if (++it->second < pin_after_) return;
     leaf->setLogOdds(max_);
-    hit_scans_->erase(it);
   }
 
   octomap::OcTree& tree_;
