@@ -1,6 +1,7 @@
 #include "planning/tour_order.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -13,45 +14,110 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Applies 2-opt (reverse a stretch) and Or-opt (move a stretch of 1–3 nodes elsewhere,
-/// either way round) until no move shortens the tour. Costs are asymmetric, so every move is
-/// evaluated on the whole tour.
-void improve(const Eigen::MatrixXd& cost, std::vector<int>& tour) {
-  const int n = int(tour.size());
-  double best = tourCost(cost, tour);
-  bool improved = true;
-  while (improved) {
-    improved = false;
-    for (int i = 0; i < n; ++i) {
-      for (int j = i + 1; j < n; ++j) {
-        std::reverse(tour.begin() + i, tour.begin() + j + 1);
-        const double c = tourCost(cost, tour);
-        if (c < best - 1e-12) {
-          best = c, improved = true;
-        } else {
-          std::reverse(tour.begin() + i, tour.begin() + j + 1);
-        }
-      }
-    }
-    for (int len = 1; len <= std::min(3, n - 1); ++len) {
-      for (int i = 0; i + len <= n; ++i) {
-        std::vector<int> rest(tour.begin(), tour.begin() + i);
-        rest.insert(rest.end(), tour.begin() + i + len, tour.end());
-        std::vector<int> stretch(tour.begin() + i, tour.begin() + i + len);
-        for (int flip = 0; flip < 2; ++flip) {
-          for (int p = 0; p <= int(rest.size()); ++p) {
-            std::vector<int> cand = rest;
-            cand.insert(cand.begin() + p, stretch.begin(), stretch.end());
-            const double c = tourCost(cost, cand);
-            if (c < best - 1e-12) best = c, tour = cand, improved = true;
-          }
-          std::reverse(stretch.begin(), stretch.end());
-        }
-        if (improved) break;
-      }
-      if (improved) break;
+/// A sum of leg times with the missing legs (infinite cost) counted apart, so that a
+/// difference of two sums stays finite. Fewer missing legs is cheaper, then less time.
+struct Legs {
+  int missing = 0;
+  double time = 0.0;
+  static Legs of(double cost) { return std::isinf(cost) ? Legs{1, 0.0} : Legs{0, cost}; }
+  Legs operator+(const Legs& o) const { return {missing + o.missing, time + o.time}; }
+  Legs operator-(const Legs& o) const { return {missing - o.missing, time - o.time}; }
+  bool cheaperThan(const Legs& o) const {
+    return missing != o.missing ? missing < o.missing : time < o.time - 1e-12;
+  }
+};
+
+/// A tour's legs as prefix sums taken forward and backward, so that what a move changes costs
+/// a few look-ups instead of a pass over the tour. Costs are asymmetric: a stretch flown the
+/// other way round has its own cost.
+class TourLegs {
+ public:
+  TourLegs(const Eigen::MatrixXd& cost, const std::vector<int>& tour) : cost_(cost), tour_(tour) { update(); }
+
+  /// After the tour changed.
+  void update() {
+    const std::size_t n = tour_.size();
+    forward_.assign(n, Legs{});
+    backward_.assign(n, Legs{});
+    for (std::size_t k = 1; k < n; ++k) {
+      forward_[k] = forward_[k - 1] + leg(tour_[k - 1], tour_[k]);
+      backward_[k] = backward_[k - 1] + leg(tour_[k], tour_[k - 1]);
     }
   }
+  Legs leg(int from, int to) const { return Legs::of(cost_(from, to)); }
+  /// The legs tour[i]→…→tour[j], i <= j.
+  Legs forward(int i, int j) const { return forward_[j] - forward_[i]; }
+  /// The same stretch flown tour[j]→…→tour[i].
+  Legs backward(int i, int j) const { return backward_[j] - backward_[i]; }
+
+ private:
+  const Eigen::MatrixXd& cost_;
+  const std::vector<int>& tour_;
+  std::vector<Legs> forward_, backward_;
+};
+
+/// 2-opt: reverses every stretch tour[i..j] whose reversal makes the tour cheaper, in turn.
+/// True if any was.
+bool reverseStretches(TourLegs& legs, std::vector<int>& tour) {
+  const int n = int(tour.size());
+  // The leg from node `from` into position k; an open tour has none past its end.
+  const auto into = [&](int from, int k) { return k < n ? legs.leg(from, tour[k]) : Legs{}; };
+  bool improved = false;
+  for (int i = 0; i < n; ++i) {
+    const int before = i ? tour[i - 1] : 0;
+    for (int j = i + 1; j < n; ++j) {
+      const Legs now = legs.leg(before, tour[i]) + legs.forward(i, j) + into(tour[j], j + 1);
+      const Legs reversed = legs.leg(before, tour[j]) + legs.backward(i, j) + into(tour[i], j + 1);
+      if (!reversed.cheaperThan(now)) continue;
+      std::reverse(tour.begin() + i, tour.begin() + j + 1);
+      legs.update();
+      improved = true;
+    }
+  }
+  return improved;
+}
+
+/// Or-opt: the first stretch of 1–3 nodes (shortest first, then by position) that is cheaper
+/// elsewhere in the tour, either way round, moves to its cheapest place. False if none is.
+bool moveStretch(TourLegs& legs, std::vector<int>& tour) {
+  const int n = int(tour.size());
+  for (int len = 1; len <= std::min(3, n - 1); ++len) {
+    for (int i = 0; i + len <= n; ++i) {
+      const int m = n - len, last = i + len - 1, before = i ? tour[i - 1] : 0;
+      const auto rest = [&](int q) { return q < i ? tour[q] : tour[q + len]; };  // the tour without the stretch
+      // Cutting the stretch out joins its neighbours.
+      Legs cut = Legs{} - legs.leg(before, tour[i]) - legs.forward(i, last);
+      if (last + 1 < n) cut = cut + legs.leg(before, tour[last + 1]) - legs.leg(tour[last], tour[last + 1]);
+      Legs best;  // the change of cost of the move chosen; none yet
+      int best_flip = -1, best_place = -1;
+      for (int flip = 0; flip < 2; ++flip) {
+        const int head = flip ? tour[last] : tour[i], tail = flip ? tour[i] : tour[last];
+        const Legs inner = flip ? legs.backward(i, last) : legs.forward(i, last);
+        for (int p = 0; p <= m; ++p) {
+          const int x = p ? rest(p - 1) : 0;
+          Legs change = cut + legs.leg(x, head) + inner;
+          if (p < m) change = change + legs.leg(tail, rest(p)) - legs.leg(x, rest(p));
+          if (change.cheaperThan(best)) best = change, best_flip = flip, best_place = p;
+        }
+      }
+      if (best_place < 0) continue;
+      std::vector<int> stretch(tour.begin() + i, tour.begin() + i + len);
+      if (best_flip) std::reverse(stretch.begin(), stretch.end());
+      tour.erase(tour.begin() + i, tour.begin() + i + len);
+      tour.insert(tour.begin() + best_place, stretch.begin(), stretch.end());
+      legs.update();
+      return true;
+    }
+  }
+  return false;
+}
+
+/// Applies 2-opt and Or-opt moves until no move makes the tour cheaper: 2-opt passes while
+/// they help, then one Or-opt move, and again.
+void improve(const Eigen::MatrixXd& cost, std::vector<int>& tour) {
+  TourLegs legs(cost, tour);
+  bool improved = true;
+  while (improved) improved = reverseStretches(legs, tour) || moveStretch(legs, tour);
 }
 
 std::vector<int> nearestNeighbourTour(const Eigen::MatrixXd& cost) {

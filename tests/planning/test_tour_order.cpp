@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -83,6 +84,52 @@ TEST(TourOrder, LargeTourIsAPermutationAndNoWorseThanNearestNeighbour) {
   ASSERT_TRUE(isPermutation(h, 25));
   EXPECT_LE(tourCost(c, h), tourCost(c, heuristicTour(c, 0, 1)) + 1e-9);
   EXPECT_EQ(h, orderTour(c, 12, 2, 1));  // deterministic for a seed
+}
+
+// The local search prices its moves by what they change; every move, priced here on the whole
+// tour, must find nothing cheaper in what it returns.
+TEST(TourOrder, NoReversalOrMovedStretchShortensTheHeuristicTour) {
+  std::mt19937 rng(31);
+  for (int inst = 0; inst < 40; ++inst) {
+    const int n = 14 + inst % 17;  // 14..30, beyond the exact order
+    const Eigen::MatrixXd c = randomInstance(n, rng);
+    const std::vector<int> tour = heuristicTour(c, 0, std::uint32_t(inst));
+    ASSERT_TRUE(isPermutation(tour, n));
+    const double cost = tourCost(c, tour);
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        std::vector<int> t = tour;
+        std::reverse(t.begin() + i, t.begin() + j + 1);
+        EXPECT_GE(tourCost(c, t), cost - 1e-9) << "instance " << inst << ": reversing " << i << ".." << j;
+      }
+    }
+    for (int len = 1; len <= 3; ++len) {
+      for (int i = 0; i + len <= n; ++i) {
+        std::vector<int> stretch(tour.begin() + i, tour.begin() + i + len), rest = tour;
+        rest.erase(rest.begin() + i, rest.begin() + i + len);
+        for (int flip = 0; flip < 2; ++flip, std::reverse(stretch.begin(), stretch.end())) {
+          for (std::size_t p = 0; p <= rest.size(); ++p) {
+            std::vector<int> t = rest;
+            t.insert(t.begin() + std::ptrdiff_t(p), stretch.begin(), stretch.end());
+            EXPECT_GE(tourCost(c, t), cost - 1e-9)
+                << "instance " << inst << ": moving " << len << " from " << i << " to " << p << (flip ? " reversed" : "");
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(TourOrder, WhereNoTourHasEveryLegTheHeuristicLeavesOutFewest) {
+  // Nothing leaves node 1 and nothing but the vehicle reaches it, and 2 -> 3 is missing too:
+  // every tour misses a leg. Nearest neighbour takes 1, 2, 3 (two missing); 1, 3, 2 misses one.
+  const double inf = std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd c(4, 4);
+  c << 0, 1, 2, 3,
+       0, 0, inf, inf,
+       0, inf, 0, inf,
+       0, inf, 1, 0;
+  EXPECT_EQ(heuristicTour(c, 0, 1), (std::vector<int>{1, 3, 2}));
 }
 
 TEST(TourOrder, GainRateDropsTheNbvNotWorthTheDetour) {

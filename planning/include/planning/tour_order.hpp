@@ -17,7 +17,8 @@ double tourCost(const Eigen::MatrixXd& cost, const std::vector<int>& order);
 std::vector<int> heldKarpTour(const Eigen::MatrixXd& cost);
 
 /// Nearest-neighbour construction plus `restarts` random starts (seeded), each improved by
-/// 2-opt and Or-opt moves until no move helps; the best tour found.
+/// 2-opt and Or-opt moves until no move helps; the best tour found. Where every tour misses a
+/// leg, one that misses fewer counts as cheaper.
 std::vector<int> heuristicTour(const Eigen::MatrixXd& cost, int restarts, std::uint32_t seed);
 
 /// Exact when n <= exact_max, heuristic above.
