@@ -11,6 +11,8 @@
 #include <string>
 #include <tuple>
 
+#include "parallel.hpp"
+
 namespace mapping {
 
 namespace {
@@ -79,34 +81,55 @@ class FrontierTracker::Grid {
       throw std::invalid_argument("spreadCells: the spacing must be > 0 m, got " + std::to_string(spacing_m));
     update(map);
     const Cubes cubes(map, *this, spacing_m);
-    // Each cube's nearest cell first; only where that one lies in a cluster too small (rare:
-    // specks of noise) are the cube's other cells ranked and tried.
-    std::vector<Candidate> nearest(cubes.count(), Candidate{0, std::numeric_limits<double>::infinity(), kNone});
+    // The frontier cells outside the ball as candidates of their cubes, from one stretch of
+    // the list: `parts` stretches, each on a thread of its own.
+    const std::size_t parts = detail::workerCount(params_.threads, listed_.size(), kCellsPerThread);
+    const std::size_t stretch = (listed_.size() + parts - 1) / parts;
     const double keep_out2 = keep_out_radius * keep_out_radius;
-    const auto forEachCandidate = [&](const auto& visit) {  // the frontier cells outside the ball
-      for (const std::size_t i : listed_) {
+    const auto forEachCandidate = [&](std::size_t part, const auto& visit) {
+      const std::size_t end = std::min(listed_.size(), (part + 1) * stretch);
+      for (std::size_t k = std::min(listed_.size(), part * stretch); k < end; ++k) {
+        const std::size_t i = listed_[k];
         const std::array<int, 3> xyz = coords(i);
         if (keep_out_radius > 0.0 && (cubes.position(xyz) - keep_out_centre).squaredNorm() < keep_out2) continue;
         visit(cubes.of(i, xyz));
       }
     };
-    forEachCandidate([&](const Candidate& c) {
-      if (c.distance2 < nearest[c.cube].distance2) nearest[c.cube] = c;
+    // Each cube's nearest cell first; only where that one lies in a cluster too small (rare:
+    // specks of noise) are the cube's other cells ranked and tried. Of equal distances the
+    // first in grid order stays, within a stretch and across them.
+    const Candidate none{0, std::numeric_limits<double>::infinity(), kNone};
+    std::vector<std::vector<Candidate>> nearest_in(parts, std::vector<Candidate>(cubes.count(), none));
+    detail::parallelFor(parts, [&](std::size_t part) {
+      forEachCandidate(part, [&](const Candidate& c) {
+        if (c.distance2 < nearest_in[part][c.cube].distance2) nearest_in[part][c.cube] = c;
+      });
     });
+    std::vector<Candidate> nearest = nearest_in[0];
+    for (std::size_t part = 1; part < parts; ++part)
+      for (std::size_t cube = 0; cube < nearest.size(); ++cube)
+        if (nearest_in[part][cube].distance2 < nearest[cube].distance2) nearest[cube] = nearest_in[part][cube];
     std::vector<std::size_t> chosen(cubes.count(), kNone);
     std::vector<bool> retry(cubes.count(), false);
     std::vector<std::size_t> queue;
+    bool any_retry = false;
     for (const Candidate& c : nearest) {
       if (c.cell == kNone) continue;
-      if (inCluster(c.cell, queue)) chosen[c.cube] = c.cell; else retry[c.cube] = true;
+      if (inCluster(c.cell, queue)) chosen[c.cube] = c.cell; else retry[c.cube] = any_retry = true;
     }
-    std::vector<Candidate> others;
-    forEachCandidate([&](const Candidate& c) {
-      if (retry[c.cube]) others.push_back(c);
-    });
-    std::sort(others.begin(), others.end());
-    for (const Candidate& c : others) {
-      if (retry[c.cube] && inCluster(c.cell, queue)) chosen[c.cube] = c.cell, retry[c.cube] = false;
+    if (any_retry) {
+      std::vector<std::vector<Candidate>> others_in(parts);
+      detail::parallelFor(parts, [&](std::size_t part) {
+        forEachCandidate(part, [&](const Candidate& c) {
+          if (retry[c.cube]) others_in[part].push_back(c);
+        });
+      });
+      std::vector<Candidate> others;
+      for (const std::vector<Candidate>& o : others_in) others.insert(others.end(), o.begin(), o.end());
+      std::sort(others.begin(), others.end());
+      for (const Candidate& c : others) {
+        if (retry[c.cube] && inCluster(c.cell, queue)) chosen[c.cube] = c.cell, retry[c.cube] = false;
+      }
     }
     std::vector<Eigen::Vector3d> cells;
     for (const std::size_t i : chosen)
@@ -117,6 +140,8 @@ class FrontierTracker::Grid {
  private:
   enum Flag : std::uint8_t { kFrontier = 1, kListed = 2, kTaken = 4 };
   static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  /// Frontier cells a thread of spreadCells takes at least: fewer are not worth a thread.
+  static constexpr std::size_t kCellsPerThread = std::size_t(1) << 15;
 
   std::size_t index(int x, int y, int z) const {
     return (std::size_t(z) * std::size_t(dim_[1]) + std::size_t(y)) * std::size_t(dim_[0]) + std::size_t(x);

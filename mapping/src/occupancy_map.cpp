@@ -8,12 +8,12 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include "file_util.hpp"
 #include "key_set.hpp"
 #include "mapping/cloud_io.hpp"
 #include "octree_file.hpp"
+#include "parallel.hpp"
 
 namespace mapping {
 
@@ -104,15 +104,6 @@ Beam makeBeam(const octomap::point3d& o, const octomap::point3d& p, double range
 /// OctoMap's isNodeOccupied: occupied at or above the threshold.
 Occupancy classify(const octomap::OcTreeNode* node, float occupied_from) {
   return node->getLogOdds() >= occupied_from ? Occupancy::Occupied : Occupancy::Free;
-}
-
-/// Runs fn(0..n-1), one call per thread (the last on the calling thread).
-template <class F>
-void parallelFor(std::size_t n, F&& fn) {
-  std::vector<std::thread> pool;
-  for (std::size_t i = 0; i + 1 < n; ++i) pool.emplace_back([&fn, i] { fn(i); });
-  fn(n - 1);
-  for (std::thread& t : pool) t.join();
 }
 
 /// Which worker de-duplicates a cell: cells are split by hash so workers never share one.
@@ -387,21 +378,18 @@ InsertStats OccupancyMap::insertScan(const Scan& scan) {
   stats.beams = beams.size();
   if (beams.empty()) return stats;
 
-  std::size_t workers = params_.threads > 0 ? std::size_t(params_.threads)
-                                            : std::max(1u, std::thread::hardware_concurrency());
-  workers = std::max<std::size_t>(
-      1, std::min(workers, beams.size() / std::max<std::size_t>(1, params_.min_beams_per_thread)));
+  const std::size_t workers = detail::workerCount(params_.threads, beams.size(), params_.min_beams_per_thread);
   scratch_->resize(workers);
   const KeyBox box = keyBoxOf(*tree_, params_);
   const KeyBox* clip = box.unlimited() ? nullptr : &box;
   const std::size_t chunk = (beams.size() + workers - 1) / workers;
-  parallelFor(workers, [&](std::size_t w) {
+  detail::parallelFor(workers, [&](std::size_t w) {
     const Beam* b = beams.data() + std::min(beams.size(), w * chunk);
     const Beam* e = beams.data() + std::min(beams.size(), (w + 1) * chunk);
     castBeams(*tree_, clip, b, e, scratch_->workers[w]);
   });
   const float hit = tree_->getProbHitLog(), miss = tree_->getProbMissLog();
-  parallelFor(workers, [&](std::size_t p) { mergePartition(scratch_->workers, p, hit, miss); });
+  detail::parallelFor(workers, [&](std::size_t p) { mergePartition(scratch_->workers, p, hit, miss); });
 
   std::vector<Update>& updates = scratch_->updates;
   updates.clear();

@@ -33,7 +33,7 @@ json snapshotJson(const MissionSnapshot& s) {
           {"path_length_m", r.path_length_m}, {"rounds", r.rounds}, {"replans", r.replans},
           {"rounds_planned_ahead", r.rounds_planned_ahead}, {"rounds_discarded", r.rounds_discarded},
           {"collisions", r.collisions}, {"time_s", r.time_s}, {"compute_ms", r.compute_ms},
-          {"round_ms", r.round_ms}, {"rounds_by_goal", r.rounds_by_goal}, {"coverage", coverage}, {"trajectory", trajectory},
+          {"upkeep_ms", r.upkeep_ms}, {"round_ms", r.round_ms}, {"rounds_by_goal", r.rounds_by_goal}, {"coverage", coverage}, {"trajectory", trajectory},
           {"covered", s.covered}, {"empty_rounds", s.empty_rounds}};
 }
 
@@ -51,6 +51,7 @@ MissionSnapshot snapshotFromJson(const json& j) {
   r.collisions = j.at("collisions").get<std::vector<Contact>>();
   r.time_s = j.at("time_s").get<std::map<std::string, double>>();
   r.compute_ms = j.at("compute_ms").get<std::map<std::string, double>>();
+  r.upkeep_ms = j.at("upkeep_ms").get<std::map<std::string, double>>();
   r.round_ms = j.at("round_ms").get<std::vector<double>>();
   r.rounds_by_goal = j.at("rounds_by_goal").get<std::map<std::string, int>>();
   for (const json& c : j.at("coverage")) r.coverage.add({c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>()});

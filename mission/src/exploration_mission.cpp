@@ -55,7 +55,8 @@ sim_world::VehicleParams vehicleParams(const MissionConfig& c) {
 }
 
 /// The simulated vehicle in the world: flies timed routes while its sensor scans, and fuses
-/// every sweep into the map, the cloud and the coverage meter. Holds the mission clock.
+/// every sweep into the map, the cloud, the frontiers and the coverage meter. Holds the
+/// mission clock.
 class Flight {
  public:
   static constexpr double kGroundClearance = 0.05;  ///< m between the vehicle and the ground
@@ -72,6 +73,7 @@ class Flight {
         vehicle_(vehicleParams(config)),
         coverage_(world, config.coverage),
         collision_(map, config.vehicle, mapping::UnknownPolicy::Pessimistic),
+        frontiers_(map, world.box(), config.frontier.frontiers),
         rng_(config.mission.seed) {
     // The vehicle stands on the ground: its centre is its own radius above home.
     pose_.position = world.homePosition() +
@@ -86,6 +88,7 @@ class Flight {
     pose_ = snapshot.result.trajectory.back();
     coverage_.markCovered(snapshot.covered);
     collision_.sync();
+    frontiers_.update(map_);
     rng_.seed(static_cast<std::mt19937::result_type>(config_.mission.seed * 7919u + snapshot.result.rounds));
     batch_start_ = last_coverage_t_ = last_volume_t_ = pose_.t;
     volume_ = snapshot.result.coverage.last().volume;
@@ -95,6 +98,7 @@ class Flight {
   double t() const { return pose_.t; }
   const sim_world::Pose& pose() const { return pose_; }
   mapping::CollisionModel& collision() { return collision_; }
+  mapping::FrontierTracker& frontiers() { return frontiers_; }
   const sim_world::Coverage& coverage() const { return coverage_; }
 
   /// Called at every re-validation with the vehicle's position and the mission time: true
@@ -236,13 +240,19 @@ class Flight {
     if (ts - batch_start_ >= config_.loop.scan_batch_s) fuse();
   }
 
-  /// Inserts the sweeps gathered since the last call into the map and the cloud.
+  /// Inserts the sweeps gathered since the last call into the map and the cloud, and brings
+  /// the collision model and the frontiers up to date (map upkeep, not charged to a round).
   void fuse() {
     batch_start_ = pose_.t;
     if (batch_.hits.empty() && batch_.misses.empty()) return;
+    Stopwatch watch;
     map_.insertScan(batch_);
     cloud_.insert(batch_.hits);
+    result_.upkeep_ms["map"] += watch.lap();
     collision_.sync();
+    result_.upkeep_ms["collision"] += watch.lap();
+    frontiers_.update(map_);
+    result_.upkeep_ms["frontiers"] += watch.lap();
     batch_ = mapping::Scan{};
     sampleCoverage(false);
   }
@@ -289,6 +299,7 @@ class Flight {
   sim_world::Vehicle vehicle_;
   sim_world::Coverage coverage_;
   mapping::CollisionModel collision_;
+  mapping::FrontierTracker frontiers_;
   std::mt19937 rng_;
   sim_world::Pose pose_;
   mapping::Scan batch_;
@@ -532,7 +543,7 @@ class ExplorationRun {
 
   /// The strategy's decision from `from`, with its compute time recorded.
   Round planRound(const VehicleState& from, const char* when) {
-    MapState state{map_, flight_.collision(), cloud_, box_};
+    MapState state{map_, flight_.collision(), cloud_, box_, flight_.frontiers()};
     Round round{{}, flight_.t(), 0.0};
     Stopwatch watch;
     try {

@@ -81,6 +81,7 @@ nlohmann::json summaryJson(const MissionResult& r) {
           {"rounds_planned_ahead", r.rounds_planned_ahead},
           {"rounds_discarded", r.rounds_discarded},
           {"compute_ms", r.compute_ms},
+          {"upkeep_ms", r.upkeep_ms},
           {"round_ms", {{"mean", mean_round}, {"max", max_round}}},
           {"mission_time_s", r.time_s},
           {"collisions", r.collisions.size()},

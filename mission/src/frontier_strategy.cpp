@@ -13,17 +13,10 @@ namespace mission {
 FrontierStrategy::FrontierStrategy(FrontierStrategyParams params, planning::PlanningParams planning)
     : params_(std::move(params)), planning_(std::move(planning)) {}
 
-mapping::FrontierTracker& FrontierStrategy::tracker(const MapState& state) {
-  if (!frontiers_) frontiers_.emplace(state.map, state.box, params_.frontiers);
-  return *frontiers_;
-}
-
-void FrontierStrategy::trackFrontiers(const MapState& state) { tracker(state).update(state.map); }
-
-std::vector<Eigen::Vector3d> FrontierStrategy::spreadGoals(const MapState& state, const Eigen::Vector3d& vehicle,
-                                                           int count, double spacing_m) {
+std::vector<Eigen::Vector3d> FrontierStrategy::spreadGoals(MapState& state, const Eigen::Vector3d& vehicle,
+                                                           int count, double spacing_m) const {
   std::vector<Eigen::Vector3d> goals =
-      tracker(state).spreadCells(state.map, spacing_m, vehicle, params_.min_goal_distance_m);
+      state.frontiers.spreadCells(state.map, spacing_m, vehicle, params_.min_goal_distance_m);
   const auto nearer = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return (a - vehicle).squaredNorm() < (b - vehicle).squaredNorm();
   };
@@ -36,7 +29,7 @@ std::vector<Eigen::Vector3d> FrontierStrategy::spreadGoals(const MapState& state
 StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle) {
   StrategyPlan out;
   Stopwatch watch;
-  const std::vector<mapping::FrontierCluster> clusters = tracker(state).clusters(state.map);
+  const std::vector<mapping::FrontierCluster> clusters = state.frontiers.clusters(state.map);
   out.compute_ms["frontiers"] = watch.lap();
 
   // Yamauchi: the nearest frontier the vehicle can reach. Clusters of a growing map are large

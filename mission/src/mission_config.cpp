@@ -302,7 +302,10 @@ void bindConfig(ConfigSection& s, FrontierStrategyParams& p) {
       .add("min_goal_distance_m", p.min_goal_distance_m,
            "frontier cells closer to the vehicle are not goals", "m", Range::nonNegative())
       .add("goal_candidates", p.goal_candidates, "view positions tried per cluster", "",
-           Range::atLeast(1));
+           Range::atLeast(1))
+      .add("threads", p.frontiers.threads,
+           "threads that spread frontier cells as goals; 0 = all hardware threads (one per 32768 cells at most)",
+           "", Range::nonNegative());
 }
 
 void bindConfig(ConfigSection& s, NbvpStrategyParams& p) {

@@ -47,16 +47,13 @@ class ParticleStrategy : public ExplorationStrategy {
     ++round_;
     visited_before_plan_ = visited_.size();
     unreachable_before_plan_ = unreachable_.size();
-    // The fallback's frontiers follow the map every round, and the frontier goals are made
-    // ready for the route. Both read the map alone, so they run beside the NBV round, which
-    // reads neither map nor tracker (on the GPU backend the host would only wait there);
-    // "frontiers" is the time the round waits for them after.
+    // The frontier goals are made ready for the route. They read the map and its frontiers
+    // alone, so they are made beside the NBV round, which reads neither (on the GPU backend
+    // the host would only wait there); "frontiers" is the time the round waits for them after.
     std::future<void> frontiers;
     std::vector<nbv::Viewpoint> frontier_goals;
     if (params_.frontier_goals > 0) {
       frontiers = std::async(std::launch::async, [&] { frontier_goals = frontierGoals(state, vehicle); });
-    } else if (params_.frontier_fallback) {
-      frontiers = std::async(std::launch::async, [&] { fallback_.trackFrontiers(state); });
     }
     nbv::NbvResult result;
     try {
@@ -145,7 +142,7 @@ class ParticleStrategy : public ExplorationStrategy {
   /// The frontier goals of this round, ready for the route, ranks still to be given: spread
   /// over the map and not flown to; each seen from the free position nearest its cell that
   /// sees it (as the route would move it) and weighed by the unknown that view shows.
-  std::vector<nbv::Viewpoint> frontierGoals(const MapState& state, const VehicleState& vehicle) {
+  std::vector<nbv::Viewpoint> frontierGoals(MapState& state, const VehicleState& vehicle) {
     const planning::PathPlanner planner(state.collision, planning_);
     std::vector<std::future<std::optional<nbv::Viewpoint>>> placing;
     for (const Eigen::Vector3d& cell : fallback_.spreadGoals(state, vehicle.position, params_.frontier_goals,

@@ -217,6 +217,30 @@ TEST(FrontierTracker, SpreadCellsAreTheClustersNearestCubeCentres) {
   EXPECT_GT(compared, 100u);
 }
 
+// A frontier list long enough for four threads: a free slab two cells thick (every cell a
+// frontier cell), with specks above it that are nearer some cubes' centres. Split over threads,
+// the spread is the one of a single thread, and the one the clusters give.
+TEST(FrontierTracker, SpreadCellsOnSeveralThreadsAreThoseOfOne) {
+  std::vector<std::pair<Eigen::Vector3i, Eigen::Vector3i>> blocks{{{0, 0, 0}, {269, 269, 1}}};
+  for (int x = 8; x < 270; x += 16)
+    for (int y = 8; y < 270; y += 32) blocks.push_back({{x, y, 5}, {x, y, 5}});
+  const mapping::OccupancyMap map = handMadeMap(blocks);
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(271, 271, 8));
+  mapping::FrontierParams one, four;
+  one.threads = 1;
+  four.threads = 4;
+  mapping::FrontierTracker on_one(map, box, one), on_four(map, box, four);
+  const auto clusters = mapping::findFrontiers(map, box);
+  ASSERT_EQ(clusters.size(), 1u) << "the specks are below min_cluster_size";
+  ASSERT_GE(clusters[0].size(), 4u * 32768u);
+  for (const double keep_out : {0.0, 40.0}) {
+    const Eigen::Vector3d vehicle(100, 100, 4);
+    const auto spread = on_four.spreadCells(map, 16.0, vehicle, keep_out);
+    EXPECT_EQ(spread, on_one.spreadCells(map, 16.0, vehicle, keep_out)) << keep_out;
+    EXPECT_EQ(spread, spreadFromClusters(clusters, 16.0, vehicle, keep_out)) << keep_out;
+  }
+}
+
 // A speck of frontier (a cluster below min_cluster_size) nearer a cube's centre gives way to
 // the cluster beside it; kept out, the cluster leaves its cube empty; a bad spacing is an error.
 TEST(FrontierTracker, SpreadCellsSkipSpecksAndTheBallKeptOut) {

@@ -69,9 +69,11 @@ TEST_P(Planners, ExploresSafelyAndLandsHome) {
   const nlohmann::json summary = mission::summaryJson(r);
   for (const char* key : {"planner", "world", "seed", "coverage", "t50_s", "t80_s", "t95_s",
                           "flight_time_s", "path_length_m", "rounds", "compute_ms",
-                          "collisions", "termination"}) {
+                          "upkeep_ms", "collisions", "termination"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
+  // Every batch of scans was fused, and the map, collision model and frontiers kept up.
+  for (const char* part : {"map", "collision", "frontiers"}) EXPECT_GT(summary["upkeep_ms"].value(part, 0.0), 0.0) << part;
   EXPECT_EQ(summary["planner"], GetParam());
   // Every round is counted once by what its route flew to, and each planner's own goal
   // (particle: NBVs; the baselines: a frontier cell, a tree branch) is among them.

@@ -62,7 +62,8 @@ mission::StrategyPlan planIn(const mapping::OccupancyMap& map, const std::string
   config.planning.box_max = box.max();
   mapping::CollisionModel collision(map, config.vehicle, mapping::UnknownPolicy::Pessimistic);
   mapping::FusedCloud cloud;
-  mission::MapState state{map, collision, cloud, box};
+  mapping::FrontierTracker frontiers(map, box, config.frontier.frontiers);
+  mission::MapState state{map, collision, cloud, box, frontiers};
   return mission::makeStrategy(planner, config, box)->plan(state, mission::VehicleState{Vector3d(2, 0, 2), 0.0, 0.0});
 }
 

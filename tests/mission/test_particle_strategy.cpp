@@ -55,7 +55,8 @@ class HoleInTheGround : public ::testing::Test {
   mapping::FusedCloud cloud;
   // Unknown space counts as free so that routes exist in a map that knows only the ground.
   mapping::CollisionModel collision{map, c.vehicle, mapping::UnknownPolicy::Optimistic};
-  mission::MapState state{map, collision, cloud, box};
+  mapping::FrontierTracker frontiers{map, box, c.frontier.frontiers};
+  mission::MapState state{map, collision, cloud, box, frontiers};
   std::unique_ptr<mission::ExplorationStrategy> particle = mission::makeStrategy("particle", c, box);
   const mission::VehicleState vehicle{Vector3d(3, 3, 6), 0.0, 0.0};
 };

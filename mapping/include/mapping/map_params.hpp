@@ -13,6 +13,9 @@ struct FrontierParams {
   /// Cells of the dense grid the extraction may allocate (box clipped to the known map);
   /// a larger box is rejected with std::invalid_argument instead of exhausting memory.
   std::size_t max_grid_cells = std::size_t(1) << 28;
+  /// Threads that spread frontier cells (FrontierTracker::spreadCells); 0: all hardware
+  /// threads. A thread takes 32768 cells at least.
+  int threads = 0;
 };
 
 /// Every parameter of the mapping module, with its default and unit. Plain numbers, so the

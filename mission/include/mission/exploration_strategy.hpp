@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mapping/collision_model.hpp"
+#include "mapping/frontiers.hpp"
 #include "mapping/fused_cloud.hpp"
 #include "mapping/occupancy_map.hpp"
 #include "nbv/viewpoint.hpp"
@@ -19,6 +20,9 @@ struct MapState {
   const mapping::CollisionModel& collision;
   mapping::FusedCloud& cloud;  ///< strategies take the new collider points from it
   Eigen::AlignedBox3d box;
+  /// The map's frontiers over the box, brought up to date as scans are fused (as the collision
+  /// model is), so that a round pays only for the changes since the last fusion.
+  mapping::FrontierTracker& frontiers;
 };
 
 /// Where the vehicle is.
