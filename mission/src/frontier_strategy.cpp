@@ -26,8 +26,18 @@ std::vector<Eigen::Vector3d> FrontierStrategy::spreadGoals(MapState& state, cons
   return goals;
 }
 
+void FrontierStrategy::forgetLatestPlan() { flown_to_.resize(flown_to_before_plan_); }
+
+bool FrontierStrategy::visitedEnough(const Eigen::Vector3d& cell) const {
+  if (params_.max_visits <= 0) return false;
+  const double r2 = params_.goal_radius_m * params_.goal_radius_m;
+  const auto near = [&](const Eigen::Vector3d& v) { return (v - cell).squaredNorm() < r2; };
+  return std::count_if(flown_to_.begin(), flown_to_.end(), near) >= params_.max_visits;
+}
+
 StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle) {
   StrategyPlan out;
+  flown_to_before_plan_ = flown_to_.size();
   Stopwatch watch;
   const std::vector<mapping::FrontierCluster> clusters = state.frontiers.clusters(state.map);
   out.compute_ms["frontiers"] = watch.lap();
@@ -61,7 +71,7 @@ StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle
     const bool near_tried = std::any_of(tried.begin(), tried.end(), [&](const Eigen::Vector3d& t) {
       return (t - c.cell).norm() < params_.goal_radius_m;
     });
-    if (near_tried) continue;
+    if (near_tried || visitedEnough(c.cell)) continue;
     tried.push_back(c.cell);
     for (const Eigen::Vector3d& goal : planning::viewCandidates(
              planner, c.cell, c.cell, params_.goal_radius_m, params_.goal_candidates)) {
@@ -81,12 +91,15 @@ StrategyPlan FrontierStrategy::plan(MapState& state, const VehicleState& vehicle
       v.view_position = goal.cast<float>();
       v.yaw = static_cast<float>(yaw);
       out.viewpoints.push_back(v);
+      flown_to_.push_back(c.cell);
       break;
     }
   }
   out.compute_ms["paths"] = watch.lap();
   if (!out.empty()) out.goal = "frontier";
-  out.note = out.empty() ? (cells.empty() ? "no frontier left" : "no frontier reachable")
+  out.note = out.empty() ? (cells.empty()   ? "no frontier left"
+                           : tried.empty() ? "every frontier cell lies near cells flown to before"
+                                           : "no frontier reachable")
                          : "frontier cell " + std::to_string(tried.size()) + " of " +
                                std::to_string(cells.size()) + " in " +
                                std::to_string(clusters.size()) + " clusters";

@@ -11,6 +11,7 @@ class FrontierStrategy : public ExplorationStrategy {
   FrontierStrategy(FrontierStrategyParams params, planning::PlanningParams planning);
   std::string name() const override { return "frontier"; }
   StrategyPlan plan(MapState& state, const VehicleState& vehicle) override;
+  void forgetLatestPlan() override;
   /// Frontier cells spread over the map, for a strategy that weighs them beside its own
   /// goals: in each cube of spacing_m, the frontier cell nearest the cube's centre; the cubes
   /// nearest the vehicle first, up to `count`, none within min_goal_distance of it.
@@ -18,8 +19,13 @@ class FrontierStrategy : public ExplorationStrategy {
                                            double spacing_m) const;
 
  private:
+  /// True where `cell` lies within goal_radius_m of max_visits cells flown to before.
+  bool visitedEnough(const Eigen::Vector3d& cell) const;
+
   FrontierStrategyParams params_;
   planning::PlanningParams planning_;
+  std::vector<Eigen::Vector3d> flown_to_;  ///< the frontier cell of every route, in order
+  std::size_t flown_to_before_plan_ = 0;
 };
 
 }  // namespace mission

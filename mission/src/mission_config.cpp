@@ -303,6 +303,9 @@ void bindConfig(ConfigSection& s, FrontierStrategyParams& p) {
            "frontier cells closer to the vehicle are not goals", "m", Range::nonNegative())
       .add("goal_candidates", p.goal_candidates, "view positions tried per cluster", "",
            Range::atLeast(1))
+      .add("max_visits", p.max_visits,
+           "a frontier cell within goal_radius_m of this many cells flown to before is not a goal again; 0 = no memory",
+           "", Range::nonNegative())
       .add("threads", p.frontiers.threads,
            "threads that spread frontier cells as goals; 0 = all hardware threads (one per 32768 cells at most)",
            "", Range::nonNegative());

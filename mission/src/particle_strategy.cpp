@@ -47,6 +47,7 @@ class ParticleStrategy : public ExplorationStrategy {
     ++round_;
     visited_before_plan_ = visited_.size();
     unreachable_before_plan_ = unreachable_.size();
+    fell_back_this_plan_ = false;
     // The frontier goals are made ready for the route. They read the map and its frontiers
     // alone, so they are made beside the NBV round, which reads neither (on the GPU backend
     // the host would only wait there); "frontiers" is the time the round waits for them after.
@@ -111,6 +112,7 @@ class ParticleStrategy : public ExplorationStrategy {
       out.note = "no NBV worth flying to (gain, gaps flown to or found unreachable, unknown in view)";
       return out;
     }
+    fell_back_this_plan_ = true;
     StrategyPlan frontier = fallback_.plan(state, vehicle);
     for (const auto& [stage, ms] : frontier.compute_ms) out.compute_ms[stage] += ms;
     out.route = std::move(frontier.route);
@@ -186,6 +188,7 @@ class ParticleStrategy : public ExplorationStrategy {
   void forgetLatestPlan() override {
     visited_.resize(visited_before_plan_);
     unreachable_.resize(unreachable_before_plan_);
+    if (fell_back_this_plan_) fallback_.forgetLatestPlan();
   }
 
   /// A gap not to fly to this round: near one flown to, or one found unreachable within the
@@ -226,6 +229,7 @@ class ParticleStrategy : public ExplorationStrategy {
   };
   std::vector<UnreachableGap> unreachable_;
   std::size_t visited_before_plan_ = 0, unreachable_before_plan_ = 0;  ///< sizes before the latest plan
+  bool fell_back_this_plan_ = false;  ///< the latest plan is the frontier fallback's
   std::string fell_back_;  ///< said in backend() once the CPU took over
 };
 

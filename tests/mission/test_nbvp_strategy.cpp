@@ -54,17 +54,38 @@ mapping::OccupancyMap corridor(bool sealed) {
   return map;
 }
 
-/// One round of `planner` in `map`, the vehicle at the corridor's closed end.
+/// A strategy's rounds in `map`, the vehicle hovering at the corridor's closed end.
+class Rounds {
+ public:
+  Rounds(const mapping::OccupancyMap& map, const std::string& planner, mission::MissionConfig config)
+      : config_(withBox(std::move(config))),
+        collision_(map, config_.vehicle, mapping::UnknownPolicy::Pessimistic),
+        frontiers_(map, kBox, config_.frontier.frontiers),
+        state_{map, collision_, cloud_, kBox, frontiers_},
+        strategy_(mission::makeStrategy(planner, config_, kBox)) {}
+
+  mission::StrategyPlan next() { return strategy_->plan(state_, mission::VehicleState{Vector3d(2, 0, 2), 0.0, 0.0}); }
+  mission::ExplorationStrategy& strategy() { return *strategy_; }
+
+ private:
+  static mission::MissionConfig withBox(mission::MissionConfig c) {
+    c.planning.box_min = kBox.min();
+    c.planning.box_max = kBox.max();
+    return c;
+  }
+
+  mission::MissionConfig config_;
+  mapping::CollisionModel collision_;
+  mapping::FusedCloud cloud_;
+  mapping::FrontierTracker frontiers_;
+  mission::MapState state_;
+  std::unique_ptr<mission::ExplorationStrategy> strategy_;
+};
+
+/// One round of `planner` in `map`.
 mission::StrategyPlan planIn(const mapping::OccupancyMap& map, const std::string& planner = "nbvp",
                              mission::MissionConfig config = {}) {
-  const Eigen::AlignedBox3d box = kBox;
-  config.planning.box_min = box.min();
-  config.planning.box_max = box.max();
-  mapping::CollisionModel collision(map, config.vehicle, mapping::UnknownPolicy::Pessimistic);
-  mapping::FusedCloud cloud;
-  mapping::FrontierTracker frontiers(map, box, config.frontier.frontiers);
-  mission::MapState state{map, collision, cloud, box, frontiers};
-  return mission::makeStrategy(planner, config, box)->plan(state, mission::VehicleState{Vector3d(2, 0, 2), 0.0, 0.0});
+  return Rounds(map, planner, std::move(config)).next();
 }
 
 TEST(UnknownInView, CountsTheUnknownCellsInSightOnly) {
@@ -132,6 +153,47 @@ TEST(ParticleStrategy, FrontierGoalsLeadWhereTheCloudHasNoGap) {
   EXPECT_EQ(with_frontiers.goal, "frontier");
   EXPECT_GT(with_frontiers.route.waypoints.back().position.x(), kLength - 10) << "to the open end";
   EXPECT_LT(planIn(corridor(true), "particle", config).route.waypoints.size(), 2u) << "sealed: no frontier";
+}
+
+// The open end's face is the only frontier. Its cells lie within 3 m of each other, so with a
+// goal radius of 1 m the strategy has several goals to fly to there, and with 4 m one.
+TEST(FrontierStrategy, DoesNotFlyToTheSameFrontierCellTwice) {
+  const mapping::OccupancyMap map = corridor(false);
+  const auto goalCell = [](const mission::StrategyPlan& plan) -> Vector3d {
+    EXPECT_EQ(plan.goal, "frontier") << plan.note;
+    if (plan.viewpoints.empty()) return Vector3d::Constant(-100.0);
+    return plan.viewpoints.front().gap.cast<double>();
+  };
+  mission::MissionConfig config;
+  config.frontier.goal_radius_m = 1.0;
+  config.frontier.max_visits = 0;
+  Rounds memoryless(map, "frontier", config);
+  const Vector3d first = goalCell(memoryless.next());
+  EXPECT_GT(first.x(), kLength - 1.0) << "a cell of the open end";
+  EXPECT_EQ(goalCell(memoryless.next()), first) << "Yamauchi's rule alone picks the same nearest cell";
+
+  config.frontier.max_visits = 1;
+  Rounds remembering(map, "frontier", config);
+  EXPECT_EQ(goalCell(remembering.next()), first);
+  const Vector3d second = goalCell(remembering.next());
+  EXPECT_GE((second - first).norm(), 1.0) << "a cell away from the one flown to";
+  EXPECT_GT(second.x(), kLength - 1.0);
+  remembering.strategy().forgetLatestPlan();  // the route to `second` was not flown
+  EXPECT_EQ(goalCell(remembering.next()), second);
+
+  config.frontier.max_visits = 2;
+  Rounds twice(map, "frontier", config);
+  EXPECT_EQ(goalCell(twice.next()), first);
+  EXPECT_EQ(goalCell(twice.next()), first);
+  EXPECT_EQ(goalCell(twice.next()), second);
+
+  config.frontier.goal_radius_m = 4.0;
+  config.frontier.max_visits = 1;
+  Rounds wide(map, "frontier", config);
+  goalCell(wide.next());
+  const mission::StrategyPlan after = wide.next();
+  EXPECT_LT(after.route.waypoints.size(), 2u);
+  EXPECT_EQ(after.note, "every frontier cell lies near cells flown to before");
 }
 
 }  // namespace

@@ -129,6 +129,10 @@ struct FrontierStrategyParams {
   double goal_radius_m = 4.0;  ///< free view positions are searched this far from a frontier cell, m
   double min_goal_distance_m = 4.0;  ///< frontier cells closer to the vehicle are not goals, m
   int goal_candidates = 6;     ///< view positions tried per cluster
+  /// A frontier cell within goal_radius_m of this many cells flown to before is not a goal
+  /// again: their views did not show it (below the sensor's fan, behind a thin structure), and
+  /// a memoryless nearest-frontier rule would fly back and forth between them. 0: no memory.
+  int max_visits = 1;
 };
 
 /// Bircher et al.'s receding-horizon NBV planner: an RRT in known free space over the box,
