@@ -105,7 +105,7 @@ class FrontierTracker::Grid {
         if (c.distance2 < nearest_in[part][c.cube].distance2) nearest_in[part][c.cube] = c;
       });
     });
-    std::vector<Candidate> nearest = nearest_in[0];
+    std::vector<Candidate> nearest = std::move(nearest_in[0]);
     for (std::size_t part = 1; part < parts; ++part)
       for (std::size_t cube = 0; cube < nearest.size(); ++cube)
         if (nearest_in[part][cube].distance2 < nearest[cube].distance2) nearest[cube] = nearest_in[part][cube];

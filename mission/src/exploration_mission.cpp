@@ -55,14 +55,15 @@ sim_world::VehicleParams vehicleParams(const MissionConfig& c) {
 }
 
 /// The simulated vehicle in the world: flies timed routes while its sensor scans, and fuses
-/// every sweep into the map, the cloud, the frontiers and the coverage meter. Holds the
-/// mission clock.
+/// every sweep into the map, the cloud, the coverage meter and, for a strategy that reads
+/// them, the frontiers. Holds the mission clock.
 class Flight {
  public:
   static constexpr double kGroundClearance = 0.05;  ///< m between the vehicle and the ground
 
   Flight(const MissionConfig& config, const sim_world::World& world, mapping::OccupancyMap& map,
-         mapping::FusedCloud& cloud, MissionResult& result, const MissionProgress& progress)
+         mapping::FusedCloud& cloud, MissionResult& result, const MissionProgress& progress,
+         bool keep_frontiers)
       : config_(config),
         world_(world),
         map_(map),
@@ -74,6 +75,7 @@ class Flight {
         coverage_(world, config.coverage),
         collision_(map, config.vehicle, mapping::UnknownPolicy::Pessimistic),
         frontiers_(map, world.box(), config.frontier.frontiers),
+        keep_frontiers_(keep_frontiers),
         rng_(config.mission.seed) {
     // The vehicle stands on the ground: its centre is its own radius above home.
     pose_.position = world.homePosition() +
@@ -88,7 +90,7 @@ class Flight {
     pose_ = snapshot.result.trajectory.back();
     coverage_.markCovered(snapshot.covered);
     collision_.sync();
-    frontiers_.update(map_);
+    if (keep_frontiers_) frontiers_.update(map_);
     rng_.seed(static_cast<std::mt19937::result_type>(config_.mission.seed * 7919u + snapshot.result.rounds));
     batch_start_ = last_coverage_t_ = last_volume_t_ = pose_.t;
     volume_ = snapshot.result.coverage.last().volume;
@@ -241,7 +243,8 @@ class Flight {
   }
 
   /// Inserts the sweeps gathered since the last call into the map and the cloud, and brings
-  /// the collision model and the frontiers up to date (map upkeep, not charged to a round).
+  /// the collision model and (where kept) the frontiers up to date: map upkeep, not charged
+  /// to a round.
   void fuse() {
     batch_start_ = pose_.t;
     if (batch_.hits.empty() && batch_.misses.empty()) return;
@@ -251,8 +254,10 @@ class Flight {
     result_.upkeep_ms["map"] += watch.lap();
     collision_.sync();
     result_.upkeep_ms["collision"] += watch.lap();
-    frontiers_.update(map_);
-    result_.upkeep_ms["frontiers"] += watch.lap();
+    if (keep_frontiers_) {
+      frontiers_.update(map_);
+      result_.upkeep_ms["frontiers"] += watch.lap();
+    }
     batch_ = mapping::Scan{};
     sampleCoverage(false);
   }
@@ -300,6 +305,7 @@ class Flight {
   sim_world::Coverage coverage_;
   mapping::CollisionModel collision_;
   mapping::FrontierTracker frontiers_;
+  bool keep_frontiers_;  ///< the strategy reads the frontiers: they follow every fusion
   std::mt19937 rng_;
   sim_world::Pose pose_;
   mapping::Scan batch_;
@@ -441,7 +447,7 @@ class ExplorationRun {
         cloud_(cloud),
         strategy_(makeStrategy(planner, config, box_)),
         result_(named(planner, world.name(), config.mission.seed)),
-        flight_(config, world, map, cloud, result_, progress),
+        flight_(config, world, map, cloud, result_, progress, strategy_->readsFrontiers()),
         home_(flight_.pose().position),
         above_home_(home_.x(), home_.y(),
                     std::min(home_.z() + mp_.takeoff_altitude_m,

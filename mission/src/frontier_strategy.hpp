@@ -11,6 +11,7 @@ class FrontierStrategy : public ExplorationStrategy {
   FrontierStrategy(FrontierStrategyParams params, planning::PlanningParams planning);
   std::string name() const override { return "frontier"; }
   StrategyPlan plan(MapState& state, const VehicleState& vehicle) override;
+  bool readsFrontiers() const override { return true; }
   void forgetLatestPlan() override;
   /// Frontier cells spread over the map, for a strategy that weighs them beside its own
   /// goals: in each cube of spacing_m, the frontier cell nearest the cube's centre; the cubes

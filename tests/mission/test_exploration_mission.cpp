@@ -72,8 +72,14 @@ TEST_P(Planners, ExploresSafelyAndLandsHome) {
                           "upkeep_ms", "collisions", "termination"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
-  // Every batch of scans was fused, and the map, collision model and frontiers kept up.
-  for (const char* part : {"map", "collision", "frontiers"}) EXPECT_GT(summary["upkeep_ms"].value(part, 0.0), 0.0) << part;
+  // Every batch of scans was fused, and the map and collision model kept up; the frontiers
+  // only for the planners that read them.
+  for (const char* part : {"map", "collision"}) EXPECT_GT(summary["upkeep_ms"].value(part, 0.0), 0.0) << part;
+  if (std::string(GetParam()) == "nbvp") {
+    EXPECT_FALSE(summary["upkeep_ms"].contains("frontiers"));
+  } else {
+    EXPECT_GT(summary["upkeep_ms"].value("frontiers", 0.0), 0.0);
+  }
   EXPECT_EQ(summary["planner"], GetParam());
   // Every round is counted once by what its route flew to, and each planner's own goal
   // (particle: NBVs; the baselines: a frontier cell, a tree branch) is among them.

@@ -54,6 +54,9 @@ class ExplorationStrategy {
   /// Where its computation runs ("cpu", "cuda (NVIDIA H100 ...)").
   virtual std::string backend() const { return "cpu"; }
   virtual StrategyPlan plan(MapState& state, const VehicleState& vehicle) = 0;
+  /// Whether plan() reads MapState::frontiers: only then does the flight keep them up to date
+  /// as scans are fused.
+  virtual bool readsFrontiers() const { return false; }
   /// The loop will not fly the latest plan (the route it was planned to follow was cut short):
   /// what the strategy remembered of it as flown is forgotten.
   virtual void forgetLatestPlan() {}
