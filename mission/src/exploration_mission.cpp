@@ -316,13 +316,11 @@ class Flight {
   TurnBack turn_back_;
 };
 
-/// A route of one straight leg (take-off, landing) or turns in place (the initial scan).
-planning::Route straightRoute(const sim_world::Pose& from, const std::vector<Eigen::Vector3d>& to,
-                              const std::vector<double>& yaws, const planning::FlightLimits& lim) {
+/// A route of one straight leg (take-off, landing).
+planning::Route straightRoute(const sim_world::Pose& from, const Eigen::Vector3d& to,
+                              const planning::FlightLimits& lim) {
   planning::Route route = planning::startRoute(from.position, from.yaw);
-  for (std::size_t i = 0; i < to.size(); ++i) {
-    planning::appendLeg(route, {route.waypoints.back().position, to[i]}, yaws[i], std::nullopt, lim);
-  }
+  planning::appendLeg(route, {from.position, to}, from.yaw, std::nullopt, lim);
   return route;
 }
 
@@ -498,15 +496,14 @@ class ExplorationRun {
     // The take-off column is clear (the operator chose it; the worlds guarantee it), though the
     // downward scanner sees it only from above: the climb is not re-validated.
     enter(MissionPhase::TakeOff);
-    flight_.fly(straightRoute(flight_.pose(), {above_home_}, {flight_.pose().yaw}, lim), "take-off",
+    flight_.fly(straightRoute(flight_.pose(), above_home_, lim), "take-off",
                 /*revalidate=*/false);
     // The downward scanner never sees the space the vehicle climbed into: it stays free.
     flight_.collision().setFreeBubble(above_home_, config_.loop.free_bubble_radius_m);
     enter(MissionPhase::InitialScan);
-    const double yaw0 = flight_.pose().yaw;
-    flight_.fly(straightRoute(flight_.pose(), {above_home_, above_home_, above_home_},
-                              {yaw0 + 2.0 * M_PI / 3, yaw0 + 4.0 * M_PI / 3, yaw0}, lim),
-                "initial scan");
+    planning::Route turn = planning::startRoute(flight_.pose().position, flight_.pose().yaw);
+    planning::appendTurnInPlace(turn, 2.0 * M_PI, lim);
+    flight_.fly(turn, "initial scan");
   }
 
   void resumeFrom(const MissionSnapshot& snapshot) {
@@ -616,7 +613,7 @@ class ExplorationRun {
     enter(MissionPhase::Land);
     // The last metre meets the ground within the safety margin: landing is not re-validated
     // (the vehicle descends the column it took off from).
-    flight_.fly(straightRoute(flight_.pose(), {home_}, {flight_.pose().yaw}, config_.planning.limits), "landing",
+    flight_.fly(straightRoute(flight_.pose(), home_, config_.planning.limits), "landing",
                 /*revalidate=*/false);
     result_.landed_home = (flight_.pose().position - home_).norm() < 0.5;
     result_.flight_time_s = flight_.t();

@@ -253,6 +253,9 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
       .add("route_nbvs", p.route_nbvs,
            "the route is flown up to this many NBVs, then planned again; 0 = the whole route", "",
            Range::atLeast(0))
+      .add("view_sweep_deg", p.view_sweep_deg,
+           "each route ends with a turn in place through this angle (the fan sweeps the view); 0 = none",
+           "deg", Range::between(0.0, 720.0))
       .add("visited_gap_radius_m", p.visited_gap_radius_m,
            "a gap this close to one already flown to is not flown to again; 0 = no memory", "m",
            Range::nonNegative())

@@ -77,6 +77,15 @@ void appendLeg(Route& route, const Path& path, double yaw_to, std::optional<int>
   route.flight_time_s = route.waypoints.back().t;
 }
 
+void appendTurnInPlace(Route& route, double turn, const FlightLimits& lim) {
+  // In steps of at most a quarter turn, so that each step's short way round is `turn`'s way.
+  const int steps = static_cast<int>(std::ceil(std::abs(turn) / (0.5 * M_PI)));
+  const Eigen::Vector3d at = route.waypoints.back().position;
+  for (int i = 0; i < steps; ++i) {
+    appendLeg(route, {at}, route.waypoints.back().yaw + turn / steps, std::nullopt, lim);
+  }
+}
+
 RouteState sampleRoute(const Route& route, double t, const FlightLimits& lim) {
   const auto& w = route.waypoints;
   if (w.empty()) return {};

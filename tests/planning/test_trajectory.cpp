@@ -51,3 +51,27 @@ TEST(Trajectory, RespectsSpeedAccelerationAndYawRate) {
   EXPECT_NEAR(legFlightTime({{2, 6, 3}, {2.2, 6, 3}}, 2.5, -2.5, lim), turn / lim.yaw_rate, 1e-12);
 }
 
+
+TEST(Trajectory, TurnsInPlaceTheWayAsked) {
+  const FlightLimits lim{2.0, 2.0, 1.0};
+  for (const double turn : {M_PI, -1.5 * M_PI, 2.0 * M_PI}) {
+    Route r = startRoute({1, 2, 3}, 0.3);
+    appendLeg(r, {{1, 2, 3}, {5, 2, 3}}, 0.0, 4, lim);
+    const double arrival = r.flight_time_s;
+    appendTurnInPlace(r, turn, lim);
+    EXPECT_NEAR(r.flight_time_s - arrival, std::abs(turn) / lim.yaw_rate, 1e-12) << turn;
+    EXPECT_NEAR(r.length_m, 4.0, 1e-12);
+    // The yaw swept, summed along the turn, is the turn asked for (not the short way to its end).
+    double swept = 0.0, prev_yaw = sampleRoute(r, arrival, lim).yaw;
+    const int samples = 1000;
+    for (int i = 1; i <= samples; ++i) {
+      const RouteState s = sampleRoute(r, arrival + (r.flight_time_s - arrival) * i / samples, lim);
+      EXPECT_NEAR((s.position - Eigen::Vector3d(5, 2, 3)).norm(), 0.0, 1e-12);
+      swept += std::remainder(s.yaw - prev_yaw, 2 * M_PI);
+      prev_yaw = s.yaw;
+    }
+    EXPECT_NEAR(swept, turn, 1e-6) << turn;
+    // The NBV stays where the vehicle arrived, not at the end of the turn.
+    EXPECT_FALSE(r.waypoints.back().nbv_rank.has_value());
+  }
+}

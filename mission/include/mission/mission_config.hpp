@@ -78,6 +78,11 @@ struct ParticleStrategyParams {
   /// again). The tour beyond is ordered but not path-planned (planning::PlanningParams::
   /// flown_nbvs). 0 = the whole route.
   int route_nbvs = 1;
+  /// Each route ends with a turn in place through this angle at its last goal. The downward
+  /// fan sees one line while the vehicle hovers, so a view position shows what its view gain
+  /// counts (the unknown all around it) only when the vehicle turns there: half a turn sweeps
+  /// the 270 deg fan over everything below the horizontal. deg; 0 = no turn.
+  double view_sweep_deg = 0.0;
   /// A gap within this distance of one already flown to is not flown to again: a gap the
   /// scanner cannot close from its view position (ground hidden under an overhang) would
   /// otherwise draw the vehicle back every round. m; 0 = no memory.

@@ -28,6 +28,10 @@ Route startRoute(const Eigen::Vector3d& position, double yaw);
 /// and its last waypoint carries `nbv_rank`. Updates flight_time_s and length_m.
 void appendLeg(Route& route, const Path& path, double yaw_to, std::optional<int> nbv_rank,
                const FlightLimits& limits);
+/// Appends a turn in place at the route's end through `turn` rad (its sign is the direction;
+/// more than a full turn is fine), at the yaw rate. A planar scanner sweeps its surroundings
+/// so. Updates flight_time_s.
+void appendTurnInPlace(Route& route, double turn, const FlightLimits& limits);
 
 /// Where the vehicle is at time t along the route (the simulator's and the tests' view).
 struct RouteState {
