@@ -551,6 +551,10 @@ class ExplorationRun {
     Stopwatch watch;
     try {
       round.plan = strategy_->plan(state, from);
+      if (!round.plan.empty()) {
+        planning::appendTurnInPlace(round.plan.route, strategy_->viewSweepDeg() * M_PI / 180.0,
+                                    config_.planning.limits);
+      }
     } catch (const std::invalid_argument& e) {  // e.g. the vehicle's position is no longer free
       round.plan.note = std::string("round failed: ") + e.what();
     }

@@ -12,6 +12,7 @@ class FrontierStrategy : public ExplorationStrategy {
   std::string name() const override { return "frontier"; }
   StrategyPlan plan(MapState& state, const VehicleState& vehicle) override;
   bool readsFrontiers() const override { return true; }
+  double viewSweepDeg() const override { return params_.view_sweep_deg; }
   void forgetLatestPlan() override;
   /// Frontier cells spread over the map, for a strategy that weighs them beside its own
   /// goals: in each cube of spacing_m, the frontier cell nearest the cube's centre; the cubes

@@ -7,6 +7,13 @@
 
 namespace mission {
 
+namespace {
+/// Every strategy's view_sweep_deg.
+constexpr const char* kViewSweepDoc =
+    "each route ends with a turn in place through this angle (the fixed fan sweeps the view); 0 = none";
+const Range kViewSweepRange = Range::between(0.0, 720.0);
+}  // namespace
+
 void bindConfig(ConfigSection& s, MissionParams& p) {
   s.add("flight_time_budget_s", p.flight_time_budget_s,
         "flight time the battery allows, take-off to landing", "s", Range::positive())
@@ -253,9 +260,7 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
       .add("route_nbvs", p.route_nbvs,
            "the route is flown up to this many NBVs, then planned again; 0 = the whole route", "",
            Range::atLeast(0))
-      .add("view_sweep_deg", p.view_sweep_deg,
-           "each route ends with a turn in place through this angle (the fan sweeps the view); 0 = none",
-           "deg", Range::between(0.0, 720.0))
+      .add("view_sweep_deg", p.view_sweep_deg, kViewSweepDoc, "deg", kViewSweepRange)
       .add("visited_gap_radius_m", p.visited_gap_radius_m,
            "a gap this close to one already flown to is not flown to again; 0 = no memory", "m",
            Range::nonNegative())
@@ -311,7 +316,8 @@ void bindConfig(ConfigSection& s, FrontierStrategyParams& p) {
            "", Range::nonNegative())
       .add("threads", p.frontiers.threads,
            "threads that spread frontier cells as goals; 0 = all hardware threads (one per 32768 cells at most)",
-           "", Range::nonNegative());
+           "", Range::nonNegative())
+      .add("view_sweep_deg", p.view_sweep_deg, kViewSweepDoc, "deg", kViewSweepRange);
 }
 
 void bindConfig(ConfigSection& s, NbvpStrategyParams& p) {
@@ -325,6 +331,7 @@ void bindConfig(ConfigSection& s, NbvpStrategyParams& p) {
       .add("gain_rays", p.gain_rays, "rays cast per node", "", Range::atLeast(1))
       .add("min_gain", p.min_gain, "exploration ends when no node of the grown tree sees more",
            "cells", Range::nonNegative())
+      .add("view_sweep_deg", p.view_sweep_deg, kViewSweepDoc, "deg", kViewSweepRange)
       .check([&p] {
         if (p.max_tree_nodes < p.tree_nodes) {
           throw std::invalid_argument("max_tree_nodes (" + std::to_string(p.max_tree_nodes) +

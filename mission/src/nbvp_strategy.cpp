@@ -39,6 +39,7 @@ class NbvpStrategy : public ExplorationStrategy {
                          Eigen::AlignedBox3d(planning_.box_min, planning_.box_max)) {}
 
   std::string name() const override { return "nbvp"; }
+  double viewSweepDeg() const override { return params_.view_sweep_deg; }
 
   StrategyPlan plan(MapState& state, const VehicleState& vehicle) override {
     StrategyPlan out;

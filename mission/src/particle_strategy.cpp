@@ -9,7 +9,6 @@
 #include "mission/unknown_in_view.hpp"
 #include "nbv/generator.hpp"
 #include "planning/route_planner.hpp"
-#include "planning/trajectory.hpp"
 #include "stopwatch.hpp"
 
 namespace mission {
@@ -43,17 +42,9 @@ class ParticleStrategy : public ExplorationStrategy {
   std::string backend() const override { return generator_->backendName() + fell_back_; }
   bool readsFrontiers() const override { return params_.frontier_goals > 0 || params_.frontier_fallback; }
 
-  StrategyPlan plan(MapState& state, const VehicleState& vehicle) override {
-    StrategyPlan out = planGoals(state, vehicle);
-    if (!out.empty() && params_.view_sweep_deg > 0.0) {
-      planning::appendTurnInPlace(out.route, params_.view_sweep_deg * M_PI / 180.0, planning_.limits);
-    }
-    return out;
-  }
+  double viewSweepDeg() const override { return params_.view_sweep_deg; }
 
- private:
-  /// The round's route to its goals: the particles' NBVs and frontier goals, else the fallback.
-  StrategyPlan planGoals(MapState& state, const VehicleState& vehicle) {
+  StrategyPlan plan(MapState& state, const VehicleState& vehicle) override {
     StrategyPlan out;
     Stopwatch watch;
     ++round_;
@@ -133,6 +124,7 @@ class ParticleStrategy : public ExplorationStrategy {
     return out;
   }
 
+ private:
   /// The views that still show min_unknown_in_view unknown cells (with route_by_unknown_in_view
   /// their gain becomes that count), in order. One task per view: each casts hundreds of rays.
   std::vector<nbv::Viewpoint> seeingUnknown(const mapping::OccupancyMap& map, std::vector<nbv::Viewpoint> views) const {

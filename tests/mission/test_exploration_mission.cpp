@@ -92,6 +92,31 @@ TEST_P(Planners, ExploresSafelyAndLandsHome) {
 
 INSTANTIATE_TEST_SUITE_P(All, Planners, ::testing::Values("particle", "frontier", "nbvp"));
 
+// The downward fan sees one line while the vehicle hovers: each strategy's routes end with its
+// own turn in place (view_sweep_deg), appended by the loop, at the yaw rate.
+TEST(ViewSweep, EachPlannersRoutesEndWithItsTurnInPlace) {
+  mission::MissionConfig c = smallConfig();
+  c.mission.max_rounds = 3;
+  c.particle.view_sweep_deg = 135.0;
+  c.frontier.view_sweep_deg = 270.0;
+  c.nbvp.view_sweep_deg = 60.0;
+  const std::map<std::string, double> sweep = {{"particle", 135.0}, {"frontier", 270.0}, {"nbvp", 60.0}};
+  for (const auto& [planner, deg] : sweep) {
+    const mission::MissionResult r = mission::ExplorationMission(c, smallWorld(), planner).run();
+    const std::vector<planning::Waypoint>& w = r.last_route.waypoints;
+    const std::size_t steps = static_cast<std::size_t>(std::ceil(deg / 90.0));
+    ASSERT_GT(w.size(), steps + 1) << planner;
+    const planning::Waypoint& arrival = w[w.size() - 1 - steps];
+    double swept = 0.0;
+    for (std::size_t i = w.size() - steps; i < w.size(); ++i) {
+      EXPECT_NEAR((w[i].position - arrival.position).norm(), 0.0, 1e-12) << planner;
+      swept += std::remainder(w[i].yaw - w[i - 1].yaw, 2 * M_PI);
+    }
+    EXPECT_NEAR(swept, deg * M_PI / 180.0, 1e-9) << planner;
+    EXPECT_NEAR(w.back().t - arrival.t, deg * M_PI / 180.0 / c.planning.limits.yaw_rate, 1e-9) << planner;
+  }
+}
+
 // Issue 7's integration test: the default mission (default sensor, particles, planner and
 // battery) on the CPU backend covers 90 % of a small world, without a contact, and lands.
 // Only what the world's size dictates differs: a climb of 8 m and a merge radius of 3 m.

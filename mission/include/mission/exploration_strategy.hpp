@@ -57,6 +57,8 @@ class ExplorationStrategy {
   /// Whether plan() reads MapState::frontiers: only then does the flight keep them up to date
   /// as scans are fused.
   virtual bool readsFrontiers() const { return false; }
+  /// The turn in place that ends each of its routes, deg (the loop appends it; 0 = none).
+  virtual double viewSweepDeg() const { return 0.0; }
   /// The loop will not fly the latest plan (the route it was planned to follow was cut short):
   /// what the strategy remembered of it as flown is forgotten.
   virtual void forgetLatestPlan() {}

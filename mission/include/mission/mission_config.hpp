@@ -78,11 +78,12 @@ struct ParticleStrategyParams {
   /// again). The tour beyond is ordered but not path-planned (planning::PlanningParams::
   /// flown_nbvs). 0 = the whole route.
   int route_nbvs = 1;
-  /// Each route ends with a turn in place through this angle at its last goal. The downward
-  /// fan sees one line while the vehicle hovers, so a view position shows what its view gain
-  /// counts (the unknown all around it) only when the vehicle turns there: half a turn sweeps
-  /// the 270 deg fan over everything below the horizontal. deg; 0 = no turn.
-  double view_sweep_deg = 0.0;
+  /// Each route ends with a turn in place through this angle at its goal (every strategy has
+  /// one; the loop appends it). The downward fan sees one line while the vehicle hovers, so a
+  /// view position shows what its view gain counts (the unknown all around it) only if the
+  /// vehicle turns there: half a turn sweeps the 270 deg fan over everything below the
+  /// horizontal. deg; 0 = no turn.
+  double view_sweep_deg = 180.0;
   /// A gap within this distance of one already flown to is not flown to again: a gap the
   /// scanner cannot close from its view position (ground hidden under an overhang) would
   /// otherwise draw the vehicle back every round. m; 0 = no memory.
@@ -138,6 +139,9 @@ struct FrontierStrategyParams {
   /// again: their views did not show it (below the sensor's fan, behind a thin structure), and
   /// a memoryless nearest-frontier rule would fly back and forth between them. 0: no memory.
   int max_visits = 1;
+  /// The turn in place at each frontier reached (as ParticleStrategyParams::view_sweep_deg):
+  /// Yamauchi's robot swept its sensors round on arrival. deg; 0 = none.
+  double view_sweep_deg = 180.0;
 };
 
 /// Bircher et al.'s receding-horizon NBV planner: an RRT in known free space over the box,
@@ -154,6 +158,9 @@ struct NbvpStrategyParams {
   double gain_range_m = 10.0; ///< unknown cells further than this are not counted, m
   int gain_rays = 128;        ///< rays cast per node to count unknown cells
   double min_gain = 20.0;     ///< exploration ends when no node of the grown tree sees more, cells
+  /// The turn in place after each edge flown (as ParticleStrategyParams::view_sweep_deg).
+  /// Bircher et al. fly the edge with the yaw of its node and turn no further. deg; 0 = none.
+  double view_sweep_deg = 0.0;
 };
 
 /// Every module's parameters, as one mission YAML holds them.
