@@ -6,7 +6,7 @@
 SUMMARY_DIR holds summary.json files (RUN/summary.json or RUN.json). Prints, per world and
 planner, the means over seeds (final surface coverage, T50/T80/T95 where every seed reached
 it, flight time, path, compute per round, contacts) and the particle planner's time to each
-level against the best baseline's; writes OUT_SVG, surface coverage over mission time, one
+level against the best baseline's, then the same for T95 seed by seed; writes OUT_SVG, surface coverage over mission time, one
 panel per world, one line per planner (the mean over seeds, the range shaded).
 """
 import json
@@ -58,6 +58,31 @@ def table(runs):
             ratio = f"{ours / best[0]:.2f}" if ours is not None and best else "-"
             print(f"| {world} | {key[1:3]} % | {'-' if ours is None else f'{ours:.0f}'} | "
                   f"{'-' if not best else f'{best[0]:.0f} ({best[1]})'} | {ratio} |")
+
+
+def seeds(runs):
+    """T95 seed by seed: the particle planner's against the best baseline's of the same seed."""
+    print()
+    print("| world | seed | particle T95 s | best baseline T95 s | ratio (goal <= 0.7) |")
+    print("|---|---|---|---|---|")
+    for world in sorted({w for w, _ in runs}):
+        by_seed = {}
+        for (w, planner), rs in runs.items():
+            for r in rs if w == world else []:
+                by_seed.setdefault(r["seed"], {})[planner] = r
+        for seed, flights in sorted(by_seed.items()):
+            if "particle" not in flights:
+                continue
+            ours = flights["particle"]["t95_s"]
+            others = [r for p, r in flights.items() if p != "particle"]
+            base = min(((r["t95_s"], r["planner"]) for r in others if r["t95_s"] is not None), default=None)
+            ratio = "-"
+            if ours is not None and base:
+                ratio = f"{ours / base[0]:.2f}"
+            elif ours is not None and others:  # no baseline got there within its flight
+                ratio = f"< {ours / max(r['flight_time_s'] for r in others):.2f} (no baseline reached 95 %)"
+            print(f"| {world} | {seed} | {'-' if ours is None else f'{ours:.0f}'} | "
+                  f"{'-' if not base else f'{base[0]:.0f} ({base[1]})'} | {ratio} |")
 
 
 def curve(runs, step=10.0):
@@ -112,6 +137,7 @@ def main():
     if not runs:
         sys.exit(f"explore-figures: no finished summary in {sys.argv[1]}")
     table(runs)
+    seeds(runs)
     svg(runs, sys.argv[2])
 
 
