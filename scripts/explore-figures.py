@@ -6,8 +6,9 @@
 SUMMARY_DIR holds summary.json files (RUN/summary.json or RUN.json). Prints, per world and
 planner, the means over seeds (final surface coverage, T50/T80/T95 where every seed reached
 it, flight time, path, compute per round, contacts) and the particle planner's time to each
-level against the best baseline's, then the same for T95 seed by seed; writes OUT_SVG, surface coverage over mission time, one
-panel per world, one line per planner (the mean over seeds, the range shaded).
+level against the best baseline's, then the same for T95 seed by seed; writes OUT_SVG,
+surface coverage over mission time, one panel per world, one line per planner (the mean over
+seeds, the range shaded).
 """
 import json
 import pathlib

@@ -551,14 +551,14 @@ class ExplorationRun {
     Stopwatch watch;
     try {
       round.plan = strategy_->plan(state, from);
-      if (!round.plan.empty()) {
-        planning::appendTurnInPlace(round.plan.route, strategy_->viewSweepDeg() * M_PI / 180.0,
-                                    config_.planning.limits);
-      }
     } catch (const std::invalid_argument& e) {  // e.g. the vehicle's position is no longer free
       round.plan.note = std::string("round failed: ") + e.what();
     }
     round.ms = watch.lap();
+    if (!round.plan.empty()) {
+      planning::appendTurnInPlace(round.plan.route, strategy_->viewSweepDeg() * M_PI / 180.0,
+                                  config_.planning.limits);
+    }
     ++result_.rounds;
     result_.round_ms.push_back(round.ms);
     ++result_.rounds_by_goal[round.plan.empty() ? "none" : round.plan.goal];

@@ -41,7 +41,6 @@ class ParticleStrategy : public ExplorationStrategy {
   std::string name() const override { return "particle"; }
   std::string backend() const override { return generator_->backendName() + fell_back_; }
   bool readsFrontiers() const override { return params_.frontier_goals > 0 || params_.frontier_fallback; }
-
   double viewSweepDeg() const override { return params_.view_sweep_deg; }
 
   StrategyPlan plan(MapState& state, const VehicleState& vehicle) override {

@@ -51,7 +51,6 @@ TEST(Trajectory, RespectsSpeedAccelerationAndYawRate) {
   EXPECT_NEAR(legFlightTime({{2, 6, 3}, {2.2, 6, 3}}, 2.5, -2.5, lim), turn / lim.yaw_rate, 1e-12);
 }
 
-
 TEST(Trajectory, TurnsInPlaceTheWayAsked) {
   const FlightLimits lim{2.0, 2.0, 1.0};
   for (const double turn : {M_PI, -1.5 * M_PI, 2.0 * M_PI}) {
