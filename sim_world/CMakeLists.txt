@@ -8,7 +8,8 @@ add_library(nbv_sim_world
   src/trajectory.cpp
   src/vehicle.cpp
   src/sensor.cpp
-  src/coverage.cpp)
+  src/coverage.cpp
+  src/observability.cpp)
 add_library(nbv::sim_world ALIAS nbv_sim_world)
 target_include_directories(nbv_sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nbv_sim_world PUBLIC Eigen3::Eigen PRIVATE nbv::file_formats embree assimp::assimp nbv::pcl Threads::Threads)

@@ -23,6 +23,7 @@ nbv_add_test(test_sim_world SOURCES
   sim_world/test_sensor.cpp
   sim_world/test_vehicle.cpp
   sim_world/test_coverage.cpp
+  sim_world/test_observability.cpp
   sim_world/test_io.cpp
   LIBS nbv::sim_world)
 nbv_add_test(test_mapping SOURCES

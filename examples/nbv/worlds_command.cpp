@@ -1,15 +1,100 @@
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <memory>
+#include <string>
 
 #include "commands.hpp"
+#include "mission/mission_config.hpp"
 #include "sim_world/catalog.hpp"
+#include "sim_world/coverage.hpp"
+#include "sim_world/observability.hpp"
 
 namespace nbv_cli {
 
+namespace {
+
+struct WorldsOptions {
+  bool observable = false;
+  std::string world;
+  std::uint64_t seed = 1;
+  std::string config;
+  int rays = 256;
+};
+
+double degrees(double rad) { return rad * 180.0 / M_PI; }
+
+/// The mission's vehicle and sensor as reach and sight. Elevations are upper bounds: a tilted
+/// mount is taken to raise the field of view by its whole tilt.
+sim_world::ObservabilityParams observabilityOf(const mission::MissionConfig& c, int rays) {
+  sim_world::ObservabilityParams p;
+  p.clearance_m = c.vehicle.boundingRadius() + c.vehicle.safety_margin;
+  p.rays_per_sample = rays;
+  switch (c.mission.sensor) {
+    case mission::SensorKind::Hokuyo2D:  // the fan's ends, turned in its plane by the roll
+      p.max_range_m = c.hokuyo.max_range;
+      p.max_elevation_deg = c.hokuyo.fov_deg / 2.0 - 90.0 + std::abs(degrees(c.hokuyo.mount.roll));
+      break;
+    case mission::SensorKind::Lidar3D:
+      p.max_range_m = c.lidar.max_range;
+      p.max_elevation_deg = c.lidar.elevation_max_deg + std::abs(degrees(c.lidar.mount.pitch)) +
+                            std::abs(degrees(c.lidar.mount.roll));
+      break;
+    case mission::SensorKind::DepthCamera:
+      p.max_range_m = c.camera.max_range;
+      p.max_elevation_deg = c.camera.vfov_deg / 2.0 + std::abs(degrees(c.camera.mount.pitch));
+      break;
+  }
+  p.max_elevation_deg = std::clamp(p.max_elevation_deg, -90.0, 90.0);
+  return p;
+}
+
+/// One world's line: how much of its coverage samples the vehicle could ever see.
+void printObservable(const std::string& name, const mission::MissionConfig& config, int rays) {
+  const auto began = std::chrono::steady_clock::now();
+  const sim_world::World world = sim_world::World::procedural(name, static_cast<unsigned>(config.mission.seed));
+  const sim_world::ObservabilityParams params = observabilityOf(config, rays);
+  // Above home, as the take-off climbs, and clear of the box top.
+  const Eigen::Vector3d& home = world.homePosition();
+  const double top = world.box().max().z() - params.clearance_m - params.voxel_size_m;
+  const Eigen::Vector3d start(home.x(), home.y(), std::min(home.z() + config.mission.takeoff_altitude_m, top));
+  const sim_world::Coverage coverage(world, config.coverage);
+  const auto seen = sim_world::observableSamples(world, coverage.samples(), start, params);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  std::printf("%-12s seed %-3llu %8zu samples  %5.1f%% observable  (%.0f s)\n", name.c_str(),
+              static_cast<unsigned long long>(config.mission.seed), coverage.samples().size(),
+              100.0 * seen.size() / std::max<std::size_t>(1, coverage.samples().size()), seconds);
+}
+
+}  // namespace
+
 Command addWorlds(CLI::App& app) {
-  return [] {
-    for (const auto& w : sim_world::catalog()) {
-      std::printf("%-12s %s\n", w.name.c_str(), w.description.c_str());
+  auto opt = std::make_shared<WorldsOptions>();
+  app.add_flag("--observable", opt->observable,
+               "for each world, the share of its ground-truth surface that the mission's sensor can see from "
+               "anywhere the vehicle can fly: the ceiling of surface coverage");
+  app.add_option("--world", opt->world, "only this embedded world (with --observable)");
+  CLI::Option* seed = app.add_option("--seed", opt->seed, "world seed (with --observable; overrides mission.seed)");
+  app.add_option("--config", opt->config, "mission YAML: sensor, vehicle and coverage (with --observable)");
+  app.add_option("--rays", opt->rays, "rays tried from each surface sample (with --observable)")
+      ->check(CLI::Range(1, 1 << 16));
+  for (const char* needs : {"--world", "--seed", "--config", "--rays"})
+    app.get_option(needs)->needs("--observable");
+  return [opt, seed] {
+    if (!opt->observable) {
+      for (const auto& w : sim_world::catalog()) std::printf("%-12s %s\n", w.name.c_str(), w.description.c_str());
+      return 0;
     }
+    mission::MissionConfig config = opt->config.empty() ? mission::MissionConfig{} : mission::loadMissionConfig(opt->config);
+    if (seed->count() > 0) config.mission.seed = opt->seed;
+    if (!opt->world.empty()) {
+      printObservable(opt->world, config, opt->rays);
+      return 0;
+    }
+    for (const auto& w : sim_world::catalog()) printObservable(w.name, config, opt->rays);
     return 0;
   };
 }

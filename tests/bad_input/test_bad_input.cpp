@@ -331,6 +331,11 @@ std::vector<Case> cases() {
       {"BenchNegativeColliders", {"bench", "--backend", "cpu", "--colliders", "-1", "--steps", "1"},
        {"--colliders: Value -1 not in range 0 to 2147483647"}},
       {"PlanWithoutCloud", {kPlan, "--backend", "cpu", "--out", "{out}"}, {"--cloud is required"}},
+      {"ObservableUnknownWorld", {"worlds", "--observable", "--world", "atlantis"},
+       {"unknown world 'atlantis'", "valid names: urban"}},
+      {"ObservableSeedWithoutFlag", {"worlds", "--seed", "2"}, {"--seed requires --observable"}},
+      {"ObservableBadConfig", {"worlds", "--observable", "--world", "urban", "--config", "{dir}/mission.yaml"},
+       {"{dir}/mission.yaml", "coverage.tau: must be > 0"}, {{"mission.yaml", "coverage: {tau: -1}\n"}}},
       // --- world files for `nbv explore` ----------------------------------------------------------
       {"WorldMissing", {"explore", "--world", "{dir}/nowhere.stl", "--backend", "cpu", "--out", "{out}"},
        {"{dir}/nowhere.stl", "does not exist"}},
