@@ -339,3 +339,23 @@ TEST(ConfigSection, SectionChecksRunAfterTheSectionLoads) {
         << e.what();
   }
 }
+
+// The benchmark missions under bench/ load (a key renamed since would only show when a
+// benchmark is run) and set what their headers say.
+TEST(BenchConfigs, LoadAndSetTheirScanner) {
+  const fs::path dir = NBV_BENCH_CONFIG_DIR;
+  const mission::MissionConfig defaults;
+  const mission::MissionConfig light = mission::loadMissionConfig(dir / "explore_light.yaml");
+  const mission::MissionConfig full = mission::loadMissionConfig(dir / "explore_full.yaml");
+  const mission::MissionConfig noise = mission::loadMissionConfig(dir / "explore_noise.yaml");
+  EXPECT_EQ(light.hokuyo.beams, 271);
+  EXPECT_EQ(noise.hokuyo.beams, 271);
+  EXPECT_DOUBLE_EQ(noise.hokuyo.noise.dropout, 0.3);
+  EXPECT_EQ(full.hokuyo.beams, defaults.hokuyo.beams);
+  EXPECT_DOUBLE_EQ(full.hokuyo.rate_hz, defaults.hokuyo.rate_hz);
+  for (const auto* c : {&light, &full}) {
+    EXPECT_DOUBLE_EQ(c->coverage.samples_per_m2, 2.0);
+    EXPECT_DOUBLE_EQ(c->coverage.voxel_size, 1.0);
+    EXPECT_EQ(c->particle.simulation.cpu_threads, 1u);
+  }
+}
