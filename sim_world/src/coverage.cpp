@@ -4,15 +4,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "require_positive.hpp"
+
 namespace sim_world {
 
 namespace {
 
-void requirePositive(double v, const char* field) {
-  if (!(v > 0.0) || !std::isfinite(v))
-    throw std::invalid_argument(std::string("sim_world::CoverageParams: ") + field +
-                                " must be positive, got " + std::to_string(v));
-}
+constexpr const char* kOwner = "sim_world::CoverageParams";
 
 /// Centres of the box's voxels that are free, hold surface, or are solid next to free space
 /// (a map sees those as the occupied shell). Each column is classified by one vertical ray:
@@ -67,9 +65,9 @@ std::vector<Eigen::Vector3d> groundTruthVoxels(const World& world, double size,
 }  // namespace
 
 Coverage::Coverage(const World& world, CoverageParams params) : params_(params) {
-  requirePositive(params_.samples_per_m2, "samples_per_m2");
-  requirePositive(params_.tau, "tau");
-  requirePositive(params_.voxel_size, "voxel_size");
+  requirePositive(params_.samples_per_m2, kOwner, "samples_per_m2");
+  requirePositive(params_.tau, kOwner, "tau");
+  requirePositive(params_.voxel_size, kOwner, "voxel_size");
   origin_ = world.box().min();
   samples_ = world.surfaceSamples(params_.samples_per_m2, params_.seed);
   covered_.assign(samples_.size(), 0);

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "require_positive.hpp"
+
 namespace sim_world {
 
 void TriangleMesh::append(const TriangleMesh& other) {
@@ -33,6 +35,8 @@ Eigen::AlignedBox3d TriangleMesh::bounds() const {
 
 namespace {
 
+constexpr const char* kOwner = "sim_world mesh";
+
 // The 8 corners of a unit cube (bit 0: x, bit 1: y, bit 2: z) and its 12 outward triangles.
 const int kCubeFaces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
                                {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
@@ -42,12 +46,6 @@ TriangleMesh cubeFromCorners(const std::function<Eigen::Vector3d(int)>& corner) 
   for (int i = 0; i < 8; ++i) m.vertices.push_back(corner(i));
   for (const auto& f : kCubeFaces) m.triangles.emplace_back(f[0], f[1], f[2]);
   return m;
-}
-
-void requirePositive(double v, const char* what) {
-  if (!(v > 0.0) || !std::isfinite(v))
-    throw std::invalid_argument(std::string("sim_world mesh: ") + what + " must be positive, got " +
-                                std::to_string(v));
 }
 
 }  // namespace
@@ -71,8 +69,8 @@ TriangleMesh makeOrientedBox(const Eigen::Vector3d& centre, const Eigen::Vector3
 
 TriangleMesh makeCylinder(const Eigen::Vector3d& base, const Eigen::Vector3d& axis, double radius,
                           double length, int segments) {
-  requirePositive(radius, "cylinder radius");
-  requirePositive(length, "cylinder length");
+  requirePositive(radius, kOwner, "cylinder radius");
+  requirePositive(length, kOwner, "cylinder length");
   if (segments < 3) throw std::invalid_argument("sim_world::makeCylinder: segments < 3");
   const Eigen::Vector3d w = axis.normalized();
   const Eigen::Vector3d u = w.unitOrthogonal();
@@ -98,8 +96,8 @@ TriangleMesh makeCylinder(const Eigen::Vector3d& base, const Eigen::Vector3d& ax
 }
 
 TriangleMesh makeCone(const Eigen::Vector3d& base, double radius, double height, int segments) {
-  requirePositive(radius, "cone radius");
-  requirePositive(height, "cone height");
+  requirePositive(radius, kOwner, "cone radius");
+  requirePositive(height, kOwner, "cone height");
   if (segments < 3) throw std::invalid_argument("sim_world::makeCone: segments < 3");
   TriangleMesh m;
   for (int i = 0; i < segments; ++i) {
@@ -118,7 +116,7 @@ TriangleMesh makeCone(const Eigen::Vector3d& base, double radius, double height,
 
 TriangleMesh makeEllipsoid(const Eigen::Vector3d& centre, const Eigen::Vector3d& radii,
                            int subdivisions) {
-  for (int k = 0; k < 3; ++k) requirePositive(radii[k], "ellipsoid radius");
+  for (int k = 0; k < 3; ++k) requirePositive(radii[k], kOwner, "ellipsoid radius");
   if (subdivisions < 0 || subdivisions > 7)
     throw std::invalid_argument("sim_world::makeEllipsoid: subdivisions must be in [0, 7]");
   // Unit icosahedron, then split every edge at its (re-normalised) midpoint.

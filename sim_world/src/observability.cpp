@@ -6,20 +6,18 @@
 #include <stdexcept>
 #include <string>
 
+#include "require_positive.hpp"
+
 namespace sim_world {
 
 namespace {
 
-void requirePositive(double v, const char* field) {
-  if (!(v > 0.0) || !std::isfinite(v))
-    throw std::invalid_argument(std::string("sim_world::ObservabilityParams: ") + field +
-                                " must be positive, got " + std::to_string(v));
-}
+constexpr const char* kOwner = "sim_world::ObservabilityParams";
 
 void validate(const ObservabilityParams& p) {
-  requirePositive(p.voxel_size_m, "voxel_size_m");
-  requirePositive(p.clearance_m, "clearance_m");
-  requirePositive(p.max_range_m, "max_range_m");
+  requirePositive(p.voxel_size_m, kOwner, "voxel_size_m");
+  requirePositive(p.clearance_m, kOwner, "clearance_m");
+  requirePositive(p.max_range_m, kOwner, "max_range_m");
   if (!(std::abs(p.max_elevation_deg) <= 90.0))
     throw std::invalid_argument("sim_world::ObservabilityParams: max_elevation_deg must lie in [-90, 90], got " +
                                 std::to_string(p.max_elevation_deg));

@@ -6,15 +6,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "require_positive.hpp"
+
 namespace sim_world {
 
 namespace {
 
-void requirePositive(double v, const char* field) {
-  if (!(v > 0.0) || !std::isfinite(v))
-    throw std::invalid_argument(std::string("sim_world::VehicleParams: ") + field +
-                                " must be positive, got " + std::to_string(v));
-}
+constexpr const char* kOwner = "sim_world::VehicleParams";
 
 /// Distance covered after tau of a rest-to-rest trapezoid with peak speed v, acceleration a.
 double trapezoid(double tau, double duration, double v, double a) {
@@ -36,11 +34,11 @@ double peakSpeed(double distance, double duration, double a) {
 }  // namespace
 
 Vehicle::Vehicle(VehicleParams params) : params_(params) {
-  requirePositive(params_.vmax, "vmax");
-  requirePositive(params_.amax, "amax");
-  requirePositive(params_.yaw_rate, "yaw_rate");
-  requirePositive(params_.sample_dt, "sample_dt");
-  requirePositive(params_.noise_correlation_time, "noise_correlation_time");
+  requirePositive(params_.vmax, kOwner, "vmax");
+  requirePositive(params_.amax, kOwner, "amax");
+  requirePositive(params_.yaw_rate, kOwner, "yaw_rate");
+  requirePositive(params_.sample_dt, kOwner, "sample_dt");
+  requirePositive(params_.noise_correlation_time, kOwner, "noise_correlation_time");
   if (!(params_.position_noise >= 0.0) || !(params_.yaw_noise >= 0.0))
     throw std::invalid_argument("sim_world::VehicleParams: position_noise and yaw_noise must be >= 0");
 }
