@@ -544,6 +544,13 @@ class ExplorationRun {
     checkpoint(snapshot);
   }
 
+  /// Where a route goes, for the log: what it flies to and where it ends.
+  static std::string destination(const StrategyPlan& plan) {
+    if (plan.empty()) return "";
+    const Eigen::Vector3d& end = plan.route.waypoints.back().position;
+    return fmt::format("; to {} at ({:.1f}, {:.1f}, {:.1f})", plan.goal, end.x(), end.y(), end.z());
+  }
+
   /// The strategy's decision from `from`, with its compute time recorded.
   Round planRound(const VehicleState& from, const char* when) {
     MapState state{map_, flight_.collision(), cloud_, box_, flight_.frontiers()};
@@ -563,8 +570,8 @@ class ExplorationRun {
     result_.round_ms.push_back(round.ms);
     ++result_.rounds_by_goal[round.plan.empty() ? "none" : round.plan.goal];
     for (const auto& [stage, stage_ms] : round.plan.compute_ms) result_.compute_ms[stage] += stage_ms;
-    spdlog::info("[{:7.1f} s] round {}{}: {} ({:.0f} ms)", flight_.t(), result_.rounds, when, round.plan.note,
-                 round.ms);
+    spdlog::info("[{:7.1f} s] round {}{}: {}{} ({:.0f} ms)", flight_.t(), result_.rounds, when, round.plan.note,
+                 destination(round.plan), round.ms);
     return round;
   }
 
