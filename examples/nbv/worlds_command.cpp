@@ -1,5 +1,3 @@
-#include <spdlog/spdlog.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,6 +30,7 @@ double degrees(double rad) { return rad * 180.0 / M_PI; }
 sim_world::ObservabilityParams observabilityOf(const mission::MissionConfig& c, int rays) {
   sim_world::ObservabilityParams p;
   p.clearance_m = c.vehicle.boundingRadius() + c.vehicle.safety_margin;
+  p.voxel_size_m = std::min(p.voxel_size_m, p.clearance_m);  // a small vehicle needs finer cubes
   p.rays_per_sample = rays;
   switch (c.mission.sensor) {
     case mission::SensorKind::Hokuyo2D:  // the fan's ends, turned in its plane by the roll

@@ -18,11 +18,15 @@ void validate(const ObservabilityParams& p) {
   requirePositive(p.voxel_size_m, kOwner, "voxel_size_m");
   requirePositive(p.clearance_m, kOwner, "clearance_m");
   requirePositive(p.max_range_m, kOwner, "max_range_m");
+  // The flood fill steps a cube at a time and checks only the centres it lands on.
+  if (!(p.voxel_size_m < 2.0 * p.clearance_m))
+    throw std::invalid_argument(std::string(kOwner) + ": voxel_size_m (" + std::to_string(p.voxel_size_m) +
+                                ") must be below twice clearance_m (" + std::to_string(p.clearance_m) + ")");
   if (!(std::abs(p.max_elevation_deg) <= 90.0))
-    throw std::invalid_argument("sim_world::ObservabilityParams: max_elevation_deg must lie in [-90, 90], got " +
+    throw std::invalid_argument(std::string(kOwner) + ": max_elevation_deg must lie in [-90, 90], got " +
                                 std::to_string(p.max_elevation_deg));
   if (p.rays_per_sample <= 0)
-    throw std::invalid_argument("sim_world::ObservabilityParams: rays_per_sample must be positive, got " +
+    throw std::invalid_argument(std::string(kOwner) + ": rays_per_sample must be positive, got " +
                                 std::to_string(p.rays_per_sample));
 }
 

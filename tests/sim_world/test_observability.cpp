@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "sim_world/coverage.hpp"
 #include "sim_world/observability.hpp"
@@ -92,5 +93,8 @@ TEST(Observability, RejectsAStartWithoutRoomAndBadParams) {
   EXPECT_THROW(observableSamples(world, samples, kStart, p), std::invalid_argument);
   p = {};
   p.max_elevation_deg = 120.0;
+  EXPECT_THROW(observableSamples(world, samples, kStart, p), std::invalid_argument);
+  p = {};
+  p.voxel_size_m = 2.0 * p.clearance_m;  // a step of the fill could pass through a thin wall
   EXPECT_THROW(observableSamples(world, samples, kStart, p), std::invalid_argument);
 }

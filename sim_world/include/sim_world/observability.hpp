@@ -10,7 +10,7 @@ namespace sim_world {
 /// Where a vehicle could look from and what it could see: the ceiling of surface coverage that
 /// any planner can reach in a world with a given sensor and vehicle.
 struct ObservabilityParams {
-  double voxel_size_m = 0.5;   ///< reachable space is a grid of cubes of this edge, m (> 0)
+  double voxel_size_m = 0.5;   ///< reachable space is a grid of cubes of this edge, m (> 0, < 2 clearance_m)
   double clearance_m = 0.8;    ///< a cube's centre needs this much room: vehicle radius + safety margin, m (> 0)
   double max_range_m = 30.0;   ///< sensor range, m (> 0)
   /// Highest elevation the sensor looks at, deg in [-90, 90]. The downward Hokuyo fan of 270 deg,
