@@ -283,6 +283,9 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
            "route_by_unknown_in_view); 0 = frontiers only as the fallback", "", Range::atLeast(0))
       .add("frontier_goal_spacing_m", p.frontier_goal_spacing_m, "frontier goals: one per cube of this edge",
            "m", Range::positive())
+      .add("frontier_goal_standoff_m", p.frontier_goal_standoff_m,
+           "a frontier goal is seen from this far out on its cell's free side, where there is room; 0 = "
+           "nearest the cell", "m", Range::nonNegative())
       .add("view_gain_rays", p.view_gain_rays, "rays cast from a view position", "",
            Range::atLeast(1))
       .add("view_gain_range_m", p.view_gain_range_m, "unknown cells counted this far", "m",

@@ -152,8 +152,8 @@ class ParticleStrategy : public ExplorationStrategy {
     for (const Eigen::Vector3d& cell : fallback_.spreadGoals(state, vehicle.position, params_.frontier_goals,
                                                              params_.frontier_goal_spacing_m)) {
       if (leftOut(cell.cast<float>())) continue;
-      placing.push_back(std::async(std::launch::async, [&planner, cell, radius = planning_.goal_search_radius_m] {
-        return frontierGoal(planner, cell, radius);
+      placing.push_back(std::async(std::launch::async, [this, &state, &planner, cell] {
+        return frontierGoal(state.map, planner, cell);
       }));
     }
     std::vector<nbv::Viewpoint> goals;
@@ -163,17 +163,38 @@ class ParticleStrategy : public ExplorationStrategy {
     return seeingUnknown(state.map, std::move(goals));
   }
 
-  /// A frontier cell as a goal, seen from the free position within `radius` nearest it that
-  /// sees it, facing it; nullopt where there is none.
-  static std::optional<nbv::Viewpoint> frontierGoal(const planning::PathPlanner& planner, const Eigen::Vector3d& cell,
-                                                    double radius) {
-    const std::vector<Eigen::Vector3d> view = planning::viewCandidates(planner, cell, cell, radius, 1);
+  /// A frontier cell as a goal, facing it from frontier_goal_standoff_m out on its free side
+  /// (the free position within goal_search_radius_m nearest there that sees it), else from
+  /// the free position within that radius nearest the cell; nullopt where there is none.
+  std::optional<nbv::Viewpoint> frontierGoal(const mapping::OccupancyMap& map, const planning::PathPlanner& planner,
+                                             const Eigen::Vector3d& cell) const {
+    const double radius = planning_.goal_search_radius_m;
+    std::vector<Eigen::Vector3d> view;
+    if (params_.frontier_goal_standoff_m > 0.0) {
+      const Eigen::Vector3d out = cell + params_.frontier_goal_standoff_m * awayFromUnknown(map, cell);
+      view = planning::viewCandidates(planner, out, cell, radius, 1);
+    }
+    if (view.empty()) view = planning::viewCandidates(planner, cell, cell, radius, 1);
     if (view.empty()) return std::nullopt;
     nbv::Viewpoint v;
     v.gap = cell.cast<float>();
     v.view_position = view.front().cast<float>();
     v.yaw = static_cast<float>(planning::yawFacing(view.front(), cell, v.yaw));
     return v;
+  }
+
+  /// The unit direction from a cell's unknown neighbours (of its 26) to the cell: out of the
+  /// unseen surface or space it borders. Zero where they cancel out.
+  static Eigen::Vector3d awayFromUnknown(const mapping::OccupancyMap& map, const Eigen::Vector3d& cell) {
+    const double step = map.resolution();
+    Eigen::Vector3d away = Eigen::Vector3d::Zero();
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const Eigen::Vector3d d(dx, dy, dz);
+          if ((dx || dy || dz) && map.occupancy(cell + step * d) == mapping::Occupancy::Unknown) away -= d.normalized();
+        }
+    return away.norm() > 1e-9 ? away.normalized() : Eigen::Vector3d::Zero();
   }
 
   /// A backend that failed (a GPU lost mid-run) is replaced by the CPU backend, given every

@@ -155,6 +155,33 @@ TEST(ParticleStrategy, FrontierGoalsLeadWhereTheCloudHasNoGap) {
   EXPECT_LT(planIn(corridor(true), "particle", config).route.waypoints.size(), 2u) << "sealed: no frontier";
 }
 
+// The open end's frontier goal is seen from its standoff back down the corridor: out on the
+// free side of the face's cells (which lie in its last 0.25 m), turned a little towards the
+// axis where the cell lies beside a wall. Without one, from as near the face as the vehicle's
+// clearance allows.
+TEST(ParticleStrategy, SeesAFrontierGoalFromItsStandoff) {
+  mission::MissionConfig config;
+  config.particle.backend = nbv::Backend::Cpu;
+  config.particle.frontier_fallback = false;
+  config.particle.simulation.particle_count = 256;
+  config.particle.simulation.max_steps = 200;
+  config.particle.simulation.max_time_ms = 0.0;
+  const mapping::OccupancyMap map = corridor(false);
+  for (const double standoff : {0.0, 3.0, 6.0}) {
+    config.particle.frontier_goal_standoff_m = standoff;
+    const mission::StrategyPlan plan = planIn(map, "particle", config);
+    ASSERT_GE(plan.route.waypoints.size(), 2u) << plan.note;
+    ASSERT_EQ(plan.goal, "frontier");
+    const double x = plan.route.waypoints.back().position.x();
+    if (standoff > 0.0) {
+      EXPECT_LT(x, kLength - 0.125 - 0.8 * standoff) << standoff;
+      EXPECT_GT(x, kLength - 0.125 - standoff - 0.3) << standoff;
+    } else {
+      EXPECT_GT(x, kLength - 1.0);
+    }
+  }
+}
+
 // The open end's face is the only frontier. Its cells lie within 3 m of each other, so with a
 // goal radius of 1 m the strategy has several goals to fly to there, and with 4 m one.
 TEST(FrontierStrategy, DoesNotFlyToTheSameFrontierCellTwice) {

@@ -117,6 +117,10 @@ struct ParticleStrategyParams {
   /// gap. 0 = none (frontiers only as the fallback).
   int frontier_goals = 12;
   double frontier_goal_spacing_m = 16.0;  ///< edge of the cubes frontier goals are spread over, m
+  /// A frontier goal is seen from this far out on its cell's free side (away from the unknown
+  /// it borders), where there is room: the position nearest the cell hugs the unseen wall,
+  /// and the fan turning there sweeps a narrow band of it. m; 0 = nearest the cell.
+  double frontier_goal_standoff_m = 3.0;
   int view_gain_rays = 128;         ///< rays cast from a view position to count unknown cells
   double view_gain_range_m = 10.0;  ///< unknown cells further than this are not counted, m
   /// Rays that count a view's unknown rise no higher than this above the horizontal: a
