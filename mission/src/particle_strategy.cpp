@@ -169,12 +169,10 @@ class ParticleStrategy : public ExplorationStrategy {
   std::optional<nbv::Viewpoint> frontierGoal(const mapping::OccupancyMap& map, const planning::PathPlanner& planner,
                                              const Eigen::Vector3d& cell) const {
     const double radius = planning_.goal_search_radius_m;
-    std::vector<Eigen::Vector3d> view;
-    if (params_.frontier_goal_standoff_m > 0.0) {
-      const Eigen::Vector3d out = cell + params_.frontier_goal_standoff_m * awayFromUnknown(map, cell);
-      view = planning::viewCandidates(planner, out, cell, radius, 1);
-    }
-    if (view.empty()) view = planning::viewCandidates(planner, cell, cell, radius, 1);
+    const double standoff = params_.frontier_goal_standoff_m;
+    const Eigen::Vector3d out = standoff > 0.0 ? Eigen::Vector3d(cell + standoff * awayFromUnknown(map, cell)) : cell;
+    std::vector<Eigen::Vector3d> view = planning::viewCandidates(planner, out, cell, radius, 1);
+    if (view.empty() && out != cell) view = planning::viewCandidates(planner, cell, cell, radius, 1);
     if (view.empty()) return std::nullopt;
     nbv::Viewpoint v;
     v.gap = cell.cast<float>();
