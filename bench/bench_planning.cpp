@@ -77,6 +77,20 @@ void BM_StateCheck(benchmark::State& state) {
 }
 BENCHMARK(BM_StateCheck)->Arg(0)->Arg(1)->ArgName("pessimistic");
 
+// The same checks from several threads on one model at once (pessimistic), as the goal
+// searches of a round make them; its memo of complete subtrees is shared by every thread.
+void BM_StateCheckSharedModel(benchmark::State& state) {
+  static const mapping::CollisionModel model(urban().map, vehicle(), mapping::UnknownPolicy::Pessimistic);
+  std::mt19937 rng(1 + unsigned(state.thread_index()));
+  std::uniform_real_distribution<double> u(-32, 32), uz(0, 40);
+  std::vector<Eigen::Vector3d> pts(4096);
+  for (auto& p : pts) p = {u(rng), u(rng), uz(rng)};
+  std::size_t i = 0, free = 0;
+  for (auto _ : state) free += model.isFree(pts[i++ & 4095]);
+  state.counters["free_fraction"] = benchmark::Counter(double(free) / double(state.iterations()), benchmark::Counter::kAvgThreads);
+}
+BENCHMARK(BM_StateCheckSharedModel)->ThreadRange(1, 16)->UseRealTime();
+
 void BM_SegmentCheck5m(benchmark::State& state) {
   const mapping::CollisionModel model(urban().map, vehicle(), policyOf(state));
   const auto starts = freePoints(model, 512, 2);

@@ -11,18 +11,80 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <atomic>
+#include <cstdint>
 #include <limits>
-#include <mutex>
-#include <shared_mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
+#include <vector>
 
 namespace mapping {
 
 namespace {
 
 using Vec3 = Eigen::Vector3d;
+
+/// "This subtree has no unknown cell", by node address, for the threads that check poses at
+/// once. Readers only load: a reader lock was one counter that every core wrote twice per
+/// look-up, and sixteen threads checking view positions spent most of their time passing it
+/// round. A writer claims a slot with one compare-exchange. An entry is the node's address
+/// (below 2^48, even), the answer in bit 0 and the generation in the top 16 bits, so clear()
+/// is one increment; a node whose 16 probed slots are taken is simply not memoised.
+class CompletenessMemo {
+ public:
+  std::optional<bool> find(const octomap::OcTreeNode* node) const {
+    const std::uint64_t key = keyOf(node);
+    if (key == 0) return std::nullopt;
+    for (std::size_t i = 0, s = home(node); i < kProbes; ++i, s = (s + 1) & kMask) {
+      const std::uint64_t e = slots_[s].load(std::memory_order_acquire);
+      if (!current(e)) return std::nullopt;  // inserts fill a probe's slots in order
+      if ((e & ~kAnswer) == key) return (e & kAnswer) != 0;
+    }
+    return std::nullopt;
+  }
+
+  void insert(const octomap::OcTreeNode* node, bool complete) {
+    const std::uint64_t key = keyOf(node);
+    if (key == 0) return;
+    const std::uint64_t entry = key | (complete ? kAnswer : 0);
+    for (std::size_t i = 0, s = home(node); i < kProbes; ++i, s = (s + 1) & kMask) {
+      std::uint64_t e = slots_[s].load(std::memory_order_acquire);
+      while (!current(e)) {
+        if (slots_[s].compare_exchange_weak(e, entry, std::memory_order_acq_rel)) return;
+      }
+      if ((e & ~kAnswer) == key) return;  // another thread was first
+    }
+  }
+
+  /// Forgets every entry. Not concurrent with find() or insert(): the tree changes only then.
+  void clear() {
+    if (++generation_ < kGenerations) return;
+    for (auto& slot : slots_) slot.store(0, std::memory_order_relaxed);
+    generation_ = 1;
+  }
+
+ private:
+  static constexpr int kSlotsLog2 = 20;  // 8 MiB: more nodes than a mission's tree memoises
+  static constexpr std::size_t kMask = (std::size_t(1) << kSlotsLog2) - 1;
+  static constexpr int kProbes = 16;
+  static constexpr std::uint64_t kAnswer = 1;
+  static constexpr std::uint64_t kGenerations = std::uint64_t(1) << 16;
+
+  /// The entry's key without the answer; 0 for an address that does not fit the encoding.
+  std::uint64_t keyOf(const octomap::OcTreeNode* node) const {
+    const auto addr = reinterpret_cast<std::uintptr_t>(node);
+    if ((addr >> 48) != 0 || (addr & kAnswer) != 0) return 0;
+    return (generation_ << 48) | addr;
+  }
+  bool current(std::uint64_t e) const { return (e >> 48) == generation_; }
+  static std::size_t home(const octomap::OcTreeNode* node) {
+    return std::size_t((reinterpret_cast<std::uintptr_t>(node) >> 4) * 0x9E3779B97F4A7C15ull >> (64 - kSlotsLog2));
+  }
+
+  std::vector<std::atomic<std::uint64_t>> slots_ = std::vector<std::atomic<std::uint64_t>>(kMask + 1);
+  std::uint64_t generation_ = 1;  // 0 marks a slot never written
+};
 
 /// Distance from p to the axis-aligned box [lo, hi] (0 inside).
 double distanceToBox(const Vec3& p, const Vec3& lo, const Vec3& hi) {
@@ -198,8 +260,7 @@ struct CollisionModel::Impl {
   /// Memo of "this subtree has no unknown cell", for nodes of 4 cells and more: most of a
   /// well-scanned map is complete, and one look-up then replaces a walk over its leaves.
   /// Node addresses change when the tree does, so sync() clears it.
-  mutable std::shared_mutex cache_mutex;
-  mutable std::unordered_map<const octomap::OcTreeNode*, bool> complete_cache;
+  mutable CompletenessMemo complete_cache;
   unsigned cache_depth = 14;
 
   void rebuild() {
@@ -239,27 +300,19 @@ struct CollisionModel::Impl {
   }
 
   /// Does the sweep overlap unknown space (a missing OcTree node) outside the free bubble?
-  void clearCache() {
-    const std::unique_lock lock(cache_mutex);
-    complete_cache.clear();
-  }
+  void clearCache() { complete_cache.clear(); }
 
   /// True if no cell under `node` (at `depth`) is unknown.
   bool complete(const octomap::OcTreeNode* node, unsigned depth) const {
     if (!tree->nodeHasChildren(node)) return true;
     if (depth <= cache_depth) {
-      const std::shared_lock lock(cache_mutex);
-      const auto it = complete_cache.find(node);
-      if (it != complete_cache.end()) return it->second;
+      if (const std::optional<bool> known = complete_cache.find(node)) return *known;
     }
     bool all = true;
     for (unsigned i = 0; i < 8 && all; ++i) {
       all = tree->nodeChildExists(node, i) && complete(tree->getNodeChild(node, i), depth + 1);
     }
-    if (depth <= cache_depth) {
-      const std::unique_lock lock(cache_mutex);
-      complete_cache.emplace(node, all);
-    }
+    if (depth <= cache_depth) complete_cache.insert(node, all);
     return all;
   }
 

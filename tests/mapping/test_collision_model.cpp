@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <future>
 #include <random>
 #include <stdexcept>
+#include <vector>
 
 #include "../planning/synthetic_world.hpp"
 #include "mapping/collision_model.hpp"
@@ -144,6 +147,36 @@ TEST(CollisionModel, PessimisticModelForgetsWhatWasUnknownAfterSync) {
   model.sync();
   ASSERT_FALSE(brute());
   EXPECT_TRUE(model.isFree(far));
+}
+
+// The memo of complete subtrees is filled by whichever thread gets there first: eight threads
+// checking the same poses at once on a fresh model answer as one thread on another fresh one.
+TEST(CollisionModel, ThreadsCheckingAtOnceAnswerAsOneThread) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 10.0), uz(0.0, 5.0);
+  std::vector<Eigen::Vector3d> poses(4000);
+  for (auto& p : poses) p = {u(rng), u(rng), uz(rng)};
+  const VehicleShape shape = shapeOf(Kind::Box);
+  const CollisionModel single(room(), shape, UnknownPolicy::Pessimistic);
+  std::vector<char> alone(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) alone[i] = single.isFree(poses[i]);
+  ASSERT_GT(std::count(alone.begin(), alone.end(), 1), 0);
+  ASSERT_GT(std::count(alone.begin(), alone.end(), 0), 0);
+  const CollisionModel shared(room(), shape, UnknownPolicy::Pessimistic);
+  constexpr std::size_t kThreads = 8;
+  std::vector<std::future<std::vector<char>>> parts;
+  // Every thread checks every pose, each starting elsewhere, so that they race for the memo.
+  for (std::size_t t = 0; t < kThreads; ++t) {
+    parts.push_back(std::async(std::launch::async, [&, t] {
+      std::vector<char> free(poses.size());
+      for (std::size_t k = 0; k < poses.size(); ++k) {
+        const std::size_t i = (k + t * poses.size() / kThreads) % poses.size();
+        free[i] = shared.isFree(poses[i]);
+      }
+      return free;
+    }));
+  }
+  for (auto& part : parts) EXPECT_EQ(part.get(), alone);
 }
 
 TEST(CollisionModel, RejectsBadShapes) {
