@@ -124,7 +124,7 @@ class Flight {
     std::vector<sim_world::TimedWaypoint> legs;
     for (std::size_t i = 1; i < route.waypoints.size(); ++i) {
       const planning::Waypoint& w = route.waypoints[i];
-      legs.push_back({w.position, w.yaw, w.t});
+      legs.push_back({w.position, w.yaw, w.t, w.sweep});
     }
     if (legs.empty()) return true;
     phase_ = phase;
@@ -563,8 +563,12 @@ class ExplorationRun {
     }
     round.ms = watch.lap();
     if (!round.plan.empty()) {
-      planning::appendTurnInPlace(round.plan.route, strategy_->viewSweepDeg() * M_PI / 180.0,
-                                  config_.planning.limits);
+      const double sweep = strategy_->viewSweepDeg() * M_PI / 180.0;
+      if (strategy_->sweepsOnArrival()) {
+        planning::appendSweepOnArrival(round.plan.route, sweep, config_.planning.limits);
+      } else {
+        planning::appendTurnInPlace(round.plan.route, sweep, config_.planning.limits);
+      }
     }
     ++result_.rounds;
     result_.round_ms.push_back(round.ms);

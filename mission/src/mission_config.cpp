@@ -261,6 +261,8 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
            "the route is flown up to this many NBVs, then planned again; 0 = the whole route", "",
            Range::atLeast(0))
       .add("view_sweep_deg", p.view_sweep_deg, kViewSweepDoc, "deg", kViewSweepRange)
+      .add("view_sweep_on_arrival", p.view_sweep_on_arrival,
+           "that turn is swept while the route's last segment arrives, as far as it has time to spare; the rest in place")
       .add("visited_gap_radius_m", p.visited_gap_radius_m,
            "a gap this close to one already flown to is not flown to again; 0 = no memory", "m",
            Range::nonNegative())

@@ -42,6 +42,7 @@ class ParticleStrategy : public ExplorationStrategy {
   std::string backend() const override { return generator_->backendName() + fell_back_; }
   bool readsFrontiers() const override { return params_.frontier_goals > 0 || params_.frontier_fallback; }
   double viewSweepDeg() const override { return params_.view_sweep_deg; }
+  bool sweepsOnArrival() const override { return params_.view_sweep_on_arrival; }
 
   StrategyPlan plan(MapState& state, const VehicleState& vehicle) override {
     StrategyPlan out;

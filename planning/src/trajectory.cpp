@@ -86,6 +86,22 @@ void appendTurnInPlace(Route& route, double turn, const FlightLimits& lim) {
   }
 }
 
+void appendSweepOnArrival(Route& route, double turn, const FlightLimits& lim) {
+  auto& w = route.waypoints;
+  if (w.size() >= 2 && w.back().position != w[w.size() - 2].position && w.back().sweep == 0.0) {
+    Waypoint& arrival = w.back();
+    const Waypoint& before = w[w.size() - 2];
+    // A spare of rounding size is none: a sweep that short is no sweep.
+    constexpr double kNoSpare = 1e-6;  // s
+    const double spare = arrival.t - before.t - std::abs(wrapAngle(arrival.yaw - before.yaw)) / lim.yaw_rate;
+    arrival.sweep = spare > kNoSpare ? std::copysign(std::min(std::abs(turn), spare * lim.yaw_rate), turn) : 0.0;
+    arrival.yaw = wrapAngle(arrival.yaw + arrival.sweep);
+    turn -= arrival.sweep;
+  }
+  constexpr double kNoTurn = 1e-9;  // rad
+  if (std::abs(turn) > kNoTurn) appendTurnInPlace(route, turn, lim);
+}
+
 RouteState sampleRoute(const Route& route, double t, const FlightLimits& lim) {
   const auto& w = route.waypoints;
   if (w.empty()) return {};
@@ -105,7 +121,12 @@ RouteState sampleRoute(const Route& route, double t, const FlightLimits& lim) {
     s.position += d * (pp.distance / len);
     s.velocity = d * (pp.speed / len);
   }
-  s.yaw = wrapAngle(a.yaw + wrapAngle(b.yaw - a.yaw) * (duration > 0.0 ? tau / duration : 1.0));
+  // The turn to the course over the segment, then the sweep in its last |sweep| / yaw_rate.
+  const double sweep_time = std::abs(b.sweep) / lim.yaw_rate;
+  const double course = wrapAngle(b.yaw - b.sweep - a.yaw);
+  const double course_share = duration > sweep_time ? std::min(1.0, tau / (duration - sweep_time)) : 1.0;
+  const double sweep_share = sweep_time > 0.0 ? std::clamp((tau - duration) / sweep_time + 1.0, 0.0, 1.0) : 0.0;
+  s.yaw = wrapAngle(a.yaw + course * course_share + b.sweep * sweep_share);
   return s;
 }
 

@@ -60,8 +60,10 @@ Trajectory Vehicle::fly(const Pose& start, const std::vector<TimedWaypoint>& rou
       throw std::invalid_argument("sim_world::Vehicle::fly: waypoint " + std::to_string(i) + " is not finite");
     const Eigen::Vector3d delta = w.position - from.position;
     const double distance = delta.norm();
-    const double turn = std::remainder(w.yaw - from.yaw, 2.0 * M_PI);
-    const double duration = std::max(start.t + w.t - from.t, legTime(distance, turn));
+    // The turn to the course (towards yaw - sweep) comes first, the sweep last.
+    const double turn = std::remainder(w.yaw - w.sweep - from.yaw, 2.0 * M_PI);
+    const double duration =
+        std::max(start.t + w.t - from.t, legTime(distance, std::abs(turn) + std::abs(w.sweep)));
     // Already there, already facing that way (a repeated waypoint; rounding of the times).
     constexpr double kNoLeg = 1e-9;  // s
     if (duration <= kNoLeg) continue;
@@ -71,13 +73,15 @@ Trajectory Vehicle::fly(const Pose& start, const std::vector<TimedWaypoint>& rou
                                   std::to_string(duration) + " s");
     const double v = peakSpeed(distance, duration, params_.amax);
     const double turn_time = std::abs(turn) / params_.yaw_rate;
+    const double sweep_time = std::abs(w.sweep) / params_.yaw_rate;
     const auto steps = static_cast<int>(std::ceil(duration / params_.sample_dt));
     for (int k = 1; k <= steps; ++k) {
       const double tau = duration * k / steps;
       const double s = distance > 0.0 ? trapezoid(tau, duration, v, params_.amax) / distance : 1.0;
       const double yaw_share = turn_time > 0.0 ? std::min(1.0, tau / turn_time) : 1.0;
+      const double sweep_share = sweep_time > 0.0 ? std::clamp((tau - duration) / sweep_time + 1.0, 0.0, 1.0) : 0.0;
       knots.push_back({from.position + std::min(1.0, s) * delta,
-                       std::remainder(from.yaw + yaw_share * turn, 2.0 * M_PI), from.t + tau});
+                       std::remainder(from.yaw + yaw_share * turn + sweep_share * w.sweep, 2.0 * M_PI), from.t + tau});
     }
     from = knots.back();
     from.position = w.position;  // exact at the waypoint, whatever the rounding

@@ -98,6 +98,7 @@ TEST(ViewSweep, EachPlannersRoutesEndWithItsTurnInPlace) {
   mission::MissionConfig c = smallConfig();
   c.mission.max_rounds = 3;
   c.particle.view_sweep_deg = 135.0;
+  c.particle.view_sweep_on_arrival = false;
   c.frontier.view_sweep_deg = 270.0;
   c.nbvp.view_sweep_deg = 60.0;
   const std::map<std::string, double> sweep = {{"particle", 135.0}, {"frontier", 270.0}, {"nbvp", 60.0}};
@@ -115,6 +116,25 @@ TEST(ViewSweep, EachPlannersRoutesEndWithItsTurnInPlace) {
     EXPECT_NEAR(swept, deg * M_PI / 180.0, 1e-9) << planner;
     EXPECT_NEAR(w.back().t - arrival.t, deg * M_PI / 180.0 / c.planning.limits.yaw_rate, 1e-9) << planner;
   }
+}
+
+// The particle planner sweeps its turn as the route's last segment arrives (by default): the
+// arrival's sweep and the turn in place after it, if any, add up to view_sweep_deg.
+TEST(ViewSweep, TheParticlePlannerSweepsOnArrival) {
+  mission::MissionConfig c = smallConfig();
+  c.mission.max_rounds = 3;
+  c.particle.view_sweep_deg = 135.0;
+  ASSERT_TRUE(c.particle.view_sweep_on_arrival);
+  const mission::MissionResult r = mission::ExplorationMission(c, smallWorld(), "particle").run();
+  const std::vector<planning::Waypoint>& w = r.last_route.waypoints;
+  const auto arrival = std::find_if(w.rbegin(), w.rend(), [](const planning::Waypoint& p) { return p.sweep != 0.0; });
+  ASSERT_NE(arrival, w.rend()) << "no waypoint sweeps on arrival";
+  double swept = arrival->sweep;
+  for (auto it = arrival.base(); it != w.end(); ++it) {
+    EXPECT_NEAR((it->position - arrival->position).norm(), 0.0, 1e-12);
+    swept += std::remainder(it->yaw - (it - 1)->yaw, 2 * M_PI);
+  }
+  EXPECT_NEAR(swept, 135.0 * M_PI / 180.0, 1e-9);
 }
 
 // Issue 7's integration test: the default mission (default sensor, particles, planner and

@@ -74,3 +74,37 @@ TEST(Trajectory, TurnsInPlaceTheWayAsked) {
     EXPECT_FALSE(r.waypoints.back().nbv_rank.has_value());
   }
 }
+
+// The view's turn swept on arrival: where the last segment has time to spare beyond its own
+// turn, the turn costs no time; the rest of it is turned in place; either way the yaw swept,
+// summed from the start of the sweep to the route's end, is the turn asked for.
+TEST(Trajectory, SweepsOnArrivalWhatTheLastSegmentHasTimeFor) {
+  const FlightLimits lim{2.0, 2.0, 1.0};
+  struct Case {
+    Eigen::Vector3d to;
+    double turn, extra_time;  ///< time the turn adds to the route, s
+  };
+  const double short_leg = segmentFlightTime(1.0, lim);  // 1.41 s: less than half a turn takes
+  for (const Case& c : {Case{{10, 0, 0}, M_PI, 0.0}, Case{{10, 0, 0}, -0.5 * M_PI, 0.0},
+                        Case{{1, 0, 0}, M_PI, M_PI - short_leg}, Case{{0, 0, 0}, M_PI, M_PI}}) {
+    Route r = startRoute({0, 0, 0}, 0.0);
+    appendLeg(r, {{0, 0, 0}, c.to}, 0.0, 4, lim);
+    const double arrival = r.flight_time_s, length = r.length_m;
+    const std::size_t legs = r.waypoints.size();
+    appendSweepOnArrival(r, c.turn, lim);
+    EXPECT_NEAR(r.flight_time_s - arrival, c.extra_time, 1e-9) << c.to.x();
+    EXPECT_NEAR(r.length_m, length, 1e-12);
+    if (c.extra_time == 0.0) EXPECT_EQ(r.waypoints.size(), legs) << "no turn in place";
+    const double from = std::max(0.0, arrival - std::abs(c.turn) / lim.yaw_rate);
+    double swept = 0.0, prev_yaw = sampleRoute(r, from, lim).yaw;
+    for (int i = 1; i <= 1000; ++i) {
+      const RouteState s = sampleRoute(r, from + (r.flight_time_s - from) * i / 1000, lim);
+      const double step = std::remainder(s.yaw - prev_yaw, 2 * M_PI);
+      EXPECT_LE(std::abs(step), lim.yaw_rate * (r.flight_time_s - from) / 1000 + 1e-9) << "within the yaw rate";
+      swept += step;
+      prev_yaw = s.yaw;
+    }
+    EXPECT_NEAR(swept, c.turn, 1e-6) << c.to.x();
+    EXPECT_NEAR(sampleRoute(r, 0.5 * from, lim).yaw, 0.0, 1e-9) << "the course is held before the sweep";
+  }
+}

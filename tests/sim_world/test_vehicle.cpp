@@ -66,6 +66,27 @@ TEST(Vehicle, ArrivesLateWhenTheRouteAsksTooMuch) {
   EXPECT_LE(p.yaw_rate, 0.5 + 1e-6);
 }
 
+// A waypoint's sweep: the vehicle turns to its course first (yaw - sweep), holds it, and sweeps
+// round to yaw in the leg's last |sweep| / yaw_rate seconds, at the yaw rate, arriving on time.
+TEST(Vehicle, SweepsInTheLegsLastSecondsAsItArrives) {
+  const Vehicle v({2.0, 2.0, 1.0, 0.01});
+  const double sweep = -M_PI;  // clockwise, half a turn: from the course 0.5 to 0.5 - pi
+  const TimedWaypoint w{Vector3d(20, 0, 3), std::remainder(0.5 + sweep, 2 * M_PI), 12.0, sweep};
+  const Trajectory t = v.fly({Vector3d(0, 0, 3), 0.0, 0.0}, {w});
+  EXPECT_NEAR(t.endTime(), 12.0, 1e-9);
+  EXPECT_TRUE(t.knots().back().position.isApprox(w.position, 1e-9));
+  const double sweep_from = 12.0 - M_PI;
+  EXPECT_NEAR(t.pose(1.0).yaw, 0.5, 1e-9) << "the course turn comes first, at the yaw rate";
+  EXPECT_NEAR(t.pose(sweep_from - 0.01).yaw, 0.5, 1e-9) << "held until the sweep";
+  EXPECT_NEAR(t.pose(sweep_from + 1.0).yaw, -0.5, 1e-6) << "swept clockwise";
+  EXPECT_NEAR(std::remainder(t.knots().back().yaw - w.yaw, 2 * M_PI), 0.0, 1e-9);
+  EXPECT_LE(peaks(t).yaw_rate, 1.0 + 1e-6);
+  // A sweep longer than the leg has time for makes the vehicle arrive late, not turn faster.
+  const Trajectory late = v.fly({Vector3d(0, 0, 3), 0.0, 0.0}, {{Vector3d(2, 0, 3), M_PI - 0.5, 1.0, M_PI - 0.5}});
+  EXPECT_NEAR(late.endTime(), M_PI - 0.5, 1e-9);
+  EXPECT_LE(peaks(late).yaw_rate, 1.0 + 1e-6);
+}
+
 TEST(Trajectory, InterpolatesPositionAndYawTheShortWay) {
   const Trajectory t({{Vector3d(0, 0, 0), 3.0, 0.0}, {Vector3d(2, 4, 6), -3.0, 2.0}});
   const Pose mid = t.pose(1.0);

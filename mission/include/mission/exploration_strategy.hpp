@@ -59,6 +59,9 @@ class ExplorationStrategy {
   virtual bool readsFrontiers() const { return false; }
   /// The turn in place that ends each of its routes, deg (the loop appends it; 0 = none).
   virtual double viewSweepDeg() const { return 0.0; }
+  /// Whether that turn is swept while the route's last segment arrives, as far as it has time
+  /// to spare, rather than all in place.
+  virtual bool sweepsOnArrival() const { return false; }
   /// The loop will not fly the latest plan (the route it was planned to follow was cut short):
   /// what the strategy remembered of it as flown is forgotten.
   virtual void forgetLatestPlan() {}

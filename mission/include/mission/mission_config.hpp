@@ -84,6 +84,10 @@ struct ParticleStrategyParams {
   /// vehicle turns there: half a turn sweeps the 270 deg fan over everything below the
   /// horizontal. deg; 0 = no turn.
   double view_sweep_deg = 180.0;
+  /// That turn is swept while the last segment of the route arrives, as far as the segment has
+  /// time to spare beyond its own turn, and only the rest in place: the fan sweeps the goal's
+  /// surroundings from the last metres of the approach, and the hover is saved.
+  bool view_sweep_on_arrival = true;
   /// A gap within this distance of one already flown to is not flown to again: a gap the
   /// scanner cannot close from its view position (ground hidden under an overhang) would
   /// otherwise draw the vehicle back every round. m; 0 = no memory.

@@ -11,6 +11,9 @@ struct Waypoint {
   double yaw = 0.0;                                    ///< heading, rad
   double t = 0.0;                                      ///< arrival time from route start, s
   std::optional<int> nbv_rank;                         ///< rank of the NBV seen from here, if any
+  /// Signed turn, rad, swept in the last |sweep| / yaw_rate seconds before arriving here, after
+  /// the turn towards yaw - sweep (appendSweepOnArrival); 0 for an ordinary waypoint.
+  double sweep = 0.0;
 };
 
 /// The path vertices in flying order, the vehicle's position first.

@@ -32,6 +32,11 @@ void appendLeg(Route& route, const Path& path, double yaw_to, std::optional<int>
 /// more than a full turn is fine), at the yaw rate. A planar scanner sweeps its surroundings
 /// so. Updates flight_time_s.
 void appendTurnInPlace(Route& route, double turn, const FlightLimits& limits);
+/// The same turn, swept while the route's last segment arrives where that segment has time to
+/// spare beyond its own turn (the fan sweeps the goal's surroundings from the last metres of
+/// the approach instead of from a hover); what does not fit is turned in place after.
+/// Updates flight_time_s.
+void appendSweepOnArrival(Route& route, double turn, const FlightLimits& limits);
 
 /// Where the vehicle is at time t along the route (the simulator's and the tests' view).
 struct RouteState {

@@ -18,6 +18,9 @@ struct TimedWaypoint {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double yaw = 0.0;
   double t = 0.0;
+  /// Signed turn, rad, swept in the leg's last |sweep| / yaw_rate seconds: the vehicle first
+  /// turns towards yaw - sweep, then sweeps round to yaw as it arrives.
+  double sweep = 0.0;
 };
 
 /// Poses over time, interpolated between knots: linear in position, along the shorter arc in
