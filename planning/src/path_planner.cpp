@@ -147,6 +147,12 @@ std::optional<Path> PathPlanner::plan(const Eigen::Vector3d& start, const Eigen:
 
 std::optional<Path> PathPlanner::plan(const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
                                       std::uint32_t seed) const {
+  const std::atomic<bool> never{false};
+  return plan(start, goal, seed, never);
+}
+
+std::optional<Path> PathPlanner::plan(const Eigen::Vector3d& start, const Eigen::Vector3d& goal, std::uint32_t seed,
+                                      const std::atomic<bool>& cancel) const {
   requireValid(start, "start");
   requireValid(goal, "goal");
   if (isMotionValid(start, goal)) return Path{start, goal};
@@ -171,7 +177,9 @@ std::optional<Path> PathPlanner::plan(const Eigen::Vector3d& start, const Eigen:
   ob::PlannerPtr planner = makePlanner(params_, si, seed);
   planner->setProblemDefinition(pdef);
   planner->setup();
-  const ob::PlannerStatus status = planner->solve(params_.time_budget_s);
+  const ob::PlannerStatus status = planner->solve(ob::plannerOrTerminationCondition(
+      ob::timedPlannerTerminationCondition(params_.time_budget_s),
+      ob::PlannerTerminationCondition([&cancel] { return cancel.load(std::memory_order_relaxed); })));
   if (status != ob::PlannerStatus::EXACT_SOLUTION) return std::nullopt;
 
   auto& geometric = *pdef->getSolutionPath()->as<og::PathGeometric>();

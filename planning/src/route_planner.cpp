@@ -4,8 +4,10 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <future>
 
 #include "parallel.hpp"
 #include "planning/cost_matrix.hpp"
@@ -35,25 +37,36 @@ struct Reach {
 };
 
 /// Plans the vehicle's path to `first`, the goal's view position; where it cannot be reached,
-/// to up to goal_alternatives other positions near the NBV that see its gap. `seed` seeds
-/// the first query, the next ones seed + 1, ...
+/// to up to goal_alternatives other positions near the NBV that see its gap, searched at the
+/// same time as `first`. `seed` seeds the first query, the next ones seed + 1, ...
 Reach reachGoal(const PathPlanner& planner, const Eigen::Vector3d& vehicle, const nbv::Viewpoint& v,
                 const Eigen::Vector3d& first, std::uint32_t seed) {
   const PlanningParams& params = planner.params();
-  Reach r{first, planner.plan(vehicle, first, seed), 1};
-  if (r.path || params.goal_alternatives <= 0) return r;
-  std::vector<Eigen::Vector3d> more = viewCandidates(planner, v.view_position.cast<double>(), v.gap.cast<double>(),
-                                                     params.goal_search_radius_m, 2 + params.goal_alternatives);
-  more.erase(std::remove(more.begin(), more.end(), first), more.end());
-  more.resize(std::min<std::size_t>(more.size(), std::size_t(params.goal_alternatives)));
-  for (const Eigen::Vector3d& p : more) {
-    ++r.tried;
-    if ((r.path = planner.plan(vehicle, p, seed + std::uint32_t(r.tried - 1)))) {
-      r.position = p;
-      break;
-    }
+  if (params.goal_alternatives <= 0 || planner.isMotionValid(vehicle, first)) {
+    return {first, planner.plan(vehicle, first, seed), 1};
   }
-  return r;
+  std::vector<Eigen::Vector3d> positions = viewCandidates(planner, v.view_position.cast<double>(), v.gap.cast<double>(),
+                                                          params.goal_search_radius_m, 2 + params.goal_alternatives);
+  positions.erase(std::remove(positions.begin(), positions.end(), first), positions.end());
+  positions.resize(std::min<std::size_t>(positions.size(), std::size_t(params.goal_alternatives)));
+  positions.insert(positions.begin(), first);
+  // Side by side: an unreachable position costs the whole time budget, so one after another
+  // they cost it as many times. The first in order with a path wins; those after it are
+  // called off, and those before it had none.
+  std::vector<std::atomic<bool>> call_off(positions.size());
+  std::vector<std::future<std::optional<Path>>> searches;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    searches.push_back(std::async(std::launch::async, [&, i] {
+      return planner.plan(vehicle, positions[i], seed + std::uint32_t(i), call_off[i]);
+    }));
+  }
+  Reach r{first, std::nullopt, 0};
+  for (std::size_t i = 0; i < positions.size() && !r.path; ++i) {
+    r.tried = int(i) + 1;
+    if ((r.path = searches[i].get())) r.position = positions[i];
+  }
+  for (std::size_t j = std::size_t(r.tried); j < positions.size(); ++j) call_off[j] = true;
+  return r;  // the searches called off end within an iteration, and their futures wait for them
 }
 
 std::string unreachable(const PlanningParams& params, int tried) {

@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include <atomic>
 #include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
@@ -222,6 +224,18 @@ TEST(PlanRoute, DropsAGoalBehindASealedWallAndFliesToTheNext) {
     EXPECT_NE(plan.order.front(), 1) << horizon;
     rooms.expectCollisionFree(plan.route);
   }
+}
+
+// A search called off gives up: through the door it finds the way, called off before it
+// starts it finds none (as a search of a position after the winner among alternatives).
+TEST(PathPlanner, ASearchCalledOffFindsNoPath) {
+  TwoRooms rooms(3.0);
+  const PathPlanner planner(rooms.model, rooms.params);
+  const Eigen::Vector3d a(6, 1, 2), b(10, 1, 2);
+  ASSERT_FALSE(planner.isMotionValid(a, b));
+  const std::atomic<bool> go{false}, stop{true};
+  EXPECT_TRUE(planner.plan(a, b, 7, go).has_value());
+  EXPECT_FALSE(planner.plan(a, b, 7, stop).has_value());
 }
 
 TEST(PlanRoute, WithAHorizonOrdersAgainWhenThePlannedLegIsLongerThanItsEstimate) {

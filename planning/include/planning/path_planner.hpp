@@ -1,4 +1,5 @@
 #pragma once
+#include <atomic>
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
@@ -29,6 +30,10 @@ class PathPlanner {
   std::optional<Path> plan(const Eigen::Vector3d& start, const Eigen::Vector3d& goal) const;
   std::optional<Path> plan(const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
                            std::uint32_t seed) const;
+  /// The same, given up (nullopt) as soon as `*cancel` turns true: for searches run side by
+  /// side of which only the first to succeed in some order is wanted.
+  std::optional<Path> plan(const Eigen::Vector3d& start, const Eigen::Vector3d& goal, std::uint32_t seed,
+                           const std::atomic<bool>& cancel) const;
 
   bool inBox(const Eigen::Vector3d& p) const;
   /// In the box and free.
