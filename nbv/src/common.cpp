@@ -256,13 +256,13 @@ void dilate(std::vector<float>& v, int nx, int ny, int reach, bool along_x, Bett
 
 }  // namespace
 
-std::vector<ColumnSpan> columnSpans(const HashGrid& grid, const std::vector<Float4>& colliders,
-                                    const SimulationParams& p, const Box& box) {
+ColumnExtremes::ColumnExtremes(const HashGrid& grid)
+    : high(std::size_t(grid.geom.dims[0]) * grid.geom.dims[1], -std::numeric_limits<float>::infinity()),
+      low(high.size(), std::numeric_limits<float>::infinity()) {}
+
+void ColumnExtremes::add(const HashGrid& grid, const std::vector<Float4>& colliders) {
   const GridGeometry& g = grid.geom;
   const int nx = g.dims[0], ny = g.dims[1];
-  const float none_high = -std::numeric_limits<float>::infinity();
-  const float none_low = std::numeric_limits<float>::infinity();
-  std::vector<float> high(std::size_t(nx) * ny, none_high), low(high.size(), none_low);
   for (const Float4& q : colliders) {
     const Cell c = g.cellOf(q.x, q.y, q.z);
     if (c.x < 0 || c.y < 0 || c.x >= nx || c.y >= ny) continue;
@@ -270,6 +270,14 @@ std::vector<ColumnSpan> columnSpans(const HashGrid& grid, const std::vector<Floa
     high[k] = std::max(high[k], q.z);
     low[k] = std::min(low[k], q.z);
   }
+}
+
+std::vector<ColumnSpan> columnSpans(const HashGrid& grid, const ColumnExtremes& extremes,
+                                    const SimulationParams& p, const Box& box) {
+  const GridGeometry& g = grid.geom;
+  const int nx = g.dims[0], ny = g.dims[1];
+  const float none_low = std::numeric_limits<float>::infinity();
+  std::vector<float> high = extremes.high, low = extremes.low;
   const int reach = static_cast<int>(std::ceil(p.free_fall_reach / g.cell[0]));
   const auto greater = [](float a, float b) { return a > b; };
   const auto less = [](float a, float b) { return a < b; };
@@ -389,12 +397,16 @@ bool ConvergenceTracker::update(const std::vector<GapCluster>& gaps, std::uint64
 GeneratorBase::GeneratorBase(const SimulationParams& params, const Box& box)
     : params_(params), box_(box), geo_(makeGeometry(params, box)),
       colliders_(geo_.hash, colliderMinDistance(params)),
-      columns_(columnSpans(geo_.hash, {}, params, box)) {}
+      column_extremes_(geo_.hash),
+      columns_(columnSpans(geo_.hash, column_extremes_, params, box)) {}
 
 void GeneratorBase::addColliders(const std::vector<Eigen::Vector3f>& points) {
   const std::vector<Float4> added = colliders_.add(points);
   if (added.empty()) return;
-  if (params_.skip_free_fall) columns_ = columnSpans(geo_.hash, colliders_.points(), params_, box_);
+  if (params_.skip_free_fall) {
+    column_extremes_.add(geo_.hash, added);
+    columns_ = columnSpans(geo_.hash, column_extremes_, params_, box_);
+  }
   uploadColliders(added);
 }
 

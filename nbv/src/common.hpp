@@ -61,10 +61,18 @@ class ColliderSet {
   std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> cells_;  // linear cell -> points
 };
 
-/// The free-fall span of every hash column (x fastest) for these colliders: the highest
-/// collider within free_fall_reach plus free_fall_clearance (at most b's top) and the lowest
-/// minus it; bottom = +inf where no collider is near.
-std::vector<ColumnSpan> columnSpans(const HashGrid& grid, const std::vector<Float4>& colliders,
+/// The highest and the lowest collider in each hash column (x fastest), kept up to date point
+/// by point: a round adds its new colliders, not the whole cloud again.
+struct ColumnExtremes {
+  explicit ColumnExtremes(const HashGrid& grid);  ///< no collider yet
+  void add(const HashGrid& grid, const std::vector<Float4>& colliders);
+  std::vector<float> high, low;  ///< -inf / +inf in a column without colliders
+};
+
+/// The free-fall span of every hash column (x fastest) for colliders of these extremes: the
+/// highest collider within free_fall_reach plus free_fall_clearance (at most b's top) and the
+/// lowest minus it; bottom = +inf where no collider is near.
+std::vector<ColumnSpan> columnSpans(const HashGrid& grid, const ColumnExtremes& extremes,
                                     const SimulationParams& params, const Box& box);
 
 /// A gap: gain cells merged within merge_radius, with their summed count and the mean contact
@@ -137,6 +145,7 @@ class GeneratorBase : public NbvGenerator {
   Box box_;
   Geometry geo_;
   ColliderSet colliders_;
+  ColumnExtremes column_extremes_;   ///< of colliders_
   std::vector<ColumnSpan> columns_;  ///< of colliders_, updated before uploadColliders()
 };
 

@@ -325,8 +325,10 @@ TEST(FreeFall, ColumnSpansReachAroundTheCollidersAndDrainEmptyColumns) {
   p.free_fall_reach = 1.f;  // two columns of 0.5 m
   const nbv::Box b = box(10, 10, 20);
   const nbv::detail::Geometry g = nbv::detail::makeGeometry(p, b);
-  const std::vector<nbv::Float4> colliders = {{2.2f, 2.2f, 5.f, 0.f}, {2.3f, 2.4f, 7.f, 0.f}};
-  const auto spans = nbv::detail::columnSpans(g.hash, colliders, p, b);
+  nbv::detail::ColumnExtremes extremes(g.hash);
+  extremes.add(g.hash, {{2.2f, 2.2f, 5.f, 0.f}});
+  extremes.add(g.hash, {{2.3f, 2.4f, 7.f, 0.f}});  // a later round's collider in the same column
+  const auto spans = nbv::detail::columnSpans(g.hash, extremes, p, b);
   const int nx = g.hash.geom.dims[0];
   const auto at = [&](int x, int y) { return spans[std::size_t(y) * nx + x]; };
   EXPECT_FLOAT_EQ(at(4, 4).top, 8.f);     // the collider's own column: highest 7 + 1

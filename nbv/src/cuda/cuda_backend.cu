@@ -548,9 +548,9 @@ class CudaGenerator final : public GeneratorBase {
     std::size_t temp = 0;
     NBV_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(nullptr, temp, ckeys_in_.get(), ckeys_out_.get(), cvals_in_.get(),
                                                    cvals_out_.get(), count, 0, sort_bits_, stream_));
-    DeviceArray<unsigned char> scratch;
-    scratch.allocate(temp, bytes_);
-    NBV_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(scratch.get(), temp, ckeys_in_.get(), ckeys_out_.get(),
+    // Kept between rounds: an allocation and a free each round cost more than the sort.
+    if (sort_scratch_.size() < temp) sort_scratch_.allocate(temp, bytes_);
+    NBV_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(sort_scratch_.get(), temp, ckeys_in_.get(), ckeys_out_.get(),
                                                    cvals_in_.get(), cvals_out_.get(), count, 0, sort_bits_, stream_));
     NBV_CUDA_CHECK(cudaMemsetAsync(c_start_.get(), 0xff, c_start_.bytes(), stream_));
     reorderKernel<<<blocks(count), kBlock, 0, stream_>>>(ckeys_out_.get(), cvals_out_.get(), coll_raw_.get(),
@@ -561,7 +561,7 @@ class CudaGenerator final : public GeneratorBase {
       halfCollidersKernel<<<blocks(count), kBlock, 0, stream_>>>(coll_sorted_.get(), coll_half_.get(), halfOrigin(box_), count);
       NBV_CUDA_CHECK(cudaGetLastError());
     }
-    NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));  // scratch is freed on return
+    NBV_CUDA_CHECK(cudaStreamSynchronize(stream_));
   }
 
   int phases() const { return cell_lists_ ? kPhases : 1; }
@@ -716,6 +716,7 @@ class CudaGenerator final : public GeneratorBase {
   cudaEvent_t snapshot_ready_ = nullptr;
   bool snapshot_taken_ = false;  ///< snapshotGain() was called since resetGain()
   DeviceArray<unsigned char> sort_temp_;
+  DeviceArray<unsigned char> sort_scratch_;  ///< the collider sort's temporary storage
   cudaGraphExec_t batch_graph_ = nullptr, single_graph_[kPhases] = {};
 };
 
