@@ -65,15 +65,21 @@ mapping::UnknownPolicy policyOf(const benchmark::State& s) {
   return s.range(0) ? mapping::UnknownPolicy::Pessimistic : mapping::UnknownPolicy::Optimistic;
 }
 
-void BM_StateCheck(benchmark::State& state) {
-  const mapping::CollisionModel model(urban().map, vehicle(), policyOf(state));
-  std::mt19937 rng(1);
+/// The timed loop of the state checks: 4096 poses in and around the urban box, in turn; the
+/// share of them found free.
+double checkPoses(benchmark::State& state, const mapping::CollisionModel& model, unsigned seed) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-32, 32), uz(0, 40);
   std::vector<Eigen::Vector3d> pts(4096);
   for (auto& p : pts) p = {u(rng), u(rng), uz(rng)};
   std::size_t i = 0, free = 0;
   for (auto _ : state) free += model.isFree(pts[i++ & 4095]);
-  state.counters["free_fraction"] = double(free) / double(state.iterations());
+  return double(free) / double(state.iterations());
+}
+
+void BM_StateCheck(benchmark::State& state) {
+  const mapping::CollisionModel model(urban().map, vehicle(), policyOf(state));
+  state.counters["free_fraction"] = checkPoses(state, model, 1);
 }
 BENCHMARK(BM_StateCheck)->Arg(0)->Arg(1)->ArgName("pessimistic");
 
@@ -81,13 +87,8 @@ BENCHMARK(BM_StateCheck)->Arg(0)->Arg(1)->ArgName("pessimistic");
 // searches of a round make them; its memo of complete subtrees is shared by every thread.
 void BM_StateCheckSharedModel(benchmark::State& state) {
   static const mapping::CollisionModel model(urban().map, vehicle(), mapping::UnknownPolicy::Pessimistic);
-  std::mt19937 rng(1 + unsigned(state.thread_index()));
-  std::uniform_real_distribution<double> u(-32, 32), uz(0, 40);
-  std::vector<Eigen::Vector3d> pts(4096);
-  for (auto& p : pts) p = {u(rng), u(rng), uz(rng)};
-  std::size_t i = 0, free = 0;
-  for (auto _ : state) free += model.isFree(pts[i++ & 4095]);
-  state.counters["free_fraction"] = benchmark::Counter(double(free) / double(state.iterations()), benchmark::Counter::kAvgThreads);
+  const double free = checkPoses(state, model, 1 + unsigned(state.thread_index()));
+  state.counters["free_fraction"] = benchmark::Counter(free, benchmark::Counter::kAvgThreads);
 }
 BENCHMARK(BM_StateCheckSharedModel)->ThreadRange(1, 16)->UseRealTime();
 
