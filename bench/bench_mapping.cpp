@@ -135,7 +135,7 @@ void BM_FrontierTrackerAfterOneScan(benchmark::State& state) {
       continue;
     }
     if (mode == 2) {
-      benchmark::DoNotOptimize(tracker->spreadCells(*map, 16.0, Eigen::Vector3d::Zero(), 4.0));
+      benchmark::DoNotOptimize(tracker->spreadCells(*map, 16.0, {{Eigen::Vector3d::Zero(), 4.0}}));
       continue;
     }
     const auto found = tracker->clusters(*map);

@@ -75,29 +75,30 @@ class FrontierTracker::Grid {
     return cluster(map);
   }
 
-  std::vector<Eigen::Vector3d> spreadCells(const OccupancyMap& map, double spacing_m,
-                                           const Eigen::Vector3d& keep_out_centre, double keep_out_radius) {
+  std::vector<Eigen::Vector3d> spreadCells(const OccupancyMap& map, double spacing_m, const std::vector<Ball>& kept_out) {
     if (!(spacing_m > 0.0))
       throw std::invalid_argument("spreadCells: the spacing must be > 0 m, got " + std::to_string(spacing_m));
     update(map);
     const Cubes cubes(map, *this, spacing_m);
-    // The frontier cells outside the ball as candidates of their cubes, from one stretch of
-    // the list: `parts` stretches, each on a thread of its own.
+    const auto keptOut = [&](std::size_t i) {
+      const Eigen::Vector3d p = cubes.position(coords(i));
+      return std::any_of(kept_out.begin(), kept_out.end(),
+                         [&](const Ball& b) { return (p - b.centre).squaredNorm() < b.radius * b.radius; });
+    };
+    // The frontier cells as candidates of their cubes, from one stretch of the list: `parts`
+    // stretches, each on a thread of its own.
     const std::size_t parts = detail::workerCount(params_.threads, listed_.size(), kCellsPerThread);
     const std::size_t stretch = (listed_.size() + parts - 1) / parts;
-    const double keep_out2 = keep_out_radius * keep_out_radius;
     const auto forEachCandidate = [&](std::size_t part, const auto& visit) {
       const std::size_t end = std::min(listed_.size(), (part + 1) * stretch);
       for (std::size_t k = std::min(listed_.size(), part * stretch); k < end; ++k) {
         const std::size_t i = listed_[k];
-        const std::array<int, 3> xyz = coords(i);
-        if (keep_out_radius > 0.0 && (cubes.position(xyz) - keep_out_centre).squaredNorm() < keep_out2) continue;
-        visit(cubes.of(i, xyz));
+        visit(cubes.of(i, coords(i)));
       }
     };
-    // Each cube's nearest cell first; only where that one lies in a cluster too small (rare:
-    // specks of noise) are the cube's other cells ranked and tried. Of equal distances the
-    // first in grid order stays, within a stretch and across them.
+    // Each cube's nearest cell first; only where that one is kept out or lies in a cluster too
+    // small (specks of noise) are the cube's other cells ranked and tried. Of equal distances
+    // the first in grid order stays, within a stretch and across them.
     const Candidate none{0, std::numeric_limits<double>::infinity(), kNone};
     std::vector<std::vector<Candidate>> nearest_in(parts, std::vector<Candidate>(cubes.count(), none));
     detail::parallelFor(parts, [&](std::size_t part) {
@@ -113,9 +114,10 @@ class FrontierTracker::Grid {
     std::vector<bool> retry(cubes.count(), false);
     std::vector<std::size_t> queue;
     bool any_retry = false;
+    const auto acceptable = [&](std::size_t cell) { return !keptOut(cell) && inCluster(cell, queue); };
     for (const Candidate& c : nearest) {
       if (c.cell == kNone) continue;
-      if (inCluster(c.cell, queue)) chosen[c.cube] = c.cell; else retry[c.cube] = any_retry = true;
+      if (acceptable(c.cell)) chosen[c.cube] = c.cell; else retry[c.cube] = any_retry = true;
     }
     if (any_retry) {
       std::vector<std::vector<Candidate>> others_in(parts);
@@ -128,7 +130,7 @@ class FrontierTracker::Grid {
       for (const std::vector<Candidate>& o : others_in) others.insert(others.end(), o.begin(), o.end());
       std::sort(others.begin(), others.end());
       for (const Candidate& c : others) {
-        if (retry[c.cube] && inCluster(c.cell, queue)) chosen[c.cube] = c.cell, retry[c.cube] = false;
+        if (retry[c.cube] && acceptable(c.cell)) chosen[c.cube] = c.cell, retry[c.cube] = false;
       }
     }
     std::vector<Eigen::Vector3d> cells;
@@ -357,9 +359,8 @@ void FrontierTracker::update(const OccupancyMap& map) { grid_->update(map); }
 std::vector<FrontierCluster> FrontierTracker::clusters(const OccupancyMap& map) { return grid_->clusters(map); }
 
 std::vector<Eigen::Vector3d> FrontierTracker::spreadCells(const OccupancyMap& map, double spacing_m,
-                                                          const Eigen::Vector3d& keep_out_centre,
-                                                          double keep_out_radius) {
-  return grid_->spreadCells(map, spacing_m, keep_out_centre, keep_out_radius);
+                                                          const std::vector<Ball>& kept_out) {
+  return grid_->spreadCells(map, spacing_m, kept_out);
 }
 
 std::vector<FrontierCluster> findFrontiers(const OccupancyMap& map, const Eigen::AlignedBox3d& box,

@@ -14,9 +14,10 @@ FrontierStrategy::FrontierStrategy(FrontierStrategyParams params, planning::Plan
     : params_(std::move(params)), planning_(std::move(planning)) {}
 
 std::vector<Eigen::Vector3d> FrontierStrategy::spreadGoals(MapState& state, const Eigen::Vector3d& vehicle,
-                                                           int count, double spacing_m) const {
-  std::vector<Eigen::Vector3d> goals =
-      state.frontiers.spreadCells(state.map, spacing_m, vehicle, params_.min_goal_distance_m);
+                                                           int count, double spacing_m,
+                                                           std::vector<mapping::FrontierTracker::Ball> passed_over) const {
+  passed_over.push_back({vehicle, params_.min_goal_distance_m});
+  std::vector<Eigen::Vector3d> goals = state.frontiers.spreadCells(state.map, spacing_m, passed_over);
   const auto nearer = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return (a - vehicle).squaredNorm() < (b - vehicle).squaredNorm();
   };

@@ -16,9 +16,11 @@ class FrontierStrategy : public ExplorationStrategy {
   void forgetLatestPlan() override;
   /// Frontier cells spread over the map, for a strategy that weighs them beside its own
   /// goals: in each cube of spacing_m, the frontier cell nearest the cube's centre; the cubes
-  /// nearest the vehicle first, up to `count`, none within min_goal_distance of it.
+  /// nearest the vehicle first, up to `count`, none within min_goal_distance of it nor in a
+  /// ball of `passed_over` (where the cube's next cell nearest its centre stands in).
   std::vector<Eigen::Vector3d> spreadGoals(MapState& state, const Eigen::Vector3d& vehicle, int count,
-                                           double spacing_m) const;
+                                           double spacing_m,
+                                           std::vector<mapping::FrontierTracker::Ball> passed_over = {}) const;
 
  private:
   /// True where `cell` lies within goal_radius_m of max_visits cells flown to before.

@@ -267,7 +267,7 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
            "a gap this close to one already flown to is not flown to again; 0 = no memory", "m",
            Range::nonNegative())
       .add("unreachable_rest_rounds", p.unreachable_rest_rounds,
-           "a goal the route found no path to is left out of this many rounds after; 0 = tried every round",
+           "a goal the route found no path to, and a frontier cell that gave no goal, is left out of this many rounds after; 0 = tried every round",
            "rounds", Range::atLeast(0))
       .add("min_unknown_in_view", p.min_unknown_in_view,
            "an NBV whose view position sees fewer unknown cells is not flown to; 0 = no check",

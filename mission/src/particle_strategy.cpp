@@ -50,6 +50,7 @@ class ParticleStrategy : public ExplorationStrategy {
     ++round_;
     visited_before_plan_ = visited_.size();
     unreachable_before_plan_ = unreachable_.size();
+    resting_before_plan_ = resting_.size();
     fell_back_this_plan_ = false;
     // The frontier goals are made ready for the route. They read the map and its frontiers
     // alone, so they are made beside the NBV round, which reads neither (on the GPU backend
@@ -145,23 +146,30 @@ class ParticleStrategy : public ExplorationStrategy {
   }
 
   /// The frontier goals of this round, ready for the route, ranks still to be given: spread
-  /// over the map and not flown to; each seen from the free position nearest its cell that
-  /// sees it (as the route would move it) and weighed by the unknown that view shows.
+  /// over the map, passing over cells near gaps flown to or left to rest; each seen from the
+  /// free position nearest its cell that sees it (as the route would move it) and weighed by
+  /// the unknown that view shows. A cell that gives no goal rests too, so that its cube offers
+  /// another cell next round rather than the same one again.
   std::vector<nbv::Viewpoint> frontierGoals(MapState& state, const VehicleState& vehicle) {
     const planning::PathPlanner planner(state.collision, planning_);
+    std::vector<Eigen::Vector3d> cells = fallback_.spreadGoals(state, vehicle.position, params_.frontier_goals,
+                                                               params_.frontier_goal_spacing_m, keptOut(true));
     std::vector<std::future<std::optional<nbv::Viewpoint>>> placing;
-    for (const Eigen::Vector3d& cell : fallback_.spreadGoals(state, vehicle.position, params_.frontier_goals,
-                                                             params_.frontier_goal_spacing_m)) {
-      if (leftOut(cell.cast<float>())) continue;
+    for (const Eigen::Vector3d& cell : cells) {
       placing.push_back(std::async(std::launch::async, [this, &state, &planner, cell] {
         return frontierGoal(state.map, planner, cell);
       }));
     }
-    std::vector<nbv::Viewpoint> goals;
+    std::vector<nbv::Viewpoint> placed;
     for (auto& p : placing) {
-      if (std::optional<nbv::Viewpoint> goal = p.get()) goals.push_back(*goal);
+      if (std::optional<nbv::Viewpoint> goal = p.get()) placed.push_back(*goal);
     }
-    return seeingUnknown(state.map, std::move(goals));
+    std::vector<nbv::Viewpoint> goals = seeingUnknown(state.map, std::move(placed));
+    for (const Eigen::Vector3d& cell : cells) {
+      const auto gives = [&](const nbv::Viewpoint& g) { return g.gap == cell.cast<float>(); };
+      if (std::none_of(goals.begin(), goals.end(), gives)) resting_.push_back({cell.cast<float>(), round_});
+    }
+    return goals;
   }
 
   /// A frontier cell as a goal, facing it from frontier_goal_standoff_m out on its free side
@@ -210,17 +218,32 @@ class ParticleStrategy : public ExplorationStrategy {
   void forgetLatestPlan() override {
     visited_.resize(visited_before_plan_);
     unreachable_.resize(unreachable_before_plan_);
+    resting_.resize(resting_before_plan_);
     if (fell_back_this_plan_) fallback_.forgetLatestPlan();
   }
 
   /// A gap not to fly to this round: near one flown to, or one found unreachable within the
   /// last unreachable_rest_rounds rounds.
   bool leftOut(const Eigen::Vector3f& gap) const {
-    const auto near = [&](const Eigen::Vector3f& v) { return (v - gap).norm() < params_.visited_gap_radius_m; };
-    return std::any_of(visited_.begin(), visited_.end(), near) ||
-           std::any_of(unreachable_.begin(), unreachable_.end(), [&](const UnreachableGap& u) {
-             return round_ - u.round <= params_.unreachable_rest_rounds && near(u.gap);
-           });
+    const std::vector<mapping::FrontierTracker::Ball> balls = keptOut(false);
+    return std::any_of(balls.begin(), balls.end(), [&](const mapping::FrontierTracker::Ball& b) {
+      return (b.centre - gap.cast<double>()).norm() < b.radius;
+    });
+  }
+
+  /// The space around gaps not to fly to this round (leftOut), and with `resting_cells`
+  /// around the frontier cells that gave no goal within the last unreachable_rest_rounds rounds.
+  std::vector<mapping::FrontierTracker::Ball> keptOut(bool resting_cells) const {
+    std::vector<mapping::FrontierTracker::Ball> balls;
+    const double r = params_.visited_gap_radius_m;
+    for (const Eigen::Vector3f& v : visited_) balls.push_back({v.cast<double>(), r});
+    const auto rest = [&](const std::vector<RestingGap>& list) {
+      for (const RestingGap& u : list)
+        if (round_ - u.round <= params_.unreachable_rest_rounds) balls.push_back({u.gap.cast<double>(), r});
+    };
+    rest(unreachable_);
+    if (resting_cells) rest(resting_);
+    return balls;
   }
 
   /// Notes the gaps of the goals the route flies to and of those it found no path to.
@@ -245,12 +268,13 @@ class ParticleStrategy : public ExplorationStrategy {
   std::unique_ptr<nbv::NbvGenerator> generator_;
   int round_ = 0;
   std::vector<Eigen::Vector3f> visited_;  ///< gaps of the NBVs flown to
-  struct UnreachableGap {
+  struct RestingGap {
     Eigen::Vector3f gap;
-    int round;  ///< found unreachable in
+    int round;  ///< left to rest from
   };
-  std::vector<UnreachableGap> unreachable_;
-  std::size_t visited_before_plan_ = 0, unreachable_before_plan_ = 0;  ///< sizes before the latest plan
+  std::vector<RestingGap> unreachable_;  ///< gaps the route found no path to
+  std::vector<RestingGap> resting_;      ///< frontier cells that gave no goal
+  std::size_t visited_before_plan_ = 0, unreachable_before_plan_ = 0, resting_before_plan_ = 0;  ///< sizes before the latest plan
   bool fell_back_this_plan_ = false;  ///< the latest plan is the frontier fallback's
   std::string fell_back_;  ///< said in backend() once the CPU took over
 };

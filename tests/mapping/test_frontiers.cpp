@@ -169,16 +169,19 @@ TEST(FrontierTracker, EqualsFindFrontiersAfterEveryScan) {
 
 namespace {
 
-/// spreadCells by its definition, from the clusters: per cube the cell nearest its centre,
-/// equal distances to the first in grid order (z, then y, then x).
+using Balls = std::vector<mapping::FrontierTracker::Ball>;
+
+/// spreadCells by its definition, from the clusters: per cube the cell outside the balls
+/// nearest its centre, equal distances to the first in grid order (z, then y, then x).
 std::vector<Eigen::Vector3d> spreadFromClusters(const std::vector<mapping::FrontierCluster>& clusters, double spacing,
-                                                const Eigen::Vector3d& keep_out, double keep_out_radius) {
+                                                const Balls& kept_out) {
   using Key = std::tuple<long, long, long>;
   const auto gridOrder = [](const Eigen::Vector3d& c) { return std::make_tuple(c.z(), c.y(), c.x()); };
   std::map<Key, std::pair<double, Eigen::Vector3d>> best;
   for (const auto& cluster : clusters)
     for (const Eigen::Vector3d& c : cluster.cells) {
-      if ((c - keep_out).norm() < keep_out_radius) continue;
+      if (std::any_of(kept_out.begin(), kept_out.end(), [&](const auto& b) { return (c - b.centre).norm() < b.radius; }))
+        continue;
       const Eigen::Vector3d cube = (c / spacing).array().floor();
       const double d2 = (c - (cube.array() + 0.5).matrix() * spacing).squaredNorm();
       const Key key{long(cube.z()), long(cube.y()), long(cube.x())};
@@ -193,8 +196,9 @@ std::vector<Eigen::Vector3d> spreadFromClusters(const std::vector<mapping::Front
 
 }  // namespace
 
-// Spread over a scanned map, the cells are those chosen from the clusters, cube by cube, with
-// and without a ball kept out, after every scan.
+// Spread over a scanned map, the cells are those chosen from the clusters, cube by cube, after
+// every scan: with no ball kept out, with one round the vehicle, and with small balls round
+// the cells chosen without any, so that their cubes' next cells stand in.
 TEST(FrontierTracker, SpreadCellsAreTheClustersNearestCubeCentres) {
   mapping::MapParams mp;
   mp.max_range = 20.0;
@@ -207,9 +211,11 @@ TEST(FrontierTracker, SpreadCellsAreTheClustersNearestCubeCentres) {
     map.insertScan(s);
     const auto clusters = mapping::findFrontiers(map, box);
     for (const double spacing : {2.0, 3.0}) {
-      for (const double keep_out : {0.0, 4.0}) {
-        const auto expected = spreadFromClusters(clusters, spacing, vehicle, keep_out);
-        ASSERT_EQ(tracker.spreadCells(map, spacing, vehicle, keep_out), expected) << spacing << " " << keep_out;
+      Balls round_the_first;
+      for (const Eigen::Vector3d& c : tracker.spreadCells(map, spacing)) round_the_first.push_back({c, 0.6});
+      for (const Balls& kept_out : {Balls{}, Balls{{vehicle, 4.0}}, round_the_first}) {
+        const auto expected = spreadFromClusters(clusters, spacing, kept_out);
+        ASSERT_EQ(tracker.spreadCells(map, spacing, kept_out), expected) << spacing << " " << kept_out.size();
         compared += expected.size();
       }
     }
@@ -233,24 +239,28 @@ TEST(FrontierTracker, SpreadCellsOnSeveralThreadsAreThoseOfOne) {
   const auto clusters = mapping::findFrontiers(map, box);
   ASSERT_EQ(clusters.size(), 1u) << "the specks are below min_cluster_size";
   ASSERT_GE(clusters[0].size(), 4u * 32768u);
-  for (const double keep_out : {0.0, 40.0}) {
-    const Eigen::Vector3d vehicle(100, 100, 4);
-    const auto spread = on_four.spreadCells(map, 16.0, vehicle, keep_out);
-    EXPECT_EQ(spread, on_one.spreadCells(map, 16.0, vehicle, keep_out)) << keep_out;
-    EXPECT_EQ(spread, spreadFromClusters(clusters, 16.0, vehicle, keep_out)) << keep_out;
+  for (const Balls& kept_out : {Balls{}, Balls{{Eigen::Vector3d(100, 100, 4), 40.0}}}) {
+    const auto spread = on_four.spreadCells(map, 16.0, kept_out);
+    EXPECT_EQ(spread, on_one.spreadCells(map, 16.0, kept_out)) << kept_out.size();
+    EXPECT_EQ(spread, spreadFromClusters(clusters, 16.0, kept_out)) << kept_out.size();
   }
 }
 
 // A speck of frontier (a cluster below min_cluster_size) nearer a cube's centre gives way to
-// the cluster beside it; kept out, the cluster leaves its cube empty; a bad spacing is an error.
-TEST(FrontierTracker, SpreadCellsSkipSpecksAndTheBallKeptOut) {
+// the cluster beside it; a ball round that cell gives way to the cluster's next cell (of equal
+// distances, the first in grid order); kept out whole, the cluster leaves its cube empty; a
+// bad spacing is an error.
+TEST(FrontierTracker, SpreadCellsSkipSpecksAndTheBallsKeptOut) {
   const mapping::OccupancyMap map = handMadeMap({{{0, 0, 0}, {1, 1, 1}}, {{4, 4, 4}, {4, 4, 4}}});
   const Eigen::AlignedBox3d box(Eigen::Vector3d(-2, -2, -2), Eigen::Vector3d(8, 8, 8));
   mapping::FrontierTracker tracker(map, box);
-  const Eigen::Vector3d far_away(100, 100, 100);
-  const auto cells = tracker.spreadCells(map, 8.0, far_away, 1.0);
+  const Balls far_away{{Eigen::Vector3d(100, 100, 100), 1.0}};
+  const auto cells = tracker.spreadCells(map, 8.0, far_away);
   ASSERT_EQ(cells.size(), 1u);
   EXPECT_EQ(cells[0], Eigen::Vector3d(1.5, 1.5, 1.5));
-  EXPECT_TRUE(tracker.spreadCells(map, 8.0, Eigen::Vector3d(1, 1, 1), 3.0).empty());
-  EXPECT_THROW(tracker.spreadCells(map, 0.0, far_away, 1.0), std::invalid_argument);
+  const auto next = tracker.spreadCells(map, 8.0, {{Eigen::Vector3d(1.5, 1.5, 1.5), 0.5}});
+  ASSERT_EQ(next.size(), 1u);
+  EXPECT_EQ(next[0], Eigen::Vector3d(1.5, 1.5, 0.5));
+  EXPECT_TRUE(tracker.spreadCells(map, 8.0, {{Eigen::Vector3d(1, 1, 1), 3.0}}).empty());
+  EXPECT_THROW(tracker.spreadCells(map, 0.0, far_away), std::invalid_argument);
 }

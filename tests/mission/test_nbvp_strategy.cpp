@@ -182,6 +182,28 @@ TEST(ParticleStrategy, SeesAFrontierGoalFromItsStandoff) {
   }
 }
 
+// A frontier cell flown to is passed over with the space within visited_gap_radius_m of it,
+// and its cube offers its next cell nearest the centre instead. The open end's face spans two
+// 16 m cubes (y below and above 0), 4 m high: were a cube's nearest cell all it offered, the
+// goals would run out after two rounds.
+TEST(ParticleStrategy, FrontierCubesOfferTheirNextCellOnceOneWasFlownTo) {
+  mission::MissionConfig config;
+  config.particle.backend = nbv::Backend::Cpu;
+  config.particle.frontier_fallback = false;
+  config.particle.simulation.particle_count = 256;
+  config.particle.simulation.max_steps = 50;
+  config.particle.simulation.max_time_ms = 0.0;
+  Rounds rounds(corridor(false), "particle", config);
+  std::vector<Vector3d> goals;
+  for (int k = 0; k < 4; ++k) {
+    const mission::StrategyPlan plan = rounds.next();
+    ASSERT_EQ(plan.goal, "frontier") << "round " << k + 1 << ": " << plan.note;
+    const Vector3d goal = plan.route.waypoints.back().position;
+    for (const Vector3d& before : goals) EXPECT_GT((goal - before).norm(), 0.5) << "round " << k + 1;
+    goals.push_back(goal);
+  }
+}
+
 // The open end's face is the only frontier. Its cells lie within 3 m of each other, so with a
 // goal radius of 1 m the strategy has several goals to fly to there, and with 4 m one.
 TEST(FrontierStrategy, DoesNotFlyToTheSameFrontierCellTwice) {

@@ -51,15 +51,21 @@ class FrontierTracker {
   /// The frontier clusters of `map` now (the map given to the constructor, or one with the
   /// same resolution), largest first.
   std::vector<FrontierCluster> clusters(const OccupancyMap& map);
+  /// A ball of space whose frontier cells spreadCells passes over.
+  struct Ball {
+    Eigen::Vector3d centre;
+    double radius;  ///< m
+  };
   /// Frontier cells spread over the map, one per cube of `spacing_m` (cubes aligned to the
   /// map's origin): of the cube's cells that belong to a cluster of at least
-  /// params.min_cluster_size cells and lie no nearer than `keep_out_radius` to
-  /// `keep_out_centre`, the one nearest the cube's centre (equal distances: the first in grid
-  /// order, z then y then x). The cubes come in grid order. The cells clusters() would give
-  /// for the same choice, for one pass over the frontier cells instead of their clustering.
+  /// params.min_cluster_size cells and lie in none of the balls `kept_out`, the one nearest
+  /// the cube's centre (equal distances: the first in grid order, z then y then x). The cubes
+  /// come in grid order. The cells clusters() would give for the same choice, for one pass
+  /// over the frontier cells instead of their clustering. A cube's other cells are looked at
+  /// only where its nearest is kept out or in a smaller cluster, so balls cost little.
   /// Throws std::invalid_argument unless spacing_m > 0.
   std::vector<Eigen::Vector3d> spreadCells(const OccupancyMap& map, double spacing_m,
-                                           const Eigen::Vector3d& keep_out_centre, double keep_out_radius);
+                                           const std::vector<Ball>& kept_out = {});
 
  private:
   class Grid;

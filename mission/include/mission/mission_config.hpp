@@ -95,7 +95,9 @@ struct ParticleStrategyParams {
   /// A goal the route found no path to is left out of this many rounds after (its gap, and
   /// those within visited_gap_radius_m): each try costs the planner's whole time budget for
   /// every view position tried, and a pocket the map closes off stays closed for a while.
-  /// 0 = tried every round.
+  /// So does a frontier cell that gave no goal (no view position, too little unknown in
+  /// view): its cube then offers its next cell, not the same one every round. 0 = tried
+  /// every round.
   int unreachable_rest_rounds = 5;
   /// An NBV whose view position sees fewer unknown cells than this (counted as nbvp counts a
   /// node's gain: view_gain_rays rays out to view_gain_range_m) is not flown to: the particles
