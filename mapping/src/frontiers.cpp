@@ -80,13 +80,15 @@ class FrontierTracker::Grid {
       throw std::invalid_argument("spreadCells: the spacing must be > 0 m, got " + std::to_string(spacing_m));
     update(map);
     const Cubes cubes(map, *this, spacing_m);
-    const auto keptOut = [&](std::size_t i) {
-      const Eigen::Vector3d p = cubes.position(coords(i));
-      return std::any_of(kept_out.begin(), kept_out.end(),
+    const std::vector<std::vector<Ball>> balls_in = cubes.ballsReaching(kept_out);
+    const auto keptOut = [&](const Candidate& c) {
+      const Eigen::Vector3d p = cubes.position(coords(c.cell));
+      return std::any_of(balls_in[c.cube].begin(), balls_in[c.cube].end(),
                          [&](const Ball& b) { return (p - b.centre).squaredNorm() < b.radius * b.radius; });
     };
-    // The frontier cells as candidates of their cubes, from one stretch of the list: `parts`
-    // stretches, each on a thread of its own.
+    // Per cube, the admitted frontier cell nearest its centre, from `parts` stretches of the
+    // list, each on a thread of its own. Of equal distances the first in grid order stays,
+    // within a stretch and across them.
     const std::size_t parts = detail::workerCount(params_.threads, listed_.size(), kCellsPerThread);
     const std::size_t stretch = (listed_.size() + parts - 1) / parts;
     const auto forEachCandidate = [&](std::size_t part, const auto& visit) {
@@ -96,28 +98,44 @@ class FrontierTracker::Grid {
         visit(cubes.of(i, coords(i)));
       }
     };
-    // Each cube's nearest cell first; only where that one is kept out or lies in a cluster too
-    // small (specks of noise) are the cube's other cells ranked and tried. Of equal distances
-    // the first in grid order stays, within a stretch and across them.
     const Candidate none{0, std::numeric_limits<double>::infinity(), kNone};
-    std::vector<std::vector<Candidate>> nearest_in(parts, std::vector<Candidate>(cubes.count(), none));
-    detail::parallelFor(parts, [&](std::size_t part) {
-      forEachCandidate(part, [&](const Candidate& c) {
-        if (c.distance2 < nearest_in[part][c.cube].distance2) nearest_in[part][c.cube] = c;
+    const auto nearestAdmitted = [&](const auto& admits) {
+      std::vector<std::vector<Candidate>> nearest_in(parts, std::vector<Candidate>(cubes.count(), none));
+      detail::parallelFor(parts, [&](std::size_t part) {
+        forEachCandidate(part, [&](const Candidate& c) {
+          if (c.distance2 < nearest_in[part][c.cube].distance2 && admits(c)) nearest_in[part][c.cube] = c;
+        });
       });
-    });
-    std::vector<Candidate> nearest = std::move(nearest_in[0]);
-    for (std::size_t part = 1; part < parts; ++part)
-      for (std::size_t cube = 0; cube < nearest.size(); ++cube)
-        if (nearest_in[part][cube].distance2 < nearest[cube].distance2) nearest[cube] = nearest_in[part][cube];
+      std::vector<Candidate> nearest = std::move(nearest_in[0]);
+      for (std::size_t part = 1; part < parts; ++part)
+        for (std::size_t cube = 0; cube < nearest.size(); ++cube)
+          if (nearest_in[part][cube].distance2 < nearest[cube].distance2) nearest[cube] = nearest_in[part][cube];
+      return nearest;
+    };
+    // Each cube's nearest cell first; where that one is kept out, its nearest outside the
+    // balls; only where the cell lies in a cluster too small (rare: specks of noise) are the
+    // cube's other cells ranked and tried.
     std::vector<std::size_t> chosen(cubes.count(), kNone);
     std::vector<bool> retry(cubes.count(), false);
     std::vector<std::size_t> queue;
+    const auto choose = [&](const std::vector<Candidate>& nearest) {
+      bool any_retry = false;
+      for (const Candidate& c : nearest) {
+        if (c.cell == kNone) continue;
+        if (inCluster(c.cell, queue)) chosen[c.cube] = c.cell, retry[c.cube] = false; else retry[c.cube] = any_retry = true;
+      }
+      return any_retry;
+    };
     bool any_retry = false;
-    const auto acceptable = [&](std::size_t cell) { return !keptOut(cell) && inCluster(cell, queue); };
-    for (const Candidate& c : nearest) {
-      if (c.cell == kNone) continue;
-      if (acceptable(c.cell)) chosen[c.cube] = c.cell; else retry[c.cube] = any_retry = true;
+    std::vector<Candidate> nearest = nearestAdmitted([](const Candidate&) { return true; });
+    for (Candidate& c : nearest) {
+      if (c.cell != kNone && keptOut(c)) retry[c.cube] = any_retry = true, c.cell = kNone;
+    }
+    any_retry = choose(nearest) || any_retry;
+    if (any_retry) {
+      std::vector<Candidate> outside = nearestAdmitted([&](const Candidate& c) { return retry[c.cube] && !keptOut(c); });
+      std::fill(retry.begin(), retry.end(), false);
+      any_retry = choose(outside);
     }
     if (any_retry) {
       std::vector<std::vector<Candidate>> others_in(parts);
@@ -130,7 +148,7 @@ class FrontierTracker::Grid {
       for (const std::vector<Candidate>& o : others_in) others.insert(others.end(), o.begin(), o.end());
       std::sort(others.begin(), others.end());
       for (const Candidate& c : others) {
-        if (retry[c.cube] && acceptable(c.cell)) chosen[c.cube] = c.cell, retry[c.cube] = false;
+        if (retry[c.cube] && !keptOut(c) && inCluster(c.cell, queue)) chosen[c.cube] = c.cell, retry[c.cube] = false;
       }
     }
     std::vector<Eigen::Vector3d> cells;
@@ -268,7 +286,7 @@ class FrontierTracker::Grid {
   /// from the cube's centre, so that a cell costs three lookups.
   class Cubes {
    public:
-    Cubes(const OccupancyMap& map, const Grid& grid, double spacing) {
+    Cubes(const OccupancyMap& map, const Grid& grid, double spacing) : spacing_(spacing) {
       for (int a = 0; a < 3; ++a) {
         for (int x = 0; x < grid.dim_[a]; ++x) {
           octomap::OcTreeKey key(octomap::key_type(grid.origin_[0]), octomap::key_type(grid.origin_[1]),
@@ -297,7 +315,24 @@ class FrontierTracker::Grid {
       return {cube, d2, cell};
     }
 
+    /// Per cube, the balls that reach into it: a cell is tested against its own cube's only.
+    std::vector<std::vector<Ball>> ballsReaching(const std::vector<Ball>& balls) const {
+      std::vector<std::vector<Ball>> in(count());
+      for (std::size_t cube = 0; cube < count(); ++cube) {
+        const std::array<std::size_t, 3> i{cube % count_[0], cube / count_[0] % count_[1], cube / (count_[0] * count_[1])};
+        Eigen::AlignedBox3d bounds;
+        for (int a = 0; a < 3; ++a) {
+          bounds.min()[a] = double(cube_[a].front() + long(i[a])) * spacing_;
+          bounds.max()[a] = bounds.min()[a] + spacing_;
+        }
+        for (const Ball& b : balls)
+          if (bounds.squaredExteriorDistance(b.centre) < b.radius * b.radius) in[cube].push_back(b);
+      }
+      return in;
+    }
+
    private:
+    double spacing_;
     std::array<std::vector<double>, 3> coord_;  ///< cell centres, m
     std::array<std::vector<long>, 3> cube_;
     std::array<std::vector<double>, 3> offset_;  ///< from the cube's centre, m
