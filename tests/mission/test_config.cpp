@@ -184,7 +184,7 @@ TEST_F(ConfigFile, OutOfRangeValuesAreRejectedWithTheKeyPath) {
             std::string::npos);
   EXPECT_EQ(rejection("mission:\n  reserve_s: 1000\n  flight_time_budget_s: 1200\n"), "");
   EXPECT_NE(rejection("particle:\n  route_by_unknown_in_view: false\n")
-                .find("particle: frontier_goals (12) needs route_by_unknown_in_view"),
+                .find("particle: frontier_goals (24) needs route_by_unknown_in_view"),
             std::string::npos);
   EXPECT_EQ(rejection("particle:\n  route_by_unknown_in_view: false\n  frontier_goals: 0\n"), "");
   EXPECT_NE(rejection("export:\n  min_altitude_m: 50\n  max_altitude_m: 30\n")

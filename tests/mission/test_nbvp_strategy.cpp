@@ -166,6 +166,7 @@ TEST(ParticleStrategy, SeesAFrontierGoalFromItsStandoff) {
   config.particle.simulation.particle_count = 256;
   config.particle.simulation.max_steps = 200;
   config.particle.simulation.max_time_ms = 0.0;
+  config.particle.frontier_goal_spacing_m = 16.0;  // the face's corner cells nearest the cubes' centres
   const mapping::OccupancyMap map = corridor(false);
   for (const double standoff : {0.0, 3.0, 6.0}) {
     config.particle.frontier_goal_standoff_m = standoff;
@@ -193,6 +194,7 @@ TEST(ParticleStrategy, FrontierCubesOfferTheirNextCellOnceOneWasFlownTo) {
   config.particle.simulation.particle_count = 256;
   config.particle.simulation.max_steps = 50;
   config.particle.simulation.max_time_ms = 0.0;
+  config.particle.frontier_goal_spacing_m = 16.0;
   Rounds rounds(corridor(false), "particle", config);
   std::vector<Vector3d> goals;
   for (int k = 0; k < 4; ++k) {

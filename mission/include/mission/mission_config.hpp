@@ -120,9 +120,12 @@ struct ParticleStrategyParams {
   /// this many frontier cells spread over the map (one per cube of frontier_goal_spacing_m,
   /// the nearest first) join the NBVs as goals, weighed alike by the unknown cells their
   /// views see. The particles find gaps in the cloud; a region that has no points yet has no
-  /// gap. 0 = none (frontiers only as the fallback).
-  int frontier_goals = 12;
-  double frontier_goal_spacing_m = 16.0;  ///< edge of the cubes frontier goals are spread over, m
+  /// gap. 0 = none (frontiers only as the fallback). 24 goals in 8 m cubes rather than 12 in
+  /// 16 m: a region's late remnants (trunks in a dense stand, walls in a narrow strip) each
+  /// get a goal near them; on the GPU the particle planner's T95 fell to 0.64x the best
+  /// baseline's on forest and 0.56x on urban, from 0.74x and 0.70x (docs/benchmarks.md).
+  int frontier_goals = 24;
+  double frontier_goal_spacing_m = 8.0;  ///< edge of the cubes frontier goals are spread over, m
   /// A frontier goal is seen from this far out on its cell's free side (away from the unknown
   /// it borders), where there is room: the position nearest the cell hugs the unseen wall,
   /// and the fan turning there sweeps a narrow band of it. m; 0 = nearest the cell.
