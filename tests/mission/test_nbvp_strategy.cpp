@@ -82,6 +82,18 @@ class Rounds {
   std::unique_ptr<mission::ExplorationStrategy> strategy_;
 };
 
+/// The particle planner on the CPU with a few particles for `steps` steps, no time budget and
+/// no frontier fallback: its goals are its NBVs and frontier goals alone.
+mission::MissionConfig particlesOnly(int steps) {
+  mission::MissionConfig config;
+  config.particle.backend = nbv::Backend::Cpu;
+  config.particle.frontier_fallback = false;
+  config.particle.simulation.particle_count = 256;
+  config.particle.simulation.max_steps = steps;
+  config.particle.simulation.max_time_ms = 0.0;
+  return config;
+}
+
 /// One round of `planner` in `map`.
 mission::StrategyPlan planIn(const mapping::OccupancyMap& map, const std::string& planner = "nbvp",
                              mission::MissionConfig config = {}) {
@@ -136,13 +148,8 @@ TEST(Nbvp, EndsWithAReasonWhenTheGrownTreeSeesNothingUnknown) {
 
 TEST(ParticleStrategy, FrontierGoalsLeadWhereTheCloudHasNoGap) {
   // No points, so no particle finds a gap; the unknown beyond the open end is what is left.
-  mission::MissionConfig config;
-  config.particle.backend = nbv::Backend::Cpu;
-  config.particle.frontier_fallback = false;
+  mission::MissionConfig config = particlesOnly(200);
   config.particle.frontier_goals = 0;
-  config.particle.simulation.particle_count = 256;
-  config.particle.simulation.max_steps = 200;
-  config.particle.simulation.max_time_ms = 0.0;
   const mapping::OccupancyMap map = corridor(false);
   const mission::StrategyPlan particles_alone = planIn(map, "particle", config);
   EXPECT_LT(particles_alone.route.waypoints.size(), 2u) << particles_alone.note;
@@ -160,12 +167,7 @@ TEST(ParticleStrategy, FrontierGoalsLeadWhereTheCloudHasNoGap) {
 // axis where the cell lies beside a wall. Without one, from as near the face as the vehicle's
 // clearance allows.
 TEST(ParticleStrategy, SeesAFrontierGoalFromItsStandoff) {
-  mission::MissionConfig config;
-  config.particle.backend = nbv::Backend::Cpu;
-  config.particle.frontier_fallback = false;
-  config.particle.simulation.particle_count = 256;
-  config.particle.simulation.max_steps = 200;
-  config.particle.simulation.max_time_ms = 0.0;
+  mission::MissionConfig config = particlesOnly(200);
   config.particle.frontier_goal_spacing_m = 16.0;  // the face's corner cells nearest the cubes' centres
   const mapping::OccupancyMap map = corridor(false);
   for (const double standoff : {0.0, 3.0, 6.0}) {
@@ -188,12 +190,7 @@ TEST(ParticleStrategy, SeesAFrontierGoalFromItsStandoff) {
 // 16 m cubes (y below and above 0), 4 m high: were a cube's nearest cell all it offered, the
 // goals would run out after two rounds.
 TEST(ParticleStrategy, FrontierCubesOfferTheirNextCellOnceOneWasFlownTo) {
-  mission::MissionConfig config;
-  config.particle.backend = nbv::Backend::Cpu;
-  config.particle.frontier_fallback = false;
-  config.particle.simulation.particle_count = 256;
-  config.particle.simulation.max_steps = 50;
-  config.particle.simulation.max_time_ms = 0.0;
+  mission::MissionConfig config = particlesOnly(50);
   config.particle.frontier_goal_spacing_m = 16.0;
   Rounds rounds(corridor(false), "particle", config);
   std::vector<Vector3d> goals;
