@@ -192,7 +192,8 @@ TEST(ParticleStrategy, SeesAFrontierGoalFromItsStandoff) {
 TEST(ParticleStrategy, FrontierCubesOfferTheirNextCellOnceOneWasFlownTo) {
   mission::MissionConfig config = particlesOnly(50);
   config.particle.frontier_goal_spacing_m = 16.0;
-  Rounds rounds(corridor(false), "particle", config);
+  const mapping::OccupancyMap map = corridor(false);  // Rounds keeps a reference
+  Rounds rounds(map, "particle", config);
   std::vector<Vector3d> goals;
   for (int k = 0; k < 4; ++k) {
     const mission::StrategyPlan plan = rounds.next();
