@@ -83,8 +83,7 @@ class FrontierTracker::Grid {
     const std::vector<std::vector<Ball>> balls_in = cubes.ballsReaching(kept_out);
     const auto keptOut = [&](const Candidate& c) {
       const Eigen::Vector3d p = cubes.position(coords(c.cell));
-      return std::any_of(balls_in[c.cube].begin(), balls_in[c.cube].end(),
-                         [&](const Ball& b) { return (p - b.centre).squaredNorm() < b.radius * b.radius; });
+      return std::any_of(balls_in[c.cube].begin(), balls_in[c.cube].end(), [&](const Ball& b) { return b.contains(p); });
     };
     // Per cube, the admitted frontier cell nearest its centre, from `parts` stretches of the
     // list, each on a thread of its own. Of equal distances the first in grid order stays,
@@ -122,16 +121,14 @@ class FrontierTracker::Grid {
       bool any_retry = false;
       for (const Candidate& c : nearest) {
         if (c.cell == kNone) continue;
-        if (inCluster(c.cell, queue)) chosen[c.cube] = c.cell, retry[c.cube] = false; else retry[c.cube] = any_retry = true;
+        const bool ok = !keptOut(c) && inCluster(c.cell, queue);
+        if (ok) chosen[c.cube] = c.cell;
+        retry[c.cube] = !ok;
+        any_retry = any_retry || !ok;
       }
       return any_retry;
     };
-    bool any_retry = false;
-    std::vector<Candidate> nearest = nearestAdmitted([](const Candidate&) { return true; });
-    for (Candidate& c : nearest) {
-      if (c.cell != kNone && keptOut(c)) retry[c.cube] = any_retry = true, c.cell = kNone;
-    }
-    any_retry = choose(nearest) || any_retry;
+    bool any_retry = choose(nearestAdmitted([](const Candidate&) { return true; }));
     if (any_retry) {
       std::vector<Candidate> outside = nearestAdmitted([&](const Candidate& c) { return retry[c.cube] && !keptOut(c); });
       std::fill(retry.begin(), retry.end(), false);

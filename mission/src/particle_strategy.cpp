@@ -226,9 +226,8 @@ class ParticleStrategy : public ExplorationStrategy {
   /// last unreachable_rest_rounds rounds.
   bool leftOut(const Eigen::Vector3f& gap) const {
     const std::vector<mapping::FrontierTracker::Ball> balls = keptOut(false);
-    return std::any_of(balls.begin(), balls.end(), [&](const mapping::FrontierTracker::Ball& b) {
-      return (b.centre - gap.cast<double>()).norm() < b.radius;
-    });
+    return std::any_of(balls.begin(), balls.end(),
+                       [&](const mapping::FrontierTracker::Ball& b) { return b.contains(gap.cast<double>()); });
   }
 
   /// The space around gaps not to fly to this round (leftOut), and with `resting_cells`

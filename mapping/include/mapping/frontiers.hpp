@@ -55,6 +55,7 @@ class FrontierTracker {
   struct Ball {
     Eigen::Vector3d centre;
     double radius;  ///< m
+    bool contains(const Eigen::Vector3d& p) const { return (p - centre).squaredNorm() < radius * radius; }
   };
   /// Frontier cells spread over the map, one per cube of `spacing_m` (cubes aligned to the
   /// map's origin): of the cube's cells that belong to a cluster of at least
