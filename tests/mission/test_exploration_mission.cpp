@@ -44,6 +44,7 @@ mission::MissionConfig smallConfig() {
   c.particle.backend = nbv::Backend::Cpu;
   c.particle.simulation.particle_count = 2048;
   c.particle.simulation.max_steps = 600;
+  c.particle.simulation.max_time_ms = 0.0;  // steps, not wall time, end a round: the same flight on any machine
   c.particle.simulation.merge_radius = 3.0f;
   c.coverage.samples_per_m2 = 2.0;
   c.coverage.voxel_size = 1.0;
