@@ -129,8 +129,9 @@ void bindConfig(ConfigSection& s, planning::PlanningParams& p) {
            "NBVs", Range::between(1, 16))
       .add("order_restarts", p.order_restarts, "random restarts of the heuristic order", "",
            Range::atLeast(0))
-      .add("threads", p.threads, "threads for the goal search and the cost matrix; 0 = all hardware threads", "",
-           Range::nonNegative());
+      .add("threads", p.threads,
+           "threads for the goal search, the cost matrix and the vehicle legs searched ahead; 0 = all "
+           "hardware threads", "", Range::nonNegative());
   bindConfig(s.section("flight", "the vehicle's kinematic limits"), p.limits);
 }
 

@@ -8,6 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <future>
+#include <map>
+#include <memory>
+#include <thread>
 
 #include "parallel.hpp"
 #include "planning/cost_matrix.hpp"
@@ -39,11 +42,12 @@ struct Reach {
 /// Plans the vehicle's path to `first`, the goal's view position; where it cannot be reached,
 /// to up to goal_alternatives other positions near the NBV that see its gap, searched at the
 /// same time as `first`. `seed` seeds the first query, the next ones seed + 1, ...
+/// `call_off[i]` (one flag per position, 1 + goal_alternatives) calls off position i's search.
 Reach reachGoal(const PathPlanner& planner, const Eigen::Vector3d& vehicle, const nbv::Viewpoint& v,
-                const Eigen::Vector3d& first, std::uint32_t seed) {
+                const Eigen::Vector3d& first, std::uint32_t seed, std::vector<std::atomic<bool>>& call_off) {
   const PlanningParams& params = planner.params();
   if (params.goal_alternatives <= 0 || planner.isMotionValid(vehicle, first)) {
-    return {first, planner.plan(vehicle, first, seed), 1};
+    return {first, planner.plan(vehicle, first, seed, call_off[0]), 1};
   }
   std::vector<Eigen::Vector3d> positions = viewCandidates(planner, v.view_position.cast<double>(), v.gap.cast<double>(),
                                                           params.goal_search_radius_m, 2 + params.goal_alternatives);
@@ -53,7 +57,6 @@ Reach reachGoal(const PathPlanner& planner, const Eigen::Vector3d& vehicle, cons
   // Side by side: an unreachable position costs the whole time budget, so one after another
   // they cost it as many times. The first in order with a path wins; those after it are
   // called off, and those before it had none.
-  std::vector<std::atomic<bool>> call_off(positions.size());
   std::vector<std::future<std::optional<Path>>> searches;
   for (std::size_t i = 0; i < positions.size(); ++i) {
     searches.push_back(std::async(std::launch::async, [&, i] {
@@ -67,6 +70,13 @@ Reach reachGoal(const PathPlanner& planner, const Eigen::Vector3d& vehicle, cons
   }
   for (std::size_t j = std::size_t(r.tried); j < positions.size(); ++j) call_off[j] = true;
   return r;  // the searches called off end within an iteration, and their futures wait for them
+}
+
+/// reachGoal, with no one to call it off.
+Reach reachGoal(const PathPlanner& planner, const Eigen::Vector3d& vehicle, const nbv::Viewpoint& v,
+                const Eigen::Vector3d& first, std::uint32_t seed) {
+  std::vector<std::atomic<bool>> call_off(1 + std::size_t(std::max(0, planner.params().goal_alternatives)));
+  return reachGoal(planner, vehicle, v, first, seed, call_off);
 }
 
 std::string unreachable(const PlanningParams& params, int tried) {
@@ -113,15 +123,94 @@ std::vector<int> orderNodes(const Nodes& nodes, const std::vector<nbv::Viewpoint
   return order;
 }
 
+/// The seed of the search for the vehicle's leg to nbvs[k].
+std::uint32_t legSeed(const PlanningParams& params, int k) { return params.seed + std::uint32_t(97 * k); }
+
+/// The vehicle's legs to goals, searched ahead of need. The first-leg loop below waits for one
+/// goal's leg at a time; meanwhile the goals it is likeliest to ask for next are searched on
+/// spare threads. A search depends only on its goal and seed, and is used only when the loop
+/// asks for that goal, so the route is the same however many are searched ahead.
+class VehicleLegs {
+ public:
+  VehicleLegs(const PathPlanner& planner, const Eigen::Vector3d& vehicle, const std::vector<nbv::Viewpoint>& nbvs)
+      : planner_(planner), vehicle_(vehicle), nbvs_(nbvs) {
+    const PlanningParams& p = planner.params();
+    const int threads = p.threads > 0 ? p.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    ahead_ = std::max(0, threads / (1 + std::max(0, p.goal_alternatives)) - 1);  // each search takes that many
+  }
+  VehicleLegs(const VehicleLegs&) = delete;
+  VehicleLegs& operator=(const VehicleLegs&) = delete;
+  ~VehicleLegs() {  // the searches never asked for are called off; their futures wait for them
+    for (auto& [node, s] : searches_) {
+      for (std::atomic<bool>& f : s->call_off) f = true;
+    }
+  }
+
+  /// How many goals are searched ahead of the one asked for (spare threads / search).
+  int ahead() const { return ahead_; }
+
+  /// Starts the search of node's leg to nbvs[k] at `position`, unless it has one.
+  void start(int node, int k, const Eigen::Vector3d& position) {
+    std::unique_ptr<Search>& s = searches_[node];
+    if (s) return;
+    s = std::make_unique<Search>(1 + std::size_t(std::max(0, planner_.params().goal_alternatives)));
+    s->reach = std::async(std::launch::async, [this, k, position, flags = &s->call_off] {
+      return reachGoal(planner_, vehicle_, nbvs_[k], position, legSeed(planner_.params(), k), *flags);
+    });
+  }
+
+  /// The leg of `node` (see start), waiting for its search.
+  Reach take(int node, int k, const Eigen::Vector3d& position) {
+    start(node, k, position);
+    const auto it = searches_.find(node);
+    Reach r = it->second->reach.get();
+    searches_.erase(it);
+    return r;
+  }
+
+ private:
+  struct Search {
+    explicit Search(std::size_t positions) : call_off(positions) {}
+    std::vector<std::atomic<bool>> call_off;  ///< one per view position tried
+    std::future<Reach> reach;
+  };
+  const PathPlanner& planner_;
+  const Eigen::Vector3d vehicle_;
+  const std::vector<nbv::Viewpoint>& nbvs_;
+  int ahead_ = 0;
+  std::map<int, std::unique_ptr<Search>> searches_;
+};
+
+/// Starts the searches of the legs the first-leg loop is likeliest to ask for after `front`'s:
+/// those of the goals in `order` with the best gain per second of an estimated vehicle leg.
+void searchAhead(VehicleLegs& legs, const Nodes& nodes, const std::vector<nbv::Viewpoint>& nbvs,
+                 const std::vector<int>& order) {
+  if (legs.ahead() == 0) return;
+  std::vector<std::pair<double, int>> next;  // (-gain per second, node)
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const int node = order[i];
+    if (!nodes.costs.isEstimated(0, node)) continue;
+    next.push_back({-nbvs[nodes.index[node]].gain / std::max(nodes.costs.time(0, node), kMinLegTimeS), node});
+  }
+  const std::size_t n = std::min(next.size(), std::size_t(legs.ahead()));
+  std::partial_sort(next.begin(), next.begin() + std::ptrdiff_t(n), next.end());
+  for (std::size_t i = 0; i < n; ++i) {
+    const int node = next[i].second;
+    legs.start(node, nodes.index[node], nodes.costs.positions[node]);
+  }
+}
+
 /// With a horizon the legs from the vehicle start as estimates too (their straight lines).
 /// The order's first leg is checked: where it is free, the order stands; where it is
 /// blocked, it is planned, its time replaces the estimate and the order is made again, or
 /// the goal leaves the order if it is unreachable, until the first leg is a planned one. Each
-/// pass plans one leg or drops one goal, so only the goals the order picks are planned.
+/// pass plans one leg or drops one goal, so only the goals the order picks are planned (the
+/// legs searched ahead on spare threads are used only when picked).
 std::vector<int> orderWithPlannedFirstLeg(const PathPlanner& planner, const Eigen::Vector3d& vehicle,
                                           const std::vector<nbv::Viewpoint>& nbvs, Nodes& nodes,
                                           RoutePlan& plan, std::vector<int>& rate_dropped) {
   const PlanningParams& params = planner.params();
+  VehicleLegs legs(planner, vehicle, nbvs);
   for (;;) {
     rate_dropped.clear();
     std::vector<int> order = orderNodes(nodes, nbvs, params, rate_dropped);
@@ -132,7 +221,9 @@ std::vector<int> orderWithPlannedFirstLeg(const PathPlanner& planner, const Eige
       c.setLeg(0, node, {vehicle, c.positions[node]}, false, params.limits);
       return order;
     }
-    Reach r = reachGoal(planner, vehicle, nbvs[k], c.positions[node], params.seed + std::uint32_t(97 * k));
+    legs.start(node, k, c.positions[node]);
+    searchAhead(legs, nodes, nbvs, order);
+    Reach r = legs.take(node, k, c.positions[node]);
     plan.path_queries += r.tried;
     if (!r.path) {
       plan.dropped.push_back({nbvs[k].rank, unreachable(params, r.tried), true});
@@ -234,7 +325,7 @@ RoutePlan planRoute(const mapping::CollisionModel& model, const Eigen::Vector3d&
     first[k] = viewCandidates(planner, v.view_position.cast<double>(), v.gap.cast<double>(),
                               params.goal_search_radius_m, 1);
     if (!horizon && !first[k].empty()) {
-      reach[k] = reachGoal(planner, vehicle, v, first[k][0], params.seed + std::uint32_t(97 * k));
+      reach[k] = reachGoal(planner, vehicle, v, first[k][0], legSeed(params, int(k)));
     }
   });
   plan.timings.goals_ms = msSince(t0);

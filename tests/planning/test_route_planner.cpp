@@ -252,6 +252,39 @@ TEST(PlanRoute, WithAHorizonOrdersAgainWhenThePlannedLegIsLongerThanItsEstimate)
   rooms.expectCollisionFree(plan.route);
 }
 
+// Three goals beyond the wall look nearest and each, planned through the door, loses to the
+// next. The fourth, by the door, looks farther but is nearest through it and wins. With spare
+// threads the legs the order asks for next are searched ahead: the route is the same as with
+// one search at a time.
+TEST(PlanRoute, LegsSearchedAheadGiveTheSameRouteAsOneAtATime) {
+  TwoRooms rooms(3.0);
+  std::vector<nbv::Viewpoint> nbvs;
+  for (const Eigen::Vector3f& view : {Eigen::Vector3f(9.5F, 1, 2), Eigen::Vector3f(9.5F, 2.5F, 2),
+                                      Eigen::Vector3f(9.5F, 1, 3), Eigen::Vector3f(9.5F, 6.5F, 2)}) {
+    nbvs.push_back(TwoRooms::goal(int(nbvs.size()) + 1, view));
+  }
+  nbvs.push_back(TwoRooms::goal(5, {1, 1, 2}));  // in this room, 5 m away and of little gain
+  nbvs.back().gain = 0.3;
+  rooms.params.flown_nbvs = 1;
+  rooms.params.first_goal_by_gain_rate = true;
+  std::vector<RoutePlan> plans;
+  for (int threads : {1, 16}) {  // no search ahead; four goals searched ahead
+    rooms.params.threads = threads;
+    plans.push_back(planRoute(rooms.model, {6, 1, 2}, 0.0, nbvs, rooms.params));
+  }
+  const RoutePlan &one = plans[0], &ahead = plans[1];
+  EXPECT_EQ(one.order, std::vector<int>{4});
+  EXPECT_EQ(one.path_queries, 4) << "each leg through the door was planned";
+  EXPECT_EQ(ahead.order, one.order);
+  EXPECT_EQ(ahead.path_queries, one.path_queries);
+  EXPECT_EQ(ahead.dropped.size(), one.dropped.size());
+  ASSERT_EQ(ahead.route.waypoints.size(), one.route.waypoints.size());
+  for (std::size_t i = 0; i < one.route.waypoints.size(); ++i) {
+    EXPECT_EQ(ahead.route.waypoints[i].position, one.route.waypoints[i].position) << i;
+  }
+  rooms.expectCollisionFree(ahead.route);
+}
+
 TEST(PlanRoute, MovesAViewInCollisionAndDropsOneThatCannotBeFixed) {
   const mapping::CollisionModel model(map(), vehicle(), mapping::UnknownPolicy::Pessimistic);
   const PathPlanner planner(model, params());

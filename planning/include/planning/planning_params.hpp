@@ -54,8 +54,9 @@ struct PlanningParams {
   /// others after. 0 = the whole tour is flown.
   /// The mission sets it from particle.route_nbvs.
   int flown_nbvs = 0;
-  /// Threads for the goal search and the cost matrix; 0 = all hardware threads (the results
-  /// do not depend on it: every query has its own seed).
+  /// Threads for the goal search and the cost matrix, and with a horizon for the vehicle legs
+  /// searched ahead of need (one goal per 1 + goal_alternatives threads beyond the first);
+  /// 0 = all hardware threads. The results do not depend on it: every query has its own seed.
   int threads = 0;
   /// Seed of every random choice (OMPL samplers, simplifier, restarts): same seed, same route
   /// (for RRTConnect, which does not depend on the time budget unless it runs out).
