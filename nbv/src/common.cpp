@@ -426,15 +426,25 @@ NbvResult GeneratorBase::run(const Eigen::Vector3f& vehicle_position) {
   // check, so that the device runs on meanwhile; where the ranking converges, that interval
   // still runs, into the particles' state (the next round starts from there).
   std::uint32_t steps = 0, queued = 0;
+  // With a time budget an interval goes in chunks, so that a slow backend (100 CPU steps can
+  // take a second) stops near the budget, not a whole interval past it. A backend that queues
+  // its steps returns at once: its chunks are whole batches. Another takes one step to learn
+  // its pace, then no more steps than the time left holds at the pace of the chunk before.
+  double ms_per_step = 0.0;
+  const auto chunkSteps = [&](std::uint32_t left) -> std::uint32_t {
+    if (!timed) return left;
+    if (queuesSteps()) return std::min(left, kStepBatch);
+    if (ms_per_step <= 0.0) return 1;
+    const double fit = std::floor((params_.max_time_ms - elapsedMs()) / ms_per_step);
+    return std::min(left, static_cast<std::uint32_t>(std::clamp(fit, 1.0, double(kStepBatch))));
+  };
   const auto queueInterval = [&] {
-    // With a time budget an interval goes in chunks of kStepBatch steps, so that a slow
-    // backend (100 CPU steps can take a second) stops within a chunk of the budget, not a
-    // whole interval past it.
     const std::uint32_t n = std::min(params_.check_interval, params_.max_steps - queued);
-    const std::uint32_t chunk = timed ? kStepBatch : n;
     for (std::uint32_t done = 0; done < n && !(done > 0 && outOfTime());) {
-      const std::uint32_t k = std::min(chunk, n - done);
+      const std::uint32_t k = chunkSteps(n - done);
+      const double t0 = elapsedMs();
       simulate(k);
+      ms_per_step = (elapsedMs() - t0) / k;
       done += k;
       queued += k;
     }

@@ -379,7 +379,8 @@ TEST(Convergence, AGapCrossingTheCutIsNoChangeButANewGapIs) {
 // A run that cannot converge ends on its wall-time budget, long before its step budget,
 // and between the convergence checks when the backend is slow: 64k particles take some
 // 40 ms a step on the CPU of two cores (several ms on many), so one check interval of 100
-// steps alone would be far past the 100 ms budget.
+// steps alone would be far past the 100 ms budget, and so would a batch of 24 steps. It
+// ends within a few steps of its budget.
 TEST(Termination, TheTimeBudgetEndsARunBetweenChecks) {
   nbv::SimulationParams p;
   p.particle_count = 65536;
@@ -394,6 +395,8 @@ TEST(Termination, TheTimeBudgetEndsARunBetweenChecks) {
   EXPECT_GT(r.steps, 0);
   EXPECT_LT(r.steps, static_cast<int>(p.check_interval));
   EXPECT_GE(r.compute_ms, p.max_time_ms);
+  const double ms_per_step = r.compute_ms / r.steps;
+  EXPECT_LT(r.compute_ms, p.max_time_ms + 3.0 * ms_per_step) << r.steps << " steps";
 }
 
 TEST(HalfPrecision, RoundTripErrorIsWithinBinary16Resolution) {

@@ -94,7 +94,9 @@ TEST(Trajectory, SweepsOnArrivalWhatTheLastSegmentHasTimeFor) {
     appendSweepOnArrival(r, c.turn, lim);
     EXPECT_NEAR(r.flight_time_s - arrival, c.extra_time, 1e-9) << c.to.x();
     EXPECT_NEAR(r.length_m, length, 1e-12);
-    if (c.extra_time == 0.0) EXPECT_EQ(r.waypoints.size(), legs) << "no turn in place";
+    if (c.extra_time == 0.0) {
+      EXPECT_EQ(r.waypoints.size(), legs) << "no turn in place";
+    }
     const double from = std::max(0.0, arrival - std::abs(c.turn) / lim.yaw_rate);
     double swept = 0.0, prev_yaw = sampleRoute(r, from, lim).yaw;
     for (int i = 1; i <= 1000; ++i) {
