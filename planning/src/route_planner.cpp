@@ -181,8 +181,9 @@ class VehicleLegs {
   std::map<int, std::unique_ptr<Search>> searches_;
 };
 
-/// Starts the searches of the legs the first-leg loop is likeliest to ask for after `front`'s:
-/// those of the goals in `order` with the best gain per second of an estimated vehicle leg.
+/// Starts the searches of the legs the first-leg loop is likeliest to ask for after the front
+/// goal's (order[0]): those of the goals in `order` with the best gain per second of an
+/// estimated vehicle leg.
 void searchAhead(VehicleLegs& legs, const Nodes& nodes, const std::vector<nbv::Viewpoint>& nbvs,
                  const std::vector<int>& order) {
   if (legs.ahead() == 0) return;
