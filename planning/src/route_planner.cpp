@@ -10,7 +10,6 @@
 #include <future>
 #include <map>
 #include <memory>
-#include <thread>
 
 #include "parallel.hpp"
 #include "planning/cost_matrix.hpp"
@@ -39,10 +38,15 @@ struct Reach {
   int tried = 0;
 };
 
+/// The view positions a goal's leg is searched from at once: its own and goal_alternatives.
+std::size_t positionsPerGoal(const PlanningParams& params) {
+  return 1 + std::size_t(std::max(0, params.goal_alternatives));
+}
+
 /// Plans the vehicle's path to `first`, the goal's view position; where it cannot be reached,
 /// to up to goal_alternatives other positions near the NBV that see its gap, searched at the
 /// same time as `first`. `seed` seeds the first query, the next ones seed + 1, ...
-/// `call_off[i]` (one flag per position, 1 + goal_alternatives) calls off position i's search.
+/// `call_off[i]` (one flag per position, positionsPerGoal) calls off position i's search.
 Reach reachGoal(const PathPlanner& planner, const Eigen::Vector3d& vehicle, const nbv::Viewpoint& v,
                 const Eigen::Vector3d& first, std::uint32_t seed, std::vector<std::atomic<bool>>& call_off) {
   const PlanningParams& params = planner.params();
@@ -75,7 +79,7 @@ Reach reachGoal(const PathPlanner& planner, const Eigen::Vector3d& vehicle, cons
 /// reachGoal, with no one to call it off.
 Reach reachGoal(const PathPlanner& planner, const Eigen::Vector3d& vehicle, const nbv::Viewpoint& v,
                 const Eigen::Vector3d& first, std::uint32_t seed) {
-  std::vector<std::atomic<bool>> call_off(1 + std::size_t(std::max(0, planner.params().goal_alternatives)));
+  std::vector<std::atomic<bool>> call_off(positionsPerGoal(planner.params()));
   return reachGoal(planner, vehicle, v, first, seed, call_off);
 }
 
@@ -135,8 +139,7 @@ class VehicleLegs {
   VehicleLegs(const PathPlanner& planner, const Eigen::Vector3d& vehicle, const std::vector<nbv::Viewpoint>& nbvs)
       : planner_(planner), vehicle_(vehicle), nbvs_(nbvs) {
     const PlanningParams& p = planner.params();
-    const int threads = p.threads > 0 ? p.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-    ahead_ = std::max(0, threads / (1 + std::max(0, p.goal_alternatives)) - 1);  // each search takes that many
+    ahead_ = std::max(0, detail::threadCount(p.threads) / int(positionsPerGoal(p)) - 1);
   }
   VehicleLegs(const VehicleLegs&) = delete;
   VehicleLegs& operator=(const VehicleLegs&) = delete;
@@ -153,7 +156,7 @@ class VehicleLegs {
   void start(int node, int k, const Eigen::Vector3d& position) {
     std::unique_ptr<Search>& s = searches_[node];
     if (s) return;
-    s = std::make_unique<Search>(1 + std::size_t(std::max(0, planner_.params().goal_alternatives)));
+    s = std::make_unique<Search>(positionsPerGoal(planner_.params()));
     s->reach = std::async(std::launch::async, [this, k, position, flags = &s->call_off] {
       return reachGoal(planner_, vehicle_, nbvs_[k], position, legSeed(planner_.params(), k), *flags);
     });
