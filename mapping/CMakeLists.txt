@@ -10,6 +10,7 @@ add_library(nbv_mapping
   src/las_reader.cpp
   src/pcl_cloud_io.cpp
   src/frontiers.cpp
+  src/frontier_structure.cpp
 )
 add_library(nbv::mapping ALIAS nbv_mapping)
 target_include_directories(nbv_mapping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -5,6 +5,8 @@ add_library(nbv_sim_world
   src/world.cpp
   src/world_io.cpp
   src/procedural.cpp
+  src/fuel_scenes.cpp
+  src/maze.cpp
   src/trajectory.cpp
   src/vehicle.cpp
   src/sensor.cpp

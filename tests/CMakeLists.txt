@@ -20,6 +20,7 @@ nbv_add_test(test_sim_world SOURCES
   sim_world/test_catalog.cpp
   sim_world/test_world.cpp
   sim_world/test_worlds.cpp
+  sim_world/test_fuel_scenes.cpp
   sim_world/test_sensor.cpp
   sim_world/test_vehicle.cpp
   sim_world/test_coverage.cpp
@@ -32,6 +33,7 @@ nbv_add_test(test_mapping SOURCES
   mapping/test_collision_model.cpp
   mapping/test_cloud_io.cpp
   mapping/test_frontiers.cpp
+  mapping/test_frontier_structure.cpp
   LIBS nbv::mapping nbv::octomap)
 nbv_add_test(test_planning SOURCES
   planning/test_flight_limits.cpp

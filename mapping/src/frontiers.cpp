@@ -36,8 +36,8 @@ bool cellKeys(const octomap::OcTree& tree, const Eigen::AlignedBox3d& box, octom
 /// frontier flag of every inner cell, and the list of frontier cells in grid order.
 class FrontierTracker::Grid {
  public:
-  Grid(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi, const FrontierParams& params)
-      : params_(params) {
+  Grid(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi, double resolution, const FrontierParams& params)
+      : params_(params), resolution_factor_(1.0 / resolution), resolution_(resolution) {
     std::size_t cells = 1;
     for (int i = 0; i < 3; ++i) {
       origin_[i] = int(lo[i]) - 1;
@@ -154,8 +154,78 @@ class FrontierTracker::Grid {
     return cells;
   }
 
+  Occupancy occupancy(const Eigen::Vector3d& p) const {
+    std::array<int, 3> c;
+    return cellOf(p, c) ? class_[index(c[0], c[1], c[2])] : Occupancy::Unknown;
+  }
+
+  bool isFrontier(const Eigen::Vector3d& p) const {
+    std::array<int, 3> c;
+    return cellOf(p, c) && (flags_[index(c[0], c[1], c[2])] & kFrontier);
+  }
+
+  std::vector<Eigen::Vector3d> frontierCells(const OccupancyMap& map, const Eigen::AlignedBox3d& within) const {
+    std::vector<Eigen::Vector3d> out;
+    for (const std::size_t i : listed_) {
+      if (!(flags_[i] & kFrontier)) continue;
+      const Eigen::Vector3d p = centre(map, i);
+      if (within.contains(p)) out.push_back(p);
+    }
+    return out;
+  }
+
+  /// Amanatides and Woo's traversal of the cells from `from`'s to `to`'s.
+  bool clearLine(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
+    const Eigen::Vector3d a = gridCoords(from), b = gridCoords(to), d = b - a;
+    std::array<int, 3> cell, last, step;
+    Eigen::Vector3d t_max, t_delta;
+    for (int k = 0; k < 3; ++k) {
+      cell[k] = int(std::floor(a[k]));
+      last[k] = int(std::floor(b[k]));
+      step[k] = d[k] > 0 ? 1 : -1;
+      const double inf = std::numeric_limits<double>::infinity();
+      t_delta[k] = d[k] != 0 ? std::abs(1.0 / d[k]) : inf;
+      const double boundary = d[k] > 0 ? cell[k] + 1.0 : double(cell[k]);
+      t_max[k] = d[k] != 0 ? (boundary - a[k]) / d[k] : inf;
+    }
+    while (cell != last) {
+      int k = 0;
+      if (t_max[1] < t_max[k]) k = 1;
+      if (t_max[2] < t_max[k]) k = 2;
+      if (t_max[k] > 1.0) break;  // rounding: `to`'s cell is reached
+      cell[k] += step[k];
+      t_max[k] += t_delta[k];
+      const bool in = cell[0] >= 0 && cell[1] >= 0 && cell[2] >= 0 && cell[0] < dim_[0] && cell[1] < dim_[1] && cell[2] < dim_[2];
+      if (!in || class_[index(cell[0], cell[1], cell[2])] != Occupancy::Free) return false;
+    }
+    return true;
+  }
+
+  Eigen::AlignedBox3d bounds() const {
+    const auto edge = [&](int a, int cells) { return (double(origin_[a] + cells) - double(kKeyOffset)) * resolution_; };
+    return Eigen::AlignedBox3d(Eigen::Vector3d(edge(0, 1), edge(1, 1), edge(2, 1)),
+                               Eigen::Vector3d(edge(0, dim_[0] - 1), edge(1, dim_[1] - 1), edge(2, dim_[2] - 1)));
+  }
+
  private:
   enum Flag : std::uint8_t { kFrontier = 1, kListed = 2, kTaken = 4 };
+  /// OctoMap's key of the cell at the origin (tree_max_val of a 16-level tree).
+  static constexpr int kKeyOffset = 32768;
+
+  /// Continuous grid coordinates of p: cell (x, y, z) spans [x, x + 1) and so on.
+  Eigen::Vector3d gridCoords(const Eigen::Vector3d& p) const {
+    Eigen::Vector3d g;
+    for (int k = 0; k < 3; ++k) g[k] = p[k] * resolution_factor_ + kKeyOffset - origin_[k];
+    return g;
+  }
+  /// The grid cell of p as OctoMap keys it (floor(p / resolution)); false outside the grid.
+  bool cellOf(const Eigen::Vector3d& p, std::array<int, 3>& c) const {
+    for (int k = 0; k < 3; ++k) {
+      c[k] = int(std::floor(p[k] * resolution_factor_)) + kKeyOffset - origin_[k];
+      if (c[k] < 0 || c[k] >= dim_[k]) return false;
+    }
+    return true;
+  }
   static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
   /// Frontier cells a thread of spreadCells takes at least: fewer are not worth a thread.
   static constexpr std::size_t kCellsPerThread = std::size_t(1) << 15;
@@ -367,6 +437,7 @@ class FrontierTracker::Grid {
   }
 
   FrontierParams params_;
+  double resolution_factor_, resolution_;  ///< 1 / cell edge (as OctoMap keys), cell edge, m
   std::array<int, 3> origin_{}, dim_{};
   std::vector<Occupancy> class_;
   std::vector<std::uint8_t> flags_;
@@ -379,7 +450,7 @@ FrontierTracker::FrontierTracker(const OccupancyMap& map, const Eigen::AlignedBo
   if (box.isEmpty()) throw std::invalid_argument("findFrontiers: the box is empty");
   octomap::OcTreeKey lo, hi;
   if (!cellKeys(map.tree(), box, lo, hi)) throw std::invalid_argument("findFrontiers: the box holds no cell centre");
-  grid_ = std::make_unique<Grid>(lo, hi, params);
+  grid_ = std::make_unique<Grid>(lo, hi, map.resolution(), params);
 }
 
 FrontierTracker::~FrontierTracker() = default;
@@ -394,6 +465,20 @@ std::vector<Eigen::Vector3d> FrontierTracker::spreadCells(const OccupancyMap& ma
                                                           const std::vector<Ball>& kept_out) {
   return grid_->spreadCells(map, spacing_m, kept_out);
 }
+
+Occupancy FrontierTracker::occupancy(const Eigen::Vector3d& p) const { return grid_->occupancy(p); }
+
+bool FrontierTracker::isFrontier(const Eigen::Vector3d& p) const { return grid_->isFrontier(p); }
+
+std::vector<Eigen::Vector3d> FrontierTracker::frontierCells(const OccupancyMap& map, const Eigen::AlignedBox3d& within) const {
+  return grid_->frontierCells(map, within);
+}
+
+bool FrontierTracker::clearLine(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
+  return grid_->clearLine(from, to);
+}
+
+Eigen::AlignedBox3d FrontierTracker::bounds() const { return grid_->bounds(); }
 
 std::vector<FrontierCluster> findFrontiers(const OccupancyMap& map, const Eigen::AlignedBox3d& box,
                                            const FrontierParams& params) {

@@ -42,5 +42,8 @@ struct ProceduralScene {
   Eigen::Vector3d home;
 };
 ProceduralScene buildProceduralScene(const std::string& name, unsigned seed);
+/// FUEL's benchmark scenes at their boxes' size (fuel_scenes.cpp).
+ProceduralScene fuelBridge(unsigned seed);
+ProceduralScene fuelMaze(unsigned seed);
 
 }  // namespace sim_world

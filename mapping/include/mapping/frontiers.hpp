@@ -68,6 +68,21 @@ class FrontierTracker {
   std::vector<Eigen::Vector3d> spreadCells(const OccupancyMap& map, double spacing_m,
                                            const std::vector<Ball>& kept_out = {});
 
+  // The box's dense grid as of the last update() or clusters(): lookups that cost no tree
+  // search, for a strategy that asks many (FUEL's viewpoints, frontier_structure.hpp).
+
+  /// The class of the cell around `p`; Unknown outside the box and its one-cell rim.
+  Occupancy occupancy(const Eigen::Vector3d& p) const;
+  /// Whether the cell around `p` is a frontier cell (false outside the box).
+  bool isFrontier(const Eigen::Vector3d& p) const;
+  /// The centres of the frontier cells that lie in `within`, in grid order.
+  std::vector<Eigen::Vector3d> frontierCells(const OccupancyMap& map, const Eigen::AlignedBox3d& within) const;
+  /// True when every cell the segment from `from` to `to` passes, the cell of `from` excepted,
+  /// is known free: a sensor at `to` would see the cell of `from` (exact voxel traversal).
+  bool clearLine(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
+  /// The box of the grid's inner cells (the box given to the constructor, out to whole cells), m.
+  Eigen::AlignedBox3d bounds() const;
+
  private:
   class Grid;
   std::unique_ptr<Grid> grid_;

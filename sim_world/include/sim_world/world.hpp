@@ -61,7 +61,8 @@ class World {
   const TriangleMesh& mesh() const;
 
   /// Where a mission takes off and lands. Procedural worlds: (min.x + 4, min.y + 4) on the
-  /// ground, with a column of at least 5 m radius free of obstacles up to the box top. Other
+  /// ground, with a column of at least 5 m radius free of obstacles up to the box top (FUEL's
+  /// small indoor scenes fuel_bridge and fuel_maze: a free spot in their corner). Other
   /// worlds: the same corner, on the first surface below the box top there (or the box floor).
   const Eigen::Vector3d& homePosition() const;
 

@@ -1,0 +1,44 @@
+# FUEL's benchmark setup (Zhou et al., RA-L 2021, Sec. VII, Table II; their code's
+# exploration.launch and algorithm.xml), for the scenes fuel_bridge and fuel_maze:
+#   JOBS=2 scripts/explore-bench.sh OUT fuel_bridge,fuel_maze 1,2,3,4,5 fuel,frontier,nbvp -- --config bench/explore_fuel.yaml
+# A forward depth camera of 80 x 60 deg whose depth is fused to 4.5 m, vmax 2 m/s, amax 2 m/s^2,
+# yaw rate 0.9 rad/s, a 0.1 m map; the same sensor, vehicle and map for every planner.
+mission:
+  sensor: depth_camera
+  # FUEL starts hovering about 1 m above the floor.
+  takeoff_altitude_m: 1.0
+  # Exploration runs until the planner finds nothing left to explore, as FUEL's time is
+  # measured (to the end of exploration), not to a coverage target; T95 comes from the log.
+  coverage_target: 1.0
+  # The paper's slowest baseline took 1037 +- 152 s on the maze.
+  flight_time_budget_s: 1800
+planning:
+  flight:
+    vmax: 2.0
+    amax: 2.0
+    yaw_rate: 0.9
+mapping:
+  # FUEL: sdf_map/resolution 0.1, max_ray_length 4.5
+  resolution: 0.1
+  max_range: 4.5
+  no_return_clear_range: 4.5
+# FUEL inflates obstacles by 0.2 m around a point vehicle; ours is a 0.2 m sphere with a 0.1 m margin.
+vehicle:
+  shape: sphere
+  size: [0.2, 0.2, 0.2]
+  safety_margin: 0.1
+sensors:
+  depth_camera:
+    # FUEL: 640 x 480 at fx = fy = 387.2 (79 x 64 deg), every second pixel used; the paper
+    # states 80 x 60 deg. 160 x 120 pixels here (0.5 deg each: 4 cm apart at 4.5 m).
+    hfov_deg: 80
+    vfov_deg: 60
+    width: 160
+    height: 120
+    min_range: 0.2
+    max_range: 4.5
+    rate_hz: 15
+coverage:
+  samples_per_m2: 4
+  tau: 0.1
+  voxel_size: 0.25
