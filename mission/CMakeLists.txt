@@ -13,6 +13,9 @@ add_library(nbv_mission
   src/particle_strategy.cpp
   src/frontier_strategy.cpp
   src/nbvp_strategy.cpp
+  src/fuel_strategy.cpp
+  src/fuel_viewpoints.cpp
+  src/fuel_config.cpp
   src/unknown_in_view.cpp
   src/flight_planning.cpp
 )

@@ -56,8 +56,10 @@ Command addExplore(CLI::App& app) {
   auto opt = std::make_shared<ExploreOptions>();
   app.add_option("--world", opt->world,
                  "embedded world name (see `nbv worlds`) or a world file (.stl .obj .ply .pcd)");
-  app.add_option("--planner", opt->planner, "exploration strategy")
-      ->check(CLI::IsMember({"particle", "frontier", "nbvp"}));
+  app.add_option("--planner", opt->planner,
+                 "exploration strategy: particle (the paper's NBVs), fuel (FUEL's frontier clusters and global tour), "
+                 "frontier (nearest frontier) or nbvp (receding-horizon RRT)")
+      ->check(CLI::IsMember({"particle", "fuel", "frontier", "nbvp"}));
   CLI::Option* seed = app.add_option("--seed", opt->seed, "random seed (overrides mission.seed)");
   CLI::Option* backend = app.add_option("--backend", opt->backend, "particle backend")
                              ->check(CLI::IsMember({"auto", "cpu", "cuda"}));

@@ -108,6 +108,12 @@ class Flight {
   using TurnBack = std::function<bool(const Eigen::Vector3d& position, double t)>;
   void setTurnBack(TurnBack turn_back) { turn_back_ = std::move(turn_back); }
 
+  /// Called along a re-validated route, every scan batch, with the vehicle's (estimated)
+  /// state and the seconds flown on it, until the next round is planned ahead: true ends the
+  /// route at its next waypoint (ExplorationStrategy::replanDue).
+  using ReplanDue = std::function<bool(const VehicleState& now, double flown_s)>;
+  void setReplanDue(ReplanDue replan_due) { replan_due_ = std::move(replan_due); }
+
   /// The next round, computed while a route is flown: `start` is called once, when what is
   /// left of the route takes no longer than `lead_s`, with the map as it then stands and the
   /// vehicle's state where the route ends.
@@ -134,11 +140,33 @@ class Flight {
     const double period = 1.0 / sensor_->rateHz();
     // The first check is at the start: a round planned ahead saw the map as it was before the
     // end of the last route.
-    double next_check = t0;
+    double next_check = t0, next_replan_check = t0;
     bool completed = true;
+    // Where the route ends: its last waypoint, or an earlier one where the strategy asked to
+    // plan again.
+    std::size_t stop = route.waypoints.size() - 1;
+    double t_stop = traj.endTime();
+    const bool plans_ahead = ahead != nullptr;
     double ts = t0;
-    for (; ts < traj.endTime(); ts += period) {
+    for (; ts < t_stop; ts += period) {
       sense(traj, ts);
+      const bool planning_ahead = plans_ahead && !ahead;
+      if (revalidate && replan_due_ && !planning_ahead && stop + 1 == route.waypoints.size() && ts >= next_replan_check) {
+        next_replan_check += config_.loop.scan_batch_s;
+        const sim_world::Pose now = traj.estimatedPose(ts);
+        if (replan_due_({now.position, now.yaw, ts}, ts - t0)) {
+          std::size_t next = 1;
+          while (next < stop && t0 + route.waypoints[next].t <= ts) ++next;
+          if (next < stop) {
+            stop = next;
+            t_stop = t0 + route.waypoints[next].t;
+            ++result_.replans_asked;
+            spdlog::info("[{:7.1f} s] the strategy plans again: route ends at waypoint {}", ts, next);
+          } else {
+            next_replan_check = t_stop;  // the route ends at its next waypoint anyway
+          }
+        }
+      }
       if (revalidate && ts >= next_check) {
         next_check += config_.loop.revalidate_interval_s;
         if (turn_back_ && turn_back_(traj.estimatedPose(ts).position, ts)) {
@@ -155,14 +183,14 @@ class Flight {
         }
       }
       // At the last scan at the latest: a lead shorter than the scan period would pass between two.
-      if (ahead && (traj.endTime() - ts <= ahead->lead_s || ts + period >= traj.endTime())) {
+      if (ahead && (t_stop - ts <= ahead->lead_s || ts + period >= t_stop)) {
         fuse();
-        const planning::Waypoint& end = route.waypoints.back();
-        ahead->start({end.position, end.yaw, traj.endTime()});
+        const planning::Waypoint& end = route.waypoints[stop];
+        ahead->start({end.position, end.yaw, t_stop});
         ahead = nullptr;
       }
     }
-    const double t_end = completed ? traj.endTime() : ts;
+    const double t_end = completed ? t_stop : ts;
     moveTo(traj.pose(t_end));
     fuse();
     result_.time_s[phase] += pose_.t - t0;
@@ -314,6 +342,7 @@ class Flight {
   bool touching_ = false;
   std::string phase_ = "take-off";
   TurnBack turn_back_;
+  ReplanDue replan_due_;
 };
 
 /// A route of one straight leg (take-off, landing).
@@ -465,6 +494,10 @@ class ExplorationRun {
       takeOffAndScan();
     }
     flight_.setTurnBack([this](const Eigen::Vector3d& p, double t) { return onlyTimeToGetHome(p, t); });
+    flight_.setReplanDue([this](const VehicleState& now, double flown_s) {
+      MapState state{map_, flight_.collision(), cloud_, box_, flight_.frontiers()};
+      return strategy_->replanDue(state, now, flown_s);
+    });
     next_checkpoint_t_ = flight_.t() + config_.loop.checkpoint_interval_s;
     while (result_.termination.empty()) {
       result_.termination = stopRule();
@@ -472,6 +505,7 @@ class ExplorationRun {
       checkpointIfDue(checkpoint);
       result_.termination = exploreRound();
     }
+    result_.exploration_time_s = flight_.t();
     spdlog::info("[{:7.1f} s] exploration ends: {}", flight_.t(), result_.termination);
     returnAndLand();
     return std::move(result_);
@@ -623,6 +657,7 @@ class ExplorationRun {
   void returnAndLand() {
     enter(MissionPhase::ReturnHome);
     flight_.setTurnBack({});  // the way home is what the reserve is kept for
+    flight_.setReplanDue({});
     flight_.escapeToFreeSpace(config_.loop.escape_radius_m);
     returnHome(flight_, config_, above_home_, result_);
     enter(MissionPhase::Land);

@@ -435,6 +435,7 @@ ConfigSection missionConfigSection(MissionConfig& c) {
   bindConfig(root.section("particle", "the particle NBV strategy (--planner particle)"), c.particle);
   bindConfig(root.section("frontier", "the frontier baseline (--planner frontier)"), c.frontier);
   bindConfig(root.section("nbvp", "the receding-horizon NBV baseline (--planner nbvp)"), c.nbvp);
+  bindConfig(root.section("fuel", "FUEL, frontier clusters and a global tour (--planner fuel)"), c.fuel);
   ConfigSection& sensors = root.section("sensors", "the simulated scanners (mission.sensor picks one)");
   bindConfig(sensors.section("hokuyo2d", "2-D laser fan under the vehicle (the paper's)"), c.hokuyo);
   bindConfig(sensors.section("lidar3d", "16-beam spinning LIDAR"), c.lidar);

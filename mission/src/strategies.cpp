@@ -9,6 +9,7 @@ namespace mission {
 std::unique_ptr<ExplorationStrategy> makeParticleStrategy(const MissionConfig& config,
                                                           const Eigen::AlignedBox3d& box);
 std::unique_ptr<ExplorationStrategy> makeNbvpStrategy(const MissionConfig& config);
+std::unique_ptr<ExplorationStrategy> makeFuelStrategy(const MissionConfig& config);
 
 std::unique_ptr<ExplorationStrategy> makeStrategy(const std::string& planner,
                                                   const MissionConfig& config,
@@ -16,8 +17,9 @@ std::unique_ptr<ExplorationStrategy> makeStrategy(const std::string& planner,
   if (planner == "particle") return makeParticleStrategy(config, box);
   if (planner == "frontier") return std::make_unique<FrontierStrategy>(config.frontier, config.planning);
   if (planner == "nbvp") return makeNbvpStrategy(config);
+  if (planner == "fuel") return makeFuelStrategy(config);
   throw std::invalid_argument("unknown planner \"" + planner +
-                              "\": expected particle, frontier or nbvp");
+                              "\": expected particle, fuel, frontier or nbvp");
 }
 
 }  // namespace mission

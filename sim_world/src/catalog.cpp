@@ -10,7 +10,7 @@ const std::vector<WorldEntry>& catalog() {
       {"industrial", "industrial site: tanks, pipe racks, scaffolding, a tower"},
       {"quarry", "quarry with a cliff, overhangs and a cave mouth"},
       {"fuel_bridge", "FUEL's Bridge scene, 10 x 20 x 5 m: a deck on piers over crates (bench/explore_fuel.yaml)"},
-      {"fuel_maze", "FUEL's Large Maze, 20 x 80 x 3 m: corridors 3 m wide, walls to the top (bench/explore_fuel.yaml)"},
+      {"fuel_maze", "FUEL's Large Maze, 20 x 80 x 3 m: corridors 4 m wide, walls to the top (bench/explore_fuel.yaml)"},
   };
   return entries;
 }

@@ -69,7 +69,10 @@ ProceduralScene fuelBridge(unsigned seed) {
 }
 
 ProceduralScene fuelMaze(unsigned seed) {
-  MazeParams p;  // FUEL's Large Maze box; walls to the top, corridors 3 m wide
+  // FUEL's Large Maze box, walls to the top. The paper gives only the box: corridors of 4 m
+  // or more (4 x 19 cells of 4.85 x 4.0 m) and a quarter of the inner walls opened make a
+  // maze whose full view needs a flight of the paper's order (FUEL flew 280 m).
+  MazeParams p;
   p.seed = seed;
   Maze m = makeMaze(p);
   return {std::move(m.mesh), m.box, m.home};

@@ -87,11 +87,12 @@ TEST_P(Planners, ExploresSafelyAndLandsHome) {
   int counted = 0;
   for (const auto& [goal, rounds] : r.rounds_by_goal) counted += rounds;
   EXPECT_EQ(counted, r.rounds);
-  const std::map<std::string, std::string> own = {{"particle", "nbvs"}, {"frontier", "frontier"}, {"nbvp", "branch"}};
+  const std::map<std::string, std::string> own = {
+      {"particle", "nbvs"}, {"fuel", "viewpoint"}, {"frontier", "frontier"}, {"nbvp", "branch"}};
   EXPECT_GE(summary["rounds_by_goal"].value(own.at(GetParam()), 0), 1) << summary["rounds_by_goal"];
 }
 
-INSTANTIATE_TEST_SUITE_P(All, Planners, ::testing::Values("particle", "frontier", "nbvp"));
+INSTANTIATE_TEST_SUITE_P(All, Planners, ::testing::Values("particle", "fuel", "frontier", "nbvp"));
 
 // The downward fan sees one line while the vehicle hovers: each strategy's routes end with its
 // own turn in place (view_sweep_deg), appended by the loop, at the yaw rate.
@@ -219,7 +220,7 @@ TEST(Termination, ASealedPocketEndsWithAReasonNotAHang) {
   mission::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1000;
   c.mission.flight_time_budget_s = 900.0;
-  for (const char* planner : {"particle", "frontier"}) {
+  for (const char* planner : {"particle", "fuel", "frontier"}) {
     mission::ExplorationMission run(c, world, planner);
     const mission::MissionResult r = run.run();
     EXPECT_TRUE(r.collisions.empty()) << planner;

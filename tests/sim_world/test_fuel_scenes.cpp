@@ -65,12 +65,12 @@ TEST(Maze, APerfectMazeLinksEveryCellByExactlyOneWay) {
   p.loop_share = 0.0;
   p.seed = 4;
   const sim_world::Maze m = sim_world::makeMaze(p);
-  EXPECT_EQ(m.cells, Eigen::Vector2i(6, 25));  // (20 + 0.2) / 3.2 and (80 + 0.2) / 3.2 cells
+  EXPECT_EQ(m.cells, Eigen::Vector2i(4, 19));  // (20 + 0.2) / 4.2 and (80 + 0.2) / 4.2 cells
   EXPECT_GE(m.cell_size_x_m, p.corridor_width_m);
   EXPECT_GE(m.cell_size_y_m, p.corridor_width_m);
   const MazeGraph g = openLinks(mazeWorld(m), m, p.wall_thickness_m);
-  EXPECT_EQ(reachableCells(g), 6 * 25);
-  EXPECT_EQ(g.open, 6 * 25 - 1) << "a spanning tree";
+  EXPECT_EQ(reachableCells(g), 4 * 19);
+  EXPECT_EQ(g.open, 4 * 19 - 1) << "a spanning tree";
 }
 
 TEST(Maze, LoopsOpenMoreWaysAndTheSeedDrawsThem) {
@@ -78,8 +78,8 @@ TEST(Maze, LoopsOpenMoreWaysAndTheSeedDrawsThem) {
   p.loop_share = 0.3;
   const sim_world::Maze m = sim_world::makeMaze(p);
   const MazeGraph g = openLinks(mazeWorld(m), m, p.wall_thickness_m);
-  EXPECT_EQ(reachableCells(g), 6 * 25);
-  EXPECT_GT(g.open, 6 * 25 - 1 + 10);
+  EXPECT_EQ(reachableCells(g), 4 * 19);
+  EXPECT_GT(g.open, 4 * 19 - 1 + 8);
   p.seed = 2;
   EXPECT_NE(sim_world::makeMaze(p).mesh.vertices, m.mesh.vertices);
   EXPECT_EQ(sim_world::makeMaze(p).mesh.vertices, sim_world::makeMaze(p).mesh.vertices);

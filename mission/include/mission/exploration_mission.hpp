@@ -39,6 +39,10 @@ struct MissionResult {
   double path_length_m = 0.0;
   int rounds = 0;               ///< planning rounds
   int replans = 0;              ///< routes cut short because the map blocked them
+  int replans_asked = 0;        ///< routes the strategy ended at an earlier waypoint to plan again
+  /// Mission time at which exploration ended (take-off included; the return home and landing
+  /// not): what FUEL reports as its exploration time, s.
+  double exploration_time_s = 0.0;
   int rounds_planned_ahead = 0; ///< rounds computed while the route before them was flown
   int rounds_discarded = 0;     ///< of those, rounds not used: that route was cut short
   std::vector<Contact> collisions;  ///< contacts of the vehicle's sphere with the ground truth

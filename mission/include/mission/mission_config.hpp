@@ -6,6 +6,7 @@
 
 #include "mission/config.hpp"
 #include "mission/flight_export.hpp"
+#include "mission/fuel_params.hpp"
 #include "mapping/collision_model.hpp"
 #include "mapping/map_params.hpp"
 #include "nbv/params.hpp"
@@ -186,6 +187,7 @@ struct MissionConfig {
   ParticleStrategyParams particle;     ///< section `particle` (nbv: `particle.simulation`)
   FrontierStrategyParams frontier;     ///< section `frontier`
   NbvpStrategyParams nbvp;             ///< section `nbvp`
+  FuelStrategyParams fuel;             ///< section `fuel`
   sim_world::Hokuyo2DParams hokuyo;    ///< section `sensors.hokuyo2d`
   sim_world::SpinningLidarParams lidar;  ///< section `sensors.lidar3d`
   sim_world::DepthCameraParams camera;   ///< section `sensors.depth_camera`
@@ -205,6 +207,7 @@ void bindConfig(ConfigSection& section, nbv::SimulationParams& params);
 void bindConfig(ConfigSection& section, ParticleStrategyParams& params);
 void bindConfig(ConfigSection& section, FrontierStrategyParams& params);
 void bindConfig(ConfigSection& section, NbvpStrategyParams& params);
+void bindConfig(ConfigSection& section, FuelStrategyParams& params);  // fuel_config.cpp
 void bindConfig(ConfigSection& section, sim_world::SensorNoise& noise);
 void bindConfig(ConfigSection& section, sim_world::Hokuyo2DParams& params);
 void bindConfig(ConfigSection& section, sim_world::SpinningLidarParams& params);

@@ -1,6 +1,6 @@
 #pragma once
-// The exploration strategies of `nbv explore --planner`: the particle NBVs of the paper and the
-// two classic baselines, all behind ExplorationStrategy.
+// The exploration strategies of `nbv explore --planner`: the particle NBVs of the paper, FUEL,
+// and the two classic baselines, all behind ExplorationStrategy.
 #include <memory>
 #include <string>
 
@@ -9,7 +9,7 @@
 
 namespace mission {
 
-/// The strategy named `planner` ("particle", "frontier" or "nbvp"); std::invalid_argument
+/// The strategy named `planner` ("particle", "fuel", "frontier" or "nbvp"); std::invalid_argument
 /// naming the valid ones otherwise. `config.planning` carries the box and vehicle limits.
 std::unique_ptr<ExplorationStrategy> makeStrategy(const std::string& planner,
                                                   const MissionConfig& config,

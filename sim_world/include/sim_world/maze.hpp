@@ -8,7 +8,7 @@
 
 namespace sim_world {
 
-/// The maze's box, walls and corridors. The box is split into a grid of equal cells, as many
+/// The maze's box, walls and corridors (the defaults: fuel_maze's). The box is split into a grid of equal cells, as many
 /// as fit corridors of at least corridor_width_m between walls of wall_thickness_m; a
 /// randomised depth-first search opens a spanning tree of passages between neighbouring
 /// cells (a perfect maze: one way between any two cells), then loop_share of the walls left
@@ -18,9 +18,9 @@ struct MazeParams {
   /// Walls rise this high above the floor, m; at the box height or more they run past the top,
   /// and the vehicle cannot fly over them.
   double wall_height_m = 3.0;
-  double corridor_width_m = 3.0;  ///< free width of a corridor at least, m
+  double corridor_width_m = 4.0;  ///< free width of a corridor at least, m
   double wall_thickness_m = 0.2;  ///< m
-  double loop_share = 0.15;       ///< share of the inner walls left by the search that are opened, [0, 1]
+  double loop_share = 0.25;       ///< share of the inner walls left by the search that are opened, [0, 1]
   unsigned seed = 1;              ///< draws the passages
 };
 
