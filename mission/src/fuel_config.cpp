@@ -46,10 +46,11 @@ void bindConfig(ConfigSection& s, FuelStrategyParams& p) {
            "motion consistency: this times the angle between the vehicle's motion and its first leg is added to "
            "the leg's travel time (w_dir)", "s/rad", Range::nonNegative())
       .add("blocked_length_m", p.blocked_length_m,
-           "a blocked leg without a path found is costed as this long (FUEL's searchPath fallback); not scaled", "m",
+           "a blocked leg without a way found is costed as this long (FUEL's searchPath fallback); not scaled", "m",
            Range::positive())
-      .add("cost_path_budget_s", p.cost_path_budget_s,
-           "wall-clock budget of each path query that costs a blocked leg (FUEL's A*: 1 ms)", "s", Range::positive())
+      .add("cost_grid_step_m", p.cost_grid_step_m,
+           "a blocked leg is costed by the shortest way through known free space on a grid of this step (FUEL's A*: "
+           "0.4 m)", "m", Range::positive())
       .add("max_goal_distance_m", p.max_goal_distance_m,
            "a route goes no further along its path; FUEL then replans (radius_far)", "m", Range::positive())
       .add("replan_interval_s", p.replan_interval_s,
@@ -62,7 +63,7 @@ void bindConfig(ConfigSection& s, FuelStrategyParams& p) {
       .add("path_attempts", p.path_attempts,
            "clusters of the tour tried in order when no path reaches the chosen viewpoint", "", Range::atLeast(1))
       .add("scale_with_sensor_range", p.scale_with_sensor_range,
-           "multiply the lengths above (cluster size, voxel, rings, distances, radius, goal distance) by the active "
+           "multiply the lengths above (cluster size, voxel, rings, distances, radius, grid step, goal distance) by the active "
            "sensor's fused range / reference_range_m, the minimum area by its square")
       .add("reference_range_m", p.reference_range_m,
            "the sensor range FUEL's lengths are made for (perception_utils/max_dist)", "m", Range::positive())

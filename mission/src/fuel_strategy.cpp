@@ -81,11 +81,12 @@ class FuelStrategy : public ExplorationStrategy {
                            std::to_string(unreachable_.size()) + " have viewpoints no path reaches, the others none";
       return out;
     }
-    planning::PlanningParams cost_params = planning_;
-    cost_params.time_budget_s = params_.cost_path_budget_s;
-    const planning::PathPlanner cost_planner(state.collision, cost_params);
+    const mapping::VehicleShape& shape = state.collision.shape();
+    mission::FreeSpaceLengths grid(state.frontiers, state.box.intersection(state.frontiers.bounds()),
+                                   params_.cost_grid_step_m, shape.boundingRadius() + shape.safety_margin,
+                                   state.map.resolution());
     const Eigen::Vector3d motion = arrivalMotion(vehicle.position);
-    const Tour tour = globalTour(active, vehicle, motion, cost_planner, out.compute_ms);
+    const Tour tour = globalTour(active, vehicle, motion, planner, grid, out.compute_ms);
     const std::vector<Choice> choices = nextViewpoints(active, tour, vehicle, motion, planner);
     out.compute_ms["refine"] = watch.lap();
     for (const Choice& choice : choices) {
@@ -149,13 +150,6 @@ class FuelStrategy : public ExplorationStrategy {
     planning::Route route;
     std::uint64_t revision = 0;  ///< of the map it was planned on
   };
-  /// A path length between two clusters' best viewpoints, and whether it is final (a free
-  /// straight line or a path query's answer) or FUEL's blocked length for a pair not searched.
-  struct PairLength {
-    double length_m;
-    bool final;
-  };
-
   void updateClusters(MapState& state) {
     if (!fis_) {
       mapping::FrontierStructureParams p;
@@ -183,37 +177,28 @@ class FuelStrategy : public ExplorationStrategy {
     }
   }
 
-  /// The path length from a to b: the straight line where the vehicle may fly it, else (when
-  /// `search`) a planned path's, else FUEL's blocked length.
-  PairLength pathLength(const planning::PathPlanner& planner, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                        bool search) const {
-    if (planner.isMotionValid(a, b)) return {(b - a).norm(), true};
-    if (!search) return {params_.blocked_length_m, false};
-    const std::optional<planning::Path> path = planner.plan(a, b);
-    return {path ? planning::pathLength(*path) : params_.blocked_length_m, true};
-  }
-
-  /// Per node, whether each other node is among its screen_neighbours nearest (straight
-  /// line): a blocked pair is searched only then (planning.screen_neighbours, as in our cost
-  /// matrix; FUEL's A* gives up after 1 ms, which only near pairs survive).
-  std::vector<std::vector<bool>> screened(const std::vector<Eigen::Vector3d>& points) const {
-    const std::size_t n = points.size();
-    const int k = planning_.screen_neighbours;
-    std::vector<std::vector<bool>> near(n, std::vector<bool>(n, k == 0));
-    for (std::size_t i = 0; i < n && k > 0; ++i) {
-      std::vector<std::pair<double, std::size_t>> by_distance;
-      for (std::size_t j = 0; j < n; ++j)
-        if (j != i) by_distance.emplace_back((points[j] - points[i]).squaredNorm(), j);
-      const std::size_t keep = std::min(std::size_t(k), by_distance.size());
-      std::partial_sort(by_distance.begin(), by_distance.begin() + std::ptrdiff_t(keep), by_distance.end());
-      for (std::size_t r = 0; r < keep; ++r) near[i][by_distance[r].second] = near[by_distance[r].second][i] = true;
+  /// The path lengths from `from` to each of `to`: the straight line where the vehicle may fly
+  /// it, else through the free-space grid (all those from one search), else FUEL's blocked length.
+  std::vector<double> lengths(const Eigen::Vector3d& from, const std::vector<Eigen::Vector3d>& to,
+                              const planning::PathPlanner& planner, FreeSpaceLengths& grid) const {
+    std::vector<double> out(to.size());
+    std::vector<std::size_t> blocked;
+    for (std::size_t k = 0; k < to.size(); ++k) {
+      out[k] = (to[k] - from).norm();
+      if (!planner.isMotionValid(from, to[k])) blocked.push_back(k);
     }
-    return near;
+    if (blocked.empty()) return out;
+    std::vector<Eigen::Vector3d> targets;
+    for (const std::size_t k : blocked) targets.push_back(to[k]);
+    const std::vector<double> through = grid.lengthsFrom(from, targets);
+    for (std::size_t b = 0; b < blocked.size(); ++b)
+      out[blocked[b]] = std::isfinite(through[b]) ? through[b] : params_.blocked_length_m;
+    return out;
   }
 
   /// The tour, with the wall time of its costs and of its order in `compute_ms`.
   Tour globalTour(const std::vector<const mapping::TrackedFrontier*>& active, const VehicleState& vehicle,
-                  const Eigen::Vector3d& motion, const planning::PathPlanner& planner,
+                  const Eigen::Vector3d& motion, const planning::PathPlanner& planner, FreeSpaceLengths& grid,
                   std::map<std::string, double>& compute_ms) {
     Stopwatch watch;
     const std::size_t n = active.size();
@@ -223,16 +208,27 @@ class FuelStrategy : public ExplorationStrategy {
       points.push_back(views_.at(c->id).front().position);
       yaws.push_back(views_.at(c->id).front().yaw);
     }
-    const std::vector<std::vector<bool>> near = screened(points);
+    const std::vector<Eigen::Vector3d> bests(points.begin() + 1, points.end());
     Tour tour;
-    tour.vehicle_length.assign(n + 1, 0.0);
-    for (std::size_t j = 1; j <= n; ++j)
-      tour.vehicle_length[j] = pathLength(planner, points[0], points[j], near[0][j]).length_m;
+    tour.vehicle_length = lengths(vehicle.position, bests, planner, grid);
+    tour.vehicle_length.insert(tour.vehicle_length.begin(), 0.0);
+    // The lengths between clusters are kept while both are (FUEL's costs_ of each frontier):
+    // a cluster new to the tour is costed to the others in one search.
+    for (std::size_t i = 0; i < n; ++i) {
+      std::vector<std::size_t> missing;
+      for (std::size_t j = 0; j < n; ++j)
+        if (j != i && !pairs_.count(std::minmax(active[i]->id, active[j]->id))) missing.push_back(j);
+      if (missing.empty()) continue;
+      std::vector<Eigen::Vector3d> to;
+      for (const std::size_t j : missing) to.push_back(bests[j]);
+      const std::vector<double> found = lengths(bests[i], to, planner, grid);
+      for (std::size_t m = 0; m < missing.size(); ++m) pairs_[std::minmax(active[i]->id, active[missing[m]]->id)] = found[m];
+    }
     const Eigen::MatrixXd cost = fuelTourCosts(
         points, yaws, motion,
         [&](int i, int j) {
           return i == 0 ? tour.vehicle_length[std::size_t(j)]
-                        : pairLength(*active[std::size_t(i - 1)], *active[std::size_t(j - 1)], planner, near[std::size_t(i)][std::size_t(j)]);
+                        : pairs_.at(std::minmax(active[std::size_t(i - 1)]->id, active[std::size_t(j - 1)]->id));
         },
         planning_.limits, params_.w_dir);
     compute_ms["costs"] = watch.lap();
@@ -240,16 +236,6 @@ class FuelStrategy : public ExplorationStrategy {
                         : planning::orderTour(cost, planning_.exact_order_max, planning_.order_restarts, planning_.seed);
     compute_ms["tour"] = watch.lap();
     return tour;
-  }
-
-  double pairLength(const mapping::TrackedFrontier& a, const mapping::TrackedFrontier& b,
-                    const planning::PathPlanner& planner, bool search) {
-    const auto key = std::minmax(a.id, b.id);
-    const auto it = pairs_.find(key);
-    if (it != pairs_.end() && it->second.final) return it->second.length_m;
-    const PairLength length = pathLength(planner, views_.at(a.id).front().position, views_.at(b.id).front().position, search);
-    pairs_[key] = length;
-    return length.length_m;
   }
 
   /// FUEL's getTopViewpointsInfo for one cluster: its best viewpoint min_candidate_dist_m or
@@ -334,8 +320,7 @@ class FuelStrategy : public ExplorationStrategy {
   }
 
   double knownPairLength(const mapping::TrackedFrontier& a, const mapping::TrackedFrontier& b) const {
-    const auto it = pairs_.find(std::minmax(a.id, b.id));
-    return it == pairs_.end() ? params_.blocked_length_m : it->second.length_m;
+    return pairs_.at(std::minmax(a.id, b.id));
   }
 
   /// The direction the vehicle arrived in at `position` along the route planned last (zero
@@ -358,7 +343,8 @@ class FuelStrategy : public ExplorationStrategy {
   std::unordered_map<std::uint64_t, std::vector<FuelViewpoint>> views_;  ///< per cluster, best first
   std::unordered_set<std::uint64_t> sampled_;  ///< clusters whose viewpoints were sampled
   std::unordered_set<std::uint64_t> unreachable_;  ///< clusters whose chosen viewpoint no path reached
-  std::map<std::pair<std::uint64_t, std::uint64_t>, PairLength> pairs_;  ///< by (smaller id, larger id)
+  /// Path lengths between clusters' best viewpoints by (smaller id, larger id), m.
+  std::map<std::pair<std::uint64_t, std::uint64_t>, double> pairs_;
   Flown flown_, flown_before_;
 };
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <queue>
+#include <unordered_map>
 
 #include "mission/fuel.hpp"
 
@@ -108,6 +110,97 @@ std::vector<FuelViewpoint> sampleViewpoints(const mapping::TrackedFrontier& clus
   }
   std::stable_sort(views.begin(), views.end(), [](const FuelViewpoint& a, const FuelViewpoint& b) { return a.visible > b.visible; });
   return views;
+}
+
+FreeSpaceLengths::FreeSpaceLengths(const mapping::FrontierTracker& tracker, const Eigen::AlignedBox3d& box,
+                                   double step_m, double clearance_m, double resolution_m)
+    : tracker_(tracker), origin_(box.min()), step_(step_m) {
+  dims_ = (box.sizes() / step_m).array().floor().cast<int>().max(1).matrix();
+  state_.assign(std::size_t(dims_.prod()), 0);
+  const int reach = int(std::ceil(clearance_m / resolution_m));
+  for (int x = -reach; x <= reach; ++x)
+    for (int y = -reach; y <= reach; ++y)
+      for (int z = -reach; z <= reach; ++z)
+        if (resolution_m * Eigen::Vector3d(x, y, z).norm() <= clearance_m + 1e-9) body_.push_back(resolution_m * Eigen::Vector3d(x, y, z));
+}
+
+Eigen::Vector3d FreeSpaceLengths::position(long node) const {
+  const long nx = dims_.x(), ny = dims_.y();
+  return origin_ + step_ * (Eigen::Vector3d(double(node % nx), double(node / nx % ny), double(node / (nx * ny))).array() + 0.5).matrix();
+}
+
+bool FreeSpaceLengths::open(long node) {
+  std::int8_t& s = state_[std::size_t(node)];
+  if (s == 0) {
+    const Eigen::Vector3d p = position(node);
+    s = std::all_of(body_.begin(), body_.end(),
+                    [&](const Eigen::Vector3d& o) { return tracker_.occupancy(p + o) == mapping::Occupancy::Free; })
+            ? 1
+            : -1;
+  }
+  return s > 0;
+}
+
+long FreeSpaceLengths::nodeNear(const Eigen::Vector3d& p) {
+  const Eigen::Vector3i c = ((p - origin_) / step_).array().floor().cast<int>().matrix();
+  long best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
+        if ((n.array() < 0).any() || (n.array() >= dims_.array()).any()) continue;
+        const long node = (long(n.z()) * dims_.y() + n.y()) * dims_.x() + n.x();
+        const double d = (position(node) - p).norm();
+        if (d < best_d && d <= 1.5 * step_ && open(node)) best = node, best_d = d;
+      }
+  return best;
+}
+
+std::vector<double> FreeSpaceLengths::lengthsFrom(const Eigen::Vector3d& source, const std::vector<Eigen::Vector3d>& targets) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> out(targets.size(), inf);
+  const long start = nodeNear(source);
+  if (start < 0) return out;
+  std::vector<long> goal(targets.size());
+  std::unordered_map<long, std::vector<std::size_t>> wanted;  // node -> targets there
+  for (std::size_t k = 0; k < targets.size(); ++k)
+    if ((goal[k] = nodeNear(targets[k])) >= 0) wanted[goal[k]].push_back(k);
+  std::vector<double> dist(state_.size(), inf);
+  dist[std::size_t(start)] = 0.0;
+  using Item = std::pair<double, long>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  queue.push({0.0, start});
+  std::size_t left = wanted.size();
+  const long nx = dims_.x(), ny = dims_.y();
+  while (!queue.empty() && left > 0) {
+    const auto [d, node] = queue.top();
+    queue.pop();
+    if (d > dist[std::size_t(node)]) continue;
+    const auto hit = wanted.find(node);
+    if (hit != wanted.end()) {
+      for (const std::size_t k : hit->second)
+        out[k] = (source - position(start)).norm() + d + (targets[k] - position(node)).norm();
+      wanted.erase(hit);
+      --left;
+    }
+    const long x = node % nx, y = node / nx % ny, z = node / (nx * ny);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (!(dx || dy || dz)) continue;
+          const long X = x + dx, Y = y + dy, Z = z + dz;
+          if (X < 0 || Y < 0 || Z < 0 || X >= nx || Y >= ny || Z >= dims_.z()) continue;
+          const long next = (Z * ny + Y) * nx + X;
+          if (!open(next)) continue;
+          const double nd = d + step_ * std::sqrt(double(dx * dx + dy * dy + dz * dz));
+          if (nd < dist[std::size_t(next)]) {
+            dist[std::size_t(next)] = nd;
+            queue.push({nd, next});
+          }
+        }
+  }
+  return out;
 }
 
 double fuelLegCost(double path_length_m, const Eigen::Vector3d& from, double yaw_from, const Eigen::Vector3d& to,

@@ -183,6 +183,22 @@ TEST(FuelViewpoints, RingSamplesInFreeSpaceFaceTheClusterAndAreRankedByWhatTheyS
   EXPECT_TRUE(mission::sampleViewpoints(cluster, strict, camera, planner, r.tracker).empty());
 }
 
+TEST(FuelCost, BlockedLegsAreCostedByTheWayRoundThroughKnownFreeSpace) {
+  Room open(false), blocked(true);
+  const Vector3d a(2, 0.1, 0.5), b(4.5, 0.1, 0.5), unknown(5.6, 0.1, 1.5);
+  mission::FreeSpaceLengths free_room(open.tracker, kRoom, 0.25, 0.3, kRes);
+  const std::vector<double> direct = free_room.lengthsFrom(a, {b, unknown});
+  EXPECT_GE(direct[0], 2.5 - 1e-9);
+  EXPECT_LT(direct[0], 2.5 * 1.2) << "nearly the straight line (the grid's moves and the joins to it)";
+  EXPECT_TRUE(std::isinf(direct[1])) << "no way into the unknown";
+  mission::FreeSpaceLengths slab_room(blocked.tracker, kRoom, 0.25, 0.3, kRes);
+  // Over the slab (1 m high) with 0.3 m to spare: the shortest way climbs to its corner
+  // (2.7, 1.3), runs to (3.55, 1.3) and goes down, 3.15 m in all.
+  const double over = slab_room.lengthsFrom(a, {b})[0];
+  EXPECT_GT(over, 3.15 - 1e-9);
+  EXPECT_LT(over, 3.15 * 1.2);
+}
+
 TEST(FuelCost, TheSlowerOfTravelAndTurnWithTheMotionTermOnTheTravel) {
   planning::FlightLimits lim;
   lim.vmax = 2.0;

@@ -69,6 +69,34 @@ std::vector<FuelViewpoint> sampleViewpoints(const mapping::TrackedFrontier& clus
                                             const SensorView& view, const planning::PathPlanner& planner,
                                             const mapping::FrontierTracker& tracker);
 
+/// Path lengths through known free space on a coarse grid, as FUEL costs a leg whose straight
+/// line is blocked by an A* on a 0.4 m grid (ViewNode::searchPath): a node is open where every
+/// map cell within `clearance_m` of it is known free in the tracker's grid (the vehicle fits
+/// there), and a move joins two open nodes of the 26 around. Nodes are judged as a search
+/// reaches them, once for the object's life: make one per map state.
+class FreeSpaceLengths {
+ public:
+  FreeSpaceLengths(const mapping::FrontierTracker& tracker, const Eigen::AlignedBox3d& box, double step_m,
+                   double clearance_m, double resolution_m);
+  /// Dijkstra from `source`: the length from it to each target through open nodes (source
+  /// and target joined to their nearest open node within one step by a straight line), m;
+  /// +infinity where no way was found.
+  std::vector<double> lengthsFrom(const Eigen::Vector3d& source, const std::vector<Eigen::Vector3d>& targets);
+
+ private:
+  /// The open node nearest p within one step, or -1.
+  long nodeNear(const Eigen::Vector3d& p);
+  bool open(long node);
+  Eigen::Vector3d position(long node) const;
+
+  const mapping::FrontierTracker& tracker_;
+  Eigen::Vector3d origin_;
+  Eigen::Vector3i dims_;
+  double step_;
+  std::vector<Eigen::Vector3d> body_;  ///< offsets of the map cells a node's check looks at
+  std::vector<std::int8_t> state_;     ///< per node: 0 not judged, 1 open, -1 closed
+};
+
 /// FUEL's ViewNode::computeCost of a leg of `path_length_m` from (from, yaw_from) to (to,
 /// yaw_to), s: the larger of the travel time at vmax (plus w_dir times the angle between
 /// `motion` and the leg's direction when the vehicle moves, |motion| > 0) and the turn's time

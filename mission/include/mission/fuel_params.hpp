@@ -55,13 +55,12 @@ struct FuelStrategyParams {
   /// The motion-consistency weight: w_dir times the angle between the vehicle's motion and
   /// its first leg is added to that leg's travel time (w_dir), s/rad.
   double w_dir = 1.5;
-  /// A leg between viewpoints whose straight line is blocked and for which no path was found
-  /// is costed as this long (ViewNode::searchPath's fallback), m. Not scaled.
+  /// A leg whose straight line is blocked and for which no way was found is costed as this
+  /// long (ViewNode::searchPath's fallback), m. Not scaled.
   double blocked_length_m = 1000.0;
-  /// Ours: wall-clock budget of each path query that costs a blocked leg (planning's
-  /// time_budget_s serves the leg flown). FUEL's A* has 1 ms (astar/max_search_time); OMPL's
-  /// sampling planner needs more, s.
-  double cost_path_budget_s = 0.01;
+  /// A leg whose straight line is blocked is costed by the shortest way through the known free
+  /// space on a grid of this step (FUEL's A* in ViewNode::searchPath: 0.4 m), m.
+  double cost_grid_step_m = 0.4;
 
   // ---- replanning (fsm/*, FastExplorationManager::planExploreMotion)
   /// A route is planned no further than this along its path: beyond it FUEL flies to an
@@ -87,7 +86,7 @@ struct FuelStrategyParams {
   FuelStrategyParams scaled(double factor) const {
     FuelStrategyParams p = *this;
     for (double* length : {&p.cluster_size_xy_m, &p.downsample_voxel_m, &p.candidate_rmin_m, &p.candidate_rmax_m,
-                           &p.min_candidate_dist_m, &p.refined_radius_m, &p.max_goal_distance_m})
+                           &p.min_candidate_dist_m, &p.refined_radius_m, &p.max_goal_distance_m, &p.cost_grid_step_m})
       *length *= factor;
     p.cluster_min_area_m2 *= factor * factor;
     return p;
