@@ -4,6 +4,7 @@
 // as an open ATSP, the local refinement of the next clusters' viewpoints, the route to the
 // next viewpoint (cut at max_goal_distance_m), and replanning while it is flown.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -81,12 +82,8 @@ class FuelStrategy : public ExplorationStrategy {
                            std::to_string(unreachable_.size()) + " have viewpoints no path reaches, the others none";
       return out;
     }
-    const mapping::VehicleShape& shape = state.collision.shape();
-    mission::FreeSpaceLengths grid(state.frontiers, state.box.intersection(state.frontiers.bounds()),
-                                   params_.cost_grid_step_m, shape.boundingRadius() + shape.safety_margin,
-                                   state.map.resolution());
     const Eigen::Vector3d motion = arrivalMotion(vehicle.position);
-    const Tour tour = globalTour(active, vehicle, motion, planner, grid, out.compute_ms);
+    const Tour tour = globalTour(active, vehicle, motion, planner, freeSpace(state), out.compute_ms);
     const std::vector<Choice> choices = nextViewpoints(active, tour, vehicle, motion, planner);
     out.compute_ms["refine"] = watch.lap();
     for (const Choice& choice : choices) {
@@ -150,6 +147,30 @@ class FuelStrategy : public ExplorationStrategy {
     planning::Route route;
     std::uint64_t revision = 0;  ///< of the map it was planned on
   };
+  /// The free-space grid, its nodes judged again where the map changed since the last round.
+  FreeSpaceLengths& freeSpace(MapState& state) {
+    const std::optional<Eigen::AlignedBox3d> region = grid_ ? mapping::changedRegion(state.map, grid_revision_) : std::nullopt;
+    if (region) {
+      grid_->forget(*region);
+    } else {
+      const mapping::VehicleShape& shape = state.collision.shape();
+      grid_.emplace(state.frontiers, state.box.intersection(state.frontiers.bounds()), params_.cost_grid_step_m,
+                    shape.boundingRadius() + shape.safety_margin, state.map.resolution());
+    }
+    grid_revision_ = state.map.revision();
+    return *grid_;
+  }
+
+  /// Whether the vehicle may fly straight from a to b, for a leg's cost: kept per pair of
+  /// viewpoints (as FUEL keeps its costs), for as long as the memo is small.
+  bool straightFree(const planning::PathPlanner& planner, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    std::array<double, 6> key{a.x(), a.y(), a.z(), b.x(), b.y(), b.z()};
+    const auto it = straight_.find(key);
+    if (it != straight_.end()) return it->second;
+    if (straight_.size() > kStraightMemo) straight_.clear();
+    return straight_[key] = planner.isMotionValid(a, b);
+  }
+
   void updateClusters(MapState& state) {
     if (!fis_) {
       mapping::FrontierStructureParams p;
@@ -268,7 +289,7 @@ class FuelStrategy : public ExplorationStrategy {
   /// viewpoint without refinement), then the top viewpoints of the clusters after it.
   std::vector<Choice> nextViewpoints(const std::vector<const mapping::TrackedFrontier*>& active, const Tour& tour,
                                      const VehicleState& vehicle, const Eigen::Vector3d& motion,
-                                     const planning::PathPlanner& planner) const {
+                                     const planning::PathPlanner& planner) {
     std::vector<Choice> choices;
     const auto cluster = [&](std::size_t k) { return active[std::size_t(tour.order[k] - 1)]; };
     if (params_.refine_local) {
@@ -286,7 +307,7 @@ class FuelStrategy : public ExplorationStrategy {
         const auto* next = refined[std::size_t(g + 1)];
         // A blocked leg is costed through the clusters' best viewpoints, whose paths the tour has.
         double length = (to.position - a).norm();
-        if (!planner.isMotionValid(a, to.position)) {
+        if (!(from ? straightFree(planner, a, to.position) : planner.isMotionValid(a, to.position))) {
           const double into = (to.position - views_.at(next->id).front().position).norm();
           length = from ? (a - views_.at(refined[std::size_t(g)]->id).front().position).norm() +
                               knownPairLength(*refined[std::size_t(g)], *next) + into
@@ -346,6 +367,10 @@ class FuelStrategy : public ExplorationStrategy {
   /// Path lengths between clusters' best viewpoints by (smaller id, larger id), m.
   std::map<std::pair<std::uint64_t, std::uint64_t>, double> pairs_;
   Flown flown_, flown_before_;
+  std::optional<FreeSpaceLengths> grid_;
+  std::uint64_t grid_revision_ = 0;
+  static constexpr std::size_t kStraightMemo = 1 << 18;
+  std::map<std::array<double, 6>, bool> straight_;  ///< straightFree's answers by the legs' ends
 };
 
 }  // namespace

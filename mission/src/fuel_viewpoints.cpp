@@ -114,7 +114,7 @@ std::vector<FuelViewpoint> sampleViewpoints(const mapping::TrackedFrontier& clus
 
 FreeSpaceLengths::FreeSpaceLengths(const mapping::FrontierTracker& tracker, const Eigen::AlignedBox3d& box,
                                    double step_m, double clearance_m, double resolution_m)
-    : tracker_(tracker), origin_(box.min()), step_(step_m) {
+    : tracker_(tracker), origin_(box.min()), step_(step_m), clearance_(clearance_m) {
   dims_ = (box.sizes() / step_m).array().floor().cast<int>().max(1).matrix();
   state_.assign(std::size_t(dims_.prod()), 0);
   const int reach = int(std::ceil(clearance_m / resolution_m));
@@ -139,6 +139,16 @@ bool FreeSpaceLengths::open(long node) {
             : -1;
   }
   return s > 0;
+}
+
+void FreeSpaceLengths::forget(const Eigen::AlignedBox3d& region) {
+  if (region.isEmpty()) return;
+  const double reach = clearance_ + step_;
+  const Eigen::Vector3i lo = ((region.min().array() - reach - origin_.array()) / step_).floor().cast<int>().max(0).matrix();
+  const Eigen::Vector3i hi = ((region.max().array() + reach - origin_.array()) / step_).ceil().cast<int>().min(dims_.array() - 1).matrix();
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x) state_[(std::size_t(z) * std::size_t(dims_.y()) + std::size_t(y)) * std::size_t(dims_.x()) + std::size_t(x)] = 0;
 }
 
 long FreeSpaceLengths::nodeNear(const Eigen::Vector3d& p) {

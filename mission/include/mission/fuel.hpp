@@ -73,7 +73,7 @@ std::vector<FuelViewpoint> sampleViewpoints(const mapping::TrackedFrontier& clus
 /// line is blocked by an A* on a 0.4 m grid (ViewNode::searchPath): a node is open where every
 /// map cell within `clearance_m` of it is known free in the tracker's grid (the vehicle fits
 /// there), and a move joins two open nodes of the 26 around. Nodes are judged as a search
-/// reaches them, once for the object's life: make one per map state.
+/// reaches them and kept until forget() says the map changed near them.
 class FreeSpaceLengths {
  public:
   FreeSpaceLengths(const mapping::FrontierTracker& tracker, const Eigen::AlignedBox3d& box, double step_m,
@@ -82,6 +82,8 @@ class FreeSpaceLengths {
   /// and target joined to their nearest open node within one step by a straight line), m;
   /// +infinity where no way was found.
   std::vector<double> lengthsFrom(const Eigen::Vector3d& source, const std::vector<Eigen::Vector3d>& targets);
+  /// Judges the nodes near `region` again at the next search (the map changed there).
+  void forget(const Eigen::AlignedBox3d& region);
 
  private:
   /// The open node nearest p within one step, or -1.
@@ -92,7 +94,7 @@ class FreeSpaceLengths {
   const mapping::FrontierTracker& tracker_;
   Eigen::Vector3d origin_;
   Eigen::Vector3i dims_;
-  double step_;
+  double step_, clearance_;
   std::vector<Eigen::Vector3d> body_;  ///< offsets of the map cells a node's check looks at
   std::vector<std::int8_t> state_;     ///< per node: 0 not judged, 1 open, -1 closed
 };
