@@ -4,7 +4,6 @@
 // as an open ATSP, the local refinement of the next clusters' viewpoints, the route to the
 // next viewpoint (cut at max_goal_distance_m), and replanning while it is flown.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -83,11 +82,14 @@ class FuelStrategy : public ExplorationStrategy {
       return out;
     }
     const Eigen::Vector3d motion = arrivalMotion(vehicle.position);
-    const Tour tour = globalTour(active, vehicle, motion, planner, freeSpace(state), out.compute_ms);
-    const std::vector<Choice> choices = nextViewpoints(active, tour, vehicle, motion, planner);
+    FreeSpaceLengths& grid = freeSpace(state);
+    const Tour tour = globalTour(active, vehicle, motion, grid, out.compute_ms);
+    const std::vector<Choice> choices = nextViewpoints(active, tour, vehicle, motion, grid);
     out.compute_ms["refine"] = watch.lap();
     for (const Choice& choice : choices) {
-      std::optional<planning::Path> path = planner.plan(vehicle.position, choice.view.position);
+      // A viewpoint sampled in an earlier round may have been closed by what was seen since.
+      std::optional<planning::Path> path;
+      if (planner.isValid(choice.view.position)) path = planner.plan(vehicle.position, choice.view.position);
       if (!path) {
         // Left out until the map changes it (FUEL would try it again every round).
         unreachable_.insert(choice.cluster->id);
@@ -161,16 +163,6 @@ class FuelStrategy : public ExplorationStrategy {
     return *grid_;
   }
 
-  /// Whether the vehicle may fly straight from a to b, for a leg's cost: kept per pair of
-  /// viewpoints (as FUEL keeps its costs), for as long as the memo is small.
-  bool straightFree(const planning::PathPlanner& planner, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    std::array<double, 6> key{a.x(), a.y(), a.z(), b.x(), b.y(), b.z()};
-    const auto it = straight_.find(key);
-    if (it != straight_.end()) return it->second;
-    if (straight_.size() > kStraightMemo) straight_.clear();
-    return straight_[key] = planner.isMotionValid(a, b);
-  }
-
   void updateClusters(MapState& state) {
     if (!fis_) {
       mapping::FrontierStructureParams p;
@@ -201,12 +193,12 @@ class FuelStrategy : public ExplorationStrategy {
   /// The path lengths from `from` to each of `to`: the straight line where the vehicle may fly
   /// it, else through the free-space grid (all those from one search), else FUEL's blocked length.
   std::vector<double> lengths(const Eigen::Vector3d& from, const std::vector<Eigen::Vector3d>& to,
-                              const planning::PathPlanner& planner, FreeSpaceLengths& grid) const {
+                              FreeSpaceLengths& grid) const {
     std::vector<double> out(to.size());
     std::vector<std::size_t> blocked;
     for (std::size_t k = 0; k < to.size(); ++k) {
       out[k] = (to[k] - from).norm();
-      if (!planner.isMotionValid(from, to[k])) blocked.push_back(k);
+      if (!grid.straight(from, to[k])) blocked.push_back(k);
     }
     if (blocked.empty()) return out;
     std::vector<Eigen::Vector3d> targets;
@@ -219,8 +211,7 @@ class FuelStrategy : public ExplorationStrategy {
 
   /// The tour, with the wall time of its costs and of its order in `compute_ms`.
   Tour globalTour(const std::vector<const mapping::TrackedFrontier*>& active, const VehicleState& vehicle,
-                  const Eigen::Vector3d& motion, const planning::PathPlanner& planner, FreeSpaceLengths& grid,
-                  std::map<std::string, double>& compute_ms) {
+                  const Eigen::Vector3d& motion, FreeSpaceLengths& grid, std::map<std::string, double>& compute_ms) {
     Stopwatch watch;
     const std::size_t n = active.size();
     std::vector<Eigen::Vector3d> points{vehicle.position};
@@ -231,7 +222,7 @@ class FuelStrategy : public ExplorationStrategy {
     }
     const std::vector<Eigen::Vector3d> bests(points.begin() + 1, points.end());
     Tour tour;
-    tour.vehicle_length = lengths(vehicle.position, bests, planner, grid);
+    tour.vehicle_length = lengths(vehicle.position, bests, grid);
     tour.vehicle_length.insert(tour.vehicle_length.begin(), 0.0);
     // The lengths between clusters are kept while both are (FUEL's costs_ of each frontier):
     // a cluster new to the tour is costed to the others in one search.
@@ -242,7 +233,7 @@ class FuelStrategy : public ExplorationStrategy {
       if (missing.empty()) continue;
       std::vector<Eigen::Vector3d> to;
       for (const std::size_t j : missing) to.push_back(bests[j]);
-      const std::vector<double> found = lengths(bests[i], to, planner, grid);
+      const std::vector<double> found = lengths(bests[i], to, grid);
       for (std::size_t m = 0; m < missing.size(); ++m) pairs_[std::minmax(active[i]->id, active[missing[m]]->id)] = found[m];
     }
     const Eigen::MatrixXd cost = fuelTourCosts(
@@ -289,7 +280,7 @@ class FuelStrategy : public ExplorationStrategy {
   /// viewpoint without refinement), then the top viewpoints of the clusters after it.
   std::vector<Choice> nextViewpoints(const std::vector<const mapping::TrackedFrontier*>& active, const Tour& tour,
                                      const VehicleState& vehicle, const Eigen::Vector3d& motion,
-                                     const planning::PathPlanner& planner) {
+                                     const FreeSpaceLengths& grid) const {
     std::vector<Choice> choices;
     const auto cluster = [&](std::size_t k) { return active[std::size_t(tour.order[k] - 1)]; };
     if (params_.refine_local) {
@@ -307,7 +298,7 @@ class FuelStrategy : public ExplorationStrategy {
         const auto* next = refined[std::size_t(g + 1)];
         // A blocked leg is costed through the clusters' best viewpoints, whose paths the tour has.
         double length = (to.position - a).norm();
-        if (!(from ? straightFree(planner, a, to.position) : planner.isMotionValid(a, to.position))) {
+        if (!grid.straight(a, to.position)) {
           const double into = (to.position - views_.at(next->id).front().position).norm();
           length = from ? (a - views_.at(refined[std::size_t(g)]->id).front().position).norm() +
                               knownPairLength(*refined[std::size_t(g)], *next) + into
@@ -369,8 +360,6 @@ class FuelStrategy : public ExplorationStrategy {
   Flown flown_, flown_before_;
   std::optional<FreeSpaceLengths> grid_;
   std::uint64_t grid_revision_ = 0;
-  static constexpr std::size_t kStraightMemo = 1 << 18;
-  std::map<std::array<double, 6>, bool> straight_;  ///< straightFree's answers by the legs' ends
 };
 
 }  // namespace

@@ -114,7 +114,7 @@ std::vector<FuelViewpoint> sampleViewpoints(const mapping::TrackedFrontier& clus
 
 FreeSpaceLengths::FreeSpaceLengths(const mapping::FrontierTracker& tracker, const Eigen::AlignedBox3d& box,
                                    double step_m, double clearance_m, double resolution_m)
-    : tracker_(tracker), origin_(box.min()), step_(step_m), clearance_(clearance_m) {
+    : tracker_(tracker), origin_(box.min()), step_(step_m), clearance_(clearance_m), resolution_(resolution_m) {
   dims_ = (box.sizes() / step_m).array().floor().cast<int>().max(1).matrix();
   state_.assign(std::size_t(dims_.prod()), 0);
   const int reach = int(std::ceil(clearance_m / resolution_m));
@@ -129,16 +129,22 @@ Eigen::Vector3d FreeSpaceLengths::position(long node) const {
   return origin_ + step_ * (Eigen::Vector3d(double(node % nx), double(node / nx % ny), double(node / (nx * ny))).array() + 0.5).matrix();
 }
 
+bool FreeSpaceLengths::fits(const Eigen::Vector3d& p) const {
+  return std::all_of(body_.begin(), body_.end(),
+                     [&](const Eigen::Vector3d& o) { return tracker_.occupancy(p + o) == mapping::Occupancy::Free; });
+}
+
 bool FreeSpaceLengths::open(long node) {
   std::int8_t& s = state_[std::size_t(node)];
-  if (s == 0) {
-    const Eigen::Vector3d p = position(node);
-    s = std::all_of(body_.begin(), body_.end(),
-                    [&](const Eigen::Vector3d& o) { return tracker_.occupancy(p + o) == mapping::Occupancy::Free; })
-            ? 1
-            : -1;
-  }
+  if (s == 0) s = fits(position(node)) ? 1 : -1;
   return s > 0;
+}
+
+bool FreeSpaceLengths::straight(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  const int steps = std::max(1, int(std::ceil((b - a).norm() / resolution_)));
+  for (int k = 0; k <= steps; ++k)
+    if (!fits(a + (b - a) * (double(k) / steps))) return false;
+  return true;
 }
 
 void FreeSpaceLengths::forget(const Eigen::AlignedBox3d& region) {

@@ -197,6 +197,10 @@ TEST(FuelCost, BlockedLegsAreCostedByTheWayRoundThroughKnownFreeSpace) {
   const double over = slab_room.lengthsFrom(a, {b})[0];
   EXPECT_GT(over, 3.15 - 1e-9);
   EXPECT_LT(over, 3.15 * 1.2);
+  EXPECT_TRUE(free_room.straight(a, b));
+  EXPECT_FALSE(slab_room.straight(a, b)) << "through the slab";
+  EXPECT_TRUE(slab_room.straight(a + Vector3d(0, 0, 1.0), b + Vector3d(0, 0, 1.0))) << "over it, 0.5 m clear";
+  EXPECT_FALSE(slab_room.straight(a + Vector3d(0, 0, 0.7), b + Vector3d(0, 0, 0.7))) << "0.2 m over it, less than the clearance";
 }
 
 TEST(FuelCost, TheSlowerOfTravelAndTurnWithTheMotionTermOnTheTravel) {

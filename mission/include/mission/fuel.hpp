@@ -84,17 +84,22 @@ class FreeSpaceLengths {
   std::vector<double> lengthsFrom(const Eigen::Vector3d& source, const std::vector<Eigen::Vector3d>& targets);
   /// Judges the nodes near `region` again at the next search (the map changed there).
   void forget(const Eigen::AlignedBox3d& region);
+  /// Whether the vehicle fits at every point of the segment a-b, a map cell apart: FUEL's
+  /// raycast in its inflated map, which it tries before a search.
+  bool straight(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
 
  private:
   /// The open node nearest p within one step, or -1.
   long nodeNear(const Eigen::Vector3d& p);
+  /// Every map cell within the clearance of p is known free.
+  bool fits(const Eigen::Vector3d& p) const;
   bool open(long node);
   Eigen::Vector3d position(long node) const;
 
   const mapping::FrontierTracker& tracker_;
   Eigen::Vector3d origin_;
   Eigen::Vector3i dims_;
-  double step_, clearance_;
+  double step_, clearance_, resolution_;
   std::vector<Eigen::Vector3d> body_;  ///< offsets of the map cells a node's check looks at
   std::vector<std::int8_t> state_;     ///< per node: 0 not judged, 1 open, -1 closed
 };
