@@ -280,7 +280,7 @@ class FuelStrategy : public ExplorationStrategy {
   /// viewpoint without refinement), then the top viewpoints of the clusters after it.
   std::vector<Choice> nextViewpoints(const std::vector<const mapping::TrackedFrontier*>& active, const Tour& tour,
                                      const VehicleState& vehicle, const Eigen::Vector3d& motion,
-                                     const FreeSpaceLengths& grid) const {
+                                     FreeSpaceLengths& grid) const {
     std::vector<Choice> choices;
     const auto cluster = [&](std::size_t k) { return active[std::size_t(tour.order[k] - 1)]; };
     if (params_.refine_local) {

@@ -112,11 +112,38 @@ std::vector<FuelViewpoint> sampleViewpoints(const mapping::TrackedFrontier& clus
   return views;
 }
 
+FreeSpaceLengths::Lattice::Lattice(const Eigen::AlignedBox3d& box, double step_m)
+    : origin(box.min()), dims((box.sizes() / step_m).array().floor().cast<int>().max(1).matrix()), step(step_m),
+      state(std::size_t(dims.prod()), 0) {}
+
+long FreeSpaceLengths::Lattice::index(const Eigen::Vector3i& c) const {
+  return (long(c.z()) * dims.y() + c.y()) * dims.x() + c.x();
+}
+
+bool FreeSpaceLengths::Lattice::inside(const Eigen::Vector3i& c) const {
+  return (c.array() >= 0).all() && (c.array() < dims.array()).all();
+}
+
+Eigen::Vector3i FreeSpaceLengths::Lattice::coords(long i) const {
+  return {int(i % dims.x()), int(i / dims.x() % dims.y()), int(i / (long(dims.x()) * dims.y()))};
+}
+
+Eigen::Vector3d FreeSpaceLengths::Lattice::position(long i) const {
+  return origin + step * (coords(i).cast<double>().array() + 0.5).matrix();
+}
+
+void FreeSpaceLengths::Lattice::forget(const Eigen::AlignedBox3d& region, double reach) {
+  if (region.isEmpty()) return;
+  const Eigen::Vector3i lo = ((region.min().array() - reach - origin.array()) / step).floor().cast<int>().max(0).matrix();
+  const Eigen::Vector3i hi = ((region.max().array() + reach - origin.array()) / step).ceil().cast<int>().min(dims.array() - 1).matrix();
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x) state[std::size_t(index({x, y, z}))] = 0;
+}
+
 FreeSpaceLengths::FreeSpaceLengths(const mapping::FrontierTracker& tracker, const Eigen::AlignedBox3d& box,
                                    double step_m, double clearance_m, double resolution_m)
-    : tracker_(tracker), origin_(box.min()), step_(step_m), clearance_(clearance_m), resolution_(resolution_m) {
-  dims_ = (box.sizes() / step_m).array().floor().cast<int>().max(1).matrix();
-  state_.assign(std::size_t(dims_.prod()), 0);
+    : tracker_(tracker), clearance_(clearance_m), nodes_(box, step_m), cells_(tracker.bounds(), resolution_m) {
   const int reach = int(std::ceil(clearance_m / resolution_m));
   for (int x = -reach; x <= reach; ++x)
     for (int y = -reach; y <= reach; ++y)
@@ -124,51 +151,45 @@ FreeSpaceLengths::FreeSpaceLengths(const mapping::FrontierTracker& tracker, cons
         if (resolution_m * Eigen::Vector3d(x, y, z).norm() <= clearance_m + 1e-9) body_.push_back(resolution_m * Eigen::Vector3d(x, y, z));
 }
 
-Eigen::Vector3d FreeSpaceLengths::position(long node) const {
-  const long nx = dims_.x(), ny = dims_.y();
-  return origin_ + step_ * (Eigen::Vector3d(double(node % nx), double(node / nx % ny), double(node / (nx * ny))).array() + 0.5).matrix();
-}
-
-bool FreeSpaceLengths::fits(const Eigen::Vector3d& p) const {
-  return std::all_of(body_.begin(), body_.end(),
-                     [&](const Eigen::Vector3d& o) { return tracker_.occupancy(p + o) == mapping::Occupancy::Free; });
-}
-
-bool FreeSpaceLengths::open(long node) {
-  std::int8_t& s = state_[std::size_t(node)];
-  if (s == 0) s = fits(position(node)) ? 1 : -1;
+bool FreeSpaceLengths::fits(Lattice& lattice, long i) {
+  std::int8_t& s = lattice.state[std::size_t(i)];
+  if (s == 0) {
+    const Eigen::Vector3d p = lattice.position(i);
+    s = std::all_of(body_.begin(), body_.end(),
+                    [&](const Eigen::Vector3d& o) { return tracker_.occupancy(p + o) == mapping::Occupancy::Free; })
+            ? 1
+            : -1;
+  }
   return s > 0;
 }
 
-bool FreeSpaceLengths::straight(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-  const int steps = std::max(1, int(std::ceil((b - a).norm() / resolution_)));
-  for (int k = 0; k <= steps; ++k)
-    if (!fits(a + (b - a) * (double(k) / steps))) return false;
+void FreeSpaceLengths::forget(const Eigen::AlignedBox3d& region) {
+  nodes_.forget(region, clearance_ + nodes_.step);
+  cells_.forget(region, clearance_ + cells_.step);
+}
+
+bool FreeSpaceLengths::straight(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const int steps = std::max(1, int(std::ceil((b - a).norm() / cells_.step)));
+  for (int k = 0; k <= steps; ++k) {
+    const Eigen::Vector3d p = a + (b - a) * (double(k) / steps);
+    const Eigen::Vector3i c = ((p - cells_.origin) / cells_.step).array().floor().cast<int>().matrix();
+    if (!cells_.inside(c) || !fits(cells_, cells_.index(c))) return false;
+  }
   return true;
 }
 
-void FreeSpaceLengths::forget(const Eigen::AlignedBox3d& region) {
-  if (region.isEmpty()) return;
-  const double reach = clearance_ + step_;
-  const Eigen::Vector3i lo = ((region.min().array() - reach - origin_.array()) / step_).floor().cast<int>().max(0).matrix();
-  const Eigen::Vector3i hi = ((region.max().array() + reach - origin_.array()) / step_).ceil().cast<int>().min(dims_.array() - 1).matrix();
-  for (int z = lo.z(); z <= hi.z(); ++z)
-    for (int y = lo.y(); y <= hi.y(); ++y)
-      for (int x = lo.x(); x <= hi.x(); ++x) state_[(std::size_t(z) * std::size_t(dims_.y()) + std::size_t(y)) * std::size_t(dims_.x()) + std::size_t(x)] = 0;
-}
-
 long FreeSpaceLengths::nodeNear(const Eigen::Vector3d& p) {
-  const Eigen::Vector3i c = ((p - origin_) / step_).array().floor().cast<int>().matrix();
+  const Eigen::Vector3i c = ((p - nodes_.origin) / nodes_.step).array().floor().cast<int>().matrix();
   long best = -1;
   double best_d = std::numeric_limits<double>::infinity();
   for (int dz = -1; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
-        if ((n.array() < 0).any() || (n.array() >= dims_.array()).any()) continue;
-        const long node = (long(n.z()) * dims_.y() + n.y()) * dims_.x() + n.x();
-        const double d = (position(node) - p).norm();
-        if (d < best_d && d <= 1.5 * step_ && open(node)) best = node, best_d = d;
+        if (!nodes_.inside(n)) continue;
+        const long node = nodes_.index(n);
+        const double d = (nodes_.position(node) - p).norm();
+        if (d < best_d && d <= 1.5 * nodes_.step && fits(nodes_, node)) best = node, best_d = d;
       }
   return best;
 }
@@ -178,38 +199,35 @@ std::vector<double> FreeSpaceLengths::lengthsFrom(const Eigen::Vector3d& source,
   std::vector<double> out(targets.size(), inf);
   const long start = nodeNear(source);
   if (start < 0) return out;
-  std::vector<long> goal(targets.size());
   std::unordered_map<long, std::vector<std::size_t>> wanted;  // node -> targets there
-  for (std::size_t k = 0; k < targets.size(); ++k)
-    if ((goal[k] = nodeNear(targets[k])) >= 0) wanted[goal[k]].push_back(k);
-  std::vector<double> dist(state_.size(), inf);
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    const long goal = nodeNear(targets[k]);
+    if (goal >= 0) wanted[goal].push_back(k);
+  }
+  std::vector<double> dist(nodes_.state.size(), inf);
   dist[std::size_t(start)] = 0.0;
   using Item = std::pair<double, long>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
   queue.push({0.0, start});
-  std::size_t left = wanted.size();
-  const long nx = dims_.x(), ny = dims_.y();
-  while (!queue.empty() && left > 0) {
+  while (!queue.empty() && !wanted.empty()) {
     const auto [d, node] = queue.top();
     queue.pop();
     if (d > dist[std::size_t(node)]) continue;
     const auto hit = wanted.find(node);
     if (hit != wanted.end()) {
       for (const std::size_t k : hit->second)
-        out[k] = (source - position(start)).norm() + d + (targets[k] - position(node)).norm();
+        out[k] = (source - nodes_.position(start)).norm() + d + (targets[k] - nodes_.position(node)).norm();
       wanted.erase(hit);
-      --left;
     }
-    const long x = node % nx, y = node / nx % ny, z = node / (nx * ny);
+    const Eigen::Vector3i c = nodes_.coords(node);
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-          if (!(dx || dy || dz)) continue;
-          const long X = x + dx, Y = y + dy, Z = z + dz;
-          if (X < 0 || Y < 0 || Z < 0 || X >= nx || Y >= ny || Z >= dims_.z()) continue;
-          const long next = (Z * ny + Y) * nx + X;
-          if (!open(next)) continue;
-          const double nd = d + step_ * std::sqrt(double(dx * dx + dy * dy + dz * dz));
+          const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
+          if (!(dx || dy || dz) || !nodes_.inside(n)) continue;
+          const long next = nodes_.index(n);
+          if (!fits(nodes_, next)) continue;
+          const double nd = d + nodes_.step * std::sqrt(double(dx * dx + dy * dy + dz * dz));
           if (nd < dist[std::size_t(next)]) {
             dist[std::size_t(next)] = nd;
             queue.push({nd, next});

@@ -76,34 +76,46 @@ std::vector<FuelViewpoint> sampleViewpoints(const mapping::TrackedFrontier& clus
 /// reaches them and kept until forget() says the map changed near them.
 class FreeSpaceLengths {
  public:
+  /// `box` within the tracker's bounds.
   FreeSpaceLengths(const mapping::FrontierTracker& tracker, const Eigen::AlignedBox3d& box, double step_m,
                    double clearance_m, double resolution_m);
   /// Dijkstra from `source`: the length from it to each target through open nodes (source
   /// and target joined to their nearest open node within one step by a straight line), m;
   /// +infinity where no way was found.
   std::vector<double> lengthsFrom(const Eigen::Vector3d& source, const std::vector<Eigen::Vector3d>& targets);
-  /// Judges the nodes near `region` again at the next search (the map changed there).
+  /// Judges the nodes and cells near `region` again when next asked (the map changed there).
   void forget(const Eigen::AlignedBox3d& region);
-  /// Whether the vehicle fits at every point of the segment a-b, a map cell apart: FUEL's
-  /// raycast in its inflated map, which it tries before a search.
-  bool straight(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  /// Whether the vehicle fits at the map cell of every point of the segment a-b, a cell apart:
+  /// FUEL's raycast in its inflated map, which it tries before a search.
+  bool straight(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 
  private:
+  /// Points on a lattice over the box, each judged (does the vehicle fit there?) when first
+  /// asked and kept until forgotten.
+  struct Lattice {
+    Eigen::Vector3d origin;
+    Eigen::Vector3i dims;
+    double step;
+    std::vector<std::int8_t> state;  ///< per point: 0 not judged, 1 the vehicle fits, -1 not
+    Lattice(const Eigen::AlignedBox3d& box, double step);
+    long index(const Eigen::Vector3i& c) const;
+    bool inside(const Eigen::Vector3i& c) const;
+    Eigen::Vector3i coords(long i) const;
+    Eigen::Vector3d position(long i) const;
+    void forget(const Eigen::AlignedBox3d& region, double reach);
+  };
   /// The open node nearest p within one step, or -1.
   long nodeNear(const Eigen::Vector3d& p);
-  /// Every map cell within the clearance of p is known free.
-  bool fits(const Eigen::Vector3d& p) const;
-  bool open(long node);
-  Eigen::Vector3d position(long node) const;
+  /// Whether the vehicle fits at point i of `lattice`: every map cell within the clearance of
+  /// it known free.
+  bool fits(Lattice& lattice, long i);
 
   const mapping::FrontierTracker& tracker_;
-  Eigen::Vector3d origin_;
-  Eigen::Vector3i dims_;
-  double step_, clearance_, resolution_;
-  std::vector<Eigen::Vector3d> body_;  ///< offsets of the map cells a node's check looks at
-  std::vector<std::int8_t> state_;     ///< per node: 0 not judged, 1 open, -1 closed
+  double clearance_;
+  std::vector<Eigen::Vector3d> body_;  ///< offsets of the map cells a point's check looks at
+  Lattice nodes_;  ///< the search's, `step_m` apart
+  Lattice cells_;  ///< the map's cells, for straight()
 };
-
 /// FUEL's ViewNode::computeCost of a leg of `path_length_m` from (from, yaw_from) to (to,
 /// yaw_to), s: the larger of the travel time at vmax (plus w_dir times the angle between
 /// `motion` and the leg's direction when the vehicle moves, |motion| > 0) and the turn's time
