@@ -4,6 +4,8 @@
 // as an open ATSP, the local refinement of the next clusters' viewpoints, the route to the
 // next viewpoint (cut at max_goal_distance_m), and replanning while it is flown.
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -204,6 +206,11 @@ class FuelStrategy : public ExplorationStrategy {
     std::vector<Eigen::Vector3d> targets;
     for (const std::size_t k : blocked) targets.push_back(to[k]);
     const std::vector<double> through = grid.lengthsFrom(from, targets);
+    if (std::getenv("NBV_FUEL_DEBUG")) {
+      int inf = 0;
+      for (double t : through) inf += !std::isfinite(t);
+      fprintf(stderr, "DEBUG lengths from (%.1f %.1f %.1f): %zu targets, %zu blocked, %d not found\n", from.x(), from.y(), from.z(), to.size(), blocked.size(), inf);
+    }
     for (std::size_t b = 0; b < blocked.size(); ++b)
       out[blocked[b]] = std::isfinite(through[b]) ? through[b] : params_.blocked_length_m;
     return out;
@@ -225,8 +232,9 @@ class FuelStrategy : public ExplorationStrategy {
     tour.vehicle_length = lengths(vehicle.position, bests, grid);
     tour.vehicle_length.insert(tour.vehicle_length.begin(), 0.0);
     // The lengths between clusters are kept while both are (FUEL's costs_ of each frontier):
-    // a cluster new to the tour is costed to the others in one search.
-    for (std::size_t i = 0; i < n; ++i) {
+    // a cluster new to the tour is costed to the others in one search, newest first (the
+    // structure appends new clusters), so that an older one has none left to search for.
+    for (std::size_t i = n; i-- > 0;) {
       std::vector<std::size_t> missing;
       for (std::size_t j = 0; j < n; ++j)
         if (j != i && !pairs_.count(std::minmax(active[i]->id, active[j]->id))) missing.push_back(j);
@@ -247,6 +255,16 @@ class FuelStrategy : public ExplorationStrategy {
     tour.order = n == 1 ? std::vector<int>{1}
                         : planning::orderTour(cost, planning_.exact_order_max, planning_.order_restarts, planning_.seed);
     compute_ms["tour"] = watch.lap();
+    if (std::getenv("NBV_FUEL_DEBUG")) {
+      fprintf(stderr, "DEBUG tour from (%.1f %.1f %.1f):", vehicle.position.x(), vehicle.position.y(), vehicle.position.z());
+      int prev = 0;
+      for (int k : tour.order) {
+        const auto* c = active[std::size_t(k - 1)];
+        fprintf(stderr, " [%.1f %.1f %.1f | %.1f]", c->centroid.x(), c->centroid.y(), c->centroid.z(), cost(prev, k));
+        prev = k;
+      }
+      fprintf(stderr, "\n");
+    }
     return tour;
   }
 
