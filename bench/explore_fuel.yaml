@@ -30,14 +30,16 @@ vehicle:
 sensors:
   depth_camera:
     # FUEL: 640 x 480 at fx = fy = 387.2 (79 x 64 deg), every second pixel used; the paper
-    # states 80 x 60 deg. 160 x 120 pixels here (0.5 deg each: 4 cm apart at 4.5 m).
+    # states 80 x 60 deg. 80 x 60 pixels at 10 Hz here (1 deg each: 8 cm apart at 4.5 m, finer
+    # than the map): on the shared 2-core machine 160 x 120 at 15 Hz cost 1.3 s of map
+    # insertion per second of flight.
     hfov_deg: 80
     vfov_deg: 60
-    width: 160
-    height: 120
+    width: 80
+    height: 60
     min_range: 0.2
     max_range: 4.5
-    rate_hz: 15
+    rate_hz: 10
 coverage:
   samples_per_m2: 4
   tau: 0.1

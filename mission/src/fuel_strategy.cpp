@@ -4,8 +4,6 @@
 // as an open ATSP, the local refinement of the next clusters' viewpoints, the route to the
 // next viewpoint (cut at max_goal_distance_m), and replanning while it is flown.
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -86,6 +84,7 @@ class FuelStrategy : public ExplorationStrategy {
     const Eigen::Vector3d motion = arrivalMotion(vehicle.position);
     FreeSpaceLengths& grid = freeSpace(state);
     const Tour tour = globalTour(active, vehicle, motion, grid, out.compute_ms);
+    watch.lap();  // globalTour timed its own stages
     const std::vector<Choice> choices = nextViewpoints(active, tour, vehicle, motion, grid);
     out.compute_ms["refine"] = watch.lap();
     for (const Choice& choice : choices) {
@@ -206,11 +205,6 @@ class FuelStrategy : public ExplorationStrategy {
     std::vector<Eigen::Vector3d> targets;
     for (const std::size_t k : blocked) targets.push_back(to[k]);
     const std::vector<double> through = grid.lengthsFrom(from, targets);
-    if (std::getenv("NBV_FUEL_DEBUG")) {
-      int inf = 0;
-      for (double t : through) inf += !std::isfinite(t);
-      fprintf(stderr, "DEBUG lengths from (%.1f %.1f %.1f): %zu targets, %zu blocked, %d not found\n", from.x(), from.y(), from.z(), to.size(), blocked.size(), inf);
-    }
     for (std::size_t b = 0; b < blocked.size(); ++b)
       out[blocked[b]] = std::isfinite(through[b]) ? through[b] : params_.blocked_length_m;
     return out;
@@ -255,16 +249,6 @@ class FuelStrategy : public ExplorationStrategy {
     tour.order = n == 1 ? std::vector<int>{1}
                         : planning::orderTour(cost, planning_.exact_order_max, planning_.order_restarts, planning_.seed);
     compute_ms["tour"] = watch.lap();
-    if (std::getenv("NBV_FUEL_DEBUG")) {
-      fprintf(stderr, "DEBUG tour from (%.1f %.1f %.1f):", vehicle.position.x(), vehicle.position.y(), vehicle.position.z());
-      int prev = 0;
-      for (int k : tour.order) {
-        const auto* c = active[std::size_t(k - 1)];
-        fprintf(stderr, " [%.1f %.1f %.1f | %.1f]", c->centroid.x(), c->centroid.y(), c->centroid.z(), cost(prev, k));
-        prev = k;
-      }
-      fprintf(stderr, "\n");
-    }
     return tour;
   }
 
