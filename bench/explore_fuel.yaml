@@ -44,3 +44,11 @@ coverage:
   samples_per_m2: 4
   tau: 0.1
   voxel_size: 0.25
+# The frontier baseline's distances are made for the outdoor 30 m scanner: with the default
+# 4 m it gave up after 3.6 % of the maze (every frontier cell near one flown to) and 85 % of
+# the bridge. Scaled to the camera, of 1.5/1.0, 2.0/1.5 and 3.0/2.5 m tried on both scenes
+# (seed 1), 3.0/2.5 was best: bridge T95 299 s (489 and 338 for the others), maze 54 % at
+# 690 s (37 % at 770 s with 1.5/1.0) (docs/benchmarks.md, mission).
+frontier:
+  goal_radius_m: 3.0
+  min_goal_distance_m: 2.5
