@@ -14,7 +14,7 @@ import json
 import pathlib
 import sys
 
-COLOURS = {"particle": "#d62728", "frontier": "#1f77b4", "nbvp": "#2ca02c"}
+COLOURS = {"particle": "#d62728", "fuel": "#9467bd", "frontier": "#1f77b4", "nbvp": "#2ca02c"}
 LEVELS = ("t50_s", "t80_s", "t95_s")
 
 
