@@ -12,14 +12,6 @@ namespace mapping {
 
 namespace {
 
-/// A cell's integer coordinates (floor(p / resolution), 21 bits per axis) packed in one word.
-std::uint64_t cellKey(const Eigen::Vector3d& p, double resolution) {
-  const auto c = [&](double v) {
-    return std::uint64_t(std::int64_t(std::floor(v / resolution)) + (std::int64_t(1) << 20)) & 0x1fffff;
-  };
-  return (c(p.x()) << 42) | (c(p.y()) << 21) | c(p.z());
-}
-
 /// FUEL's haveOverlap: the boxes meet, within a millimetre.
 bool overlap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
   for (int k = 0; k < 3; ++k)
@@ -84,6 +76,14 @@ const TrackedFrontier* FrontierStructure::find(std::uint64_t id) const {
   return it == clusters_.end() ? nullptr : &*it;
 }
 
+std::size_t FrontierStructure::flagIndex(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d g = (p - flags_origin_) / flags_step_;
+  for (int k = 0; k < 3; ++k)
+    if (!(g[k] >= 0.0) || g[k] >= double(flags_dims_[k])) return kOutside;
+  return (std::size_t(g.z()) * std::size_t(flags_dims_.y()) + std::size_t(g.y())) * std::size_t(flags_dims_.x()) +
+         std::size_t(g.x());
+}
+
 FrontierStructure::Changes FrontierStructure::update(const OccupancyMap& map, FrontierTracker& tracker) {
   tracker.update(map);
   const double res = map.resolution();
@@ -94,10 +94,14 @@ FrontierStructure::Changes FrontierStructure::update(const OccupancyMap& map, Fr
   if (!region) {
     for (const TrackedFrontier& c : clusters_) changes.removed.push_back(c.id);
     clusters_.clear();
-    owned_.clear();
+    const Eigen::AlignedBox3d bounds = tracker.bounds();
+    flags_origin_ = bounds.min();
+    flags_step_ = res;
+    flags_dims_ = (bounds.sizes() / res).array().round().cast<int>().max(1).matrix();
+    flags_.assign(std::size_t(flags_dims_.prod()), 0);
     changes.rebuilt = true;
     started_ = true;
-    seeds = tracker.frontierCells(map, tracker.bounds());
+    seeds = tracker.frontierCells(map, bounds);
   } else {
     if (region->isEmpty()) return changes;
     // A cluster in the changed region that lost a cell goes; the cells it keeps are grown anew.
@@ -111,7 +115,7 @@ FrontierStructure::Changes FrontierStructure::update(const OccupancyMap& map, Fr
       }
       changes.removed.push_back(c.id);
       for (const Eigen::Vector3d& p : c.cells) {
-        owned_.erase(cellKey(p, res));
+        flags_[flagIndex(p)] &= std::uint8_t(~kOwned);
         if (!lost(p)) seeds.push_back(p);
       }
     }
@@ -128,10 +132,13 @@ std::vector<std::uint64_t> FrontierStructure::grow(const std::vector<Eigen::Vect
                                                    const FrontierTracker& tracker) {
   const double res = map.resolution();
   const double floor_z = tracker.bounds().min().z() + params_.min_height_m;
-  std::unordered_set<std::uint64_t> taken;  // cells grown in this call
+  std::vector<std::size_t> taken;  // cells grown in this call, their kTaken flag cleared at the end
   const auto admits = [&](const Eigen::Vector3d& p) {
-    const std::uint64_t key = cellKey(p, res);
-    return p.z() >= floor_z && tracker.isFrontier(p) && !owned_.count(key) && taken.insert(key).second;
+    const std::size_t i = flagIndex(p);
+    if (i == kOutside || (flags_[i] & (kOwned | kTaken)) || p.z() < floor_z || !tracker.isFrontier(p)) return false;
+    flags_[i] |= kTaken;
+    taken.push_back(i);
+    return true;
   };
   std::vector<std::uint64_t> added;
   for (const Eigen::Vector3d& seed : seeds) {
@@ -149,11 +156,12 @@ std::vector<std::uint64_t> FrontierStructure::grow(const std::vector<Eigen::Vect
     for (TrackedFrontier& piece : splitAlongPrincipalAxis(makeFrontier(std::move(cells), params_.downsample_voxel_m),
                                                           params_.max_cluster_radius_xy_m, params_.downsample_voxel_m)) {
       piece.id = next_id_++;
-      for (const Eigen::Vector3d& p : piece.cells) owned_.insert(cellKey(p, res));
+      for (const Eigen::Vector3d& p : piece.cells) flags_[flagIndex(p)] |= kOwned;
       added.push_back(piece.id);
       clusters_.push_back(std::move(piece));
     }
   }
+  for (const std::size_t i : taken) flags_[i] &= std::uint8_t(~kTaken);
   return added;
 }
 

@@ -8,7 +8,6 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
-#include <unordered_set>
 #include <vector>
 
 #include "mapping/frontiers.hpp"
@@ -87,9 +86,19 @@ class FrontierStructure {
   std::vector<std::uint64_t> grow(const std::vector<Eigen::Vector3d>& seeds, const OccupancyMap& map,
                                   const FrontierTracker& tracker);
 
+  /// The flag of the cell around p: its index into flags_, or kOutside.
+  std::size_t flagIndex(const Eigen::Vector3d& p) const;
+
+  enum Flag : std::uint8_t { kOwned = 1, kTaken = 2 };  ///< in a cluster; grown in this call
+  static constexpr std::size_t kOutside = ~std::size_t(0);
+
   FrontierStructureParams params_;
   std::vector<TrackedFrontier> clusters_;
-  std::unordered_set<std::uint64_t> owned_;  ///< the cells of every cluster, by cell key
+  /// Per cell of the tracker's box (a dense grid at the map's resolution), its Flags.
+  std::vector<std::uint8_t> flags_;
+  Eigen::Vector3d flags_origin_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3i flags_dims_ = Eigen::Vector3i::Zero();
+  double flags_step_ = 1.0;
   std::uint64_t next_id_ = 1;
   std::uint64_t revision_ = 0;
   bool started_ = false;
