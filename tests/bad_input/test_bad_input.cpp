@@ -299,6 +299,9 @@ std::vector<Case> cases() {
       config("ConfigReserveOverBudget", "mission:\n  flight_time_budget_s: 300\n  reserve_s: 400\n",
              "reserve_s (400) must be less than flight_time_budget_s (300)"),
       config("ConfigNaN", "planning:\n  flight:\n    vmax: .nan\n", "planning.flight.vmax: expected a number"),
+      config("ConfigFuelUnknownKey", "fuel:\n  refine: true\n", "mission.yaml:2: fuel.refine: unknown key"),
+      config("ConfigFuelRingsInverted", "fuel:\n  candidate_rmin_m: 4\n  candidate_rmax_m: 2\n",
+             "fuel: candidate_rmax_m (2) must be at least candidate_rmin_m (4)"),
       // --- command-line values ------------------------------------------------------------------
       {"BoxNotFinite", planWith({"--bbox", "0,0,0,6,6,nan"}), {"--bbox", "\"nan\" is not a finite number"}},
       {"BoxInfinite", planWith({"--bbox", "0,0,0,inf,6,6"}), {"--bbox", "\"inf\" is not a finite number"}},

@@ -157,6 +157,7 @@ TEST_F(ConfigFile, UnknownKeysAreRejectedWithTheKeyPath) {
                 .find("planning.flight.vmaxx: unknown key (known here: vmax, amax, yaw_rate)"),
             std::string::npos);
   EXPECT_NE(rejection("nbvv:\n  particles: 3\n").find("nbvv: unknown key"), std::string::npos);
+  EXPECT_NE(rejection("fuel:\n  cluster_size_m: 2\n").find("fuel.cluster_size_m: unknown key"), std::string::npos);
   EXPECT_NE(rejection("mission:\n  seed: 1\n  seed: 2\n").find("mission.seed: given twice"),
             std::string::npos);
 }
@@ -187,6 +188,14 @@ TEST_F(ConfigFile, OutOfRangeValuesAreRejectedWithTheKeyPath) {
                 .find("particle: frontier_goals (24) needs route_by_unknown_in_view"),
             std::string::npos);
   EXPECT_EQ(rejection("particle:\n  route_by_unknown_in_view: false\n  frontier_goals: 0\n"), "");
+  EXPECT_NE(rejection("fuel:\n  cluster_size_xy_m: 0\n").find("fuel.cluster_size_xy_m: must be > 0, got 0"),
+            std::string::npos);
+  EXPECT_NE(rejection("fuel:\n  max_decay: 1.5\n").find("fuel.max_decay: must be in [0, 1], got 1.5"),
+            std::string::npos);
+  EXPECT_NE(rejection("fuel:\n  candidate_rnum: 0\n").find("fuel.candidate_rnum: must be >= 1"), std::string::npos);
+  EXPECT_NE(rejection("fuel:\n  candidate_rmin_m: 3\n")
+                .find("fuel: candidate_rmax_m (2.5) must be at least candidate_rmin_m (3)"),
+            std::string::npos);
   EXPECT_NE(rejection("export:\n  min_altitude_m: 50\n  max_altitude_m: 30\n")
                 .find("export: min_altitude_m (50) must be below max_altitude_m (30)"),
             std::string::npos);
@@ -358,4 +367,24 @@ TEST(BenchConfigs, LoadAndSetTheirScanner) {
     EXPECT_DOUBLE_EQ(c->coverage.voxel_size, 1.0);
     EXPECT_EQ(c->particle.simulation.cpu_threads, 1u);
   }
+  // FUEL's setup: its camera (80 x 60 deg to 4.5 m), vehicle (2 m/s, 2 m/s^2, 0.9 rad/s) and map.
+  const mission::MissionConfig fuel = mission::loadMissionConfig(dir / "explore_fuel.yaml");
+  EXPECT_EQ(fuel.mission.sensor, mission::SensorKind::DepthCamera);
+  EXPECT_DOUBLE_EQ(fuel.camera.hfov_deg, 80.0);
+  EXPECT_DOUBLE_EQ(fuel.camera.vfov_deg, 60.0);
+  EXPECT_DOUBLE_EQ(fuel.camera.max_range, 4.5);
+  EXPECT_DOUBLE_EQ(fuel.map.max_range, 4.5);
+  EXPECT_DOUBLE_EQ(fuel.map.resolution, 0.1);
+  EXPECT_DOUBLE_EQ(fuel.planning.limits.vmax, 2.0);
+  EXPECT_DOUBLE_EQ(fuel.planning.limits.amax, 2.0);
+  EXPECT_DOUBLE_EQ(fuel.planning.limits.yaw_rate, 0.9);
+}
+
+// --print-config shows the fuel section with FUEL's defaults.
+TEST(FuelConfig, TheDumpHoldsFuelsDefaults) {
+  const std::string yaml = mission::defaultMissionConfigYaml();
+  for (const char* line : {"fuel:", "cluster_size_xy_m: 2", "candidate_rmin_m: 1.5", "candidate_rmax_m: 2.5",
+                           "min_visible_cells: 15", "refined_num: 7", "top_view_num: 15", "max_decay: 0.8", "w_dir: 1.5",
+                           "replan_interval_s: 1.5", "max_goal_distance_m: 5"})
+    EXPECT_NE(yaml.find(line), std::string::npos) << line;
 }
