@@ -121,3 +121,6 @@ target_compile_definitions(test_bad_input PRIVATE NBV_EXECUTABLE="$<TARGET_FILE:
                            NBV_TEST_PLAN_DATA="${NBV_PLAN_DATA}"
                            NBV_LSAN_SUPPRESSIONS="${PROJECT_SOURCE_DIR}/fuzz/lsan.supp")
 add_dependencies(test_bad_input nbv)
+
+# docs/ stays small: current tables as compact rows, the history in git (tests/docs/docs_size.cmake).
+add_test(NAME docs.size COMMAND ${CMAKE_COMMAND} -DDOCS=${PROJECT_SOURCE_DIR}/docs -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/docs_size.cmake)

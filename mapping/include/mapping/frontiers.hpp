@@ -22,7 +22,7 @@ struct FrontierCluster {
 /// The frontier clusters of `map` with cell centres inside `box` (26-connected, at least
 /// params.min_cluster_size cells), largest first. The box is clipped to the known part of the
 /// map, which is rasterised once into a dense grid: linear in the box's cell count (a
-/// 64 x 64 x 32 m box at 0.25 m in tens of milliseconds, docs/benchmarks.md). Neighbours just
+/// 64 x 64 x 32 m box at 0.25 m in tens of milliseconds, docs/history.md). Neighbours just
 /// outside the box count, so a frontier on the box face is found. A grid above
 /// params.max_grid_cells throws std::invalid_argument.
 std::vector<FrontierCluster> findFrontiers(const OccupancyMap& map, const Eigen::AlignedBox3d& box,

@@ -46,7 +46,7 @@ struct MapParams {
   /// beam clears it again, and one reaching clamp_max by its log-odds is pinned too. A thin
   /// structure (a scaffold pole, a wire) fills a fraction of its cell; the beams passing beside
   /// it through the cell would erase it from the map, and the vehicle would fly into it. Over
-  /// a flight past a scaffold (docs/benchmarks.md) 1 left no pole cell free, 2 left some. The
+  /// a flight past a scaffold (docs/history.md) 1 left no pole cell free, 2 left some. The
   /// worlds are static; with a noisy sensor a stray hit is pinned as well (a margin of
   /// caution). 0 = OctoMap's rule: every cell stays updatable.
   int pin_after_hit_scans = 1;
@@ -54,7 +54,7 @@ struct MapParams {
   Eigen::Vector3d box_min = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
   Eigen::Vector3d box_max = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   /// Threads for ray casting and de-duplication; 0: all hardware threads. 1 by default: on
-  /// the shared 2-core dev machine two threads were slower than one (docs/benchmarks.md).
+  /// the shared 2-core dev machine two threads were slower than one (docs/history.md).
   int threads = 1;
   /// Scans with fewer beams are ray-cast on the calling thread (threads do not pay), beams.
   std::size_t min_beams_per_thread = 256;

@@ -65,7 +65,7 @@ struct ParticleStrategyParams {
   /// the vehicle flies the end of its route), and after 1000 steps, where the paper's ranking
   /// is stable (Fig. 7). Only the GPU gets that far: 25 flights on an H100 with 1000 steps
   /// covered as much as with 2000 (91.2 against 90.0 %, 95 % reached in 11 against 8) in
-  /// rounds 13 ms shorter (docs/benchmarks.md). The CPU stops at 150-220 steps.
+  /// rounds 13 ms shorter (docs/history.md). The CPU stops at 150-220 steps.
   nbv::SimulationParams simulation = [] {
     nbv::SimulationParams p;
     p.max_time_ms = 800.0;
@@ -123,7 +123,7 @@ struct ParticleStrategyParams {
   /// gap. 0 = none (frontiers only as the fallback). 24 goals in 8 m cubes rather than 12 in
   /// 16 m: a region's late remnants (trunks in a dense stand, walls in a narrow strip) each
   /// get a goal near them; on the GPU the particle planner's T95 fell to 0.64x the best
-  /// baseline's on forest and 0.56x on urban, from 0.74x and 0.70x (docs/benchmarks.md).
+  /// baseline's on forest and 0.56x on urban, from 0.74x and 0.70x (docs/history.md).
   int frontier_goals = 24;
   double frontier_goal_spacing_m = 8.0;  ///< edge of the cubes frontier goals are spread over, m
   /// A frontier goal is seen from this far out on its cell's free side (away from the unknown

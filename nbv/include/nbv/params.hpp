@@ -11,7 +11,7 @@ namespace nbv {
 enum class Backend { Auto, Cpu, Cuda };
 
 /// Order of the spatial-hash cells: linear (x fastest) or Morton (Z-order, the paper's
-/// outlook). Both are measured in docs/benchmarks.md; Linear is the default.
+/// outlook). Both are measured in docs/history.md; Linear is the default.
 enum class CellOrder { Linear, Morton };
 
 /// Axis-aligned bounding box b: holds the vehicle and the region to map, m.
@@ -31,7 +31,7 @@ struct SimulationParams {
   /// < 2r; 0 means "auto": 2r - 2*max_displacement (the safety margin against tunnelling).
   float collider_min_distance = 0.0f;
   /// Store collider positions in binary16 relative to b's centre (8 instead of 16 bytes;
-  /// about 1.6 cm resolution for a 64 m box). Measured in docs/benchmarks.md.
+  /// about 1.6 cm resolution for a 64 m box). Measured in docs/history.md.
   bool half_precision_colliders = false;
   // --- DEM contact (accelerations per unit mass, so forces scale with the timestep) --------
   float spring = 2000.0f;              ///< normal stiffness, 1/s^2 (per m of overlap)
@@ -60,12 +60,12 @@ struct SimulationParams {
   CellOrder cell_order = CellOrder::Linear;
   /// Up to this many particles the CUDA backend finds neighbours through fixed-capacity cell
   /// lists filled by atomics instead of sorting every step (a sort of few keys costs more
-  /// in passes than in work; measured in docs/benchmarks.md); 0 = always sort. The CPU sorts.
+  /// in passes than in work; measured in docs/history.md); 0 = always sort. The CPU sorts.
   std::uint32_t cell_list_max_particles = 65536;
   /// GPU threads that share one particle's contact search on the cell-list path (they split
   /// its neighbour cells and sum over a warp shuffle): 1, 2, 4, 8, 16 or 32; 0 = the most
   /// whose threads the device holds at once, so that a step runs in one wave. On an H100, 0
-  /// chose the fastest of the six at 1k-64k particles (32, 32, 8, 2; docs/benchmarks.md).
+  /// chose the fastest of the six at 1k-64k particles (32, 32, 8, 2; docs/history.md).
   /// The sort path runs one thread per particle.
   std::uint32_t lanes_per_particle = 0;
   float gain_cell_horizontal = 0.5f;   ///< information-gain cell edge in x and y, m
