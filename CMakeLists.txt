@@ -19,6 +19,7 @@ include(NbvOptions)   # ccache, warnings, sanitizers
 include(NbvCuda)      # NBV_CUDA=AUTO|ON|OFF -> NBV_HAVE_CUDA
 include(NbvDependencies)
 
+add_subdirectory(parallel)
 add_subdirectory(nbv)
 add_subdirectory(file_formats)
 add_subdirectory(sim_world)

@@ -1,6 +1,6 @@
 # Google Benchmark programs; their recorded figures live in docs/benchmarks.md.
 add_executable(bench_grid bench_grid.cpp)
-target_link_libraries(bench_grid PRIVATE nbv::core benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(bench_grid PRIVATE nbv::core_internals benchmark::benchmark benchmark::benchmark_main)
 
 add_executable(bench_mapping bench_mapping.cpp)
 target_link_libraries(bench_mapping PRIVATE nbv::mapping nbv::octomap

@@ -3,7 +3,7 @@
 #include <random>
 #include <vector>
 
-#include "nbv/grid.hpp"
+#include "grid.hpp"
 
 static void BM_LinearCellIndex(benchmark::State& state) {
   const nbv::GridGeometry g{{-32.f, -32.f, 0.f}, {0.5f, 0.5f, 0.5f}, {128, 128, 64}};

@@ -14,5 +14,5 @@ add_library(nbv_mapping
 add_library(nbv::mapping ALIAS nbv_mapping)
 target_include_directories(nbv_mapping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nbv_mapping PUBLIC Eigen3::Eigen nbv::octomap
-                                  PRIVATE nbv::file_formats nbv::pcl ${FCL_LIBRARIES} fcl spdlog::spdlog Threads::Threads)
+                                  PRIVATE nbv::file_formats nbv::parallel nbv::pcl ${FCL_LIBRARIES} fcl spdlog::spdlog)
 nbv_target_warnings(nbv_mapping)

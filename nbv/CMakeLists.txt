@@ -1,8 +1,19 @@
 # nbv::core — the particle NBV generator. Depends on Eigen and (optionally) CUDA only.
-add_library(nbv_core src/common.cpp src/cpu_backend.cpp)
+# The public headers (include/nbv) are the generator, its parameters and viewpoints; the
+# backends' internals (src/: grids, physics, colliders, gap ranking) are shared by the CPU and
+# CUDA backends and by the module's own tests and benchmarks (nbv_core_internals).
+add_library(nbv_core
+  src/params.cpp
+  src/geometry.cpp
+  src/colliders.cpp
+  src/gap_ranking.cpp
+  src/generator_base.cpp
+  src/generator.cpp
+  src/cpu_backend.cpp)
 add_library(nbv::core ALIAS nbv_core)
-target_include_directories(nbv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(nbv_core PUBLIC Eigen3::Eigen Threads::Threads)
+target_include_directories(nbv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(nbv_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nbv::parallel)
 nbv_target_warnings(nbv_core)
 
 if(NBV_HAVE_CUDA)
@@ -13,3 +24,9 @@ if(NBV_HAVE_CUDA)
 else()
   target_sources(nbv_core PRIVATE src/cuda_device_none.cpp)
 endif()
+
+# For nbv's own tests and benchmarks only: the backends' internal headers.
+add_library(nbv_core_internals INTERFACE)
+add_library(nbv::core_internals ALIAS nbv_core_internals)
+target_include_directories(nbv_core_internals INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(nbv_core_internals INTERFACE nbv_core)

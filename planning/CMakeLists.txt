@@ -7,5 +7,5 @@ add_library(nbv::planning ALIAS nbv_planning)
 target_include_directories(nbv_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nbv_planning PUBLIC nbv::core nbv::mapping Eigen3::Eigen
                                    PRIVATE nbv::ompl nbv::octomap nlohmann_json::nlohmann_json
-                                           spdlog::spdlog Threads::Threads)
+                                           spdlog::spdlog nbv::parallel)
 nbv_target_warnings(nbv_planning)

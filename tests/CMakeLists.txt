@@ -11,7 +11,7 @@ function(nbv_add_test name)
 endfunction()
 
 nbv_add_test(test_nbv SOURCES nbv/test_grid.cpp nbv/test_cuda_device.cpp nbv/test_generator.cpp
-             LIBS nbv::core)
+             LIBS nbv::core_internals)
 if(NBV_HAVE_CUDA)
   target_sources(test_nbv PRIVATE nbv/grid_kernel_probe.cu)
   target_compile_definitions(test_nbv PRIVATE NBV_TEST_CUDA=1)

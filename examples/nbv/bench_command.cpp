@@ -20,7 +20,7 @@
 #include "mission/report.hpp"
 #include "nbv/cuda_device.hpp"
 #include "nbv/generator.hpp"
-#include "nbv/physics.hpp"
+#include "physics.hpp"  // the synthetic cloud draws its holes with the simulation's own generator
 
 namespace nbv_cli {
 
@@ -95,7 +95,7 @@ std::vector<Eigen::Vector3f> terrainCloud(const nbv::Box& box, std::size_t count
 /// Device-memory bytes one step must move at least (each table read and written once;
 /// 3 onesweep passes over 32-bit keys and values for the sort), per particle.
 double minimalBytesPerParticleStep() {
-  const double state = 3 * sizeof(nbv::Float4);      // pos, vel, col
+  const double state = 3 * 16.0;                      // pos, vel, col: a 16-byte float4 each
   const double clear = 4;                             // sorted key
   const double sort = 3 * 2 * 8 + 8;                  // 3 passes of read+write key+value, one histogram read
   const double reorder = 8 + 2 * state + 8;           // key+value, gather state, write state, cell ranges

@@ -11,7 +11,7 @@
 #include <string>
 #include <tuple>
 
-#include "parallel.hpp"
+#include "parallel/parallel_for.hpp"
 
 namespace mapping {
 
@@ -88,7 +88,7 @@ class FrontierTracker::Grid {
     // Per cube, the admitted frontier cell nearest its centre, from `parts` stretches of the
     // list, each on a thread of its own. Of equal distances the first in grid order stays,
     // within a stretch and across them.
-    const std::size_t parts = detail::workerCount(params_.threads, listed_.size(), kCellsPerThread);
+    const std::size_t parts = parallel::workerCount(params_.threads, listed_.size(), kCellsPerThread);
     const std::size_t stretch = (listed_.size() + parts - 1) / parts;
     const auto forEachCandidate = [&](std::size_t part, const auto& visit) {
       const std::size_t end = std::min(listed_.size(), (part + 1) * stretch);
@@ -100,7 +100,7 @@ class FrontierTracker::Grid {
     const Candidate none{0, std::numeric_limits<double>::infinity(), kNone};
     const auto nearestAdmitted = [&](const auto& admits) {
       std::vector<std::vector<Candidate>> nearest_in(parts, std::vector<Candidate>(cubes.count(), none));
-      detail::parallelFor(parts, [&](std::size_t part) {
+      parallel::parallelFor(parts, int(parts), [&](std::size_t part) {
         forEachCandidate(part, [&](const Candidate& c) {
           if (c.distance2 < nearest_in[part][c.cube].distance2 && admits(c)) nearest_in[part][c.cube] = c;
         });
@@ -136,7 +136,7 @@ class FrontierTracker::Grid {
     }
     if (any_retry) {
       std::vector<std::vector<Candidate>> others_in(parts);
-      detail::parallelFor(parts, [&](std::size_t part) {
+      parallel::parallelFor(parts, int(parts), [&](std::size_t part) {
         forEachCandidate(part, [&](const Candidate& c) {
           if (retry[c.cube]) others_in[part].push_back(c);
         });

@@ -13,7 +13,7 @@
 #include "key_set.hpp"
 #include "mapping/cloud_io.hpp"
 #include "octree_file.hpp"
-#include "parallel.hpp"
+#include "parallel/parallel_for.hpp"
 
 namespace mapping {
 
@@ -378,18 +378,18 @@ InsertStats OccupancyMap::insertScan(const Scan& scan) {
   stats.beams = beams.size();
   if (beams.empty()) return stats;
 
-  const std::size_t workers = detail::workerCount(params_.threads, beams.size(), params_.min_beams_per_thread);
+  const std::size_t workers = parallel::workerCount(params_.threads, beams.size(), params_.min_beams_per_thread);
   scratch_->resize(workers);
   const KeyBox box = keyBoxOf(*tree_, params_);
   const KeyBox* clip = box.unlimited() ? nullptr : &box;
   const std::size_t chunk = (beams.size() + workers - 1) / workers;
-  detail::parallelFor(workers, [&](std::size_t w) {
+  parallel::parallelFor(workers, int(workers), [&](std::size_t w) {
     const Beam* b = beams.data() + std::min(beams.size(), w * chunk);
     const Beam* e = beams.data() + std::min(beams.size(), (w + 1) * chunk);
     castBeams(*tree_, clip, b, e, scratch_->workers[w]);
   });
   const float hit = tree_->getProbHitLog(), miss = tree_->getProbMissLog();
-  detail::parallelFor(workers, [&](std::size_t p) { mergePartition(scratch_->workers, p, hit, miss); });
+  parallel::parallelFor(workers, int(workers), [&](std::size_t p) { mergePartition(scratch_->workers, p, hit, miss); });
 
   std::vector<Update>& updates = scratch_->updates;
   updates.clear();

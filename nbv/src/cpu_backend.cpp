@@ -11,7 +11,8 @@
 #include <string>
 #include <thread>
 
-#include "common.hpp"
+#include "generator_base.hpp"
+#include "parallel/parallel_for.hpp"
 
 namespace nbv::detail {
 namespace {
@@ -128,7 +129,7 @@ class CpuGenerator final : public GeneratorBase {
                    params_.half_precision_colliders ? half_colliders_.data() : nullptr,
                    halfOrigin(box_), c_start_.data(), c_stop_.data(), columnsOrNull(),
                    nullptr, nullptr, 0};
-    parallelFor(n, threads_, [&](std::uint32_t b, std::uint32_t e) {
+    parallel::parallelForChunks(n, int(parallel::workerCount(int(threads_), n, 1024)), [&](std::size_t b, std::size_t e) {
       for (std::uint32_t i = b; i < e; ++i) {
         hits_[i] = stepParticle(t, scol_.data(), i, geo_.step, pos_[i], vel_[i], col_[i]);
       }

@@ -5,7 +5,7 @@
 #include <limits>
 #include <utility>
 
-#include "parallel.hpp"
+#include "parallel/parallel_for.hpp"
 #include "planning/trajectory.hpp"
 
 namespace planning {
@@ -96,7 +96,7 @@ CostMatrix computeCostMatrix(const PathPlanner& planner, const std::vector<Eigen
     }
   } else {
     const std::vector<std::vector<bool>> screened = screenPairs(planner.params(), positions, yaws);
-    detail::parallelFor(pairs.size(), threads, [&](std::size_t k) {
+    parallel::parallelFor(pairs.size(), threads, [&](std::size_t k) {
       const auto [i, j] = pairs[k];
       if (!screened[i][j]) {
         if (planner.isMotionValid(positions[i], positions[j])) m.paths[i][j] = {positions[i], positions[j]};

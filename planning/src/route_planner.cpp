@@ -11,7 +11,7 @@
 #include <map>
 #include <memory>
 
-#include "parallel.hpp"
+#include "parallel/parallel_for.hpp"
 #include "planning/cost_matrix.hpp"
 #include "planning/tour_order.hpp"
 #include "planning/trajectory.hpp"
@@ -139,7 +139,7 @@ class VehicleLegs {
   VehicleLegs(const PathPlanner& planner, const Eigen::Vector3d& vehicle, const std::vector<nbv::Viewpoint>& nbvs)
       : planner_(planner), vehicle_(vehicle), nbvs_(nbvs) {
     const PlanningParams& p = planner.params();
-    ahead_ = std::max(0, detail::threadCount(p.threads) / int(positionsPerGoal(p)) - 1);
+    ahead_ = std::max(0, parallel::threadCount(p.threads) / int(positionsPerGoal(p)) - 1);
   }
   VehicleLegs(const VehicleLegs&) = delete;
   VehicleLegs& operator=(const VehicleLegs&) = delete;
@@ -324,7 +324,7 @@ RoutePlan planRoute(const mapping::CollisionModel& model, const Eigen::Vector3d&
   auto t0 = Clock::now();
   std::vector<std::vector<Eigen::Vector3d>> first(nbvs.size());
   std::vector<Reach> reach(nbvs.size());
-  detail::parallelFor(nbvs.size(), params.threads, [&](std::size_t k) {
+  parallel::parallelFor(nbvs.size(), params.threads, [&](std::size_t k) {
     const nbv::Viewpoint& v = nbvs[k];
     first[k] = viewCandidates(planner, v.view_position.cast<double>(), v.gap.cast<double>(),
                               params.goal_search_radius_m, 1);

@@ -3,7 +3,7 @@
 #include <random>
 
 #include "nbv/cuda_device.hpp"
-#include "nbv/grid.hpp"
+#include "grid.hpp"
 #ifdef NBV_TEST_CUDA
 #include "grid_kernel_probe.hpp"
 #endif

@@ -8,10 +8,9 @@
 #include <random>
 #include <stdexcept>
 
-#include "../../nbv/src/common.hpp"
+#include "generator_base.hpp"
 #include "nbv/cuda_device.hpp"
 #include "nbv/generator.hpp"
-#include "nbv/physics.hpp"
 
 namespace {
 

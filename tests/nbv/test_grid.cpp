@@ -3,7 +3,7 @@
 #include <random>
 #include <set>
 
-#include "nbv/grid.hpp"
+#include "grid.hpp"
 
 namespace {
 

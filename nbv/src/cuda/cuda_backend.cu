@@ -11,7 +11,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "../common.hpp"
+#include "../generator_base.hpp"
 #include "cuda_check.cuh"
 #include "nbv/cuda_device.hpp"
 

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <cstring>
 
-#include "nbv/grid.hpp"
-#include "nbv/hd.hpp"
+#include "grid.hpp"
+#include "hd.hpp"
 
 namespace nbv {
 

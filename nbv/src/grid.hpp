@@ -1,7 +1,7 @@
 #pragma once
 #include <cstdint>
 
-#include "nbv/hd.hpp"
+#include "hd.hpp"
 
 namespace nbv {
 
