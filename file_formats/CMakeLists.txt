@@ -1,6 +1,7 @@
-# nbv::file_formats — layout checks of .pcd/.ply files before PCL or Assimp reads them
+# nbv::file_formats — layout checks of .pcd/.ply files before PCL or Assimp reads them, and the
+# atomic file writer every module writes its outputs with
 # (shared by mapping and sim_world; depends on the standard library only).
-add_library(nbv_file_formats src/layout_check.cpp)
+add_library(nbv_file_formats src/layout_check.cpp src/atomic_file.cpp)
 add_library(nbv::file_formats ALIAS nbv_file_formats)
 target_include_directories(nbv_file_formats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 nbv_target_warnings(nbv_file_formats)

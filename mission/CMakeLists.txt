@@ -1,6 +1,5 @@
 # nbv::mission — the closed exploration loop, mission files, exports for real flights.
 add_library(nbv_mission
-  src/atomic_file.cpp
   src/coverage_log.cpp
   src/geodetic.cpp
   src/flight_export.cpp
@@ -19,7 +18,7 @@ add_library(nbv_mission
 add_library(nbv::mission ALIAS nbv_mission)
 target_include_directories(nbv_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nbv_mission PUBLIC nbv::core nbv::mapping nbv::planning nbv::sim_world
-                                  PRIVATE yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog
+                                  PRIVATE nbv::file_formats yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog
                                           nbv::geographiclib)
 nbv_target_warnings(nbv_mission)
 

@@ -16,6 +16,7 @@ if(NBV_HAVE_CUDA)
   target_sources(test_nbv PRIVATE nbv/grid_kernel_probe.cu)
   target_compile_definitions(test_nbv PRIVATE NBV_TEST_CUDA=1)
 endif()
+nbv_add_test(test_file_formats SOURCES file_formats/test_atomic_file.cpp LIBS nbv::file_formats)
 nbv_add_test(test_sim_world SOURCES
   sim_world/test_catalog.cpp
   sim_world/test_world.cpp
@@ -41,7 +42,6 @@ nbv_add_test(test_planning SOURCES
   planning/test_route_planner.cpp
   LIBS nbv::planning nbv::mapping nbv::ompl nlohmann_json::nlohmann_json)
 nbv_add_test(test_mission SOURCES
-  mission/test_atomic_file.cpp
   mission/test_coverage_log.cpp
   mission/test_geodetic.cpp
   mission/test_flight_export.cpp

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "mission/atomic_file.hpp"
+#include "file_formats/atomic_file.hpp"
 #include "mission/report.hpp"
 #include "nbv/cuda_device.hpp"
 #include "nbv/generator.hpp"
@@ -220,7 +220,7 @@ int runBench(const BenchOptions& opt) {
     std::puts(text.c_str());
     return 0;
   }
-  mission::writeFileAtomically(opt.json, text + "\n");
+  file_formats::writeFileAtomically(opt.json, text + "\n");
   // The paper's Fig. 8 of this run, beside the JSON.
   mission::ReportData report;
   report.title = "nbv bench · " + out["backend"].get<std::string>() + " · " +

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "cloud_readers.hpp"
+#include "file_formats/atomic_file.hpp"
 #include "file_util.hpp"
 
 namespace mapping {
@@ -79,7 +80,7 @@ void saveCloud(const std::string& path, const std::vector<Eigen::Vector3f>& poin
   } else if (ext == ".ply") {
     detail::writePly(path, points);
   } else {
-    detail::writeFileAtomically(path, [&](std::ostream& out) {
+    file_formats::writeFileAtomically(path, [&](std::ostream& out) {
       char line[96];
       for (const Eigen::Vector3f& p : points) {
         // %.9g: a float survives the round trip exactly.

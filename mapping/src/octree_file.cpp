@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "file_formats/atomic_file.hpp"
 #include "file_util.hpp"
 
 namespace mapping::detail {
@@ -132,7 +133,7 @@ void saveOcTree(const octomap::OcTree& tree, const std::string& path) {
   const std::string ext = extensionOf(path);
   if (ext != ".bt" && ext != ".ot")
     throw std::runtime_error(path + ": map files must end in .bt or .ot");
-  writeFileAtomically(path, [&](std::ostream& out) {
+  file_formats::writeFileAtomically(path, [&](std::ostream& out) {
     if (!(ext == ".bt" ? tree.writeBinaryConst(out) : tree.write(out)))
       throw std::runtime_error(path + ": OctoMap failed to write the map");
   });

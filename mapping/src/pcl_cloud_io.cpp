@@ -20,6 +20,7 @@
 
 #include "cloud_readers.hpp"
 #include "file_formats/layout_check.hpp"
+#include "file_formats/atomic_file.hpp"
 #include "file_util.hpp"
 #include "mapped_file.hpp"
 
@@ -119,15 +120,15 @@ LoadedCloud readPly(const std::string& path) {
 
 void writePcd(const std::string& path, const std::vector<Eigen::Vector3f>& points) {
   const auto c = toPcl(points);
-  writeFileAtomicallyByName(path, [&](const std::string& tmp) {
-    if (pcl::io::savePCDFileBinary(tmp, c) < 0) fail(path, "PCL could not write it");
+  file_formats::writeFileAtomicallyByName(path, [&](const std::filesystem::path& tmp) {
+    if (pcl::io::savePCDFileBinary(tmp.string(), c) < 0) fail(path, "PCL could not write it");
   });
 }
 
 void writePly(const std::string& path, const std::vector<Eigen::Vector3f>& points) {
   const auto c = toPcl(points);
-  writeFileAtomicallyByName(path, [&](const std::string& tmp) {
-    if (pcl::io::savePLYFileBinary(tmp, c) < 0) fail(path, "PCL could not write it");
+  file_formats::writeFileAtomicallyByName(path, [&](const std::filesystem::path& tmp) {
+    if (pcl::io::savePLYFileBinary(tmp.string(), c) < 0) fail(path, "PCL could not write it");
   });
 }
 

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "mapping/cloud_io.hpp"
-#include "mission/atomic_file.hpp"
+#include "file_formats/atomic_file.hpp"
 #include "mission/explore_outputs.hpp"
 
 namespace mission {
@@ -83,13 +83,13 @@ void saveCheckpoint(const fs::path& dir, const RunIdentity& run, const MissionSn
   if (fs::exists(folder(dir) / "latest")) previous = std::stoi(readFile(folder(dir) / "latest"));
   if (previous < 0) {
     MissionConfig config = mission.config();
-    writeFileAtomically(folder(dir) / "config.yaml", missionConfigSection(config).dump("nbv explore checkpoint"));
-    writeFileAtomically(folder(dir) / "run.json", json{{"world", run.world}, {"planner", run.planner}}.dump(2) + "\n");
+    file_formats::writeFileAtomically(folder(dir) / "config.yaml", missionConfigSection(config).dump("nbv explore checkpoint"));
+    file_formats::writeFileAtomically(folder(dir) / "run.json", json{{"world", run.world}, {"planner", run.planner}}.dump(2) + "\n");
   }
   mission.map().save(mapFile(dir, n).string());
   mapping::saveCloud(cloudFile(dir, n).string(), mission.cloud().points());
-  writeFileAtomically(stateFile(dir, n), snapshotJson(snapshot).dump() + "\n");
-  writeFileAtomically(folder(dir) / "latest", std::to_string(n) + "\n");
+  file_formats::writeFileAtomically(stateFile(dir, n), snapshotJson(snapshot).dump() + "\n");
+  file_formats::writeFileAtomically(folder(dir) / "latest", std::to_string(n) + "\n");
   if (previous >= 0 && previous != n) {
     for (const fs::path& old : {stateFile(dir, previous), mapFile(dir, previous), cloudFile(dir, previous)}) {
       fs::remove(old);

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "mapping/cloud_io.hpp"
-#include "mission/atomic_file.hpp"
+#include "file_formats/atomic_file.hpp"
 #include "mission/report.hpp"
 #include "planning/route_json.hpp"
 
@@ -94,10 +94,10 @@ void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& 
                          const ExplorationMission& mission, const sim_world::World& world, bool png) {
   std::filesystem::create_directories(dir);
   const nlohmann::json summary = summaryJson(result);
-  writeFileAtomically(dir / "summary.json", summary.dump(2) + "\n");
+  file_formats::writeFileAtomically(dir / "summary.json", summary.dump(2) + "\n");
   mission.map().save((dir / "map.bt").string());
   mapping::saveCloud((dir / "cloud.pcd").string(), mission.cloud().points());
-  writeFileAtomically(dir / "trajectory.csv", trajectoryCsv(result.trajectory));
+  file_formats::writeFileAtomically(dir / "trajectory.csv", trajectoryCsv(result.trajectory));
 
   const std::filesystem::path page = writeReport(dir, exploreReportData(result, mission, world));
   if (png) writeReportPng(page, dir / "report.png");

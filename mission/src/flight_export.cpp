@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "mission/atomic_file.hpp"
+#include "file_formats/atomic_file.hpp"
 #include "number_text.hpp"
 
 namespace mission {
@@ -216,7 +216,7 @@ void writeQgcPlan(const std::filesystem::path& path, const FlightPlan& plan,
         {"polygons", json::array({{{"inclusion", true}, {"polygon", polygon}, {"version", 1}}})}}},
       {"rallyPoints", {{"version", 2}, {"points", json::array()}}},
   };
-  writeFileAtomically(path, doc.dump(4) + "\n");
+  file_formats::writeFileAtomically(path, doc.dump(4) + "\n");
 }
 
 void writeWaypointList(const std::filesystem::path& path, const FlightPlan& plan,
@@ -231,7 +231,7 @@ void writeWaypointList(const std::filesystem::path& path, const FlightPlan& plan
     for (double p : item.params) text += '\t' + formatNumber(p);
     text += std::string("\t") + (item.autocontinue ? "1" : "0") + '\n';
   }
-  writeFileAtomically(path, text);
+  file_formats::writeFileAtomically(path, text);
 }
 
 std::vector<MissionItem> readWaypointList(const std::filesystem::path& path) {
@@ -371,7 +371,7 @@ void writeKml(const std::filesystem::path& path, const FlightPlan& plan,
                       "<LinearRing><coordinates>" +
                           fence + "</coordinates></LinearRing></outerBoundaryIs></Polygon>");
   kml += "  </Document>\n</kml>\n";
-  writeFileAtomically(path, kml);
+  file_formats::writeFileAtomically(path, kml);
 }
 
 void writeGeoJson(const std::filesystem::path& path, const FlightPlan& plan,
@@ -412,7 +412,7 @@ void writeGeoJson(const std::filesystem::path& path, const FlightPlan& plan,
   features.push_back(geoJsonFeature({{"type", "Polygon"}, {"coordinates", json::array({ring})}},
                                     {{"name", "geofence"}, {"inclusion", true}}));
   const json doc = {{"type", "FeatureCollection"}, {"features", features}};
-  writeFileAtomically(path, doc.dump(2) + "\n");
+  file_formats::writeFileAtomically(path, doc.dump(2) + "\n");
 }
 
 void writeFlightExports(const std::filesystem::path& folder, const FlightPlan& plan,

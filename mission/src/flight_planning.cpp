@@ -9,7 +9,7 @@
 
 #include "mapping/cloud_io.hpp"
 #include "mapping/fused_cloud.hpp"
-#include "mission/atomic_file.hpp"
+#include "file_formats/atomic_file.hpp"
 #include "mission/explore_outputs.hpp"
 #include "mission/report.hpp"
 #include "number_text.hpp"
@@ -409,10 +409,10 @@ nlohmann::json planSummaryJson(const PlannedFlight& f, const PlanRequest& reques
 void writePlanOutputs(const std::filesystem::path& dir, const PlannedFlight& flight, const PlanRequest& request) {
   std::filesystem::create_directories(dir);
   const nlohmann::json nbvs = nbvsJson(flight.nbvs);
-  writeFileAtomically(dir / "nbvs.json", nbvs.dump(2) + "\n");
+  file_formats::writeFileAtomically(dir / "nbvs.json", nbvs.dump(2) + "\n");
   planning::writeRouteJson((dir / "route.json").string(), flight.route, request.config.vehicle);
   const nlohmann::json summary = planSummaryJson(flight, request);
-  writeFileAtomically(dir / "plan_summary.json", summary.dump(2) + "\n");
+  file_formats::writeFileAtomically(dir / "plan_summary.json", summary.dump(2) + "\n");
   if (request.origin) {
     writeFlightExports(dir, flight.flight.value(), request.config.flight_export);
   } else {

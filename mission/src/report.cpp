@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "mission/atomic_file.hpp"
+#include "file_formats/atomic_file.hpp"
 #include "report_page.hpp"
 
 namespace mission {
@@ -208,7 +208,7 @@ std::filesystem::path writeReport(const std::filesystem::path& dir, const Report
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("report: cannot create " + dir.string() + ": " + ec.message());
   const auto path = dir / "report.html";
-  writeFileAtomically(path, renderReport(data, options));
+  file_formats::writeFileAtomically(path, renderReport(data, options));
   return path;
 }
 

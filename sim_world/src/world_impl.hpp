@@ -26,11 +26,6 @@ struct World::Impl {
   ~Impl();
 };
 
-/// Writes `write(tmp)` to a temporary file next to `file`, then renames it over `file`, so a
-/// killed run never leaves a half-written file.
-void writeAtomically(const std::filesystem::path& file,
-                     const std::function<void(const std::filesystem::path&)>& write);
-
 /// Whether every edge is shared by exactly two triangles that run along it in opposite
 /// directions: a closed, consistently oriented surface.
 bool isWatertight(const TriangleMesh& mesh);

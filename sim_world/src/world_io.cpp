@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include "file_formats/atomic_file.hpp"
 #include "file_formats/layout_check.hpp"
 #include "world_impl.hpp"
 
@@ -201,18 +202,6 @@ void writeMeshObj(const TriangleMesh& m, const fs::path& file) {
 
 }  // namespace
 
-void writeAtomically(const fs::path& file, const std::function<void(const fs::path&)>& write) {
-  const fs::path tmp = file.string() + ".tmp";
-  try {
-    write(tmp);
-    fs::rename(tmp, file);
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw;
-  }
-}
-
 World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> box, CloudWorldParams cloud) {
   // Voxel indices of points within kMaxCoordinate must fit an int.
   if (!(cloud.voxel_size >= kMaxCoordinate / double(1 << 30)) || !std::isfinite(cloud.voxel_size))
@@ -267,7 +256,7 @@ void World::exportMesh(const fs::path& file) const {
   const std::string ext = lowerExtension(file);
   if (ext != ".ply" && ext != ".obj")
     throw std::invalid_argument("sim_world: cannot export a mesh as '" + file.string() + "' (use .ply or .obj)");
-  writeAtomically(file, [&](const fs::path& tmp) {
+  file_formats::writeFileAtomicallyByName(file, [&](const fs::path& tmp) {
     if (ext == ".ply") writeMeshPly(impl_->mesh, tmp);
     else writeMeshObj(impl_->mesh, tmp);
   });
@@ -279,7 +268,7 @@ void World::exportGroundTruth(const fs::path& file, double per_m2) const {
   pcl::PointCloud<pcl::PointXYZ> cloud;
   for (const auto& p : surfaceSamples(per_m2, 0))
     cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
-  writeAtomically(file, [&](const fs::path& tmp) {
+  file_formats::writeFileAtomicallyByName(file, [&](const fs::path& tmp) {
     if (pcl::io::savePCDFileBinary(tmp.string(), cloud) != 0)
       throw std::runtime_error("sim_world: could not write '" + file.string() + "'");
   });
