@@ -1,8 +1,8 @@
-// libFuzzer target: the mission YAML (mission::missionConfigSection().loadText), in memory.
+// libFuzzer target: the mission YAML (config::missionConfigSection().loadText), in memory.
 #include <string_view>
 
 #include "fuzz_input.hpp"
-#include "mission/mission_config.hpp"
+#include "config/mission_config.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   nbv_fuzz::quiet();
@@ -11,8 +11,8 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return nbv_fuzz::run([&] {
-    mission::MissionConfig config;
-    mission::missionConfigSection(config).loadText(
+    config::MissionConfig config;
+    config::missionConfigSection(config).loadText(
         std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.yaml");
   });
 }

@@ -41,26 +41,28 @@ nbv_add_test(test_planning SOURCES
   planning/test_trajectory.cpp
   planning/test_route_planner.cpp
   LIBS nbv::planning nbv::mapping nbv::ompl nlohmann_json::nlohmann_json)
+nbv_add_test(test_config SOURCES config/test_config.cpp LIBS nbv::config)
+target_compile_definitions(test_config PRIVATE NBV_BENCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/bench")
+nbv_add_test(test_flight_plan SOURCES
+  flight_plan/test_geodetic.cpp
+  flight_plan/test_flight_export.cpp
+  flight_plan/test_flight_planning.cpp
+  LIBS nbv::flight_plan nbv::mapping nlohmann_json::nlohmann_json)
 nbv_add_test(test_mission SOURCES
   mission/test_coverage_log.cpp
-  mission/test_geodetic.cpp
-  mission/test_flight_export.cpp
-  mission/test_config.cpp
   mission/test_planning_in_world.cpp
   mission/test_exploration_mission.cpp
-  mission/test_flight_planning.cpp
   mission/test_nbvp_strategy.cpp
   mission/test_particle_strategy.cpp
   LIBS nbv::mission nlohmann_json::nlohmann_json)
-target_compile_definitions(test_mission PRIVATE NBV_BENCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/bench")
 nbv_add_test(test_crash_safety SOURCES mission/test_crash_safety.cpp
              LIBS nbv::mapping nlohmann_json::nlohmann_json)
 target_compile_definitions(test_crash_safety PRIVATE NBV_EXECUTABLE="$<TARGET_FILE:nbv>"
                            NBV_LSAN_SUPPRESSIONS="${PROJECT_SOURCE_DIR}/fuzz/lsan.supp")
 add_dependencies(test_crash_safety nbv)
-nbv_add_test(test_report SOURCES report/test_report.cpp LIBS nbv::mission PkgConfig::NBV_HTTPLIB)
+nbv_add_test(test_report SOURCES report/test_report.cpp LIBS nbv::report PkgConfig::NBV_HTTPLIB)
 add_executable(make_report_fixture report/make_report_fixture.cpp)
-target_link_libraries(make_report_fixture PRIVATE nbv::mission)
+target_link_libraries(make_report_fixture PRIVATE nbv::report)
 nbv_target_warnings(make_report_fixture)
 set(NBV_REPORT_FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/report_page)
 add_test(NAME report.page.fixture COMMAND make_report_fixture ${NBV_REPORT_FIXTURE_DIR})
@@ -74,7 +76,7 @@ set_tests_properties(report.live.chromium PROPERTIES TIMEOUT 120)
 
 # `nbv plan` end to end on a committed cloud (a ground plane with one hole) and a small config.
 # Errors: the message and a non-zero exit, both (the echoed exit code follows the log).
-set(NBV_PLAN_DATA ${CMAKE_CURRENT_SOURCE_DIR}/mission/data)
+set(NBV_PLAN_DATA ${CMAKE_CURRENT_SOURCE_DIR}/flight_plan/data)
 set(NBV_PLAN_OUT ${CMAKE_CURRENT_BINARY_DIR}/plan_cli)
 set(NBV_PLAN_ARGS plan --cloud ${NBV_PLAN_DATA}/ground_one_hole.xyz --config ${NBV_PLAN_DATA}/plan_small.yaml
     --backend cpu)

@@ -17,7 +17,7 @@
 
 #include "commands.hpp"
 #include "file_formats/atomic_file.hpp"
-#include "mission/report.hpp"
+#include "report/report.hpp"
 #include "nbv/cuda_device.hpp"
 #include "nbv/generator.hpp"
 #include "physics.hpp"  // the synthetic cloud draws its holes with the simulation's own generator
@@ -222,14 +222,14 @@ int runBench(const BenchOptions& opt) {
   }
   file_formats::writeFileAtomically(opt.json, text + "\n");
   // The paper's Fig. 8 of this run, beside the JSON.
-  mission::ReportData report;
+  report::ReportData report;
   report.title = "nbv bench · " + out["backend"].get<std::string>() + " · " +
                  out["device"].get<std::string>();
   report.run = {{"device", out["device"]}, {"backend", out["backend"]}, {"steps", opt.steps}};
   report.bench = nlohmann::json::array({out});
   std::filesystem::path dir = std::filesystem::path(opt.json).parent_path();
   if (dir.empty()) dir = ".";
-  const std::filesystem::path page = mission::writeReport(dir, report);
+  const std::filesystem::path page = report::writeReport(dir, report);
   spdlog::info("bench: {} and {}", opt.json, page.string());
   return 0;
 }

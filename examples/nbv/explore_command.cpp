@@ -11,9 +11,9 @@
 #include "mission/checkpoint.hpp"
 #include "mission/exploration_mission.hpp"
 #include "mission/explore_outputs.hpp"
-#include "mission/live_view.hpp"
-#include "mission/mission_config.hpp"
-#include "mission/progress.hpp"
+#include "report/live_view.hpp"
+#include "config/mission_config.hpp"
+#include "report/progress.hpp"
 #include "sim_world/catalog.hpp"
 
 namespace nbv_cli {
@@ -80,11 +80,11 @@ Command addExplore(CLI::App& app) {
       opt->world = resumed->run.world;
       opt->planner = resumed->run.planner;
     }
-    mission::MissionConfig config = resumed ? resumed->config
-                                    : opt->config.empty() ? mission::MissionConfig{}
-                                                          : mission::loadMissionConfig(opt->config);
+    config::MissionConfig config = resumed ? resumed->config
+                                    : opt->config.empty() ? config::MissionConfig{}
+                                                          : config::loadMissionConfig(opt->config);
     if (opt->print_config) {
-      std::fputs(mission::missionConfigSection(config).dump("nbv mission configuration").c_str(), stdout);
+      std::fputs(config::missionConfigSection(config).dump("nbv mission configuration").c_str(), stdout);
       return 0;
     }
     if (seed->count() > 0) config.mission.seed = opt->seed;
@@ -110,13 +110,13 @@ Command addExplore(CLI::App& app) {
       so_far.termination = "running (checkpoint after round " + std::to_string(so_far.rounds) + ")";
       mission::writeExploreOutputs(opt->out, so_far, run, world, /*png=*/false);
     };
-    std::unique_ptr<mission::LiveView> view;
+    std::unique_ptr<report::LiveView> view;
     if (opt->view) {
-      view = std::make_unique<mission::LiveView>(mission::LiveView::Options{opt->view_port, {}});
+      view = std::make_unique<report::LiveView>(report::LiveView::Options{opt->view_port, {}});
       view->start();
       spdlog::info("explore: live view at {}", view->url());
     }
-    mission::ProgressBar bar("explore", config.mission.flight_time_budget_s);
+    report::ProgressBar bar("explore", config.mission.flight_time_budget_s);
     double next_view_t = 0.0;
     const mission::MissionResult result = run.run([&](const mission::MissionResult& so_far) {
       const mission::CoverageSample c = so_far.coverage.last();

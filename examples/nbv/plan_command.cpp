@@ -4,8 +4,8 @@
 #include <string>
 
 #include "commands.hpp"
-#include "mission/flight_planning.hpp"
-#include "mission/mission_config.hpp"
+#include "flight_plan/flight_planning.hpp"
+#include "config/mission_config.hpp"
 
 namespace nbv_cli {
 
@@ -39,16 +39,16 @@ Command addPlan(CLI::App& app) {
   app.add_option("--config", opt->config, "mission YAML (see `nbv explore --print-config`)");
   app.add_option("--out", opt->out, "output folder");
   return [opt, backend] {
-    mission::PlanRequest request;
+    flight_plan::PlanRequest request;
     request.cloud = opt->cloud;
-    request.config = opt->config.empty() ? mission::MissionConfig{} : mission::loadMissionConfig(opt->config);
+    request.config = opt->config.empty() ? config::MissionConfig{} : config::loadMissionConfig(opt->config);
     if (backend->count() > 0) request.config.particle.backend = parseBackend(opt->backend);
-    if (!opt->bbox.empty()) request.box = mission::parseBox(opt->bbox);
-    if (!opt->start.empty()) request.start = mission::parsePosition(opt->start);
-    if (!opt->origin.empty()) request.origin = mission::parseGeodeticOrigin(opt->origin);
+    if (!opt->bbox.empty()) request.box = flight_plan::parseBox(opt->bbox);
+    if (!opt->start.empty()) request.start = flight_plan::parsePosition(opt->start);
+    if (!opt->origin.empty()) request.origin = flight_plan::parseGeodeticOrigin(opt->origin);
 
-    const mission::PlannedFlight flight = mission::planFlight(request);
-    mission::writePlanOutputs(opt->out, flight, request);
+    const flight_plan::PlannedFlight flight = flight_plan::planFlight(request);
+    flight_plan::writePlanOutputs(opt->out, flight, request);
     spdlog::info("plan: {} of {} NBVs flown ({} dropped), flight {:.0f} s of a {:.0f} s budget, "
                  "{:.0f} m; outputs in {}{}",
                  flight.route.order.size(), flight.nbvs.viewpoints.size(), flight.dropped.size(),

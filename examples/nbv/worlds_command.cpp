@@ -6,7 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "mission/mission_config.hpp"
+#include "config/mission_config.hpp"
 #include "sim_world/catalog.hpp"
 #include "sim_world/coverage.hpp"
 #include "sim_world/observability.hpp"
@@ -27,22 +27,22 @@ double degrees(double rad) { return rad * 180.0 / M_PI; }
 
 /// The mission's vehicle and sensor as reach and sight. Elevations are upper bounds: a tilted
 /// mount is taken to raise the field of view by its whole tilt.
-sim_world::ObservabilityParams observabilityOf(const mission::MissionConfig& c, int rays) {
+sim_world::ObservabilityParams observabilityOf(const config::MissionConfig& c, int rays) {
   sim_world::ObservabilityParams p;
   p.clearance_m = c.vehicle.boundingRadius() + c.vehicle.safety_margin;
   p.voxel_size_m = std::min(p.voxel_size_m, p.clearance_m);  // a small vehicle needs finer cubes
   p.rays_per_sample = rays;
   switch (c.mission.sensor) {
-    case mission::SensorKind::Hokuyo2D:  // the fan's ends, turned in its plane by the roll
+    case config::SensorKind::Hokuyo2D:  // the fan's ends, turned in its plane by the roll
       p.max_range_m = c.hokuyo.max_range;
       p.max_elevation_deg = c.hokuyo.fov_deg / 2.0 - 90.0 + std::abs(degrees(c.hokuyo.mount.roll));
       break;
-    case mission::SensorKind::Lidar3D:
+    case config::SensorKind::Lidar3D:
       p.max_range_m = c.lidar.max_range;
       p.max_elevation_deg = c.lidar.elevation_max_deg + std::abs(degrees(c.lidar.mount.pitch)) +
                             std::abs(degrees(c.lidar.mount.roll));
       break;
-    case mission::SensorKind::DepthCamera:
+    case config::SensorKind::DepthCamera:
       p.max_range_m = c.camera.max_range;
       p.max_elevation_deg = c.camera.vfov_deg / 2.0 + std::abs(degrees(c.camera.mount.pitch));
       break;
@@ -52,7 +52,7 @@ sim_world::ObservabilityParams observabilityOf(const mission::MissionConfig& c, 
 }
 
 /// One world's line: how much of its coverage samples the vehicle could ever see.
-void printObservable(const std::string& name, const mission::MissionConfig& config, int rays) {
+void printObservable(const std::string& name, const config::MissionConfig& config, int rays) {
   const auto began = std::chrono::steady_clock::now();
   const sim_world::World world = sim_world::World::procedural(name, static_cast<unsigned>(config.mission.seed));
   const sim_world::ObservabilityParams params = observabilityOf(config, rays);
@@ -87,7 +87,7 @@ Command addWorlds(CLI::App& app) {
       for (const auto& w : sim_world::catalog()) std::printf("%-12s %s\n", w.name.c_str(), w.description.c_str());
       return 0;
     }
-    mission::MissionConfig config = opt->config.empty() ? mission::MissionConfig{} : mission::loadMissionConfig(opt->config);
+    config::MissionConfig config = opt->config.empty() ? config::MissionConfig{} : config::loadMissionConfig(opt->config);
     if (seed->count() > 0) config.mission.seed = opt->seed;
     if (!opt->world.empty()) {
       printObservable(opt->world, config, opt->rays);

@@ -82,8 +82,8 @@ void saveCheckpoint(const fs::path& dir, const RunIdentity& run, const MissionSn
   int previous = -1;
   if (fs::exists(folder(dir) / "latest")) previous = std::stoi(readFile(folder(dir) / "latest"));
   if (previous < 0) {
-    MissionConfig config = mission.config();
-    file_formats::writeFileAtomically(folder(dir) / "config.yaml", missionConfigSection(config).dump("nbv explore checkpoint"));
+    config::MissionConfig config = mission.config();
+    file_formats::writeFileAtomically(folder(dir) / "config.yaml", config::missionConfigSection(config).dump("nbv explore checkpoint"));
     file_formats::writeFileAtomically(folder(dir) / "run.json", json{{"world", run.world}, {"planner", run.planner}}.dump(2) + "\n");
   }
   mission.map().save(mapFile(dir, n).string());
@@ -139,7 +139,7 @@ LoadedCheckpoint loadCheckpoint(const fs::path& dir) {
   } catch (const std::exception& e) {
     throw std::runtime_error(stateFile(dir, n).string() + ": " + e.what());
   }
-  MissionConfig config = loadMissionConfig(folder(dir) / "config.yaml");
+  config::MissionConfig config = config::loadMissionConfig(folder(dir) / "config.yaml");
   mapping::OccupancyMap map = mapping::OccupancyMap::load(mapFile(dir, n).string(), config.map);
   std::vector<Eigen::Vector3f> cloud = mapping::loadCloud(cloudFile(dir, n).string()).points;
   return LoadedCheckpoint{{run.at("world").get<std::string>(), run.at("planner").get<std::string>()},

@@ -6,7 +6,7 @@
 
 #include "mapping/cloud_io.hpp"
 #include "file_formats/atomic_file.hpp"
-#include "mission/report.hpp"
+#include "report/report.hpp"
 #include "planning/route_json.hpp"
 
 namespace mission {
@@ -15,8 +15,6 @@ namespace {
 nlohmann::json optionalSeconds(const std::optional<double>& t) {
   return t ? nlohmann::json(*t) : nlohmann::json(nullptr);
 }
-
-nlohmann::json vec(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
 
 std::string trajectoryCsv(const std::vector<sim_world::Pose>& poses) {
   std::ostringstream out;
@@ -40,18 +38,6 @@ void from_json(const nlohmann::json& j, Contact& c) {
   const auto p = j.at("position").get<std::array<double, 3>>();
   c = {j.at("t").get<double>(), Eigen::Vector3d(p[0], p[1], p[2]), j.at("phase").get<std::string>(),
        j.at("map_free").get<bool>()};
-}
-
-nlohmann::json viewpointsJson(const std::vector<nbv::Viewpoint>& viewpoints) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const nbv::Viewpoint& v : viewpoints) {
-    out.push_back({{"rank", v.rank},
-                   {"gain", v.gain},
-                   {"normalized_gain", v.normalized_gain},
-                   {"gap", vec(v.gap)},
-                   {"view", {{"position", vec(v.view_position)}, {"yaw", v.yaw}}}});
-  }
-  return out;
 }
 
 nlohmann::json summaryJson(const MissionResult& r) {
@@ -99,21 +85,21 @@ void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& 
   mapping::saveCloud((dir / "cloud.pcd").string(), mission.cloud().points());
   file_formats::writeFileAtomically(dir / "trajectory.csv", trajectoryCsv(result.trajectory));
 
-  const std::filesystem::path page = writeReport(dir, exploreReportData(result, mission, world));
-  if (png) writeReportPng(page, dir / "report.png");
+  const std::filesystem::path page = report::writeReport(dir, exploreReportData(result, mission, world));
+  if (png) report::writeReportPng(page, dir / "report.png");
 }
 
-ReportData exploreReportData(const MissionResult& result, const ExplorationMission& mission,
+report::ReportData exploreReportData(const MissionResult& result, const ExplorationMission& mission,
                              const sim_world::World& world) {
   const nlohmann::json summary = summaryJson(result);
-  ReportData report;
+  report::ReportData report;
   report.title = "explore · " + result.world + " · " + result.planner + " · seed " +
                  std::to_string(result.seed);
   report.run = summary;
   report.run.erase("coverage");
   report.cloud = mission.cloud().points();
   report.colliders = mission.cloud().colliderPoints();
-  report.nbvs = viewpointsJson(result.last_viewpoints);
+  report.nbvs = planning::viewpointsJson(result.last_viewpoints);
   planning::RoutePlan last;
   last.route = result.last_route;
   report.route = nlohmann::json::parse(planning::routeToJson(last, mission.config().vehicle));

@@ -10,7 +10,7 @@
 
 namespace mission {
 
-FrontierStrategy::FrontierStrategy(FrontierStrategyParams params, planning::PlanningParams planning)
+FrontierStrategy::FrontierStrategy(config::FrontierStrategyParams params, planning::PlanningParams planning)
     : params_(std::move(params)), planning_(std::move(planning)) {}
 
 std::vector<Eigen::Vector3d> FrontierStrategy::spreadGoals(MapState& state, const Eigen::Vector3d& vehicle,

@@ -8,7 +8,7 @@ namespace mission {
 /// Yamauchi: the nearest reachable frontier cluster (see FrontierStrategyParams).
 class FrontierStrategy : public ExplorationStrategy {
  public:
-  FrontierStrategy(FrontierStrategyParams params, planning::PlanningParams planning);
+  FrontierStrategy(config::FrontierStrategyParams params, planning::PlanningParams planning);
   std::string name() const override { return "frontier"; }
   StrategyPlan plan(MapState& state, const VehicleState& vehicle) override;
   bool readsFrontiers() const override { return true; }
@@ -26,7 +26,7 @@ class FrontierStrategy : public ExplorationStrategy {
   /// True where `cell` lies within goal_radius_m of max_visits cells flown to before.
   bool visitedEnough(const Eigen::Vector3d& cell) const;
 
-  FrontierStrategyParams params_;
+  config::FrontierStrategyParams params_;
   planning::PlanningParams planning_;
   std::vector<Eigen::Vector3d> flown_to_;  ///< the frontier cell of every route, in order
   std::size_t flown_to_before_plan_ = 0;

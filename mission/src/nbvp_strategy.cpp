@@ -6,7 +6,7 @@
 
 #include "mission/strategies.hpp"
 #include "mission/unknown_in_view.hpp"
-#include "number_text.hpp"
+#include "file_formats/number_text.hpp"
 #include "planning/path_planner.hpp"
 #include "planning/trajectory.hpp"
 #include "stopwatch.hpp"
@@ -31,7 +31,7 @@ struct Tree {
 
 class NbvpStrategy : public ExplorationStrategy {
  public:
-  NbvpStrategy(NbvpStrategyParams params, planning::PlanningParams planning, std::uint64_t seed)
+  NbvpStrategy(config::NbvpStrategyParams params, planning::PlanningParams planning, std::uint64_t seed)
       : params_(params),
         planning_(std::move(planning)),
         rng_(seed),
@@ -52,8 +52,8 @@ class NbvpStrategy : public ExplorationStrategy {
     // exp(-lambda * d) makes any branch 20 m long worth almost nothing, however much it sees.
     if (tree.best == 0 || tree.most_seen < params_.min_gain) {
       out.note = "no node of a " + std::to_string(tree.nodes.size() - 1) + "-node tree sees " +
-                 detail::formatNumber(params_.min_gain) + " unknown cells (at most " +
-                 detail::formatNumber(tree.most_seen) + ")";
+                 file_formats::formatNumber(params_.min_gain) + " unknown cells (at most " +
+                 file_formats::formatNumber(tree.most_seen) + ")";
       return out;
     }
     out.best_gain = tree.nodes[tree.best].value;
@@ -113,7 +113,7 @@ class NbvpStrategy : public ExplorationStrategy {
     return nearest;
   }
 
-  NbvpStrategyParams params_;
+  config::NbvpStrategyParams params_;
   planning::PlanningParams planning_;
   std::mt19937_64 rng_;
   UnknownInView unknown_in_view_;
@@ -121,7 +121,7 @@ class NbvpStrategy : public ExplorationStrategy {
 
 }  // namespace
 
-std::unique_ptr<ExplorationStrategy> makeNbvpStrategy(const MissionConfig& config) {
+std::unique_ptr<ExplorationStrategy> makeNbvpStrategy(const config::MissionConfig& config) {
   return std::make_unique<NbvpStrategy>(config.nbvp, config.planning, config.mission.seed);
 }
 

@@ -16,7 +16,7 @@ namespace mission {
 namespace {
 
 /// The mission's planning parameters as this strategy's routes take them.
-planning::PlanningParams forRoutes(planning::PlanningParams p, const ParticleStrategyParams& particle) {
+planning::PlanningParams forRoutes(planning::PlanningParams p, const config::ParticleStrategyParams& particle) {
   p.flown_nbvs = particle.route_nbvs;
   p.gain_rate_drop_ratio = particle.gain_rate_drop_ratio;
   p.first_goal_by_gain_rate = particle.first_goal_by_gain_rate;
@@ -29,7 +29,7 @@ planning::PlanningParams forRoutes(planning::PlanningParams p, const ParticleStr
 /// the route found no path to it.
 class ParticleStrategy : public ExplorationStrategy {
  public:
-  ParticleStrategy(const MissionConfig& config, const Eigen::AlignedBox3d& box)
+  ParticleStrategy(const config::MissionConfig& config, const Eigen::AlignedBox3d& box)
       : params_(config.particle),
         min_gain_(config.mission.min_gain_threshold),
         planning_(forRoutes(config.planning, config.particle)),
@@ -258,7 +258,7 @@ class ParticleStrategy : public ExplorationStrategy {
     }
   }
 
-  ParticleStrategyParams params_;
+  config::ParticleStrategyParams params_;
   double min_gain_;
   planning::PlanningParams planning_;
   FrontierStrategy fallback_;
@@ -280,7 +280,7 @@ class ParticleStrategy : public ExplorationStrategy {
 
 }  // namespace
 
-std::unique_ptr<ExplorationStrategy> makeParticleStrategy(const MissionConfig& config,
+std::unique_ptr<ExplorationStrategy> makeParticleStrategy(const config::MissionConfig& config,
                                                           const Eigen::AlignedBox3d& box) {
   return std::make_unique<ParticleStrategy>(config, box);
 }

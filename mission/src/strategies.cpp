@@ -6,12 +6,12 @@
 
 namespace mission {
 
-std::unique_ptr<ExplorationStrategy> makeParticleStrategy(const MissionConfig& config,
+std::unique_ptr<ExplorationStrategy> makeParticleStrategy(const config::MissionConfig& config,
                                                           const Eigen::AlignedBox3d& box);
-std::unique_ptr<ExplorationStrategy> makeNbvpStrategy(const MissionConfig& config);
+std::unique_ptr<ExplorationStrategy> makeNbvpStrategy(const config::MissionConfig& config);
 
 std::unique_ptr<ExplorationStrategy> makeStrategy(const std::string& planner,
-                                                  const MissionConfig& config,
+                                                  const config::MissionConfig& config,
                                                   const Eigen::AlignedBox3d& box) {
   if (planner == "particle") return makeParticleStrategy(config, box);
   if (planner == "frontier") return std::make_unique<FrontierStrategy>(config.frontier, config.planning);

@@ -1,9 +1,8 @@
 #include "planning/route_json.hpp"
 
-#include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <stdexcept>
+
+#include "file_formats/atomic_file.hpp"
 
 namespace planning {
 
@@ -17,6 +16,8 @@ const char* kindName(mapping::VehicleShape::Kind k) {
   }
   return "?";
 }
+
+nlohmann::json vec(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
 
@@ -48,20 +49,19 @@ std::string routeToJson(const RoutePlan& plan, const mapping::VehicleShape& vehi
 }
 
 void writeRouteJson(const std::string& path, const RoutePlan& plan, const mapping::VehicleShape& vehicle) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << routeToJson(plan, vehicle) << '\n';
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write route file " + path);
-    }
+  file_formats::writeFileAtomically(path, routeToJson(plan, vehicle) + "\n");
+}
+
+nlohmann::json viewpointsJson(const std::vector<nbv::Viewpoint>& viewpoints) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const nbv::Viewpoint& v : viewpoints) {
+    out.push_back({{"rank", v.rank},
+                   {"gain", v.gain},
+                   {"normalized_gain", v.normalized_gain},
+                   {"gap", vec(v.gap)},
+                   {"view", {{"position", vec(v.view_position)}, {"yaw", v.yaw}}}});
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot move " + tmp + " onto route file " + path);
-  }
+  return out;
 }
 
 }  // namespace planning

@@ -33,8 +33,8 @@ sim_world::World groundAnd(const std::string& name, const AlignedBox3d& block) {
                                     Vector3d(-9, -9, 0));
 }
 
-mission::MissionConfig smallConfig() {
-  mission::MissionConfig c;
+config::MissionConfig smallConfig() {
+  config::MissionConfig c;
   c.mission.flight_time_budget_s = 150.0;
   c.mission.reserve_s = 10.0;
   c.mission.takeoff_altitude_m = 8.0;
@@ -96,7 +96,7 @@ INSTANTIATE_TEST_SUITE_P(All, Planners, ::testing::Values("particle", "frontier"
 // The downward fan sees one line while the vehicle hovers: each strategy's routes end with its
 // own turn in place (view_sweep_deg), appended by the loop, at the yaw rate.
 TEST(ViewSweep, EachPlannersRoutesEndWithItsTurnInPlace) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 3;
   c.particle.view_sweep_deg = 135.0;
   c.particle.view_sweep_on_arrival = false;
@@ -122,7 +122,7 @@ TEST(ViewSweep, EachPlannersRoutesEndWithItsTurnInPlace) {
 // The particle planner sweeps its turn as the route's last segment arrives (by default): the
 // arrival's sweep and the turn in place after it, if any, add up to view_sweep_deg.
 TEST(ViewSweep, TheParticlePlannerSweepsOnArrival) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 3;
   c.particle.view_sweep_deg = 135.0;
   ASSERT_TRUE(c.particle.view_sweep_on_arrival);
@@ -142,7 +142,7 @@ TEST(ViewSweep, TheParticlePlannerSweepsOnArrival) {
 // battery) on the CPU backend covers 90 % of a small world, without a contact, and lands.
 // Only what the world's size dictates differs: a climb of 8 m and a merge radius of 3 m.
 TEST(DefaultMission, CoversNinetyPercentOfASmallWorldOnTheCpu) {
-  mission::MissionConfig c;
+  config::MissionConfig c;
   c.particle.backend = nbv::Backend::Cpu;
   c.mission.takeoff_altitude_m = 8.0;
   c.mission.coverage_target = 0.9;
@@ -165,7 +165,7 @@ double secondsOfRounds(const mission::MissionResult& r) {
 // is computed during the end of the route before it, and the vehicle waits only for what is
 // left of it. With planning ahead off it hovers for every round in full.
 TEST(RoundsAhead, TheVehicleWaitsOnlyForWhatARoundHasLeft) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.loop.plan_ahead_factor = 0.0;
   const mission::MissionResult hovering = mission::ExplorationMission(c, smallWorld(), "particle").run();
   EXPECT_EQ(hovering.rounds_planned_ahead, 0);
@@ -184,7 +184,7 @@ TEST(RoundsAhead, TheVehicleWaitsOnlyForWhatARoundHasLeft) {
 }
 
 TEST(Termination, CoverageTargetEndsTheMission) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.coverage_target = 0.05;
   mission::ExplorationMission run(c, smallWorld(), "frontier");
   const mission::MissionResult r = run.run();
@@ -193,7 +193,7 @@ TEST(Termination, CoverageTargetEndsTheMission) {
 }
 
 TEST(Termination, RoundLimitEndsTheMission) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1;
   mission::ExplorationMission run(c, smallWorld(), "frontier");
   const mission::MissionResult r = run.run();
@@ -202,7 +202,7 @@ TEST(Termination, RoundLimitEndsTheMission) {
 }
 
 TEST(Termination, BudgetEndsTheMissionWithTheReserveKept) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.flight_time_budget_s = 40.0;
   c.mission.reserve_s = 5.0;
   mission::ExplorationMission run(c, smallWorld(), "frontier");
@@ -216,7 +216,7 @@ TEST(Termination, BudgetEndsTheMissionWithTheReserveKept) {
 TEST(Termination, ASealedPocketEndsWithAReasonNotAHang) {
   // A closed hollow box: its inside stays unknown and unreachable for good.
   const auto world = groundAnd("pocket", AlignedBox3d(Vector3d(-3, -3, 0), Vector3d(3, 3, 4)));
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1000;
   c.mission.flight_time_budget_s = 900.0;
   for (const char* planner : {"particle", "frontier"}) {
@@ -231,7 +231,7 @@ TEST(Termination, ASealedPocketEndsWithAReasonNotAHang) {
 // ---- fault injection: the mission carries on, or ends safely at home ------------------------
 
 TEST(Faults, NoisySensingAndABackendLostMidRunStillExploreSafely) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.hokuyo.noise = {0.05, 0.3};               // 5 cm range noise, 30 % of the beams dropped
   c.localisation.position_noise = 0.05;       // 5 cm
   c.localisation.yaw_noise = M_PI / 180.0;    // 1 degree
@@ -244,7 +244,7 @@ TEST(Faults, NoisySensingAndABackendLostMidRunStillExploreSafely) {
 }
 
 TEST(Faults, PlannerTimeOutsEndTheMissionSafelyAtHome) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.planning.time_budget_s = 1e-4;  // OMPL gives up on nearly every query
   for (const char* planner : {"particle", "frontier"}) {
     mission::ExplorationMission run(c, smallWorld(), planner);
@@ -259,7 +259,7 @@ TEST(Faults, PlannerTimeOutsEndTheMissionSafelyAtHome) {
 // home that the operator missed is hit, and the contact says when, where and in which phase.
 TEST(Faults, AContactIsRecordedWithItsPhaseAndWhatTheMapSaid) {
   const sim_world::World world = groundAnd("beam over home", AlignedBox3d(Vector3d(-11, -11, 4), Vector3d(-7, -7, 4.5)));
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1;
   mission::ExplorationMission run(c, world, "frontier");
   const mission::MissionResult r = run.run();
@@ -280,7 +280,7 @@ TEST(Faults, AContactIsRecordedWithItsPhaseAndWhatTheMapSaid) {
 // map cell to spare, so that the next hits on the face do not close it in again.
 TEST(Escape, AVehicleTooCloseToAWallMovesOffWithACellToSpare) {
   const sim_world::World world = groundAnd("wall beside home", AlignedBox3d(Vector3d(-12, -8.1, 0), Vector3d(-6, -7.9, 12)));
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1;
   c.loop.free_bubble_radius_m = 3.0;  // room around the climb's top, which one scan leaves unknown
   mission::ExplorationMission run(c, world, "frontier");

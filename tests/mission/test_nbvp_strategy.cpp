@@ -57,7 +57,7 @@ mapping::OccupancyMap corridor(bool sealed) {
 /// A strategy's rounds in `map`, the vehicle hovering at the corridor's closed end.
 class Rounds {
  public:
-  Rounds(const mapping::OccupancyMap& map, const std::string& planner, mission::MissionConfig config)
+  Rounds(const mapping::OccupancyMap& map, const std::string& planner, config::MissionConfig config)
       : config_(withBox(std::move(config))),
         collision_(map, config_.vehicle, mapping::UnknownPolicy::Pessimistic),
         frontiers_(map, kBox, config_.frontier.frontiers),
@@ -68,13 +68,13 @@ class Rounds {
   mission::ExplorationStrategy& strategy() { return *strategy_; }
 
  private:
-  static mission::MissionConfig withBox(mission::MissionConfig c) {
+  static config::MissionConfig withBox(config::MissionConfig c) {
     c.planning.box_min = kBox.min();
     c.planning.box_max = kBox.max();
     return c;
   }
 
-  mission::MissionConfig config_;
+  config::MissionConfig config_;
   mapping::CollisionModel collision_;
   mapping::FusedCloud cloud_;
   mapping::FrontierTracker frontiers_;
@@ -84,8 +84,8 @@ class Rounds {
 
 /// The particle planner on the CPU with a few particles for `steps` steps, no time budget and
 /// no frontier fallback: its goals are its NBVs and frontier goals alone.
-mission::MissionConfig particlesOnly(int steps) {
-  mission::MissionConfig config;
+config::MissionConfig particlesOnly(int steps) {
+  config::MissionConfig config;
   config.particle.backend = nbv::Backend::Cpu;
   config.particle.frontier_fallback = false;
   config.particle.simulation.particle_count = 256;
@@ -96,7 +96,7 @@ mission::MissionConfig particlesOnly(int steps) {
 
 /// One round of `planner` in `map`.
 mission::StrategyPlan planIn(const mapping::OccupancyMap& map, const std::string& planner = "nbvp",
-                             mission::MissionConfig config = {}) {
+                             config::MissionConfig config = {}) {
   return Rounds(map, planner, std::move(config)).next();
 }
 
@@ -148,7 +148,7 @@ TEST(Nbvp, EndsWithAReasonWhenTheGrownTreeSeesNothingUnknown) {
 
 TEST(ParticleStrategy, FrontierGoalsLeadWhereTheCloudHasNoGap) {
   // No points, so no particle finds a gap; the unknown beyond the open end is what is left.
-  mission::MissionConfig config = particlesOnly(200);
+  config::MissionConfig config = particlesOnly(200);
   config.particle.frontier_goals = 0;
   const mapping::OccupancyMap map = corridor(false);
   const mission::StrategyPlan particles_alone = planIn(map, "particle", config);
@@ -167,7 +167,7 @@ TEST(ParticleStrategy, FrontierGoalsLeadWhereTheCloudHasNoGap) {
 // axis where the cell lies beside a wall. Without one, from as near the face as the vehicle's
 // clearance allows.
 TEST(ParticleStrategy, SeesAFrontierGoalFromItsStandoff) {
-  mission::MissionConfig config = particlesOnly(200);
+  config::MissionConfig config = particlesOnly(200);
   config.particle.frontier_goal_spacing_m = 16.0;  // the face's corner cells nearest the cubes' centres
   const mapping::OccupancyMap map = corridor(false);
   for (const double standoff : {0.0, 3.0, 6.0}) {
@@ -190,7 +190,7 @@ TEST(ParticleStrategy, SeesAFrontierGoalFromItsStandoff) {
 // 16 m cubes (y below and above 0), 4 m high: were a cube's nearest cell all it offered, the
 // goals would run out after two rounds.
 TEST(ParticleStrategy, FrontierCubesOfferTheirNextCellOnceOneWasFlownTo) {
-  mission::MissionConfig config = particlesOnly(50);
+  config::MissionConfig config = particlesOnly(50);
   config.particle.frontier_goal_spacing_m = 16.0;
   const mapping::OccupancyMap map = corridor(false);  // Rounds keeps a reference
   Rounds rounds(map, "particle", config);
@@ -213,7 +213,7 @@ TEST(FrontierStrategy, DoesNotFlyToTheSameFrontierCellTwice) {
     if (plan.viewpoints.empty()) return Vector3d::Constant(-100.0);
     return plan.viewpoints.front().gap.cast<double>();
   };
-  mission::MissionConfig config;
+  config::MissionConfig config;
   config.frontier.goal_radius_m = 1.0;
   config.frontier.max_visits = 0;
   Rounds memoryless(map, "frontier", config);

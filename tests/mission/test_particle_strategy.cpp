@@ -27,8 +27,8 @@ std::vector<Eigen::Vector3f> groundWithHole(float spacing) {
   return points;
 }
 
-mission::MissionConfig config() {
-  mission::MissionConfig c;
+config::MissionConfig config() {
+  config::MissionConfig c;
   c.particle.backend = nbv::Backend::Cpu;
   c.particle.frontier_fallback = false;  // what the particles alone decide
   c.particle.simulation.particle_count = 2048;
@@ -50,7 +50,7 @@ class HoleInTheGround : public ::testing::Test {
   }
 
   const Eigen::AlignedBox3d box{Vector3d(0, 0, 0), Vector3d(16, 16, 10)};
-  mission::MissionConfig c = config();
+  config::MissionConfig c = config();
   mapping::OccupancyMap map;
   mapping::FusedCloud cloud;
   // Unknown space counts as free so that routes exist in a map that knows only the ground.

@@ -12,13 +12,13 @@
 #include <string>
 #include <thread>
 
-#include "mission/live_view.hpp"
-#include "mission/report.hpp"
+#include "report/live_view.hpp"
+#include "report/report.hpp"
 
 namespace {
 
-mission::ReportData syntheticRun() {
-  mission::ReportData d;
+report::ReportData syntheticRun() {
+  report::ReportData d;
   // The title tries to end the data script early: the page must escape it.
   d.title = "synthetic · particle · seed 7 </script><b>";
   d.run = {{"planner", "particle"}, {"world", "synthetic"}, {"seed", 7}, {"t95_s", 412.5},
@@ -83,7 +83,7 @@ void serve(double seconds) {
   const auto full = syntheticRun();
   auto partial = full;
   partial.nbvs["nbvs"] = nlohmann::json::array();
-  mission::LiveView view({0, {}});
+  report::LiveView view({0, {}});
   view.update(partial);
   view.start();
   std::cout << view.url() << std::endl;
@@ -109,9 +109,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     const auto data = syntheticRun();
-    const auto page = mission::writeReport(argv[1], data);
+    const auto page = report::writeReport(argv[1], data);
     std::ofstream(std::filesystem::path(argv[1]) / "fixture.json")
-        << mission::reportPayload(data).dump();
+        << report::reportPayload(data).dump();
     std::cout << page.string() << "\n";
   } catch (const std::exception& e) {
     std::cerr << "make_report_fixture: " << e.what() << "\n";

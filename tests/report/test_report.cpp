@@ -1,8 +1,8 @@
 // Eigen (through report.hpp) before httplib.h: a header httplib pulls in defines macros
 // that break Eigen's templates when it comes first.
-#include "mission/live_view.hpp"
-#include "mission/progress.hpp"
-#include "mission/report.hpp"
+#include "report/live_view.hpp"
+#include "report/progress.hpp"
+#include "report/report.hpp"
 
 #include <gtest/gtest.h>
 #include <httplib.h>
@@ -55,12 +55,12 @@ json nbv(int rank, double gain) {
 
 TEST(ReportWriter, WritesOneWholePageAtomically) {
   TempDir dir;
-  mission::ReportData d;
+  report::ReportData d;
   d.nbvs = json::array({nbv(1, 10.0)});
-  const auto first = mission::writeReport(dir.path() / "sub", d);  // creates the folder
+  const auto first = report::writeReport(dir.path() / "sub", d);  // creates the folder
   EXPECT_EQ(first, dir.path() / "sub" / "report.html");
   d.nbvs.push_back(nbv(2, 5.0));
-  mission::writeReport(dir.path() / "sub", d);  // replaces, no temporary left behind
+  report::writeReport(dir.path() / "sub", d);  // replaces, no temporary left behind
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir.path() / "sub")) files.push_back(e.path());
   ASSERT_EQ(files.size(), 1U);
@@ -71,7 +71,7 @@ TEST(ReportWriter, WritesOneWholePageAtomically) {
 }
 
 TEST(ReportWriter, PageIsSelfContained) {
-  const std::string page = mission::renderReport({});
+  const std::string page = report::renderReport({});
   // three.js is inlined (its WebGL renderer is in the bundle), nothing is fetched.
   EXPECT_NE(page.find("WebGLRenderer"), std::string::npos);
   EXPECT_EQ(page.find("<script src"), std::string::npos);
@@ -82,10 +82,10 @@ TEST(ReportWriter, PageIsSelfContained) {
 }
 
 TEST(ReportWriter, EscapesTextThatWouldCloseTheScript) {
-  mission::ReportData d;
+  report::ReportData d;
   d.title = "a</script><script>alert(1)</script> & <!-- b";
   d.run = {{"world", "</SCRIPT>"}, {"bad utf-8", std::string("\xff\xfe")}};
-  const std::string page = mission::renderReport(d);
+  const std::string page = report::renderReport(d);
   EXPECT_EQ(page.find("alert(1)</script>"), std::string::npos);
   EXPECT_EQ(page.find("<!-- b"), std::string::npos);
   const json back = embedded(page);
@@ -95,12 +95,12 @@ TEST(ReportWriter, EscapesTextThatWouldCloseTheScript) {
 }
 
 TEST(ReportWriter, ThinsLargeCloudsEvenlyAndDropsNonFinitePoints) {
-  mission::ReportData d;
+  report::ReportData d;
   for (int i = 0; i < 10000; ++i) d.cloud.emplace_back(static_cast<float>(i), 0.0F, 1.23456F);
   d.cloud[5] = Eigen::Vector3f(std::numeric_limits<float>::quiet_NaN(), 0.0F, 0.0F);
-  mission::ReportOptions o;
+  report::ReportOptions o;
   o.maxCloudPoints = 100;
-  const json p = mission::reportPayload(d, o);
+  const json p = report::reportPayload(d, o);
   const json& flat = p["cloud"];
   ASSERT_EQ(flat.size(), 300U);
   EXPECT_EQ(p["counts"]["cloud"], 10000);
@@ -112,58 +112,58 @@ TEST(ReportWriter, ThinsLargeCloudsEvenlyAndDropsNonFinitePoints) {
     EXPECT_NEAR(flat[i].get<double>() - flat[i - 3].get<double>(), 100.0, 1.5);
   // Below the limit nothing is dropped but the NaN.
   o.maxCloudPoints = 1000000;
-  EXPECT_EQ(mission::reportPayload(d, o)["cloud"].size(), 3U * 9999U);
+  EXPECT_EQ(report::reportPayload(d, o)["cloud"].size(), 3U * 9999U);
 }
 
 TEST(ReportWriter, ThinnedTrajectoryEndsWhereTheFlightEnded) {
-  mission::ReportData d;
+  report::ReportData d;
   for (int i = 0; i <= 999; ++i) d.trajectory.emplace_back(0.1F * i, i, 0.0F, 5.0F);
-  mission::ReportOptions o;
+  report::ReportOptions o;
   o.maxTrajectoryStates = 10;
-  const json t = mission::reportPayload(d, o)["trajectory"];
+  const json t = report::reportPayload(d, o)["trajectory"];
   ASSERT_EQ(t.size(), 10U);
   EXPECT_EQ(t.front()[1], 0.0);
   EXPECT_EQ(t.back()[1], 999.0);
   o.maxTrajectoryStates = 0;
-  EXPECT_TRUE(mission::reportPayload(d, o)["trajectory"].empty());
+  EXPECT_TRUE(report::reportPayload(d, o)["trajectory"].empty());
 }
 
 TEST(ReportWriter, KeepsTheHighestGainCells) {
-  mission::ReportData d;
+  report::ReportData d;
   for (int i = 0; i < 50; ++i) d.gain.push_back({Eigen::Vector3f(i, 0, 0), static_cast<float>(i % 10)});
-  mission::ReportOptions o;
+  report::ReportOptions o;
   o.maxGainCells = 5;
-  const json cells = mission::reportPayload(d, o)["gain"]["cells"];
+  const json cells = report::reportPayload(d, o)["gain"]["cells"];
   ASSERT_EQ(cells.size(), 5U);
   for (const auto& c : cells) EXPECT_EQ(c[3], 9.0);
 }
 
 TEST(ReportWriter, FlattensBenchFilesAndKeepsTheirBackend) {
-  mission::ReportData d;
+  report::ReportData d;
   d.bench = json::array({{{"backend", "cuda"}, {"runs", {{{"particles", 10}, {"ms_per_step", 1.0}}}}},
                          {{"backend", "cpu"}, {"particles", 10}, {"ms_per_step", 3.0}}});
-  const json runs = mission::reportPayload(d)["bench"];
+  const json runs = report::reportPayload(d)["bench"];
   ASSERT_EQ(runs.size(), 2U);
   EXPECT_EQ(runs[0]["backend"], "cuda");
   EXPECT_EQ(runs[1]["backend"], "cpu");
 }
 
 TEST(ReportWriter, AcceptsTheWholeNbvsFile) {
-  mission::ReportData d;
+  report::ReportData d;
   d.nbvs = {{"backend", "cpu"}, {"steps", 800}, {"nbvs", {nbv(1, 4.0), nbv(2, 3.0)}}};
-  EXPECT_EQ(mission::reportPayload(d)["nbvs"].size(), 2U);
+  EXPECT_EQ(report::reportPayload(d)["nbvs"].size(), 2U);
 }
 
 TEST(ReportWriter, MalformedPartsNameTheField) {
-  auto message = [](const mission::ReportData& d) {
+  auto message = [](const report::ReportData& d) {
     try {
-      mission::reportPayload(d);
+      report::reportPayload(d);
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
     return std::string("no error");
   };
-  mission::ReportData d;
+  report::ReportData d;
   d.nbvs = json::array({nbv(1, 1.0), {{"rank", 2}, {"gain", 1.0}, {"view", {{"yaw", 0}}}}});
   EXPECT_NE(message(d).find("nbvs[1].view.position"), std::string::npos) << message(d);
   d = {};
@@ -183,7 +183,7 @@ TEST(ReportWriter, UnwritableFolderIsARuntimeErrorNamingIt) {
   fs::create_directories(dir.path());
   std::ofstream(dir.path() / "file") << "x";
   try {
-    mission::writeReport(dir.path() / "file" / "out", {});
+    report::writeReport(dir.path() / "file" / "out", {});
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find((dir.path() / "file").string()), std::string::npos) << e.what();
@@ -191,12 +191,12 @@ TEST(ReportWriter, UnwritableFolderIsARuntimeErrorNamingIt) {
 }
 
 TEST(ReportPng, ChromiumRendersTheKeyFigures) {
-  ASSERT_TRUE(mission::findChromium()) << "chromium is not installed: run scripts/install-deps.sh";
+  ASSERT_TRUE(report::findChromium()) << "chromium is not installed: run scripts/install-deps.sh";
   TempDir dir;
-  mission::ReportData d;
+  report::ReportData d;
   for (int i = 0; i < 1000; ++i) d.cloud.emplace_back(i % 40, i / 40, 0.0F);
-  const auto html = mission::writeReport(dir.path(), d);
-  ASSERT_TRUE(mission::writeReportPng(html, dir.path() / "report.png", 800, 500));
+  const auto html = report::writeReport(dir.path(), d);
+  ASSERT_TRUE(report::writeReportPng(html, dir.path() / "report.png", 800, 500));
   const std::string png = readAll(dir.path() / "report.png");
   ASSERT_GT(png.size(), 1000U);
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
@@ -207,18 +207,18 @@ TEST(ReportPng, ChromiumRendersTheKeyFigures) {
   };
   EXPECT_EQ(be32(16), 800U);
   EXPECT_EQ(be32(20), 500U);
-  EXPECT_THROW(mission::writeReportPng(dir.path() / "missing.html", dir.path() / "x.png"), std::runtime_error);
+  EXPECT_THROW(report::writeReportPng(dir.path() / "missing.html", dir.path() / "x.png"), std::runtime_error);
 }
 
 TEST(ReportPng, MissingChromiumIsReportedNotThrown) {
   ::setenv("NBV_CHROMIUM", "/nonexistent/chromium", 1);
-  EXPECT_FALSE(mission::findChromium());
-  EXPECT_FALSE(mission::writeReportPng("/nonexistent/report.html", "/nonexistent/report.png"));
+  EXPECT_FALSE(report::findChromium());
+  EXPECT_FALSE(report::writeReportPng("/nonexistent/report.html", "/nonexistent/report.png"));
   ::unsetenv("NBV_CHROMIUM");
 }
 
 TEST(LiveView, ServesThePageAndItsUpdatesOnLoopback) {
-  mission::LiveView view({/*port=*/0, {}});
+  report::LiveView view({/*port=*/0, {}});
   view.start();
   ASSERT_GT(view.port(), 0);
   EXPECT_EQ(view.url(), "http://127.0.0.1:" + std::to_string(view.port()) + "/");
@@ -231,7 +231,7 @@ TEST(LiveView, ServesThePageAndItsUpdatesOnLoopback) {
   auto before = client.Get("/data.json");
   ASSERT_TRUE(before);
   const auto v0 = json::parse(before->body)["version"].get<std::uint64_t>();
-  mission::ReportData d;
+  report::ReportData d;
   d.nbvs = json::array({nbv(1, 7.0)});
   view.update(d);
   auto after = client.Get("/data.json");
@@ -247,30 +247,30 @@ TEST(LiveView, ServesThePageAndItsUpdatesOnLoopback) {
 }
 
 TEST(LiveView, BusyPortIsAClearError) {
-  mission::LiveView first({0, {}});
+  report::LiveView first({0, {}});
   first.start();
-  mission::LiveView second({first.port(), {}});
+  report::LiveView second({first.port(), {}});
   try {
     second.start();
     FAIL() << "bound a busy port";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(std::to_string(first.port())), std::string::npos) << e.what();
   }
-  EXPECT_THROW(mission::LiveView({70000, {}}), std::invalid_argument);
+  EXPECT_THROW(report::LiveView({70000, {}}), std::invalid_argument);
 }
 
 TEST(ProgressBar, RendersFractionAmountsAndNote) {
-  EXPECT_EQ(mission::ProgressBar::render("explore", 75.0, 150.0, 10, "coverage 61%"),
+  EXPECT_EQ(report::ProgressBar::render("explore", 75.0, 150.0, 10, "coverage 61%"),
             "explore [#####.....]  50% 75.0/150  coverage 61%");
-  EXPECT_EQ(mission::ProgressBar::render("load", 500.0, 0.0, 10, ""), "load 500");
-  EXPECT_EQ(mission::ProgressBar::render("x", 300.0, 150.0, 4, ""), "x [####] 100% 300/150");
+  EXPECT_EQ(report::ProgressBar::render("load", 500.0, 0.0, 10, ""), "load 500");
+  EXPECT_EQ(report::ProgressBar::render("x", 300.0, 150.0, 4, ""), "x [####] 100% 300/150");
 }
 
 TEST(ProgressBar, SilentWhenNotATerminal) {
   std::FILE* file = std::tmpfile();
   ASSERT_NE(file, nullptr);
   {
-    mission::ProgressBar bar("bench", 10.0, file);
+    report::ProgressBar bar("bench", 10.0, file);
     EXPECT_FALSE(bar.enabled());
     for (int i = 0; i <= 10; ++i) bar.update(i);
     bar.finish("done");
@@ -283,7 +283,7 @@ TEST(ProgressBar, DrawsAndEndsTheLineWhenEnabled) {
   std::FILE* file = std::tmpfile();
   ASSERT_NE(file, nullptr);
   {
-    mission::ProgressBar bar("bench", 10.0, file, true);
+    report::ProgressBar bar("bench", 10.0, file, true);
     bar.update(5.0, "half");
     bar.update(6.0);  // within 100 ms: not drawn
     bar.finish("done");

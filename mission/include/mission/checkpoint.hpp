@@ -10,7 +10,7 @@
 
 #include "mapping/occupancy_map.hpp"
 #include "mission/exploration_mission.hpp"
-#include "mission/mission_config.hpp"
+#include "config/mission_config.hpp"
 
 namespace mission {
 
@@ -34,7 +34,7 @@ void removeCheckpoints(const std::filesystem::path& dir);
 
 struct LoadedCheckpoint {
   RunIdentity run;
-  MissionConfig config;
+  config::MissionConfig config;
   MissionSnapshot snapshot;
   mapping::OccupancyMap map;
   std::vector<Eigen::Vector3f> cloud;

@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mission/exploration_mission.hpp"
-#include "mission/report.hpp"
+#include "report/report.hpp"
 
 namespace mission {
 
@@ -14,11 +14,8 @@ void from_json(const nlohmann::json& j, Contact& contact);
 /// summary.json of a closed-loop run (issue 7's fields, plus where mission time went).
 nlohmann::json summaryJson(const MissionResult& result);
 
-/// NBVs in nbvs.json's shape: [{"rank", "gain", "normalized_gain", "gap", "view"}, ...].
-nlohmann::json viewpointsJson(const std::vector<nbv::Viewpoint>& viewpoints);
-
 /// What the report page shows of a run (the live view shows it while the run goes on).
-ReportData exploreReportData(const MissionResult& result, const ExplorationMission& mission,
+report::ReportData exploreReportData(const MissionResult& result, const ExplorationMission& mission,
                              const sim_world::World& world);
 
 /// Writes every output of `nbv explore` into `dir` (created), each file atomically:

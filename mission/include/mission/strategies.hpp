@@ -5,14 +5,14 @@
 #include <string>
 
 #include "mission/exploration_strategy.hpp"
-#include "mission/mission_config.hpp"
+#include "config/mission_config.hpp"
 
 namespace mission {
 
 /// The strategy named `planner` ("particle", "frontier" or "nbvp"); std::invalid_argument
 /// naming the valid ones otherwise. `config.planning` carries the box and vehicle limits.
 std::unique_ptr<ExplorationStrategy> makeStrategy(const std::string& planner,
-                                                  const MissionConfig& config,
+                                                  const config::MissionConfig& config,
                                                   const Eigen::AlignedBox3d& box);
 
 }  // namespace mission

@@ -1,7 +1,10 @@
 #pragma once
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "mapping/collision_model.hpp"
+#include "nbv/viewpoint.hpp"
 #include "planning/route_planner.hpp"
 
 namespace planning {
@@ -15,5 +18,9 @@ std::string routeToJson(const RoutePlan& plan, const mapping::VehicleShape& vehi
 /// file on failure.
 void writeRouteJson(const std::string& path, const RoutePlan& plan,
                     const mapping::VehicleShape& vehicle);
+
+/// NBVs in nbvs.json's shape: [{"rank", "gain", "normalized_gain", "gap", "view": {"position",
+/// "yaw"}}, ...] (the NBVs of `nbv plan`, and the last round's of `nbv explore`).
+nlohmann::json viewpointsJson(const std::vector<nbv::Viewpoint>& viewpoints);
 
 }  // namespace planning

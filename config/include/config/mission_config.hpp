@@ -1,0 +1,225 @@
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "config/config_section.hpp"
+#include "config/export_options.hpp"
+#include "mapping/collision_model.hpp"
+#include "mapping/map_params.hpp"
+#include "nbv/params.hpp"
+#include "planning/planning_params.hpp"
+#include "sim_world/coverage.hpp"
+#include "sim_world/sensor.hpp"
+#include "sim_world/vehicle.hpp"
+
+/// The mission YAML (`nbv explore --config FILE`): one file with a section per module,
+/// embedded defaults, every key documented (print them with defaultMissionConfigYaml()).
+namespace config {
+
+/// The simulated scanner carried by the vehicle.
+enum class SensorKind {
+  Hokuyo2D,     ///< a planar scanner facing down under the vehicle, as in the paper
+  Lidar3D,      ///< a spinning multi-beam LIDAR
+  DepthCamera,  ///< a forward-looking depth camera
+};
+
+/// The closed loop's own parameters: when to stop, where to start.
+struct MissionParams {
+  double flight_time_budget_s = 900.0;  ///< battery: take-off to landing, s (15 min, the paper's)
+  double reserve_s = 60.0;              ///< kept back beyond the flight home, s; < budget
+  double takeoff_altitude_m = 25.0;     ///< climb above home before the initial scan (capped below the box top), m
+  double coverage_target = 0.95;        ///< surface coverage that ends the mission, (0, 1]
+  double min_gain_threshold = 10.0;     ///< ends when no NBV gains more, particles
+  int max_rounds = 1000;                ///< planning rounds before the mission ends (the budget ends most)
+  SensorKind sensor = SensorKind::Hokuyo2D;
+  std::uint64_t seed = 1;  ///< every random choice of the run derives from it
+};
+
+/// How the closed loop simulates and checks (section `loop`).
+struct LoopParams {
+  double scan_batch_s = 0.25;          ///< sweeps gathered per map insertion, s
+  double revalidate_interval_s = 1.0;  ///< the rest of the route is re-checked this often, s
+  double coverage_interval_s = 2.0;    ///< surface coverage sampled this often, s
+  double volume_interval_s = 10.0;     ///< volumetric coverage sampled this often, s
+  double free_bubble_radius_m = 1.5;   ///< unknown space this close to home (then the top of the climb) is free, m
+  double retrace_step_m = 5.0;         ///< retracing home, a path is tried this often, m
+  double home_path_factor = 1.5;       ///< the way home is taken as this times the straight line
+  double escape_radius_m = 3.0;        ///< how far the vehicle may move to leave space seen late, m
+  int max_empty_rounds = 2;            ///< rounds in a row with nowhere to go that end the mission
+  double checkpoint_interval_s = 30.0; ///< mission time between checkpoints (`nbv explore --resume`), s; 0 = none
+  /// The next round is computed while the vehicle flies the end of its route, from where the
+  /// route ends, beginning when the rest of the route takes this times the last round's
+  /// compute time; the vehicle then waits only for what the round has left. 0 = each round
+  /// is computed at the route's end, the vehicle hovering.
+  double plan_ahead_factor = 1.5;
+};
+
+/// The particle NBVs of Adler et al., with the frontier strategy as a fallback for regions
+/// the cloud has no points of yet (particles can only find gaps in what was scanned).
+struct ParticleStrategyParams {
+  nbv::Backend backend = nbv::Backend::Auto;
+  /// nbv's defaults, but a round's simulation ends after 0.8 s of wall time with the ranking
+  /// it has, so that a CPU round with its colliders and route stays near 1 s (it runs while
+  /// the vehicle flies the end of its route), and after 1000 steps, where the paper's ranking
+  /// is stable (Fig. 7). Only the GPU gets that far: 25 flights on an H100 with 1000 steps
+  /// covered as much as with 2000 (91.2 against 90.0 %, 95 % reached in 11 against 8) in
+  /// rounds 13 ms shorter (docs/history.md). The CPU stops at 150-220 steps.
+  nbv::SimulationParams simulation = [] {
+    nbv::SimulationParams p;
+    p.max_time_ms = 800.0;
+    p.max_steps = 1000;
+    return p;
+  }();
+  bool frontier_fallback = true;  ///< fly to frontiers when no NBV is worth it
+  /// A receding horizon: the route is flown up to its route_nbvs-th NBV, then the next round
+  /// plans from there with what was seen on the way (gaps seen in passing are not flown to
+  /// again). The tour beyond is ordered but not path-planned (planning::PlanningParams::
+  /// flown_nbvs). 0 = the whole route.
+  int route_nbvs = 1;
+  /// Each route ends with a turn in place through this angle at its goal (every strategy has
+  /// one; the loop appends it). The downward fan sees one line while the vehicle hovers, so a
+  /// view position shows what its view gain counts (the unknown all around it) only if the
+  /// vehicle turns there: half a turn sweeps the 270 deg fan over everything below the
+  /// horizontal. deg; 0 = no turn.
+  double view_sweep_deg = 180.0;
+  /// That turn is swept while the last segment of the route arrives, as far as the segment has
+  /// time to spare beyond its own turn, and only the rest in place: the fan sweeps the goal's
+  /// surroundings from the last metres of the approach, and the hover is saved.
+  bool view_sweep_on_arrival = true;
+  /// A gap within this distance of one already flown to is not flown to again: a gap the
+  /// scanner cannot close from its view position (ground hidden under an overhang) would
+  /// otherwise draw the vehicle back every round. m; 0 = no memory.
+  double visited_gap_radius_m = 3.0;
+  /// A goal the route found no path to is left out of this many rounds after (its gap, and
+  /// those within visited_gap_radius_m): each try costs the planner's whole time budget for
+  /// every view position tried, and a pocket the map closes off stays closed for a while.
+  /// So does a frontier cell that gave no goal (no view position, too little unknown in
+  /// view): its cube then offers its next cell, not the same one every round. 0 = tried
+  /// every round.
+  int unreachable_rest_rounds = 5;
+  /// An NBV whose view position sees fewer unknown cells than this (counted as nbvp counts a
+  /// node's gain: view_gain_rays rays out to view_gain_range_m) is not flown to: the particles
+  /// still pass through a gap whose ground the scanner has already seen all it can of.
+  /// cells; 0 = no check.
+  double min_unknown_in_view = 20.0;
+  /// What the route weighs an NBV by: the particles through its gap (the paper's gain), or the
+  /// unknown cells its view position sees (with gain_rate_drop_ratio > 0, NBVs whose gain per
+  /// second of detour is too low are then dropped by what they would show).
+  bool route_by_unknown_in_view = true;
+  /// planning.gain_rate_drop_ratio for this strategy's routes (planning's own is `nbv plan`'s,
+  /// whose tours weigh NBVs by particles): a goal is dropped when the tour's gain per second
+  /// rises by more than this ratio without it. 0 = every reachable goal is kept.
+  double gain_rate_drop_ratio = 0.5;
+  /// planning.first_goal_by_gain_rate for this strategy's routes: the horizon flies the
+  /// route's first goal and plans again, so the first should be the goal that pays most for
+  /// its leg, not the start of the shortest tour.
+  bool first_goal_by_gain_rate = true;
+  /// Frontier information beside the particles (needs route_by_unknown_in_view): each round
+  /// this many frontier cells spread over the map (one per cube of frontier_goal_spacing_m,
+  /// the nearest first) join the NBVs as goals, weighed alike by the unknown cells their
+  /// views see. The particles find gaps in the cloud; a region that has no points yet has no
+  /// gap. 0 = none (frontiers only as the fallback). 24 goals in 8 m cubes rather than 12 in
+  /// 16 m: a region's late remnants (trunks in a dense stand, walls in a narrow strip) each
+  /// get a goal near them; on the GPU the particle planner's T95 fell to 0.64x the best
+  /// baseline's on forest and 0.56x on urban, from 0.74x and 0.70x (docs/history.md).
+  int frontier_goals = 24;
+  double frontier_goal_spacing_m = 8.0;  ///< edge of the cubes frontier goals are spread over, m
+  /// A frontier goal is seen from this far out on its cell's free side (away from the unknown
+  /// it borders), where there is room: the position nearest the cell hugs the unseen wall,
+  /// and the fan turning there sweeps a narrow band of it. m; 0 = nearest the cell.
+  double frontier_goal_standoff_m = 3.0;
+  int view_gain_rays = 128;         ///< rays cast from a view position to count unknown cells
+  double view_gain_range_m = 10.0;  ///< unknown cells further than this are not counted, m
+  /// Rays that count a view's unknown rise no higher than this above the horizontal: a
+  /// scanner facing down sees nothing above it, and the unknown sky over the flown region is
+  /// no gain. deg; 90 = the whole sphere (as nbvp counts).
+  double view_gain_max_elevation_deg = 0.0;
+  /// Fault injection: at this round (1 = the first) the backend fails as a GPU that drops out
+  /// mid-run would; the strategy falls back to the CPU backend and carries on. 0 = never.
+  int inject_backend_failure_round = 0;
+};
+
+/// Yamauchi's frontier strategy: fly to the nearest reachable frontier cluster.
+struct FrontierStrategyParams {
+  mapping::FrontierParams frontiers;
+  int max_candidates = 8;      ///< frontier cells tried, nearest first, before giving up
+  double goal_radius_m = 4.0;  ///< free view positions are searched this far from a frontier cell, m
+  double min_goal_distance_m = 4.0;  ///< frontier cells closer to the vehicle are not goals, m
+  int goal_candidates = 6;     ///< view positions tried per cluster
+  /// A frontier cell within goal_radius_m of this many cells flown to before is not a goal
+  /// again: their views did not show it (below the sensor's fan, behind a thin structure), and
+  /// a memoryless nearest-frontier rule would fly back and forth between them. 0: no memory.
+  int max_visits = 1;
+  /// The turn in place at each frontier reached (as ParticleStrategyParams::view_sweep_deg):
+  /// Yamauchi's robot swept its sensors round on arrival. deg; 0 = none.
+  double view_sweep_deg = 180.0;
+};
+
+/// Bircher et al.'s receding-horizon NBV planner: an RRT in known free space over the box,
+/// each node's gain the unknown cells its sensor would see, summed along a branch with
+/// exp(-lambda * distance); the vehicle flies the first edge of the best branch, then plans
+/// again. As in their code, the tree is sampled over the whole box and keeps growing while no
+/// node sees min_gain unknown cells, so that a vehicle whose surroundings are all known is led
+/// on to the unknown further away instead of ending the mission there.
+struct NbvpStrategyParams {
+  int tree_nodes = 40;        ///< RRT nodes grown each round before the best branch is chosen
+  int max_tree_nodes = 200;   ///< the tree grows on to this many while no node sees min_gain
+  double max_edge_m = 4.0;    ///< RRT steering step, m
+  double lambda = 0.5;        ///< distance discount of the gain, 1/m (Bircher: 0.5)
+  double gain_range_m = 10.0; ///< unknown cells further than this are not counted, m
+  int gain_rays = 128;        ///< rays cast per node to count unknown cells
+  double min_gain = 20.0;     ///< exploration ends when no node of the grown tree sees more, cells
+  /// The turn in place after each edge flown (as ParticleStrategyParams::view_sweep_deg).
+  /// Bircher et al. fly the edge with the yaw of its node and turn no further. deg; 0 = none.
+  double view_sweep_deg = 0.0;
+};
+
+/// Every module's parameters, as one mission YAML holds them.
+struct MissionConfig {
+  MissionParams mission;               ///< section `mission`
+  LoopParams loop;                     ///< section `loop`
+  planning::PlanningParams planning;   ///< section `planning` (limits: `planning.flight`)
+  mapping::MapParams map;              ///< section `mapping`
+  mapping::VehicleShape vehicle;       ///< section `vehicle`
+  ParticleStrategyParams particle;     ///< section `particle` (nbv: `particle.simulation`)
+  FrontierStrategyParams frontier;     ///< section `frontier`
+  NbvpStrategyParams nbvp;             ///< section `nbvp`
+  sim_world::Hokuyo2DParams hokuyo;    ///< section `sensors.hokuyo2d`
+  sim_world::SpinningLidarParams lidar;  ///< section `sensors.lidar3d`
+  sim_world::DepthCameraParams camera;   ///< section `sensors.depth_camera`
+  sim_world::VehicleParams localisation;  ///< section `localisation` (its limits: planning.flight)
+  sim_world::CoverageParams coverage;  ///< section `coverage`
+  ExportOptions flight_export;         ///< section `export` (`nbv plan`'s flight-controller files)
+};
+
+/// Registers a struct's fields into a section (one binder per parameter struct).
+void bindConfig(ConfigSection& section, MissionParams& params);
+void bindConfig(ConfigSection& section, planning::FlightLimits& limits);
+void bindConfig(ConfigSection& section, LoopParams& params);
+void bindConfig(ConfigSection& section, planning::PlanningParams& params);
+void bindConfig(ConfigSection& section, mapping::MapParams& params);
+void bindConfig(ConfigSection& section, mapping::VehicleShape& shape);
+void bindConfig(ConfigSection& section, nbv::SimulationParams& params);
+void bindConfig(ConfigSection& section, ParticleStrategyParams& params);
+void bindConfig(ConfigSection& section, FrontierStrategyParams& params);
+void bindConfig(ConfigSection& section, NbvpStrategyParams& params);
+void bindConfig(ConfigSection& section, sim_world::SensorNoise& noise);
+void bindConfig(ConfigSection& section, sim_world::Hokuyo2DParams& params);
+void bindConfig(ConfigSection& section, sim_world::SpinningLidarParams& params);
+void bindConfig(ConfigSection& section, sim_world::DepthCameraParams& params);
+void bindConfig(ConfigSection& section, sim_world::VehicleParams& params);
+void bindConfig(ConfigSection& section, sim_world::CoverageParams& params);
+void bindConfig(ConfigSection& section, ExportOptions& options);
+
+/// The whole mission YAML's layout, bound to `config`.
+ConfigSection missionConfigSection(MissionConfig& config);
+
+/// The defaults overridden by `file` (see ConfigSection::loadFile for the errors).
+MissionConfig loadMissionConfig(const std::filesystem::path& file);
+
+/// Every key with its documentation, unit, range and default value, as loadable YAML.
+std::string defaultMissionConfigYaml();
+
+}  // namespace config

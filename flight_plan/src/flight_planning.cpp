@@ -1,0 +1,435 @@
+#include "flight_plan/flight_planning.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "mapping/cloud_io.hpp"
+#include "mapping/fused_cloud.hpp"
+#include "file_formats/atomic_file.hpp"
+#include "planning/route_json.hpp"
+#include "report/report.hpp"
+#include "file_formats/number_text.hpp"
+#include "planning/route_json.hpp"
+#include "planning/route_validator.hpp"
+#include "planning/trajectory.hpp"
+
+namespace flight_plan {
+
+namespace {
+using file_formats::formatNumber;
+
+std::string describe(const Eigen::Vector3d& p) {
+  return "(" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ", " + formatNumber(p.z()) + ")";
+}
+
+std::string describe(const Eigen::AlignedBox3d& box) {
+  return "min " + describe(box.min()) + ", max " + describe(box.max());
+}
+
+void requireSolidBox(const Eigen::AlignedBox3d& box) {
+  if (!box.min().allFinite() || !box.max().allFinite() || (box.sizes().array() <= 0.0).any()) {
+    throw std::invalid_argument("the box is inverted or flat (every max must exceed its min): " +
+                                describe(box));
+  }
+}
+
+/// The cloud's bounds, wider by the margin on every side and below, with headroom above.
+Eigen::AlignedBox3d derivedBox(const std::vector<Eigen::Vector3f>& points, double margin,
+                               double ceiling) {
+  if (!(margin > 0.0)) throw std::invalid_argument("box_margin_m must be > 0, got " + formatNumber(margin));
+  if (!(ceiling > 0.0)) throw std::invalid_argument("ceiling_m must be > 0, got " + formatNumber(ceiling));
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3f& p : points) box.extend(p.cast<double>());
+  box.min() -= Eigen::Vector3d::Constant(margin);
+  box.max() += Eigen::Vector3d(margin, margin, ceiling);
+  return box;
+}
+
+/// Height of the highest point within `radius` of `xy` and not above `below`; nullopt if none.
+std::optional<double> highestPointNear(const std::vector<Eigen::Vector3f>& points,
+                                       const Eigen::Vector2d& xy, double radius, double below) {
+  std::optional<double> top;
+  for (const Eigen::Vector3f& p : points) {
+    const Eigen::Vector3d q = p.cast<double>();
+    if ((q.head<2>() - xy).norm() <= radius && q.z() <= below && (!top || q.z() > *top)) top = q.z();
+  }
+  return top;
+}
+
+/// Where the ground is taken to be under a column without points: the cloud's lowest point.
+double lowestPoint(const std::vector<Eigen::Vector3f>& points) {
+  double low = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3f& p : points) low = std::min(low, static_cast<double>(p.z()));
+  return low;
+}
+
+/// Above the box's minimum corner, inset by the vehicle's footprint, take-off altitude over
+/// the highest point in that column (kept under the ceiling).
+Eigen::Vector3d defaultStart(const std::vector<Eigen::Vector3f>& points, const Eigen::AlignedBox3d& box,
+                             const config::MissionConfig& config) {
+  const Eigen::Vector3d half = config.vehicle.inflatedHalfExtents();
+  const double inset = half.head<2>().maxCoeff() + 0.5;
+  const Eigen::Vector2d xy = box.min().head<2>() + Eigen::Vector2d::Constant(inset);
+  const double ground = highestPointNear(points, xy, inset, box.max().z()).value_or(lowestPoint(points));
+  const double z = std::min(ground + config.mission.takeoff_altitude_m, box.max().z() - half.z() - 0.1);
+  return {xy.x(), xy.y(), z};
+}
+
+/// The vehicle's flight, rest to rest, straight down or up between home and start, s.
+double verticalTime(const Eigen::Vector3d& start, const Eigen::Vector3d& home,
+                    const planning::FlightLimits& limits) {
+  return planning::segmentFlightTime(std::abs(start.z() - home.z()), limits);
+}
+
+double holdsTime(const planning::Route& route, double hold_s) {
+  double t = 0.0;
+  for (const planning::Waypoint& w : route.waypoints) t += w.nbv_rank ? hold_s : 0.0;
+  return t;
+}
+
+/// Appends the way back to the start; std::runtime_error if no path is found.
+void appendLegHome(planning::RoutePlan& plan, const planning::PathPlanner& planner,
+                   const Eigen::Vector3d& start, double start_yaw) {
+  const Eigen::Vector3d last = plan.route.waypoints.back().position;
+  if ((last - start).norm() < 1e-6) return;
+  const std::optional<planning::Path> path = planner.plan(last, start);
+  if (!path) {
+    throw std::runtime_error("no collision-free path from the last NBV " + describe(last) +
+                             " back to the start " + describe(start));
+  }
+  planning::appendLeg(plan.route, *path, start_yaw, std::nullopt, planner.params().limits);
+}
+
+const nbv::Viewpoint& leastValuable(const std::vector<nbv::Viewpoint>& views, const std::vector<int>& order) {
+  const nbv::Viewpoint* worst = nullptr;
+  for (const nbv::Viewpoint& v : views) {
+    if (std::find(order.begin(), order.end(), v.rank) == order.end()) continue;
+    if (!worst || v.gain < worst->gain) worst = &v;
+  }
+  return *worst;
+}
+
+std::string seconds(double s) { return formatNumber(std::round(s * 10.0) / 10.0) + " s"; }
+
+/// Routes NBVs from the start and back to it, with their flight time (NBV holds included).
+class RoundTrips {
+ public:
+  RoundTrips(const mapping::CollisionModel& model, const Eigen::Vector3d& start, const config::MissionConfig& config)
+      : model_(model), start_(start), config_(config), planner_(model, config.planning) {}
+
+  struct Trip {
+    planning::RoutePlan plan;
+    double time = 0.0;  ///< route + holds, s
+  };
+
+  /// An empty order: none of `views` can be reached.
+  Trip plan(const std::vector<nbv::Viewpoint>& views) const {
+    Trip trip{planning::planRoute(model_, start_, 0.0, views, config_.planning), 0.0};
+    if (trip.plan.order.empty()) return trip;
+    appendLegHome(trip.plan, planner_, start_, 0.0);
+    trip.time = trip.plan.route.flight_time_s + holdsTime(trip.plan.route, config_.flight_export.nbv_hold_s);
+    return trip;
+  }
+
+ private:
+  const mapping::CollisionModel& model_;
+  Eigen::Vector3d start_;
+  const config::MissionConfig& config_;
+  planning::PathPlanner planner_;
+};
+
+void recordPlanningDrops(const RoundTrips::Trip& trip, const std::vector<nbv::Viewpoint>& views,
+                         std::vector<DroppedView>& dropped) {
+  for (const planning::DroppedNbv& d : trip.plan.dropped) {
+    const auto v = std::find_if(views.begin(), views.end(), [&](const nbv::Viewpoint& x) { return x.rank == d.rank; });
+    dropped.push_back({d.rank, v == views.end() ? 0.0 : v->gain, d.reason});
+  }
+}
+
+/// When even the most valuable NBV alone is over the budget: the most valuable of the others
+/// that fits alone, else the error that the budget reaches none.
+planning::RoutePlan bestSingleUnderBudget(const RoundTrips& trips, const RoundTrips::Trip& over,
+                                          std::vector<nbv::Viewpoint> all, const config::MissionConfig& config,
+                                          double budget_s, std::vector<DroppedView>& dropped) {
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.gain > b.gain; });
+  double cheapest = over.time;
+  for (const nbv::Viewpoint& v : all) {
+    if (v.rank == over.plan.order.front()) continue;
+    const RoundTrips::Trip trip = trips.plan({v});
+    if (trip.plan.order.empty()) continue;
+    cheapest = std::min(cheapest, trip.time);
+    if (trip.time > budget_s) continue;
+    dropped.erase(std::remove_if(dropped.begin(), dropped.end(), [&](const DroppedView& d) { return d.rank == v.rank; }),
+                  dropped.end());
+    const auto first = std::find_if(all.begin(), all.end(), [&](const auto& x) { return x.rank == over.plan.order.front(); });
+    dropped.push_back({first->rank, first->gain, "over budget: alone it takes " + seconds(over.time) + " of the " +
+                                                     seconds(budget_s) + " allowed"});
+    return trip.plan;
+  }
+  throw std::invalid_argument("mission.flight_time_budget_s " + formatNumber(config.mission.flight_time_budget_s) +
+                              " s is too short to reach any NBV: the cheapest flight to one and back takes " +
+                              seconds(cheapest) + " of route, but only " + seconds(budget_s) +
+                              " remain after mission.reserve_s, take-off and landing");
+}
+
+/// Routes the NBVs from the start and back; drops the least valuable while the route is over
+/// the budget. `dropped` gets planning's reasons and the budget's.
+planning::RoutePlan routeUnderBudget(const mapping::CollisionModel& model, const Eigen::Vector3d& start,
+                                     const std::vector<nbv::Viewpoint>& all, const config::MissionConfig& config,
+                                     double budget_s, std::vector<DroppedView>& dropped) {
+  const RoundTrips trips(model, start, config);
+  std::vector<nbv::Viewpoint> views = all;
+  for (;;) {
+    RoundTrips::Trip trip = trips.plan(views);
+    if (trip.plan.order.empty()) {
+      std::string reasons;
+      for (const planning::DroppedNbv& d : trip.plan.dropped) reasons += "; NBV " + std::to_string(d.rank) + ": " + d.reason;
+      throw std::runtime_error("no NBV can be reached from the start " + describe(start) + reasons);
+    }
+    if (trip.time <= budget_s) {
+      recordPlanningDrops(trip, views, dropped);
+      return std::move(trip.plan);
+    }
+    if (trip.plan.order.size() == 1) return bestSingleUnderBudget(trips, trip, all, config, budget_s, dropped);
+    const nbv::Viewpoint worst = leastValuable(views, trip.plan.order);
+    dropped.push_back({worst.rank, worst.gain,
+                       "over budget: the route of " + std::to_string(trip.plan.order.size()) + " NBVs takes " +
+                           seconds(trip.time) + " of the " + seconds(budget_s) + " allowed; this one gains least"});
+    spdlog::info("plan: dropping NBV {} ({})", worst.rank, dropped.back().reason);
+    views.erase(std::remove_if(views.begin(), views.end(), [&](const nbv::Viewpoint& v) { return v.rank == worst.rank; }),
+                views.end());
+  }
+}
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+std::string unknownPolicyNote(const mapping::VehicleShape& vehicle) {
+  return "optimistic: a recorded cloud has no sensor origins, so no space is known free; "
+         "unknown space counts as free and the vehicle's safety margin of " +
+         formatNumber(vehicle.safety_margin) + " m keeps the clearance from the points";
+}
+/// The cloud's points in the box; the box given, or derived from the cloud.
+std::vector<Eigen::Vector3f> loadBoxedCloud(const PlanRequest& request, Eigen::AlignedBox3d& box) {
+  if (request.box) {
+    requireSolidBox(*request.box);
+    box = *request.box;
+    return mapping::loadCloud(request.cloud, box).points;
+  }
+  std::vector<Eigen::Vector3f> points = mapping::loadCloud(request.cloud).points;
+  box = derivedBox(points, request.box_margin_m, request.ceiling_m);
+  return points;
+}
+
+/// The start (given or the default), checked against the box and the map, and home under it.
+void placeStartAndHome(const PlanRequest& request, const config::MissionConfig& config,
+                       const mapping::CollisionModel& model, const std::vector<Eigen::Vector3f>& points,
+                       PlannedFlight& out) {
+  out.start = request.start ? *request.start : defaultStart(points, out.box, config);
+  const std::string name = request.start ? "the start" : "the default start (pass --start)";
+  if (!out.box.contains(out.start)) {
+    throw std::invalid_argument(name + " " + describe(out.start) + " is outside the box " + describe(out.box));
+  }
+  if (!model.isFree(out.start)) {
+    throw std::invalid_argument(name + " " + describe(out.start) +
+                                " is in an obstacle: the vehicle (with its safety margin) touches the cloud there");
+  }
+  const double footprint = config.vehicle.inflatedHalfExtents().head<2>().maxCoeff();
+  const double ground = highestPointNear(points, out.start.head<2>(), footprint, out.start.z())
+                            .value_or(std::min(lowestPoint(points), out.start.z()));
+  out.home = {out.start.x(), out.start.y(), ground};
+}
+
+/// Pours the particles over the cloud's colliders from the start; returns the NBVs worth a
+/// flight (gain >= mission.min_gain_threshold), the others go to `out.dropped`.
+std::vector<nbv::Viewpoint> findNbvs(const PlanRequest& request, const config::MissionConfig& config, PlannedFlight& out) {
+  mapping::FusedCloud fused(config.map);
+  fused.insert(out.cloud);
+  auto generator = nbv::NbvGenerator::create(config.particle.backend, config.particle.simulation,
+                                             nbv::Box{out.box.min().cast<float>(), out.box.max().cast<float>()});
+  generator->addColliders(fused.takeNewColliderPoints());
+  out.nbvs = generator->run(out.start.cast<float>());
+  out.colliders = fused.colliderPoints();
+  out.gain_cells = generator->gainCells();
+  out.gain_cell_size = config.particle.simulation.gain_cell_horizontal;
+  spdlog::info("plan: {} NBVs after {} steps on {} ({:.0f} ms)", out.nbvs.viewpoints.size(), out.nbvs.steps,
+               out.nbvs.backend, out.nbvs.compute_ms);
+
+  const double threshold = config.mission.min_gain_threshold;
+  std::vector<nbv::Viewpoint> worth;
+  for (const nbv::Viewpoint& v : out.nbvs.viewpoints) {
+    if (v.gain >= threshold) {
+      worth.push_back(v);
+    } else {
+      out.dropped.push_back({v.rank, v.gain, "gain " + formatNumber(v.gain) + " below mission.min_gain_threshold " +
+                                                 formatNumber(threshold)});
+    }
+  }
+  if (worth.empty()) {
+    const double best = out.nbvs.viewpoints.empty() ? 0.0 : out.nbvs.viewpoints.front().gain;
+    throw std::runtime_error(request.cloud + ": no gap worth a flight: the best NBV gains " + formatNumber(best) +
+                             " particles, below mission.min_gain_threshold " + formatNumber(threshold));
+  }
+  return worth;
+}
+}  // namespace
+
+std::vector<double> parseNumberList(std::string_view text, std::size_t count, const char* what) {
+  std::vector<double> values;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', begin);
+    std::string_view field = text.substr(begin, comma == std::string_view::npos ? std::string_view::npos : comma - begin);
+    while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
+    while (!field.empty() && field.back() == ' ') field.remove_suffix(1);
+    double v = 0.0;
+    if (!file_formats::parseNumber(field, v) || !std::isfinite(v)) {
+      throw std::invalid_argument(std::string(what) + " \"" + std::string(text) + "\": \"" +
+                                  std::string(field) + "\" is not a finite number");
+    }
+    values.push_back(v);
+    if (comma == std::string_view::npos) break;
+    begin = comma + 1;
+  }
+  if (values.size() != count) {
+    throw std::invalid_argument(std::string(what) + " \"" + std::string(text) + "\": expected " +
+                                std::to_string(count) + " comma-separated numbers, got " +
+                                std::to_string(values.size()));
+  }
+  return values;
+}
+
+Eigen::AlignedBox3d parseBox(std::string_view text) {
+  const std::vector<double> v = parseNumberList(text, 6, "--bbox xmin,ymin,zmin,xmax,ymax,zmax");
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5]));
+  requireSolidBox(box);
+  return box;
+}
+
+Eigen::Vector3d parsePosition(std::string_view text) {
+  const std::vector<double> v = parseNumberList(text, 3, "--start x,y,z");
+  return {v[0], v[1], v[2]};
+}
+
+PlannedFlight planFlight(const PlanRequest& request) {
+  config::MissionConfig config = request.config;
+  PlannedFlight out;
+  out.cloud = loadBoxedCloud(request, out.box);
+  out.cloud_points = out.cloud.size();
+  spdlog::info("plan: {} points of {} in the box {}", out.cloud.size(), request.cloud, describe(out.box));
+  config.planning.box_min = config.map.box_min = out.box.min();
+  config.planning.box_max = config.map.box_max = out.box.max();
+
+  // The map: occupied cells only (see unknownPolicyNote).
+  mapping::OccupancyMap map(config.map);
+  map.insertOccupiedOnly(out.cloud);
+  const mapping::CollisionModel model(map, config.vehicle, mapping::UnknownPolicy::Optimistic);
+  spdlog::info("plan: unknown space {}", unknownPolicyNote(config.vehicle));
+  placeStartAndHome(request, config, model, out.cloud, out);
+
+  // The budget the route may use: take-off climbs straight to the start, landing descends.
+  const planning::FlightLimits& limits = config.planning.limits;
+  out.takeoff_s = verticalTime(out.start, out.home, limits);
+  out.landing_s = out.takeoff_s;
+  out.budget_s = config.mission.flight_time_budget_s - config.mission.reserve_s - out.takeoff_s - out.landing_s;
+  if (!(out.budget_s > 0.0)) {
+    throw std::invalid_argument("mission.flight_time_budget_s " + formatNumber(config.mission.flight_time_budget_s) +
+                                " s is too short to reach any NBV: reserve, take-off and landing take it all");
+  }
+
+  // The route, under the budget, back to the start; checked once more against the map.
+  const std::vector<nbv::Viewpoint> worth = findNbvs(request, config, out);
+  out.route = routeUnderBudget(model, out.start, worth, config, out.budget_s, out.dropped);
+  const planning::RouteValidator validator(model, config.planning.motionResolution(map.resolution()));
+  if (const auto blocked = validator.firstBlocked(out.route.route)) {
+    throw std::runtime_error("the planned route collides with the map at segment " + std::to_string(blocked->segment));
+  }
+  out.route.dropped.clear();
+  for (const DroppedView& d : out.dropped) out.route.dropped.push_back({d.rank, d.reason});
+  out.flight_time_s = out.takeoff_s + out.route.route.flight_time_s +
+                      holdsTime(out.route.route, config.flight_export.nbv_hold_s) + out.landing_s;
+
+  // Geofence and altitude limits (the frame only matters for heights over the ellipsoid).
+  out.flight = FlightPlan{out.route.route, out.box, out.home,
+                          LocalFrame(request.origin.value_or(GeodeticOrigin{})), limits};
+  out.violations = checkFlightPlan(*out.flight, config.flight_export, out.budget_s);
+  requireFlyable(*out.flight, config.flight_export, out.budget_s);
+  return out;
+}
+
+nlohmann::json nbvsJson(const nbv::NbvResult& result) {
+  return {{"backend", result.backend},
+          {"steps", result.steps},
+          {"converged", result.converged},
+          {"compute_ms", result.compute_ms},
+          {"colliders", result.colliders},
+          {"nbvs", planning::viewpointsJson(result.viewpoints)}};
+}
+
+nlohmann::json planSummaryJson(const PlannedFlight& f, const PlanRequest& request) {
+  const config::MissionConfig& c = request.config;
+  nlohmann::json dropped = nlohmann::json::array();
+  for (const DroppedView& d : f.dropped) dropped.push_back({{"rank", d.rank}, {"gain", d.gain}, {"reason", d.reason}});
+  nlohmann::json violations = nlohmann::json::array();
+  for (const Violation& v : f.violations) violations.push_back(v.message);
+  nlohmann::json origin = nullptr;
+  if (request.origin) origin = {{"lat", request.origin->lat}, {"lon", request.origin->lon}, {"alt", request.origin->alt}};
+  nlohmann::json exports = nlohmann::json::array({"nbvs.json", "route.json", "plan_summary.json", "report.html"});
+  if (request.origin) {
+    for (const char* name : {kQgcPlanFile, kWaypointListFile, kKmlFile, kGeoJsonFile}) exports.push_back(name);
+  }
+  return {{"cloud", request.cloud},
+          {"cloud_points", f.cloud_points},
+          {"box", {{"min", vec(f.box.min())}, {"max", vec(f.box.max())}, {"derived", !request.box.has_value()}}},
+          {"start", vec(f.start)},
+          {"home", vec(f.home)},
+          {"origin", origin},
+          {"unknown_space", unknownPolicyNote(c.vehicle)},
+          {"backend", f.nbvs.backend},
+          {"steps", f.nbvs.steps},
+          {"nbvs_found", f.nbvs.viewpoints.size()},
+          {"nbvs_flown", f.route.order},
+          {"dropped", dropped},
+          {"flight_time_s", f.flight_time_s},
+          {"route_time_s", f.route.route.flight_time_s},
+          {"takeoff_s", f.takeoff_s},
+          {"landing_s", f.landing_s},
+          {"length_m", f.route.route.length_m},
+          {"budget", {{"flight_time_budget_s", c.mission.flight_time_budget_s},
+                      {"reserve_s", c.mission.reserve_s},
+                      {"route_budget_s", f.budget_s}}},
+          {"violations", violations},
+          {"files", exports},
+          {"geodetic_exports", request.origin ? "written" : "not written: no --origin (the cloud's ENU frame is not placed on the earth)"}};
+}
+
+void writePlanOutputs(const std::filesystem::path& dir, const PlannedFlight& flight, const PlanRequest& request) {
+  std::filesystem::create_directories(dir);
+  const nlohmann::json nbvs = nbvsJson(flight.nbvs);
+  file_formats::writeFileAtomically(dir / "nbvs.json", nbvs.dump(2) + "\n");
+  planning::writeRouteJson((dir / "route.json").string(), flight.route, request.config.vehicle);
+  const nlohmann::json summary = planSummaryJson(flight, request);
+  file_formats::writeFileAtomically(dir / "plan_summary.json", summary.dump(2) + "\n");
+  if (request.origin) {
+    writeFlightExports(dir, flight.flight.value(), request.config.flight_export);
+  } else {
+    spdlog::warn("plan: no --origin: nbvs.json, route.json and the report are written, the "
+                 "flight-controller missions (mission.plan, .waypoints, .kml, .geojson) are not");
+  }
+
+  report::ReportData report;
+  report.title = "plan · " + std::filesystem::path(request.cloud).filename().string();
+  report.run = summary;
+  report.cloud = flight.cloud;
+  report.colliders = flight.colliders;
+  report.gainCellSize = flight.gain_cell_size;
+  for (const nbv::GainCell& g : flight.gain_cells) report.gain.push_back({g.centre, static_cast<float>(g.count)});
+  report.nbvs = nbvs["nbvs"];
+  report.route = nlohmann::json::parse(planning::routeToJson(flight.route, request.config.vehicle));
+  report::writeReport(dir, report);
+}
+
+}  // namespace flight_plan

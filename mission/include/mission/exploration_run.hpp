@@ -1,0 +1,89 @@
+#pragma once
+// One run of the closed loop: take-off and the initial scan, rounds (the strategy's decision,
+// computed while the last route ends) and their flights, the stop rules, the way home.
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "config/mission_config.hpp"
+#include "mission/exploration_strategy.hpp"
+#include "mission/flight.hpp"
+#include "mission/mission_result.hpp"
+#include "sim_world/world.hpp"
+
+namespace mission {
+
+/// One round: the strategy's decision, with its compute time.
+struct Round {
+  StrategyPlan plan;
+  double started_t = 0.0;  ///< mission time at which it began, s
+  double ms = 0.0;         ///< its wall time
+};
+
+/// One run of the loop, and what its steps share: the result, the vehicle in flight, the
+/// strategy and the round planned ahead.
+class ExplorationRun {
+ public:
+  ExplorationRun(const config::MissionConfig& config, const std::string& planner,
+                 const sim_world::World& world, mapping::OccupancyMap& map,
+                 mapping::FusedCloud& cloud, const MissionProgress& progress);
+  ExplorationRun(const ExplorationRun&) = delete;  // plan_ahead_ and flight_ point into this one
+  ExplorationRun& operator=(const ExplorationRun&) = delete;
+
+  MissionResult run(const std::optional<MissionSnapshot>& resume, const CheckpointSink& checkpoint);
+
+ private:
+  static MissionResult named(const std::string& planner, const std::string& world,
+                             std::uint64_t seed);
+
+  void enter(MissionPhase phase) const;
+
+  void takeOffAndScan();
+
+  void resumeFrom(const MissionSnapshot& snapshot);
+
+  /// Time to get home from p and land, with the straight line as a lower bound of the path.
+  double timeHome(const Eigen::Vector3d& p) const;
+
+  /// The budget rule, between rounds and along every route: only the way home is left.
+  bool onlyTimeToGetHome(const Eigen::Vector3d& p, double t) const;
+
+  /// Why exploration ends before the next round; empty while it goes on.
+  std::string stopRule() const;
+
+  void checkpointIfDue(const CheckpointSink& checkpoint);
+
+  /// Where a route goes, for the log: what it flies to and where it ends.
+  static std::string destination(const StrategyPlan& plan);
+
+  /// The strategy's decision from `from`, with its compute time recorded.
+  Round planRound(const VehicleState& from, const char* when);
+
+  void discardAhead();
+
+  /// The round planned while the last route was flown, from where it ends (its compute time
+  /// overlapped the flight; the vehicle waits only for what is left of it), else a new one.
+  Round nextRound();
+
+  /// One round and the flight of its route; why exploration ends, or empty.
+  std::string exploreRound();
+
+  void returnAndLand();
+
+  const config::MissionConfig& config_;
+  const config::MissionParams& mp_;
+  const Eigen::AlignedBox3d box_;
+  mapping::OccupancyMap& map_;
+  mapping::FusedCloud& cloud_;
+  std::unique_ptr<ExplorationStrategy> strategy_;
+  MissionResult result_;
+  Flight flight_;  // fills result_
+  const Eigen::Vector3d home_, above_home_;
+  std::optional<Round> ahead_;
+  Flight::RoundAhead plan_ahead_;
+  int failures_ = 0;  ///< rounds in a row with nowhere to go
+  double next_checkpoint_t_ = 0.0;
+};
+
+}  // namespace mission

@@ -1,0 +1,123 @@
+#pragma once
+// The simulated vehicle of the closed loop: it flies timed routes in the world while its
+// sensor scans, fuses the sweeps into what it knows, and records what happened.
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "config/mission_config.hpp"
+#include "mapping/collision_model.hpp"
+#include "mapping/frontiers.hpp"
+#include "mapping/fused_cloud.hpp"
+#include "mapping/occupancy_map.hpp"
+#include "mission/exploration_strategy.hpp"
+#include "mission/mission_result.hpp"
+#include "planning/flight_limits.hpp"
+#include "planning/route.hpp"
+#include "sim_world/coverage.hpp"
+#include "sim_world/sensor.hpp"
+#include "sim_world/vehicle.hpp"
+#include "sim_world/world.hpp"
+
+namespace mission {
+
+/// The simulated vehicle in the world: flies timed routes while its sensor scans, and fuses
+/// every sweep into the map, the cloud, the coverage meter and, for a strategy that reads
+/// them, the frontiers. Holds the mission clock.
+class Flight {
+ public:
+  static constexpr double kGroundClearance = 0.05;  ///< m between the vehicle and the ground
+
+  Flight(const config::MissionConfig& config, const sim_world::World& world,
+         mapping::OccupancyMap& map, mapping::FusedCloud& cloud, MissionResult& result,
+         const MissionProgress& progress, bool keep_frontiers);
+
+  /// Puts the vehicle where a snapshot left it, hovering, with the coverage it had seen.
+  void resume(const MissionSnapshot& snapshot);
+
+  double t() const { return pose_.t; }
+  const sim_world::Pose& pose() const { return pose_; }
+  mapping::CollisionModel& collision() { return collision_; }
+  mapping::FrontierTracker& frontiers() { return frontiers_; }
+  const sim_world::Coverage& coverage() const { return coverage_; }
+
+  /// Called at every re-validation with the vehicle's position and the mission time: true
+  /// stops the route there (the time left is what it takes to get home).
+  using TurnBack = std::function<bool(const Eigen::Vector3d& position, double t)>;
+  void setTurnBack(TurnBack turn_back) { turn_back_ = std::move(turn_back); }
+
+  /// The next round, computed while a route is flown: `start` is called once, when what is
+  /// left of the route takes no longer than `lead_s`, with the map as it then stands and the
+  /// vehicle's state where the route ends.
+  struct RoundAhead {
+    double lead_s = 0.0;
+    std::function<void(const VehicleState& route_end)> start;
+  };
+
+  /// Flies `route` (its first waypoint is where the vehicle is) while scanning. Returns false
+  /// when re-validation found the rest of the route blocked, or the turn-back rule fired,
+  /// and the vehicle stopped.
+  bool fly(const planning::Route& route, const char* phase, bool revalidate = true,
+           const RoundAhead* ahead = nullptr);
+
+  /// When new scans put the vehicle's own position in collision (an obstacle seen late, within
+  /// the safety margin), moves it to the nearest position that is free, along a segment on
+  /// which its body (without the margin) touches nothing occupied or unknown. The scans on the
+  /// way can close the new position too (cells at a surface flip as beams graze them), so it
+  /// moves again from there, a few times. Returns false when it is still not free.
+  bool escapeToFreeSpace(double radius);
+
+  /// One move of escapeToFreeSpace; false when no free position lies within `radius`. It goes
+  /// to the nearest position that is free with one map cell to spare where there is one: a
+  /// position just free is closed again by the next hits on the surface beside it (a cell a
+  /// beam returned from stays occupied, MapParams::pin_after_hit_scans).
+  bool moveToNearestFree(double radius);
+
+  /// Hovers for `seconds`, scanning (the vehicle waits for a round's compute).
+  void hover(double seconds, const char* phase);
+
+ private:
+  /// One sweep of the sensor at `ts` along `traj`: its returns wait for the next fusion.
+  void sense(const sim_world::Trajectory& traj, double ts);
+
+  /// Inserts the sweeps gathered since the last call into the map and the cloud, and brings
+  /// the collision model and (where kept) the frontiers up to date: map upkeep, not charged
+  /// to a round.
+  void fuse();
+
+  /// Moves the vehicle on, adding to the path and the trajectory; a contact with the ground
+  /// truth is recorded (once per touch) with the phase and what the map said.
+  void moveTo(const sim_world::Pose& next);
+
+  /// A coverage sample every loop.coverage_interval_s (volumetric every volume_interval_s).
+  void sampleCoverage(bool force);
+
+  const config::MissionConfig& config_;
+  const sim_world::World& world_;
+  mapping::OccupancyMap& map_;
+  mapping::FusedCloud& cloud_;
+  MissionResult& result_;
+  const MissionProgress& progress_;
+  std::unique_ptr<sim_world::Sensor> sensor_;
+  sim_world::Vehicle vehicle_;
+  sim_world::Coverage coverage_;
+  mapping::CollisionModel collision_;
+  mapping::FrontierTracker frontiers_;
+  bool keep_frontiers_;  ///< the strategy reads the frontiers: they follow every fusion
+  std::mt19937 rng_;
+  sim_world::Pose pose_;
+  mapping::Scan batch_;
+  double batch_start_ = 0.0;
+  double last_coverage_t_ = 0.0, last_volume_t_ = 0.0, volume_ = 0.0;
+  bool touching_ = false;
+  std::string phase_ = "take-off";
+  TurnBack turn_back_;
+};
+
+/// A route of one straight leg (take-off, landing).
+planning::Route straightRoute(const sim_world::Pose& from, const Eigen::Vector3d& to,
+                              const planning::FlightLimits& lim);
+
+}  // namespace mission

@@ -1,0 +1,293 @@
+// `nbv plan`'s pipeline (issue 8): a recorded cloud with one known gap gives that gap as NBV 1
+// and a flyable route over it; each bad input is a clear error.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "flight_plan/flight_planning.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct Hole {
+  double cx, cy, half;  ///< a square hole of side 2*half
+};
+
+/// A 6 m x 6 m ground plane at z = 1 m, 0.3 m spacing, with square holes, as an .xyz file.
+fs::path writeGround(const fs::path& dir, const std::vector<Hole>& holes) {
+  fs::create_directories(dir);
+  const fs::path file = dir / "ground.xyz";
+  std::ofstream out(file);
+  out << "# test ground\n";
+  for (int i = 0; i <= 20; ++i) {
+    for (int j = 0; j <= 20; ++j) {
+      const double x = 0.3 * i, y = 0.3 * j;
+      bool in_hole = false;
+      for (const Hole& h : holes) in_hole |= std::abs(x - h.cx) < h.half && std::abs(y - h.cy) < h.half;
+      if (!in_hole) out << x << ' ' << y << " 1\n";
+    }
+  }
+  return file;
+}
+
+/// The parameters of tests/mission/data/plan_small.yaml: a small CPU simulation.
+config::MissionConfig smallConfig() {
+  config::MissionConfig c;
+  c.mission.flight_time_budget_s = 300.0;
+  c.mission.reserve_s = 30.0;
+  c.mission.min_gain_threshold = 3.0;
+  c.mission.takeoff_altitude_m = 5.0;
+  c.vehicle.size = {0.3, 0.3, 0.3};
+  c.vehicle.safety_margin = 0.2;
+  c.flight_export.min_altitude_m = 1.0;
+  c.particle.backend = nbv::Backend::Cpu;
+  nbv::SimulationParams& s = c.particle.simulation;
+  s.particle_count = 400;
+  s.max_steps = 1500;
+  s.view_lift = 2.5F;
+  s.view_lift_max = 4.5F;
+  s.view_clearance = 0.5F;
+  s.view_standoff = 0.5F;
+  s.merge_radius = 1.0F;
+  s.min_gain_events = 5;
+  s.check_interval = 50;
+  return c;
+}
+
+class FlightPlanning : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("nbv_plan_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    request_.cloud = writeGround(dir_, {Hole{4.0, 2.0, 0.75}}).string();
+    request_.box = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(6, 6, 6));
+    request_.start = Eigen::Vector3d(1, 5, 4);
+    request_.config = smallConfig();
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path dir_;
+  flight_plan::PlanRequest request_;
+};
+
+nlohmann::json readJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+TEST_F(FlightPlanning, TheGapIsNbvOneAndTheRouteFliesOverItAndBackHome) {
+  const flight_plan::PlannedFlight f = flight_plan::planFlight(request_);
+  ASSERT_FALSE(f.nbvs.viewpoints.empty());
+  const nbv::Viewpoint& top = f.nbvs.viewpoints.front();
+  EXPECT_EQ(top.rank, 1);
+  EXPECT_LT((top.gap.head<2>().cast<double>() - Eigen::Vector2d(4, 2)).norm(), 1.0);
+
+  // Starts and ends at the start; home is the ground under it.
+  const auto& wps = f.route.route.waypoints;
+  ASSERT_GE(wps.size(), 3U);
+  EXPECT_TRUE(wps.front().position.isApprox(Eigen::Vector3d(1, 5, 4)));
+  EXPECT_LT((wps.back().position - Eigen::Vector3d(1, 5, 4)).norm(), 1e-9);
+  EXPECT_TRUE(f.home.isApprox(Eigen::Vector3d(1, 5, 1), 1e-6));
+  // NBV 1 is flown, viewed from above the hole.
+  ASSERT_FALSE(f.route.order.empty());
+  EXPECT_EQ(std::count(f.route.order.begin(), f.route.order.end(), 1), 1);
+  const auto at_gap = std::find_if(wps.begin(), wps.end(), [](const auto& w) { return w.nbv_rank == 1; });
+  ASSERT_NE(at_gap, wps.end());
+  EXPECT_LT((at_gap->position.head<2>() - Eigen::Vector2d(4, 2)).norm(), 1.5);
+  EXPECT_GT(at_gap->position.z(), 2.0);
+  // Within the budget and every limit.
+  EXPECT_TRUE(f.violations.empty());
+  EXPECT_LE(f.route.route.flight_time_s, f.budget_s);
+  EXPECT_NEAR(f.flight_time_s, f.takeoff_s + f.route.route.flight_time_s + f.landing_s, 1e-9);
+  EXPECT_GT(f.takeoff_s, 0.0);
+  EXPECT_FALSE(f.colliders.empty());
+  EXPECT_FALSE(f.gain_cells.empty());
+
+  // Every output, parsed back.
+  request_.origin = flight_plan::GeodeticOrigin{47.397742, 8.545594, 488.0};
+  const flight_plan::PlannedFlight placed = flight_plan::planFlight(request_);
+  const fs::path out = dir_ / "out";
+  flight_plan::writePlanOutputs(out, placed, request_);
+  const nlohmann::json nbvs = readJson(out / "nbvs.json");
+  EXPECT_EQ(nbvs["backend"], "cpu");
+  EXPECT_GT(nbvs["steps"].get<int>(), 0);
+  EXPECT_EQ(nbvs["nbvs"][0]["rank"], 1);
+  EXPECT_EQ(nbvs["nbvs"][0]["view"]["position"].size(), 3U);
+  const nlohmann::json route = readJson(out / "route.json");
+  EXPECT_EQ(route["waypoints"].size(), wps.size());
+  EXPECT_NEAR(route["flight_time_s"].get<double>(), placed.route.route.flight_time_s, 1e-3);
+  const nlohmann::json plan = readJson(out / flight_plan::kQgcPlanFile);
+  EXPECT_EQ(plan["fileType"], "Plan");
+  EXPECT_TRUE(plan["mission"]["items"].is_array());
+  const auto items = flight_plan::readWaypointList(out / flight_plan::kWaypointListFile);
+  EXPECT_EQ(items.size(), plan["mission"]["items"].size() + 1);  // + home, item 0
+  EXPECT_TRUE(fs::exists(out / flight_plan::kKmlFile));
+  EXPECT_EQ(readJson(out / flight_plan::kGeoJsonFile)["type"], "FeatureCollection");
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+  const nlohmann::json summary = readJson(out / "plan_summary.json");
+  EXPECT_THAT(summary["unknown_space"].get<std::string>(), HasSubstr("optimistic"));
+  EXPECT_EQ(summary["nbvs_flown"].size(), placed.route.order.size());
+  EXPECT_EQ(summary["geodetic_exports"], "written");
+
+  // Without an origin: no flight-controller missions, and the summary says so.
+  request_.origin.reset();
+  const fs::path bare = dir_ / "bare";
+  flight_plan::writePlanOutputs(bare, f, request_);
+  EXPECT_TRUE(fs::exists(bare / "nbvs.json"));
+  EXPECT_TRUE(fs::exists(bare / "route.json"));
+  EXPECT_FALSE(fs::exists(bare / flight_plan::kQgcPlanFile));
+  EXPECT_THAT(readJson(bare / "plan_summary.json")["geodetic_exports"].get<std::string>(),
+              HasSubstr("no --origin"));
+}
+
+TEST_F(FlightPlanning, OverBudgetDropsTheLeastValuableNbvsAndSaysWhich) {
+  request_.cloud = writeGround(dir_, {Hole{1.5, 1.5, 0.6}, Hole{4.5, 4.5, 0.9}}).string();
+  request_.start = Eigen::Vector3d(3, 3, 4);
+  const flight_plan::PlannedFlight all = flight_plan::planFlight(request_);
+  ASSERT_GE(all.route.order.size(), 2U);
+  double least = 1e300;
+  int least_rank = 0;
+  for (const nbv::Viewpoint& v : all.nbvs.viewpoints) {
+    if (std::count(all.route.order.begin(), all.route.order.end(), v.rank) > 0 && v.gain < least) {
+      least = v.gain;
+      least_rank = v.rank;
+    }
+  }
+  // Just too little for the whole route.
+  request_.config.mission.flight_time_budget_s -= (all.budget_s - all.route.route.flight_time_s) + 0.01;
+  const flight_plan::PlannedFlight fewer = flight_plan::planFlight(request_);
+  EXPECT_LT(fewer.route.order.size(), all.route.order.size());
+  EXPECT_LE(fewer.route.route.flight_time_s, fewer.budget_s);
+  EXPECT_EQ(std::count(fewer.route.order.begin(), fewer.route.order.end(), least_rank), 0);
+  const auto dropped = std::find_if(fewer.dropped.begin(), fewer.dropped.end(),
+                                    [&](const flight_plan::DroppedView& d) { return d.rank == least_rank; });
+  ASSERT_NE(dropped, fewer.dropped.end());
+  EXPECT_THAT(dropped->reason, HasSubstr("over budget"));
+  EXPECT_EQ(flight_plan::planSummaryJson(fewer, request_)["dropped"].size(), fewer.dropped.size());
+}
+
+TEST_F(FlightPlanning, DerivesTheBoxAndTheStartFromTheCloud) {
+  request_.box.reset();
+  request_.start.reset();
+  request_.box_margin_m = 2.0;
+  request_.ceiling_m = 6.0;
+  const flight_plan::PlannedFlight f = flight_plan::planFlight(request_);
+  EXPECT_TRUE(f.box.min().isApprox(Eigen::Vector3d(-2, -2, -1)));
+  EXPECT_TRUE(f.box.max().isApprox(Eigen::Vector3d(8, 8, 7)));
+  EXPECT_TRUE(f.box.contains(f.start));
+  // Near the box's minimum corner, outside the cloud's footprint: the ground there is taken
+  // at the cloud's lowest point, home on it, the start take-off altitude above.
+  EXPECT_LT(f.start.x(), 0.0);
+  EXPECT_LT(f.start.y(), 0.0);
+  EXPECT_NEAR(f.home.z(), 1.0, 1e-6);
+  EXPECT_NEAR(f.start.z(), 1.0 + request_.config.mission.takeoff_altitude_m, 1e-6);
+  EXPECT_FALSE(f.route.order.empty());
+}
+
+TEST_F(FlightPlanning, NoPointInTheBoxIsAnErrorNamingTheFile) {
+  request_.box = Eigen::AlignedBox3d(Eigen::Vector3d(20, 20, 0), Eigen::Vector3d(30, 30, 10));
+  request_.start = Eigen::Vector3d(25, 25, 5);
+  try {
+    flight_plan::planFlight(request_);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(request_.cloud));
+    EXPECT_THAT(e.what(), HasSubstr("lies in the box"));
+  }
+}
+
+TEST_F(FlightPlanning, AnInvertedOrFlatBoxIsAnError) {
+  request_.box = Eigen::AlignedBox3d(Eigen::Vector3d(6, 0, 0), Eigen::Vector3d(0, 6, 6));
+  EXPECT_THROW(
+      try { flight_plan::planFlight(request_); } catch (const std::invalid_argument& e) {
+        EXPECT_THAT(e.what(), HasSubstr("inverted or flat"));
+        throw;
+      },
+      std::invalid_argument);
+  EXPECT_THROW(flight_plan::parseBox("0,0,1,6,6,1"), std::invalid_argument);
+  EXPECT_THROW(flight_plan::parseBox("0,0,0,-1,6,6"), std::invalid_argument);
+}
+
+TEST_F(FlightPlanning, AStartOutsideTheBoxOrInAnObstacleIsAnError) {
+  request_.start = Eigen::Vector3d(10, 3, 4);
+  try {
+    flight_plan::planFlight(request_);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("outside the box"));
+  }
+  request_.start = Eigen::Vector3d(3, 3, 1.2);  // 0.2 m over the ground, radius + margin 0.5 m
+  try {
+    flight_plan::planFlight(request_);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("in an obstacle"));
+  }
+}
+
+TEST_F(FlightPlanning, ABudgetTooShortForAnyNbvIsAnError) {
+  // Take-off and landing (2.5 s each) fit, the flight to any gap and back does not.
+  request_.config.mission.flight_time_budget_s = 6.0;
+  request_.config.mission.reserve_s = 0.0;
+  std::string message;
+  try {
+    flight_plan::planFlight(request_);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    message = e.what();
+  }
+  EXPECT_THAT(message, HasSubstr("too short to reach any NBV"));
+  EXPECT_THAT(message, HasSubstr("flight_time_budget_s"));
+  const std::string takes = "and back takes ";
+  const std::size_t at = message.find(takes);
+  ASSERT_NE(at, std::string::npos) << message;
+  const double cheapest = std::stod(message.substr(at + takes.size()));
+
+  // The cheapest round trip the message names is flown once the budget allows it, even where
+  // it is not the most valuable NBV; the others are dropped as over budget.
+  request_.config.mission.flight_time_budget_s = 5.0 + cheapest + 0.1;
+  const flight_plan::PlannedFlight one = flight_plan::planFlight(request_);
+  ASSERT_EQ(one.route.order.size(), 1U);
+  EXPECT_LE(one.route.route.flight_time_s, one.budget_s);
+  const auto over = std::count_if(one.dropped.begin(), one.dropped.end(), [](const flight_plan::DroppedView& d) {
+    return d.reason.find("over budget") != std::string::npos;
+  });
+  EXPECT_GE(over, 1);
+  // Here the cheapest is not NBV 1 (the gap is 4 m away, rim cells are nearer): it was found
+  // by trying each NBV alone, and NBV 1 says so.
+  EXPECT_NE(one.route.order.front(), 1);
+  const auto first = std::find_if(one.dropped.begin(), one.dropped.end(), [](const auto& d) { return d.rank == 1; });
+  ASSERT_NE(first, one.dropped.end());
+  EXPECT_THAT(first->reason, HasSubstr("alone it takes"));
+  EXPECT_EQ(one.dropped.size() + 1U, one.nbvs.viewpoints.size());
+
+  request_.config.mission.flight_time_budget_s = 4.0;  // not even take-off and landing
+  EXPECT_THROW(flight_plan::planFlight(request_), std::invalid_argument);
+}
+
+TEST(PlanArguments, MalformedTextIsAnErrorQuotingIt) {
+  EXPECT_TRUE(flight_plan::parsePosition("1, 2.5,-3").isApprox(Eigen::Vector3d(1, 2.5, -3)));
+  const Eigen::AlignedBox3d box = flight_plan::parseBox("0,0,0,6,6,6");
+  EXPECT_TRUE(box.max().isApprox(Eigen::Vector3d(6, 6, 6)));
+  for (const char* bad : {"1,2", "1,2,3,4", "a,b,c", "1,,3", "1,2,nan", ""}) {
+    try {
+      flight_plan::parsePosition(bad);
+      FAIL() << "accepted " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr("--start"));
+      EXPECT_THAT(e.what(), HasSubstr(std::string("\"") + bad + "\""));
+    }
+  }
+  EXPECT_THROW(flight_plan::parseBox("0,0,0,6,6"), std::invalid_argument);
+  EXPECT_THROW(flight_plan::parseBox("0,0,0,6,6,x"), std::invalid_argument);
+}
+
+}  // namespace
