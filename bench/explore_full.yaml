@@ -9,4 +9,4 @@ particle:
     cpu_threads: 1
 coverage:
   samples_per_m2: 2
-  voxel_size: 1
+  voxel_size_m: 1

@@ -50,6 +50,8 @@ nbv_add_test(test_flight_plan SOURCES
   LIBS nbv::flight_plan nbv::mapping nlohmann_json::nlohmann_json)
 nbv_add_test(test_mission SOURCES
   mission/test_coverage_log.cpp
+  mission/test_flight.cpp
+  mission/test_exploration_run.cpp
   mission/test_planning_in_world.cpp
   mission/test_exploration_mission.cpp
   mission/test_nbvp_strategy.cpp

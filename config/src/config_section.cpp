@@ -1,9 +1,10 @@
 #include "config/config_section.hpp"
 
+#include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
-#include <set>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -152,18 +153,43 @@ struct ConfigSection::Impl {
     return s;
   }
 
-  static void apply(ConfigSection& section, const YAML::Node& node, const std::string& path) {
+  /// What one load reads from and what it found on the way.
+  struct Load {
+    std::string source;                     ///< the file (or "<text>") for messages
+    std::vector<std::string>& deprecations; ///< old key names met
+  };
+
+  /// A key of `section` as given, or the key an old name of it stands for (recorded as a
+  /// deprecation, with where it was met).
+  static std::string current(const ConfigSection& section, const YAML::Node& key_node, const std::string& path,
+                             Load& load) {
+    const std::string& key = key_node.Scalar();
+    for (const auto& [old_key, new_key] : section.renames_) {
+      if (key != old_key) continue;
+      load.deprecations.push_back(load.source + ":" + std::to_string(key_node.Mark().line + 1) + ": " +
+                                  join(path, old_key) + " is deprecated: use " + join(path, new_key));
+      return new_key;
+    }
+    return key;
+  }
+
+  static void apply(ConfigSection& section, const YAML::Node& node, const std::string& path, Load& load) {
     if (node.IsNull()) return;  // an empty file or `section:` with nothing under it
     if (!node.IsMap()) {
       fail(node, path.empty() ? "top level" : path,
            "expected a map of settings, got " + describe(node));
     }
-    std::set<std::string> seen;
+    std::map<std::string, std::string> seen;  ///< key -> the name it was given by
     for (const auto& kv : node) {
       if (!kv.first.IsScalar()) fail(kv.first, path, "keys must be names");
-      const std::string& key = kv.first.Scalar();
+      const std::string key = current(section, kv.first, path, load);
       const std::string full = join(path, key);
-      if (!seen.insert(key).second) fail(kv.first, full, "given twice");
+      const auto [earlier, first] = seen.emplace(key, kv.first.Scalar());
+      if (!first) {
+        fail(kv.first, full, earlier->second == kv.first.Scalar()
+                                 ? "given twice"
+                                 : "given twice (as " + earlier->second + " and " + kv.first.Scalar() + ")");
+      }
       Field* field = section.find(key);
       if (field == nullptr) {
         std::vector<std::string> known;
@@ -171,7 +197,7 @@ struct ConfigSection::Impl {
         fail(kv.first, full, "unknown key (known here: " + listed(known) + ")");
       }
       if (field->section) {
-        apply(*field->section, kv.second, full);
+        apply(*field->section, kv.second, full, load);
       } else if (!field->set(read(*field, kv.second, full))) {
         const std::string what =
             kv.second.IsScalar() ? "value " + kv.second.Scalar() : std::string("a component");
@@ -300,6 +326,13 @@ ConfigSection& ConfigSection::section(std::string key, std::string doc) {
   return child;
 }
 
+ConfigSection& ConfigSection::renamed(std::string old_key, std::string new_key) {
+  if (find(new_key) == nullptr) throw std::logic_error("config: " + old_key + " renamed to unregistered " + new_key);
+  if (find(old_key) != nullptr) throw std::logic_error("config: old name " + old_key + " is a key too");
+  renames_.emplace_back(std::move(old_key), std::move(new_key));
+  return *this;
+}
+
 ConfigSection& ConfigSection::check(std::function<void()> rule) {
   checks_.push_back(std::move(rule));
   return *this;
@@ -313,14 +346,17 @@ void ConfigSection::loadText(std::string_view yaml, std::string_view source) {
     throw std::runtime_error(std::string(source) + ":" + std::to_string(e.mark.line + 1) +
                              ": not valid YAML: " + e.msg);
   }
+  deprecations_.clear();
+  Impl::Load load{std::string(source), deprecations_};
   try {
-    Impl::apply(*this, root, "");
+    Impl::apply(*this, root, "", load);
   } catch (const ConfigError& e) {
     const std::string where = e.mark.is_null()
                                   ? std::string(source)
                                   : std::string(source) + ":" + std::to_string(e.mark.line + 1);
     throw std::invalid_argument(where + ": " + e.message);
   }
+  for (const std::string& warning : deprecations_) spdlog::warn("{}", warning);
 }
 
 void ConfigSection::loadFile(const std::filesystem::path& file) {

@@ -1,7 +1,9 @@
 #include "config/mission_config.hpp"
 
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "file_formats/number_text.hpp"
 
@@ -12,6 +14,12 @@ namespace {
 constexpr const char* kViewSweepDoc =
     "each route ends with a turn in place through this angle (the fixed fan sweeps the view); 0 = none";
 const Range kViewSweepRange = Range::between(0.0, 720.0);
+/// Keys that were renamed to carry their unit's name: their old names still load, with a
+/// deprecation warning naming the new key.
+void renamedToNameTheirUnits(ConfigSection& s, std::initializer_list<std::pair<const char*, const char*>> renames) {
+  for (const auto& [old_key, new_key] : renames) s.renamed(old_key, new_key);
+}
+
 }  // namespace
 
 void bindConfig(ConfigSection& s, MissionParams& p) {
@@ -34,7 +42,9 @@ void bindConfig(ConfigSection& s, MissionParams& p) {
                   {"lidar3d", SensorKind::Lidar3D},
                   {"depth_camera", SensorKind::DepthCamera}},
                  "simulated scanner on the vehicle")
-      .add("seed", p.seed, "seed of every random choice of the run")
+      .add("seed", p.seed,
+           "seed of the run: the procedural world, the sensor's noise, the vehicle's pose error, the "
+           "particle simulation, the path planner and nbvp's tree (not the coverage samples: coverage.seed)")
       .check([&p] {
         if (p.reserve_s >= p.flight_time_budget_s) {
           throw std::invalid_argument("reserve_s (" + file_formats::formatNumber(p.reserve_s) +
@@ -45,9 +55,10 @@ void bindConfig(ConfigSection& s, MissionParams& p) {
 }
 
 void bindConfig(ConfigSection& s, planning::FlightLimits& l) {
-  s.add("vmax", l.vmax, "maximum speed", "m/s", Range::positive())
-      .add("amax", l.amax, "maximum acceleration", "m/s^2", Range::positive())
-      .add("yaw_rate", l.yaw_rate, "maximum yaw rate", "rad/s", Range::positive());
+  s.add("vmax_mps", l.vmax, "maximum speed", "m/s", Range::positive())
+      .add("amax_mps2", l.amax, "maximum acceleration", "m/s^2", Range::positive())
+      .add("yaw_rate_radps", l.yaw_rate, "maximum yaw rate", "rad/s", Range::positive());
+  renamedToNameTheirUnits(s, {{"vmax", "vmax_mps"}, {"amax", "amax_mps2"}, {"yaw_rate", "yaw_rate_radps"}});
 }
 
 void bindConfig(ConfigSection& s, ExportOptions& o) {
@@ -61,7 +72,7 @@ void bindConfig(ConfigSection& s, ExportOptions& o) {
       .addChoice("end", o.end,
                  {{"return_to_launch", MissionEnd::ReturnToLaunch}, {"land", MissionEnd::Land}},
                  "what the vehicle does after the last waypoint")
-      .add("acceptance_radius", o.acceptance_radius, "a waypoint counts as reached within it", "m",
+      .add("acceptance_radius_m", o.acceptance_radius, "a waypoint counts as reached within it", "m",
            Range::positive())
       .add("nbv_hold_s", o.nbv_hold_s, "hover time at each NBV waypoint", "s", Range::nonNegative())
       .add("min_altitude_m", o.min_altitude_m, "lowest waypoint height above home allowed", "m")
@@ -73,6 +84,7 @@ void bindConfig(ConfigSection& s, ExportOptions& o) {
                                       file_formats::formatNumber(o.max_altitude_m) + ")");
         }
       });
+  renamedToNameTheirUnits(s, {{"acceptance_radius", "acceptance_radius_m"}});
 }
 
 void bindConfig(ConfigSection& s, LoopParams& p) {
@@ -136,13 +148,13 @@ void bindConfig(ConfigSection& s, planning::PlanningParams& p) {
 }
 
 void bindConfig(ConfigSection& s, mapping::MapParams& p) {
-  s.add("resolution", p.resolution, "OctoMap leaf edge", "m", Range::positive())
-      .add("max_range", p.max_range, "longer beams only clear free space; <= 0: unlimited", "m")
-      .add("free_range", p.free_range,
+  s.add("resolution_m", p.resolution, "OctoMap leaf edge", "m", Range::positive())
+      .add("max_range_m", p.max_range, "longer beams only clear free space; <= 0: unlimited", "m")
+      .add("free_range_m", p.free_range,
            "beams clear free space only this far (hits beyond still count); bounds what a heading error "
            "moves; <= 0: unlimited",
            "m")
-      .add("no_return_clear_range", p.no_return_clear_range,
+      .add("no_return_clear_range_m", p.no_return_clear_range,
            "no-return beams clear free space this far", "m", Range::nonNegative())
       .add("prob_hit", p.prob_hit, "probability that a hit cell is occupied", "",
            Range::aboveUpTo(0.5, 1.0))
@@ -157,11 +169,12 @@ void bindConfig(ConfigSection& s, mapping::MapParams& p) {
            "stay in the map); 0 = OctoMap's rule", "scans", Range::between(0, 255))
       .add("threads", p.threads, "ray-casting threads; 0 = all hardware threads", "",
            Range::atLeast(0))
-      .add("fused_voxel", p.fused_voxel, "de-duplication voxel of the fused cloud", "m",
+      .add("fused_voxel_m", p.fused_voxel, "de-duplication voxel of the fused cloud", "m",
            Range::positive())
-      .add("collider_voxel", p.collider_voxel, "voxel of the collider cloud handed to nbv", "m",
+      .add("collider_voxel_m", p.collider_voxel, "voxel of the collider cloud handed to nbv", "m",
            Range::positive())
       .check([&p] { p.validate(); });
+  renamedToNameTheirUnits(s, {{"resolution", "resolution_m"}, {"max_range", "max_range_m"}, {"free_range", "free_range_m"}, {"no_return_clear_range", "no_return_clear_range_m"}, {"fused_voxel", "fused_voxel_m"}, {"collider_voxel", "collider_voxel_m"}});
 }
 
 void bindConfig(ConfigSection& s, mapping::VehicleShape& v) {
@@ -170,35 +183,36 @@ void bindConfig(ConfigSection& s, mapping::VehicleShape& v) {
                {"box", mapping::VehicleShape::Kind::Box},
                {"cylinder", mapping::VehicleShape::Kind::Cylinder}},
               "collision volume of the vehicle")
-      .add("size", v.size, "sphere: [radius, -, -]; box: half extents; cylinder: [radius, -, half height]",
+      .add("size_m", v.size, "sphere: [radius, -, -]; box: half extents; cylinder: [radius, -, half height]",
            "m", Range::positive())
-      .add("safety_margin", v.safety_margin, "added to every extent before checking", "m",
+      .add("safety_margin_m", v.safety_margin, "added to every extent before checking", "m",
            Range::nonNegative())
       .check([&v] { v.validate(); });
+  renamedToNameTheirUnits(s, {{"size", "size_m"}, {"safety_margin", "safety_margin_m"}});
 }
 
 void bindConfig(ConfigSection& s, nbv::SimulationParams& p) {
-  s.add("particle_radius", p.particle_radius, "particle radius r", "m", Range::positive())
+  s.add("particle_radius_m", p.particle_radius, "particle radius r", "m", Range::positive())
       .add("particle_count", p.particle_count, "particles poured (ids are stored in a float: at most 2^24)", "",
            Range::between(1, 16777216))
-      .add("spawn_speed", p.spawn_speed, "random speed given at (re)spawn", "m/s",
+      .add("spawn_speed_mps", p.spawn_speed, "random speed given at (re)spawn", "m/s",
            Range::nonNegative())
-      .add("collider_radius", p.collider_radius, "radius of each collider point", "m",
+      .add("collider_radius_m", p.collider_radius, "radius of each collider point", "m",
            Range::positive())
-      .add("collider_min_distance", p.collider_min_distance,
+      .add("collider_min_distance_m", p.collider_min_distance,
            "downsampling distance d (< 2r); 0 = 2r less the tunnelling margin", "m",
            Range::nonNegative())
-      .add("spring", p.spring, "DEM normal stiffness per unit mass", "1/s^2", Range::positive())
-      .add("particle_damping", p.particle_damping, "damping against particles", "1/s",
+      .add("spring_per_s2", p.spring, "DEM normal stiffness per unit mass", "1/s^2", Range::positive())
+      .add("particle_damping_per_s", p.particle_damping, "damping against particles", "1/s",
            Range::nonNegative())
-      .add("collider_damping", p.collider_damping, "damping against colliders", "1/s",
+      .add("collider_damping_per_s", p.collider_damping, "damping against colliders", "1/s",
            Range::nonNegative())
-      .add("shear", p.shear, "tangential damping", "1/s", Range::nonNegative())
-      .add("attraction", p.attraction, "attraction along the contact", "1/s^2",
+      .add("shear_per_s", p.shear, "tangential damping", "1/s", Range::nonNegative())
+      .add("attraction_per_s2", p.attraction, "attraction along the contact", "1/s^2",
            Range::nonNegative())
-      .add("timestep", p.timestep, "integration step", "s", Range::positive())
-      .add("gravity", p.gravity, "gravity along -z", "m/s^2", Range::positive())
-      .add("global_damping", p.global_damping, "velocity decay rate", "1/s", Range::nonNegative())
+      .add("timestep_s", p.timestep, "integration step", "s", Range::positive())
+      .add("gravity_mps2", p.gravity, "gravity along -z", "m/s^2", Range::positive())
+      .add("global_damping_per_s", p.global_damping, "velocity decay rate", "1/s", Range::nonNegative())
       .add("wall_restitution", p.wall_restitution, "velocity kept (reversed) at box walls", "",
            Range::between(0.0, 1.0))
       .add("max_displacement_fraction", p.max_displacement_fraction,
@@ -206,12 +220,12 @@ void bindConfig(ConfigSection& s, nbv::SimulationParams& p) {
            Range::aboveUpTo(0.0, 1.0))
       .add("skip_free_fall", p.skip_free_fall,
            "place particles just above the colliders and count them once below (false: the paper's whole fall)")
-      .add("free_fall_clearance", p.free_fall_clearance,
+      .add("free_fall_clearance_m", p.free_fall_clearance,
            "height kept above the highest and below the lowest collider near a column (>= 2r)", "m",
            Range::nonNegative())
-      .add("free_fall_reach", p.free_fall_reach, "horizontal radius of a column's colliders", "m",
+      .add("free_fall_reach_m", p.free_fall_reach, "horizontal radius of a column's colliders", "m",
            Range::nonNegative())
-      .add("hash_cell_size", p.hash_cell_size, "spatial-hash cell edge (>= 2r); 0 = 2r", "m",
+      .add("hash_cell_size_m", p.hash_cell_size, "spatial-hash cell edge (>= 2r); 0 = 2r", "m",
            Range::nonNegative())
       .addChoice("cell_order", p.cell_order,
                  {{"linear", nbv::CellOrder::Linear}, {"morton", nbv::CellOrder::Morton}},
@@ -220,9 +234,9 @@ void bindConfig(ConfigSection& s, nbv::SimulationParams& p) {
            "up to this many particles the GPU uses cell lists instead of a sort; 0 = always sort")
       .add("lanes_per_particle", p.lanes_per_particle,
            "GPU threads sharing one particle's contact search on cell lists: 1, 2, 4, 8, 16 or 32; 0 = fill the device once")
-      .add("gain_cell_horizontal", p.gain_cell_horizontal, "information-gain cell in x and y", "m",
+      .add("gain_cell_horizontal_m", p.gain_cell_horizontal, "information-gain cell in x and y", "m",
            Range::positive())
-      .add("gain_cell_vertical", p.gain_cell_vertical, "information-gain cell in z", "m",
+      .add("gain_cell_vertical_m", p.gain_cell_vertical, "information-gain cell in z", "m",
            Range::positive())
       .add("max_steps", p.max_steps, "step budget per round", "", Range::atLeast(1))
       .add("max_time_ms", p.max_time_ms, "wall-time budget per round; 0 = none", "ms",
@@ -238,15 +252,16 @@ void bindConfig(ConfigSection& s, nbv::SimulationParams& p) {
       .add("max_viewpoints", p.max_viewpoints, "NBVs returned after merging", "", Range::atLeast(1))
       .add("candidate_cells", p.candidate_cells, "top gain cells considered before merging", "",
            Range::atLeast(1))
-      .add("merge_radius", p.merge_radius, "NBVs closer than this merge", "m", Range::nonNegative())
-      .add("view_lift", p.view_lift, "first height tried above a gap", "m", Range::nonNegative())
-      .add("view_lift_max", p.view_lift_max, "highest height tried above a gap", "m",
+      .add("merge_radius_m", p.merge_radius, "NBVs closer than this merge", "m", Range::nonNegative())
+      .add("view_lift_m", p.view_lift, "first height tried above a gap", "m", Range::nonNegative())
+      .add("view_lift_max_m", p.view_lift_max, "highest height tried above a gap", "m",
            Range::nonNegative())
-      .add("view_standoff", p.view_standoff, "horizontal set-back toward the vehicle", "m",
+      .add("view_standoff_m", p.view_standoff, "horizontal set-back toward the vehicle", "m",
            Range::nonNegative())
-      .add("view_clearance", p.view_clearance, "free radius around a view position", "m",
+      .add("view_clearance_m", p.view_clearance, "free radius around a view position", "m",
            Range::nonNegative())
       .add("cpu_threads", p.cpu_threads, "CPU backend threads; 0 = all hardware threads");
+  renamedToNameTheirUnits(s, {{"particle_radius", "particle_radius_m"}, {"spawn_speed", "spawn_speed_mps"}, {"collider_radius", "collider_radius_m"}, {"collider_min_distance", "collider_min_distance_m"}, {"spring", "spring_per_s2"}, {"particle_damping", "particle_damping_per_s"}, {"collider_damping", "collider_damping_per_s"}, {"shear", "shear_per_s"}, {"attraction", "attraction_per_s2"}, {"timestep", "timestep_s"}, {"gravity", "gravity_mps2"}, {"global_damping", "global_damping_per_s"}, {"free_fall_clearance", "free_fall_clearance_m"}, {"free_fall_reach", "free_fall_reach_m"}, {"hash_cell_size", "hash_cell_size_m"}, {"gain_cell_horizontal", "gain_cell_horizontal_m"}, {"gain_cell_vertical", "gain_cell_vertical_m"}, {"merge_radius", "merge_radius_m"}, {"view_lift", "view_lift_m"}, {"view_lift_max", "view_lift_max_m"}, {"view_standoff", "view_standoff_m"}, {"view_clearance", "view_clearance_m"}});
 }
 
 void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
@@ -332,7 +347,7 @@ void bindConfig(ConfigSection& s, NbvpStrategyParams& p) {
       .add("max_tree_nodes", p.max_tree_nodes,
            "the tree grows on to this many while no node sees min_gain", "", Range::atLeast(1))
       .add("max_edge_m", p.max_edge_m, "RRT steering step", "m", Range::positive())
-      .add("lambda", p.lambda, "distance discount of the gain", "1/m", Range::nonNegative())
+      .add("lambda_per_m", p.lambda, "distance discount of the gain", "1/m", Range::nonNegative())
       .add("gain_range_m", p.gain_range_m, "unknown cells counted this far", "m", Range::positive())
       .add("gain_rays", p.gain_rays, "rays cast per node", "", Range::atLeast(1))
       .add("min_gain", p.min_gain, "exploration ends when no node of the grown tree sees more",
@@ -345,19 +360,22 @@ void bindConfig(ConfigSection& s, NbvpStrategyParams& p) {
                                       std::to_string(p.tree_nodes) + ")");
         }
       });
+  renamedToNameTheirUnits(s, {{"lambda", "lambda_per_m"}});
 }
 
 void bindConfig(ConfigSection& s, sim_world::SensorNoise& n) {
-  s.add("range_sigma", n.range_sigma, "Gaussian range noise", "m", Range::nonNegative())
+  s.add("range_sigma_m", n.range_sigma, "Gaussian range noise", "m", Range::nonNegative())
       .add("dropout", n.dropout, "probability a beam gives no measurement", "",
            Range::between(0.0, 1.0));
+  renamedToNameTheirUnits(s, {{"range_sigma", "range_sigma_m"}});
 }
 
 namespace {
 void bindMount(ConfigSection& s, sim_world::MountPose& m) {
-  s.add("x", m.x, "forward offset", "m").add("y", m.y, "left offset", "m")
-      .add("z", m.z, "up offset", "m").add("roll", m.roll, "roll", "rad")
-      .add("pitch", m.pitch, "pitch", "rad").add("yaw", m.yaw, "yaw", "rad");
+  s.add("x_m", m.x, "forward offset", "m").add("y_m", m.y, "left offset", "m")
+      .add("z_m", m.z, "up offset", "m").add("roll_rad", m.roll, "roll", "rad")
+      .add("pitch_rad", m.pitch, "pitch", "rad").add("yaw_rad", m.yaw, "yaw", "rad");
+  renamedToNameTheirUnits(s, {{"x", "x_m"}, {"y", "y_m"}, {"z", "z_m"}, {"roll", "roll_rad"}, {"pitch", "pitch_rad"}, {"yaw", "yaw_rad"}});
 }
 }  // namespace
 
@@ -365,11 +383,12 @@ namespace {
 /// What every simulated sensor has: its ranges, rate, noise and mounting pose.
 template <class SensorParams>
 void bindSensorCommon(ConfigSection& s, SensorParams& p, const char* rate_doc) {
-  s.add("min_range", p.min_range, "closer echoes are dropped", "m", Range::nonNegative())
-      .add("max_range", p.max_range, "no return beyond", "m", Range::positive())
+  s.add("min_range_m", p.min_range, "closer echoes are dropped", "m", Range::nonNegative())
+      .add("max_range_m", p.max_range, "no return beyond", "m", Range::positive())
       .add("rate_hz", p.rate_hz, rate_doc, "Hz", Range::positive());
   bindConfig(s.section("noise", "range noise and dropouts"), p.noise);
   bindMount(s.section("mount", "pose on the vehicle (body frame: x forward, y left, z up)"), p.mount);
+  renamedToNameTheirUnits(s, {{"min_range", "min_range_m"}, {"max_range", "max_range_m"}});
 }
 }  // namespace
 
@@ -404,24 +423,26 @@ void bindConfig(ConfigSection& s, sim_world::DepthCameraParams& p) {
 }
 
 void bindConfig(ConfigSection& s, sim_world::VehicleParams& p) {
-  s.add("sample_dt", p.sample_dt, "spacing of the simulated trajectory's knots", "s",
+  s.add("sample_dt_s", p.sample_dt, "spacing of the simulated trajectory's knots", "s",
         Range::positive())
-      .add("position_noise", p.position_noise, "localisation error per axis (std. dev.)", "m",
+      .add("position_noise_m", p.position_noise, "localisation error per axis (std. dev.)", "m",
            Range::nonNegative())
-      .add("yaw_noise", p.yaw_noise, "heading error (std. dev.)", "rad", Range::nonNegative())
-      .add("noise_correlation_time", p.noise_correlation_time,
+      .add("yaw_noise_rad", p.yaw_noise, "heading error (std. dev.)", "rad", Range::nonNegative())
+      .add("noise_correlation_time_s", p.noise_correlation_time,
            "the error drifts as a Gauss-Markov process of this time constant", "s",
            Range::positive());
+  renamedToNameTheirUnits(s, {{"sample_dt", "sample_dt_s"}, {"position_noise", "position_noise_m"}, {"yaw_noise", "yaw_noise_rad"}, {"noise_correlation_time", "noise_correlation_time_s"}});
 }
 
 void bindConfig(ConfigSection& s, sim_world::CoverageParams& p) {
   s.add("samples_per_m2", p.samples_per_m2, "ground-truth surface samples per m^2", "1/m^2",
         Range::positive())
-      .add("tau", p.tau, "a sample counts as seen once an observed point is this close", "m",
+      .add("tau_m", p.tau, "a sample counts as seen once an observed point is this close", "m",
            Range::positive())
-      .add("voxel_size", p.voxel_size, "edge of the volumetric ground-truth voxels", "m",
+      .add("voxel_size_m", p.voxel_size, "edge of the volumetric ground-truth voxels", "m",
            Range::positive())
       .add("seed", p.seed, "draws the surface samples");
+  renamedToNameTheirUnits(s, {{"tau", "tau_m"}, {"voxel_size", "voxel_size_m"}});
 }
 
 ConfigSection missionConfigSection(MissionConfig& c) {
@@ -443,6 +464,12 @@ ConfigSection missionConfigSection(MissionConfig& c) {
   bindConfig(root.section("coverage", "how coverage is measured against ground truth"), c.coverage);
   bindConfig(root.section("export", "flight-controller missions of `nbv plan`"), c.flight_export);
   return root;
+}
+
+MissionConfig withRunSeed(MissionConfig config) {
+  config.particle.simulation.seed = config.mission.seed;
+  config.planning.seed = static_cast<std::uint32_t>(config.mission.seed);
+  return config;
 }
 
 MissionConfig loadMissionConfig(const std::filesystem::path& file) {

@@ -315,7 +315,7 @@ Eigen::Vector3d parsePosition(std::string_view text) {
 }
 
 PlannedFlight planFlight(const PlanRequest& request) {
-  config::MissionConfig config = request.config;
+  config::MissionConfig config = config::withRunSeed(request.config);
   PlannedFlight out;
   out.cloud = loadBoxedCloud(request, out.box);
   out.cloud_points = out.cloud.size();

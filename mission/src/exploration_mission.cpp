@@ -9,7 +9,7 @@ namespace mission {
 
 ExplorationMission::ExplorationMission(config::MissionConfig config, sim_world::World world,
                                        std::string planner)
-    : config_(std::move(config)),
+    : config_(config::withRunSeed(std::move(config))),
       world_(std::move(world)),
       planner_(std::move(planner)),
       map_(config_.map),

@@ -3,6 +3,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -106,7 +109,7 @@ TEST_F(ConfigFile, EmptyAndCommentOnlyFilesGiveTheDefaults) {
 TEST_F(ConfigFile, ValuesOverrideOnlyTheirKeys) {
   const config::MissionConfig c = config::loadMissionConfig(
       write("mission:\n  flight_time_budget_s: 600\n  sensor: lidar3d\n  seed: 42\n"
-            "vehicle:\n  size: [1.5, 2, 0.5]\nplanning:\n  flight:\n    vmax: 3.5\n"));
+            "vehicle:\n  size_m: [1.5, 2, 0.5]\nplanning:\n  flight:\n    vmax_mps: 3.5\n"));
   EXPECT_EQ(c.mission.flight_time_budget_s, 600.0);
   EXPECT_EQ(c.mission.sensor, config::SensorKind::Lidar3D);
   EXPECT_EQ(c.mission.seed, 42u);
@@ -117,18 +120,18 @@ TEST_F(ConfigFile, ValuesOverrideOnlyTheirKeys) {
 }
 
 TEST_F(ConfigFile, WrongTypesAreRejectedWithTheKeyPath) {
-  EXPECT_NE(rejection("planning:\n  flight:\n    vmax: fast\n")
-                .find("mission.yaml:3: planning.flight.vmax: expected a number, got \"fast\""),
+  EXPECT_NE(rejection("planning:\n  flight:\n    vmax_mps: fast\n")
+                .find("mission.yaml:3: planning.flight.vmax_mps: expected a number, got \"fast\""),
             std::string::npos)
-      << rejection("planning:\n  flight:\n    vmax: fast\n");
-  EXPECT_NE(rejection("planning:\n  flight:\n    vmax: \"2.0\"\n")
-                .find("planning.flight.vmax: expected a number, got \"2.0\""),
+      << rejection("planning:\n  flight:\n    vmax_mps: fast\n");
+  EXPECT_NE(rejection("planning:\n  flight:\n    vmax_mps: \"2.0\"\n")
+                .find("planning.flight.vmax_mps: expected a number, got \"2.0\""),
             std::string::npos);
-  EXPECT_NE(rejection("planning:\n  flight:\n    vmax: [1, 2]\n")
-                .find("planning.flight.vmax: expected a number, got a list"),
+  EXPECT_NE(rejection("planning:\n  flight:\n    vmax_mps: [1, 2]\n")
+                .find("planning.flight.vmax_mps: expected a number, got a list"),
             std::string::npos);
   EXPECT_NE(rejection("planning:\n  flight:\n    vmax:\n")
-                .find("planning.flight.vmax: expected a number, got nothing"),
+                .find("planning.flight.vmax_mps: expected a number, got nothing"),
             std::string::npos);
   EXPECT_NE(rejection("mission:\n  max_rounds: 2.5\n")
                 .find("mission.max_rounds: expected an integer, got \"2.5\""),
@@ -141,10 +144,10 @@ TEST_F(ConfigFile, WrongTypesAreRejectedWithTheKeyPath) {
                       "\"laser\""),
             std::string::npos);
   EXPECT_NE(
-      rejection("vehicle:\n  size: [1, 2]\n").find("vehicle.size: expected a list of 3 numbers"),
+      rejection("vehicle:\n  size_m: [1, 2]\n").find("vehicle.size_m: expected a list of 3 numbers"),
       std::string::npos);
-  EXPECT_NE(rejection("vehicle:\n  size: [1, x, 2]\n")
-                .find("vehicle.size[1]: expected a number, got \"x\""),
+  EXPECT_NE(rejection("vehicle:\n  size_m: [1, x, 2]\n")
+                .find("vehicle.size_m[1]: expected a number, got \"x\""),
             std::string::npos);
   EXPECT_NE(rejection("planning: 3\n").find("planning: expected a map of settings, got \"3\""),
             std::string::npos);
@@ -154,7 +157,7 @@ TEST_F(ConfigFile, WrongTypesAreRejectedWithTheKeyPath) {
 
 TEST_F(ConfigFile, UnknownKeysAreRejectedWithTheKeyPath) {
   EXPECT_NE(rejection("planning:\n  flight:\n    vmaxx: 3\n")
-                .find("planning.flight.vmaxx: unknown key (known here: vmax, amax, yaw_rate)"),
+                .find("planning.flight.vmaxx: unknown key (known here: vmax_mps, amax_mps2, yaw_rate_radps)"),
             std::string::npos);
   EXPECT_NE(rejection("nbvv:\n  particles: 3\n").find("nbvv: unknown key"), std::string::npos);
   EXPECT_NE(rejection("mission:\n  seed: 1\n  seed: 2\n").find("mission.seed: given twice"),
@@ -162,10 +165,10 @@ TEST_F(ConfigFile, UnknownKeysAreRejectedWithTheKeyPath) {
 }
 
 TEST_F(ConfigFile, OutOfRangeValuesAreRejectedWithTheKeyPath) {
-  EXPECT_NE(rejection("planning:\n  flight:\n    vmax: -1\n")
-                .find("planning.flight.vmax: must be > 0, got -1"),
+  EXPECT_NE(rejection("planning:\n  flight:\n    vmax_mps: -1\n")
+                .find("planning.flight.vmax_mps: must be > 0, got -1"),
             std::string::npos);
-  EXPECT_NE(rejection("planning:\n  flight:\n    vmax: 0\n").find("must be > 0, got 0"),
+  EXPECT_NE(rejection("planning:\n  flight:\n    vmax_mps: 0\n").find("must be > 0, got 0"),
             std::string::npos);
   EXPECT_NE(rejection("mission:\n  coverage_target: 1.5\n")
                 .find("mission.coverage_target: must be in (0, 1], got 1.5"),
@@ -236,7 +239,7 @@ TEST_F(ConfigFile, DefaultDumpDocumentsEveryKeyAndLoadsBackToTheDefaults) {
     const std::size_t comment = yaml.rfind('\n', line - 1);
     EXPECT_NE(yaml.substr(comment + 1, line - comment).find("# "), std::string::npos) << key;
   }
-  EXPECT_NE(yaml.find("# maximum speed [m/s], > 0\n    vmax: 2\n"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("# maximum speed [m/s], > 0\n    vmax_mps: 2\n"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("flight_time_budget_s: 900\n"), std::string::npos);
   EXPECT_NE(yaml.find("one of: hokuyo2d, lidar3d, depth_camera"), std::string::npos);
   expectDefaults(config::loadMissionConfig(write(yaml)));
@@ -330,9 +333,9 @@ TEST(ConfigSection, SectionChecksRunAfterTheSectionLoads) {
   root.check([&limits] {
     if (limits.amax < limits.vmax) throw std::invalid_argument("amax below vmax");
   });
-  EXPECT_NO_THROW(root.loadText("flight:\n  vmax: 1\n  amax: 3\n"));
+  EXPECT_NO_THROW(root.loadText("flight:\n  vmax_mps: 1\n  amax_mps2: 3\n"));
   try {
-    root.loadText("flight:\n  vmax: 4\n", "x.yaml");
+    root.loadText("flight:\n  vmax_mps: 4\n", "x.yaml");
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("x.yaml:1: top level: amax below vmax"), std::string::npos)
@@ -355,7 +358,77 @@ TEST(BenchConfigs, LoadAndSetTheirScanner) {
   EXPECT_DOUBLE_EQ(full.hokuyo.rate_hz, defaults.hokuyo.rate_hz);
   for (const auto* c : {&light, &full}) {
     EXPECT_DOUBLE_EQ(c->coverage.samples_per_m2, 2.0);
-    EXPECT_DOUBLE_EQ(c->coverage.voxel_size, 1.0);
+    EXPECT_DOUBLE_EQ(c->coverage.voxel_size, 1.0);  // coverage.voxel_size_m
     EXPECT_EQ(c->particle.simulation.cpu_threads, 1u);
   }
+}
+
+// Keys that carry a unit name it (issue 30): the dumped YAML puts the unit in brackets at the end
+// of each key's comment, and the key must end in that unit's suffix.
+TEST(MissionConfig, EveryKeyWithAUnitNamesIt) {
+  const std::map<std::string, std::string> suffix = {
+      {"m", "_m"},          {"s", "_s"},          {"ms", "_ms"},        {"deg", "_deg"},
+      {"rad", "_rad"},      {"m/s", "_mps"},      {"m/s^2", "_mps2"},   {"rad/s", "_radps"},
+      {"Hz", "_hz"},        {"1/s", "_per_s"},    {"1/s^2", "_per_s2"}, {"1/m", "_per_m"},
+      {"1/m^2", "_per_m2"}};
+  const std::regex unit(R"(\[([^\]]+)\](, [^\[]*)?$)");
+  std::istringstream yaml(config::defaultMissionConfigYaml());
+  std::string comment, line;
+  int checked = 0;
+  while (std::getline(yaml, line)) {
+    const std::size_t hash = line.find('#');
+    if (hash != std::string::npos) {
+      comment = line.substr(hash);
+      continue;
+    }
+    std::smatch m;
+    const std::size_t colon = line.find(':');
+    if (colon == std::string::npos || !std::regex_search(comment, m, unit)) {
+      comment.clear();
+      continue;
+    }
+    const std::string key = line.substr(line.find_first_not_of(' '), colon - line.find_first_not_of(' '));
+    const auto known = suffix.find(m[1].str());
+    if (known != suffix.end()) {
+      ++checked;
+      EXPECT_TRUE(key.size() > known->second.size() &&
+                  key.compare(key.size() - known->second.size(), known->second.size(), known->second) == 0)
+          << key << " is in " << m[1] << " but does not end in " << known->second;
+    }
+    comment.clear();
+  }
+  EXPECT_GT(checked, 60);  // the parser found the keys (a format change would find none)
+}
+
+TEST_F(ConfigFile, OldKeyNamesLoadWithADeprecationNamingTheNewKey) {
+  config::MissionConfig c;
+  config::ConfigSection root = config::missionConfigSection(c);
+  root.loadFile(write("planning:\n  flight:\n    vmax: 3.5\nvehicle:\n  safety_margin: 0.4\n"));
+  EXPECT_DOUBLE_EQ(c.planning.limits.vmax, 3.5);
+  EXPECT_DOUBLE_EQ(c.vehicle.safety_margin, 0.4);
+  ASSERT_EQ(root.deprecations().size(), 2u);
+  EXPECT_NE(root.deprecations()[0].find("mission.yaml:3: planning.flight.vmax is deprecated: use planning.flight.vmax_mps"),
+            std::string::npos)
+      << root.deprecations()[0];
+  EXPECT_NE(root.deprecations()[1].find("vehicle.safety_margin is deprecated: use vehicle.safety_margin_m"),
+            std::string::npos)
+      << root.deprecations()[1];
+  root.loadFile(write("planning:\n  flight:\n    vmax_mps: 3\n"));
+  EXPECT_TRUE(root.deprecations().empty());
+}
+
+TEST_F(ConfigFile, AKeyGivenByItsOldAndItsNewNameIsAnError) {
+  EXPECT_NE(rejection("vehicle:\n  safety_margin: 0.4\n  safety_margin_m: 0.5\n")
+                .find("vehicle.safety_margin_m: given twice (as safety_margin and safety_margin_m)"),
+            std::string::npos)
+      << rejection("vehicle:\n  safety_margin: 0.4\n  safety_margin_m: 0.5\n");
+}
+
+TEST(MissionConfig, TheRunSeedSeedsTheSimulationAndThePlanner) {
+  config::MissionConfig c;
+  c.mission.seed = 7;
+  const config::MissionConfig run = config::withRunSeed(c);
+  EXPECT_EQ(run.particle.simulation.seed, 7u);
+  EXPECT_EQ(run.planning.seed, 7u);
+  EXPECT_EQ(run.coverage.seed, c.coverage.seed);  // every seed measured alike
 }

@@ -39,7 +39,7 @@ sensors:
     rate_hz: 20
 coverage:
   samples_per_m2: 2
-  voxel_size: 1
+  voxel_size_m: 1
 )";
 
 std::string slurp(const fs::path& p) {

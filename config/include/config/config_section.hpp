@@ -77,6 +77,11 @@ class ConfigSection {
   /// Registers a nested section under `key` and returns it, to register its fields.
   ConfigSection& section(std::string key, std::string doc);
 
+  /// An old name of one of this section's keys (`new_key`, registered before): a file that
+  /// still uses it loads as if it gave the new key, with a deprecation warning naming both
+  /// (logged, and kept in deprecations()). Giving both names is an error.
+  ConfigSection& renamed(std::string old_key, std::string new_key);
+
   /// A whole-section rule run after the section's keys are loaded (e.g. a struct's own
   /// validate(), or reserve < budget). It throws std::invalid_argument; the loader prefixes
   /// the message with the section's path.
@@ -96,6 +101,10 @@ class ConfigSection {
 
   /// Full dotted paths of every registered value (not of sections), in registration order.
   std::vector<std::string> keys() const;
+
+  /// The deprecation warnings of the last load ("FILE:LINE: old.key is deprecated: use
+  /// new.key"), in the order met.
+  const std::vector<std::string>& deprecations() const { return deprecations_; }
 
   // ---- below: what the templates above build; not for direct use --------------------------
   struct Choice {
@@ -133,7 +142,9 @@ class ConfigSection {
 
   std::string doc_;
   std::vector<Field> fields_;
+  std::vector<std::pair<std::string, std::string>> renames_;  ///< (old key, new key)
   std::vector<std::function<void()>> checks_;
+  std::vector<std::string> deprecations_;  ///< of the last load (kept by the top section)
 };
 
 // ---- template definitions ---------------------------------------------------------------------

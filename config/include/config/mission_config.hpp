@@ -34,7 +34,11 @@ struct MissionParams {
   double min_gain_threshold = 10.0;     ///< ends when no NBV gains more, particles
   int max_rounds = 1000;                ///< planning rounds before the mission ends (the budget ends most)
   SensorKind sensor = SensorKind::Hokuyo2D;
-  std::uint64_t seed = 1;  ///< every random choice of the run derives from it
+  /// The run's seed: the procedural world, the sensor's noise, the vehicle's pose error, the
+  /// particle simulation (nbv::SimulationParams::seed) and the path planner
+  /// (planning::PlanningParams::seed) derive from it, set where a run starts (withRunSeed());
+  /// the coverage samples do not (coverage.seed), so that every seed is measured alike.
+  std::uint64_t seed = 1;
 };
 
 /// How the closed loop simulates and checks (section `loop`).
@@ -215,6 +219,10 @@ void bindConfig(ConfigSection& section, ExportOptions& options);
 
 /// The whole mission YAML's layout, bound to `config`.
 ConfigSection missionConfigSection(MissionConfig& config);
+
+/// `config` with the particle simulation's and the path planner's seeds set from
+/// mission.seed: what a run (the closed loop, `nbv plan`) is given.
+MissionConfig withRunSeed(MissionConfig config);
 
 /// The defaults overridden by `file` (see ConfigSection::loadFile for the errors).
 MissionConfig loadMissionConfig(const std::filesystem::path& file);

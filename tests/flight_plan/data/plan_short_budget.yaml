@@ -1,12 +1,12 @@
-# nbv plan tests: a budget too short for any NBV (take-off and landing fit) over tests/mission/data/ground_one_hole.xyz
+# nbv plan tests: a budget too short for any NBV (take-off and landing fit) over tests/flight_plan/data/ground_one_hole.xyz
 mission:
   flight_time_budget_s: 6
   reserve_s: 0
   min_gain_threshold: 3
   takeoff_altitude_m: 5
 vehicle:
-  size: [0.3, 0.3, 0.3]
-  safety_margin: 0.2
+  size_m: [0.3, 0.3, 0.3]
+  safety_margin_m: 0.2
 export:
   min_altitude_m: 1.0
 particle:
@@ -14,10 +14,10 @@ particle:
   simulation:
     particle_count: 400
     max_steps: 1500
-    view_lift: 2.5
-    view_lift_max: 4.5
-    view_clearance: 0.5
-    view_standoff: 0.5
-    merge_radius: 1.0
+    view_lift_m: 2.5
+    view_lift_max_m: 4.5
+    view_clearance_m: 0.5
+    view_standoff_m: 0.5
+    merge_radius_m: 1.0
     min_gain_events: 5
     check_interval: 50
