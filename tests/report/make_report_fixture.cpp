@@ -21,9 +21,26 @@ mission::ReportData syntheticRun() {
   mission::ReportData d;
   // The title tries to end the data script early: the page must escape it.
   d.title = "synthetic · particle · seed 7 </script><b>";
-  d.run = {{"planner", "particle"}, {"world", "synthetic"}, {"seed", 7}, {"t95_s", 412.5},
-           {"flight_time_s", 540.0}, {"path_length_m", 1210.3}, {"collisions", 0},
-           {"compute_ms", {{"nbv", 31.2}, {"route", 4.8}}}};
+  // The side panel's figures as long as a real run's: the keys and stages of an explore
+  // summary, its longest termination, and two values of a plan summary (a path without a
+  // space, the unknown-space note).
+  d.run = {{"planner", "particle"}, {"world", "synthetic"}, {"seed", 7}, {"backend", "cpu"},
+           {"t50_s", 110.6}, {"t80_s", nullptr}, {"t95_s", 412.5},
+           {"flight_time_s", 540.0}, {"path_length_m", 1210.3}, {"collisions", 0}, {"landed_home", false},
+           {"final_coverage", {{"surface", 0.6856}, {"volume", 0.6773}}},
+           {"rounds", 27}, {"rounds_by_goal", {{"frontier", 26}, {"nbvs", 1}}}, {"replans", 1},
+           {"rounds_planned_ahead", 25}, {"rounds_discarded", 1},
+           {"compute_ms", {{"colliders", 545.83}, {"frontiers", 19.75}, {"nbv", 31.2}, {"route goals", 166.07},
+                           {"route legs", 2.30}, {"route order", 954.92}, {"view gain", 382.33}}},
+           {"upkeep_ms", {{"collision", 2.03}, {"frontiers", 1641.44}, {"map", 16595.47}}},
+           {"round_ms", {{"mean", 889.68}, {"max", 1062.0}}},
+           {"mission_time_s", {{"flying", 198.0}, {"initial scan", 5.98}, {"take-off", 13.5},
+                               {"waiting for rounds", 1.79}}},
+           {"termination", "no gain left: no NBV worth flying to, and every frontier cell lies near cells flown to before"},
+           {"cloud", "/home/pilot/surveys/2024-06-03_quarry-north/recorded_cloud_enu_0.05m.pcd"},
+           {"unknown_space", "optimistic: a recorded cloud has no sensor origins, so no space is known free; unknown "
+                             "space counts as free and the vehicle's safety margin of 0.2 m keeps the clearance from "
+                             "the points"}};
   // Ground: a 40 m x 40 m grid; a 10 m x 10 m x 8 m building in the middle, open at one side.
   for (int i = 0; i <= 80; ++i)
     for (int j = 0; j <= 80; ++j) {

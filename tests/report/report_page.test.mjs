@@ -1,7 +1,8 @@
 // The report page in a real headless Chromium (Debian's chromium, driven by playwright-core):
 //   node tests/report/report_page.test.mjs DIR
 // DIR holds report.html and fixture.json (the data embedded in it), written by
-// make_report_fixture. Fails loudly when chromium or playwright-core is missing.
+// make_report_fixture. Fails loudly when chromium or playwright-core is missing. Leaves its
+// screenshots in DIR: report-test.png (1400x900), report-1280x800.png, report-1920x1080.png.
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
@@ -88,8 +89,108 @@ test('text that looks like markup stays text', async () => {
 });
 
 test('the side panel lists the run figures and every layer', async () => {
-  const keys = await page.locator('#figures td:first-child').allTextContents();
+  const keys = await page.locator('#figures dt').allTextContents();
   for (const k of ['planner', 't95_s', 'compute_ms.nbv']) assert.ok(keys.includes(k), `${k} missing from ${keys}`);
   const layers = await page.locator('#layers input').evaluateAll((xs) => xs.map((x) => x.dataset.layer));
   assert.deepEqual(layers, ['cloud', 'colliders', 'particles', 'gain', 'nbvs', 'route', 'trajectory', 'truth']);
 });
+
+/** The run figures' keys as the panel names them: summary.json flattened, series left out. */
+function figureKeys(run, prefix = '') {
+  return Object.entries(run).flatMap(([k, v]) => {
+    if (Array.isArray(v)) return [];
+    if (v !== null && typeof v === 'object') return figureKeys(v, `${prefix}${k}.`);
+    return [`${prefix}${k}`];
+  });
+}
+
+/**
+ * The run table's geometry: per row its box and per cell its box, its text's line boxes and
+ * the boxes that clip it: those of its ancestors up to the first that scrolls (the panel: its
+ * visible width, its scroll area's height), that ancestor's own box, else the page's width.
+ * Boxes are in page coordinates.
+ */
+async function runTableGeometry(p) {
+  return p.evaluate(() => {
+    const box = (r) => ({ left: r.left + scrollX, right: r.right + scrollX, top: r.top + scrollY, bottom: r.bottom + scrollY });
+    const clips = (el) => {
+      const out = [];
+      for (let a = el.parentElement; a; a = a.parentElement) {
+        const style = getComputedStyle(a);
+        if (style.overflowX === 'visible' && style.overflowY === 'visible') continue;
+        const r = a.getBoundingClientRect();
+        const left = r.left + a.clientLeft + scrollX, top = r.top + a.clientTop + scrollY - a.scrollTop;
+        const scrollsY = ['auto', 'scroll'].includes(style.overflowY);
+        out.push({ name: a.id || a.tagName, left, right: left + a.clientWidth, top: top + (scrollsY ? 0 : a.scrollTop),
+                   bottom: top + (scrollsY ? a.scrollHeight : a.scrollTop + a.clientHeight) });
+        if (scrollsY) return out;
+      }
+      const page = document.documentElement;  // it does not scroll sideways
+      out.push({ name: 'page', left: 0, right: page.clientWidth, top: 0, bottom: page.scrollHeight });
+      return out;
+    };
+    const lines = (el) => {
+      const range = document.createRange();
+      range.selectNodeContents(el);
+      return [...range.getClientRects()].map(box);
+    };
+    return [...document.querySelectorAll('#figures > div')].map((row) => ({
+      box: box(row.getBoundingClientRect()),
+      cells: [...row.children].map((c) => ({ tag: c.tagName, text: c.textContent, box: box(c.getBoundingClientRect()),
+                                            lines: lines(c), clips: clips(c) })),
+    }));
+  });
+}
+
+const within = (inner, outer) => inner.left >= outer.left - 0.5 && inner.right <= outer.right + 0.5 &&
+  inner.top >= outer.top - 0.5 && inner.bottom <= outer.bottom + 0.5;
+const show = (b) => `[${[b.left, b.right, b.top, b.bottom].map((x) => x.toFixed(1)).join(', ')}]`;
+
+for (const [width, height] of [[1280, 800], [1920, 1080]]) {
+  test(`at ${width}x${height} every run figure is readable, and the view and charts keep their room`, async () => {
+    const p = await browser.newPage({ viewport: { width, height } });
+    const seen = watch(p);
+    await p.goto(pageUrl, { waitUntil: 'load' });
+    await p.waitForFunction(() => window.nbvReport?.ready === true, null, { timeout: 20000 });
+    await p.waitForTimeout(300);
+    await p.screenshot({ path: join(dir, `report-${width}x${height}.png`) });
+    assert.deepEqual(seen.errors, []);
+    assert.deepEqual(seen.requests, [pageUrl]);
+
+    const panel = await p.locator('#panel').boundingBox();
+    assert.ok(panel.x >= 0 && panel.y >= 0 && panel.x + panel.width <= width && panel.y + panel.height <= height,
+      `the panel ${JSON.stringify(panel)} leaves the window`);
+    const rows = await runTableGeometry(p);
+    assert.deepEqual(rows.map((r) => r.cells[0].text), figureKeys(fixture.run));
+    for (const row of rows) {
+      assert.deepEqual(row.cells.map((c) => c.tag), ['DT', 'DD'], `${row.cells[0].text}: a key and a value`);
+      for (const c of row.cells) {
+        const what = `${row.cells[0].text}: ${c.tag === 'DT' ? 'key' : 'value'} "${c.text}" ${show(c.box)}`;
+        assert.ok(c.text.length > 0 && c.lines.length > 0, `${what} shows no text`);
+        assert.ok(within(c.box, row.box), `${what} leaves its row ${show(row.box)}`);
+        for (const line of c.lines) assert.ok(within(line, c.box), `${what}: a line ${show(line)} leaves its cell`);
+        for (const clip of c.clips) assert.ok(within(c.box, clip), `${what} is cut off by ${clip.name} ${show(clip)}`);
+      }
+    }
+    for (let i = 1; i < rows.length; ++i) {
+      assert.ok(rows[i].box.top >= rows[i - 1].box.bottom - 0.5,
+        `row "${rows[i].cells[0].text}" ${show(rows[i].box)} overlaps "${rows[i - 1].cells[0].text}" ${show(rows[i - 1].box)}`);
+    }
+
+    // The 3-D view keeps most of the page, and both charts lie inside it, whole.
+    const room = await p.evaluate(() => {
+      const r = (el) => el.getBoundingClientRect();
+      const view = document.getElementById('view'), canvas = view.querySelector('canvas');
+      return { view: r(view), viewSize: [view.clientWidth, view.clientHeight], canvas: [canvas.clientWidth, canvas.clientHeight],
+               charts: [...document.querySelectorAll('#charts svg')].map((s) => r(s)) };
+    });
+    assert.ok(room.view.width >= 0.6 * width && room.view.height >= 0.5 * height,
+      `the 3-D view is ${room.view.width}x${room.view.height}`);
+    assert.deepEqual(room.canvas, room.viewSize, 'the canvas fills the view');
+    assert.equal(room.charts.length, 2);
+    for (const c of room.charts) {
+      assert.ok(c.width >= 300 && c.height >= 200 && c.right <= width && c.bottom <= height, `a chart at ${show(c)}`);
+    }
+    await p.close();
+  });
+}

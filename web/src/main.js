@@ -17,7 +17,8 @@ function figureRows(run, prefix = '') {
 
 function formatValue(v) {
   if (v === null || v === undefined) return '–';
-  if (typeof v === 'number') return Number.isInteger(v) ? String(v) : v.toPrecision(4);
+  // Four significant digits, but whole numbers from 10 000 on (no "1.660e+4" for 16595 ms).
+  if (typeof v === 'number') return Number.isInteger(v) || Math.abs(v) >= 1e4 ? v.toFixed(0) : v.toPrecision(4);
   return String(v);
 }
 
@@ -34,12 +35,16 @@ function showPanel(data) {
   const figures = $('figures');
   figures.replaceChildren();
   for (const [k, v] of figureRows(data.run)) {
-    const row = figures.insertRow();
-    cell(row, k);
-    cell(row, formatValue(v), 'num');
+    const row = document.createElement('div');
+    const key = document.createElement('dt'), value = document.createElement('dd');
+    key.textContent = k;
+    value.textContent = formatValue(v);
+    if (typeof v === 'number') value.className = 'num';
+    row.append(key, value);
+    figures.appendChild(row);
   }
   $('nbv-section').hidden = !(data.nbvs ?? []).length;
-  $('figures-section').hidden = figures.rows.length === 0;
+  $('figures-section').hidden = figures.children.length === 0;
   const body = $('nbv-table').tBodies[0];
   body.replaceChildren();
   for (const n of data.nbvs ?? []) {
