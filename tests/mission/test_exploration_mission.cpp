@@ -9,45 +9,27 @@
 
 #include "mission/exploration_mission.hpp"
 #include "mission/explore_outputs.hpp"
-#include "sim_world/mesh.hpp"
+#include "small_world.hpp"
 
 namespace {
 
 using Eigen::AlignedBox3d;
 using Eigen::Vector3d;
 
-/// A 24 x 24 x 12 m box: a ground slab and two blocks; home in a free corner.
-sim_world::World smallWorld() {
-  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
-  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(2, -4, 0), Vector3d(6, 4, 5))));
-  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(-6, 3, 0), Vector3d(-2, 7, 3))));
-  return sim_world::World::fromMesh("small", mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)),
-                                    Vector3d(-9, -9, 0));
-}
-
-/// smallWorld's ground slab, box and home (-9, -9, 0), with one block instead of its two.
-sim_world::World groundAnd(const std::string& name, const AlignedBox3d& block) {
-  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
-  mesh.append(sim_world::makeBox(block));
-  return sim_world::World::fromMesh(name, mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)),
-                                    Vector3d(-9, -9, 0));
-}
+using mission_test::groundAnd;
+using mission_test::smallWorld;
 
 config::MissionConfig smallConfig() {
-  config::MissionConfig c;
+  config::MissionConfig c = mission_test::lightConfig();  // 1 deg beams: a lighter sensor for a test
   c.mission.flight_time_budget_s = 150.0;
   c.mission.reserve_s = 10.0;
   c.mission.takeoff_altitude_m = 8.0;
   c.mission.max_rounds = 12;
-  c.hokuyo.beams = 271;  // 1 deg steps: a lighter sensor for a test
-  c.hokuyo.rate_hz = 20.0;
   c.particle.backend = nbv::Backend::Cpu;
   c.particle.simulation.particle_count = 2048;
   c.particle.simulation.max_steps = 600;
   c.particle.simulation.max_time_ms = 0.0;  // steps, not wall time, end a round: the same flight on any machine
   c.particle.simulation.merge_radius = 3.0f;
-  c.coverage.samples_per_m2 = 2.0;
-  c.coverage.voxel_size = 1.0;
   return c;
 }
 

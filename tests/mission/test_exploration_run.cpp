@@ -8,30 +8,20 @@
 #include <vector>
 
 #include "mission/exploration_run.hpp"
-#include "sim_world/mesh.hpp"
+#include "small_world.hpp"
 
 namespace {
 
 using Eigen::AlignedBox3d;
 using Eigen::Vector3d;
-
-sim_world::World blockWorld() {
-  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
-  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(2, -4, 0), Vector3d(6, 4, 5))));
-  return sim_world::World::fromMesh("block", mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)),
-                                    Vector3d(-9, -9, 0));
-}
+using mission_test::blockWorld;
 
 config::MissionConfig runConfig() {
-  config::MissionConfig c;
+  config::MissionConfig c = mission_test::lightConfig();
   c.mission.flight_time_budget_s = 120.0;
   c.mission.reserve_s = 10.0;
   c.mission.takeoff_altitude_m = 8.0;
   c.mission.max_rounds = 4;
-  c.hokuyo.beams = 271;
-  c.hokuyo.rate_hz = 20.0;
-  c.coverage.samples_per_m2 = 2.0;
-  c.coverage.voxel_size = 1.0;
   c.loop.checkpoint_interval_s = 10.0;
   const sim_world::World world = blockWorld();
   c.planning.box_min = world.box().min();

@@ -6,33 +6,17 @@
 
 #include "mission/flight.hpp"
 #include "planning/trajectory.hpp"
-#include "sim_world/mesh.hpp"
+#include "small_world.hpp"
 
 namespace {
 
 using Eigen::AlignedBox3d;
 using Eigen::Vector3d;
-
-/// A 24 x 24 x 12 m box over a ground slab, a block at x in [2, 6]; home at (-9, -9, 0).
-sim_world::World blockWorld() {
-  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
-  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(2, -4, 0), Vector3d(6, 4, 5))));
-  return sim_world::World::fromMesh("block", mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)),
-                                    Vector3d(-9, -9, 0));
-}
-
-config::MissionConfig lightConfig() {
-  config::MissionConfig c;
-  c.hokuyo.beams = 271;
-  c.hokuyo.rate_hz = 20.0;
-  c.coverage.samples_per_m2 = 2.0;
-  c.coverage.voxel_size = 1.0;
-  return c;
-}
+using mission_test::blockWorld;
 
 /// A Flight and what it writes into: the map, the fused cloud, the result.
 struct Rig {
-  explicit Rig(config::MissionConfig c = lightConfig())
+  explicit Rig(config::MissionConfig c = mission_test::lightConfig())
       : config(std::move(c)),
         world(blockWorld()),
         map(config.map),
