@@ -10,6 +10,11 @@ find_package(assimp REQUIRED)
 # Debian ships GeographicLib's find module, not a config file.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
+# PROJ (projected survey CRSs to WGS-84, proj-data's grids) and libzip (DJI's KMZ missions).
+find_package(PROJ 9 CONFIG REQUIRED)
+# libzip through pkg-config: Debian 12's CMake config names zipcmp & co., which libzip-dev lacks.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -8,6 +8,7 @@ add_library(nbv_mapping
   src/cloud_io.cpp
   src/text_cloud_io.cpp
   src/las_reader.cpp
+  src/las_crs.cpp
   src/pcl_cloud_io.cpp
   src/frontiers.cpp
 )

@@ -65,7 +65,8 @@ void bindConfig(ConfigSection& s, ExportOptions& o) {
   s.addChoice(
        "altitude_frame", o.altitude_frame,
        {{"relative_to_home", AltitudeFrame::RelativeToHome}, {"absolute", AltitudeFrame::Absolute}},
-       "altitudes of the exported positions: above home, or in the origin's datum (AMSL)")
+       "altitudes of the exported positions: above home, or above mean sea level (EGM96; a georeferenced "
+       "cloud's heights through its vertical datum)")
       .addChoice("autopilot", o.autopilot,
                  {{"px4", Autopilot::PX4}, {"ardupilot", Autopilot::ArduPilot}},
                  "flight stack the mission is written for")
@@ -77,6 +78,17 @@ void bindConfig(ConfigSection& s, ExportOptions& o) {
       .add("nbv_hold_s", o.nbv_hold_s, "hover time at each NBV waypoint", "s", Range::nonNegative())
       .add("min_altitude_m", o.min_altitude_m, "lowest waypoint height above home allowed", "m")
       .add("max_altitude_m", o.max_altitude_m, "highest waypoint height above home allowed", "m")
+      .addChoice("dji_aircraft", o.dji_aircraft,
+                 {{"m350_rtk", DjiAircraft::M350Rtk}, {"m300_rtk", DjiAircraft::M300Rtk}},
+                 "DJI aircraft of mission.kmz (WPML droneInfo)")
+      .addChoice("dji_payload", o.dji_payload,
+                 {{"zenmuse_l2", DjiPayload::ZenmuseL2},
+                  {"zenmuse_l1", DjiPayload::ZenmuseL1},
+                  {"zenmuse_p1", DjiPayload::ZenmuseP1},
+                  {"h20", DjiPayload::H20},
+                  {"h20t", DjiPayload::H20T},
+                  {"h20n", DjiPayload::H20N}},
+                 "its payload on gimbal port 1 (WPML payloadInfo)")
       .check([&o] {
         if (!(o.min_altitude_m < o.max_altitude_m)) {
           throw std::invalid_argument("min_altitude_m (" + file_formats::formatNumber(o.min_altitude_m) +

@@ -9,6 +9,8 @@
 
 #include "file_formats/atomic_file.hpp"
 #include "file_formats/number_text.hpp"
+#include "export_common.hpp"
+#include "flight_plan/dji_mission.hpp"
 
 namespace flight_plan {
 
@@ -16,91 +18,14 @@ namespace {
 
 using file_formats::formatNumber;
 using file_formats::parseNumber;
-
-constexpr double kRadToDeg = 180.0 / M_PI;
-
-void requireFinite(const Eigen::Vector3d& v, const std::string& what) {
-  if (!v.allFinite()) throw std::invalid_argument("flight export: " + what + " is not finite");
-}
-
-/// value > 0, or >= 0 where zero is allowed.
-void requirePositive(double value, const char* name, bool zero_allowed = false) {
-  if (!std::isfinite(value) || value < 0.0 || (!zero_allowed && value == 0.0)) {
-    throw std::invalid_argument(std::string("flight export: ") + name + " must be " +
-                                (zero_allowed ? ">= 0" : "> 0") + ", got " + formatNumber(value));
-  }
-}
-
-void validate(const FlightPlan& plan, const config::ExportOptions& options) {
-  if (plan.route.waypoints.empty()) throw std::invalid_argument("flight export: route is empty");
-  for (std::size_t i = 0; i < plan.route.waypoints.size(); ++i) {
-    const planning::Waypoint& w = plan.route.waypoints[i];
-    requireFinite(w.position, "waypoint " + std::to_string(i) + " position");
-    if (!std::isfinite(w.yaw)) {
-      throw std::invalid_argument("flight export: waypoint " + std::to_string(i) +
-                                  " yaw is not finite");
-    }
-  }
-  requireFinite(plan.home, "home position");
-  requireFinite(plan.geofence.min(), "geofence minimum corner");
-  requireFinite(plan.geofence.max(), "geofence maximum corner");
-  if ((plan.geofence.sizes().array() <= 0.0).any()) {
-    std::ostringstream s;
-    s << "flight export: geofence box is inverted or flat: min (" << plan.geofence.min().transpose()
-      << "), max (" << plan.geofence.max().transpose() << ")";
-    throw std::invalid_argument(s.str());
-  }
-  requirePositive(plan.limits.vmax, "limits.vmax");
-  requirePositive(plan.limits.yaw_rate, "limits.yaw_rate");
-  requirePositive(options.acceptance_radius, "acceptance_radius");
-  requirePositive(options.nbv_hold_s, "nbv_hold_s", /*zero_allowed=*/true);
-  if (!(options.min_altitude_m < options.max_altitude_m) ||
-      !std::isfinite(options.min_altitude_m) || !std::isfinite(options.max_altitude_m)) {
-    throw std::invalid_argument(
-        "flight export: min_altitude_m (" + formatNumber(options.min_altitude_m) +
-        ") must be below max_altitude_m (" + formatNumber(options.max_altitude_m) + ")");
-  }
-}
-
-/// Places ENU positions on the earth with the altitudes of the chosen frame.
-class Placement {
- public:
-  Placement(const FlightPlan& plan, config::AltitudeFrame frame)
-      : plan_(plan),
-        home_(plan.frame.toGeodetic(plan.home)),
-        relative_(frame == config::AltitudeFrame::RelativeToHome) {}
-
-  int mavFrame() const { return relative_ ? mav::kFrameGlobalRelativeAlt : mav::kFrameGlobal; }
-  const GeodeticPosition& home() const { return home_; }
-
-  bool relative() const { return relative_; }
-
-  /// The position in the export's frame: latitude, longitude, altitude.
-  GeodeticPosition place(const Eigen::Vector3d& enu) const {
-    GeodeticPosition g = plan_.frame.toGeodetic(enu);
-    if (relative_) g.alt -= home_.alt;
-    return g;
-  }
-
-  /// Height above home as the autopilot measures it (along the ellipsoid's normal), m.
-  double heightAboveHome(const Eigen::Vector3d& enu) const {
-    return plan_.frame.toGeodetic(enu).alt - home_.alt;
-  }
-
-  /// An item at a position: params 5..7 from `at`, 1..4 given.
-  MissionItem item(int command, const GeodeticPosition& at, std::array<double, 4> p) const {
-    return MissionItem{command, mavFrame(), {p[0], p[1], p[2], p[3], at.lat, at.lon, at.alt}, true};
-  }
-
- private:
-  const FlightPlan& plan_;
-  GeodeticPosition home_;
-  bool relative_;
-};
-
-double roundTo(double value, double scale) { return std::round(value * scale) / scale; }
-constexpr double kDegreeScale = 1e8;  // latitude, longitude: 1e-8 deg is about 1 mm
-constexpr double kValueScale = 1e4;   // metres, seconds, degrees of heading: 0.1 mm, 1e-4
+using detail::kDegreeScale;
+using detail::kRadToDeg;
+using detail::kValueScale;
+using detail::Placement;
+using detail::requirePositive;
+using detail::roundTo;
+using detail::validate;
+using detail::xmlEscaped;
 
 /// Rounds to what a flight controller can use, so the files read well (MISSION_ITEM_INT
 /// carries 1e-7 deg): latitude and longitude to 1e-8 deg, the other values to 1e-4.
@@ -145,14 +70,23 @@ std::vector<MissionItem> missionItems(const FlightPlan& plan, const config::Expo
   // Ground speed (type 1) of the route's timing, throttle unchanged (-1).
   items.push_back(commandItem(mav::kCmdDoChangeSpeed, {1.0, plan.limits.vmax, -1.0, 0.0}));
 
-  for (const planning::Waypoint& w : waypoints) {
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const planning::Waypoint& w = waypoints[i];
     const double heading = compassHeadingDeg(w.yaw);
+    // A waypoint where the one before is a turn in place (the NBV's sweep, or a hover until
+    // facing the gap): flown as a waypoint there, held for the turn's time.
+    const bool in_place = i > 0 && w.position == waypoints[i - 1].position;
+    const double turn = in_place ? std::remainder(w.yaw - waypoints[i - 1].yaw, 2.0 * M_PI) : 0.0;
     if (options.autopilot == config::Autopilot::ArduPilot) {
-      // Runs while flying to the next waypoint: absolute heading (param4 0), shortest turn.
+      // ArduPilot ignores a waypoint's yaw: CONDITION_YAW (absolute heading, param4 0) starts
+      // as the waypoint before completes and runs during this one (its verify keeps the fixed
+      // yaw against the waypoint's own). Direction (param3): the turn's, -1 counter-clockwise
+      // (ENU yaw growing), 1 clockwise; 0 (shortest) for the turn toward a course.
+      const double direction = turn > 0.0 ? -1.0 : turn < 0.0 ? 1.0 : 0.0;
       items.push_back(commandItem(mav::kCmdConditionYaw,
-                                  {heading, plan.limits.yaw_rate * kRadToDeg, 0.0, 0.0}));
+                                  {heading, plan.limits.yaw_rate * kRadToDeg, direction, 0.0}));
     }
-    const double hold = w.nbv_rank ? options.nbv_hold_s : 0.0;
+    const double hold = (w.nbv_rank ? options.nbv_hold_s : 0.0) + (in_place ? w.t - waypoints[i - 1].t : 0.0);
     items.push_back(place.item(mav::kCmdNavWaypoint, place.place(w.position),
                                {hold, options.acceptance_radius, 0.0, heading}));
   }
@@ -324,8 +258,8 @@ void writeKml(const std::filesystem::path& path, const FlightPlan& plan,
   const std::string mode_text =
       place.relative() ? "Altitudes are heights above home (altitudeMode relativeToGround: "
                          "the ground is taken as level with home)."
-                       : "Altitudes are absolute (altitudeMode absolute), in the datum of the "
-                         "geodetic origin's altitude.";
+                       : "Altitudes are absolute (altitudeMode absolute), above mean sea level "
+                         "(EGM96).";
   auto point = [&](const Eigen::Vector3d& enu) {
     return "<Point><altitudeMode>" + mode + "</altitudeMode><coordinates>" +
            kmlPosition(place.place(enu)) + "</coordinates></Point>";
@@ -347,7 +281,7 @@ void writeKml(const std::filesystem::path& path, const FlightPlan& plan,
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n  <Document>\n"
       "    <name>nbv mission</name>\n    <description>" +
-      mode_text + " Flight time " + formatNumber(roundTo(plan.route.flight_time_s, 10.0)) +
+      mode_text + " " + xmlEscaped(plan.frame_note) + " Flight time " + formatNumber(roundTo(plan.route.flight_time_s, 10.0)) +
       " s, path length " + formatNumber(roundTo(plan.route.length_m, 10.0)) +
       " m.</description>\n"
       "    <Style "
@@ -378,7 +312,8 @@ void writeGeoJson(const std::filesystem::path& path, const FlightPlan& plan,
                   const config::ExportOptions& options) {
   using nlohmann::json;
   validate(plan, options);
-  const Placement place(plan, config::AltitudeFrame::Absolute);  // RFC 7946: absolute heights
+  // RFC 7946 wants absolute heights: those of the frame's datum, which the document names.
+  const Placement place(plan, config::AltitudeFrame::Absolute, /*to_amsl=*/false);
 
   json features = json::array();
   json line = json::array();
@@ -411,7 +346,9 @@ void writeGeoJson(const std::filesystem::path& path, const FlightPlan& plan,
   }
   features.push_back(geoJsonFeature({{"type", "Polygon"}, {"coordinates", json::array({ring})}},
                                     {{"name", "geofence"}, {"inclusion", true}}));
-  const json doc = {{"type", "FeatureCollection"}, {"features", features}};
+  json doc = {{"type", "FeatureCollection"}, {"features", features}};
+  doc["nbv_frame"] = {{"note", plan.frame_note},  // a foreign member (RFC 7946, 6.1)
+                      {"altitude_datum", plan.heights ? plan.heights->name() : "the --origin altitude's"}};
   file_formats::writeFileAtomically(path, doc.dump(2) + "\n");
 }
 
@@ -424,6 +361,7 @@ void writeFlightExports(const std::filesystem::path& folder, const FlightPlan& p
   writeWaypointList(folder / kWaypointListFile, plan, options);
   writeKml(folder / kKmlFile, plan, options);
   writeGeoJson(folder / kGeoJsonFile, plan, options);
+  writeDjiKmz(folder / kDjiKmzFile, plan, options);
 }
 
 // ---- checks -----------------------------------------------------------------------------------

@@ -130,6 +130,9 @@ class RoundTrips {
   Trip plan(const std::vector<nbv::Viewpoint>& views) const {
     Trip trip{planning::planRoute(model_, start_, 0.0, views, config_.planning), 0.0};
     if (trip.plan.order.empty()) return trip;
+    // The view sweep the closed loop flies at each goal, here in place at every NBV.
+    trip.plan.route = planning::withTurnsAtViews(trip.plan.route, config_.particle.view_sweep_deg * M_PI / 180.0,
+                                                 config_.planning.limits);
     appendLegHome(trip.plan, planner_, start_, 0.0);
     trip.time = trip.plan.route.flight_time_s + holdsTime(trip.plan.route, config_.flight_export.nbv_hold_s);
     return trip;
@@ -212,24 +215,115 @@ std::string unknownPolicyNote(const mapping::VehicleShape& vehicle) {
          "unknown space counts as free and the vehicle's safety margin of " +
          formatNumber(vehicle.safety_margin) + " m keeps the clearance from the points";
 }
-/// The cloud's points in the box; the box given, or derived from the cloud.
-std::vector<Eigen::Vector3f> loadBoxedCloud(const PlanRequest& request, Eigen::AlignedBox3d& box) {
-  if (request.box) {
-    requireSolidBox(*request.box);
-    box = *request.box;
-    return mapping::loadCloud(request.cloud, box).points;
+std::string frameMapping(const CloudFrame& f, bool georeferenced) {
+  if (georeferenced) {
+    return "each point through PROJ (" + f.transformation + ") to WGS-84 latitude and longitude, its height in " +
+           "metres of its datum, then into the ENU frame tangent at the origin (GeographicLib LocalCartesian)";
   }
-  std::vector<Eigen::Vector3f> points = mapping::loadCloud(request.cloud).points;
-  box = derivedBox(points, request.box_margin_m, request.ceiling_m);
-  return points;
+  return "local = file coordinates - file_origin (the file's own frame, moved to keep float precision)";
+}
+
+/// One sentence for the map viewers' exports: where the local frame lies.
+std::string frameNote(const CloudFrame& f) {
+  std::string note = "Local ENU frame origin at file coordinates " + describe(f.file_origin);
+  if (!f.crs.empty()) note += " of CRS " + f.crs + " (" + f.crs_source + ", to WGS 84 by " + f.transformation + ")";
+  return note + "; heights in the datum: " + f.vertical_datum + ".";
+}
+
+/// The cloud in the plan's local ENU frame, and how file coordinates map to it.
+class LocalCloud {
+ public:
+  explicit LocalCloud(const PlanRequest& request) {
+    mapping::LoadedCloud cloud = mapping::loadCloud(request.cloud);
+    shift_ = cloud.shift;
+    frame_.file_origin = cloud.shift;
+    const std::string crs = request.crs.value_or(cloud.crs.definition);
+    if (!crs.empty()) {
+      if (request.origin) {
+        throw std::invalid_argument("--origin: " + request.cloud + " is georeferenced (CRS " +
+                                    (request.crs ? "--crs " + crs : crs.substr(0, 60) + " from its " + cloud.crs.source) +
+                                    "): the CRS places it on the earth; drop --origin");
+      }
+      if (request.crs && !cloud.crs.empty() && *request.crs != cloud.crs.definition)
+        spdlog::warn("plan: --crs {} overrides the CRS of {} ({})", *request.crs, request.cloud, cloud.crs.source);
+      // The frame's origin: the middle of the cloud, at height 0 of its datum (heights stay heights).
+      const Eigen::Vector3d centre = cloud.file_box.center();
+      frame_.file_origin = {std::round(centre.x()), std::round(centre.y()), 0.0};
+      georeference_.emplace(crs, frame_.file_origin, cloud.crs.vertical_unit_m);
+      georeference_->toLocal(cloud.points, cloud.shift);
+      frame_.crs = georeference_->crsName();
+      frame_.crs_source = request.crs ? "--crs" : cloud.crs.source;
+      frame_.transformation = georeference_->transformation();
+      frame_.accuracy_m = georeference_->accuracyM();
+      frame_.vertical_datum = georeference_->verticalDatum()->name();
+      frame_.origin = georeference_->frame().origin();
+      earth_ = georeference_->frame();
+      vertical_ = georeference_->verticalDatum();
+      spdlog::info("plan: {} in CRS {} ({}); local ENU origin at {:.8f} N, {:.8f} E (file {:.3f}, {:.3f}) via {}",
+                   request.cloud, frame_.crs, frame_.crs_source, frame_.origin->lat, frame_.origin->lon,
+                   frame_.file_origin.x(), frame_.file_origin.y(), frame_.transformation);
+    } else if (request.origin) {
+      // --origin places the file's (0, 0, 0); the local origin lies at the shift from it.
+      earth_ = LocalFrame(LocalFrame(*request.origin).toGeodetic(shift_));
+      frame_.origin = earth_->origin();
+      frame_.vertical_datum = "the --origin altitude's (taken as above mean sea level)";
+    }
+    frame_.mapping = frameMapping(frame_, georeference_.has_value());
+    points_ = std::move(cloud.points);
+  }
+
+  /// File coordinates (the CRS's where there is one) → local ENU.
+  Eigen::Vector3d toLocal(const Eigen::Vector3d& file) const {
+    return georeference_ ? georeference_->toLocal(file) : Eigen::Vector3d(file - shift_);
+  }
+  Eigen::AlignedBox3d toLocal(const Eigen::AlignedBox3d& file) const {
+    return georeference_ ? georeference_->toLocal(file) : Eigen::AlignedBox3d(file.min() - shift_, file.max() - shift_);
+  }
+
+  std::vector<Eigen::Vector3f>& points() { return points_; }
+  const CloudFrame& frame() const { return frame_; }
+  /// The earth frame of the exports: the origin's, or 0, 0, 0 for the altitude checks.
+  LocalFrame earth() const { return earth_.value_or(LocalFrame(GeodeticOrigin{})); }
+  std::shared_ptr<const VerticalDatum> vertical() const { return vertical_; }
+
+ private:
+  Eigen::Vector3d shift_ = Eigen::Vector3d::Zero();
+  std::optional<Georeference> georeference_;
+  std::vector<Eigen::Vector3f> points_;
+  CloudFrame frame_;
+  std::optional<LocalFrame> earth_;
+  std::shared_ptr<const VerticalDatum> vertical_;
+};
+
+/// The cloud's points in the box; the box given (in the request's frame), or derived.
+std::vector<Eigen::Vector3f> boxedCloud(const PlanRequest& request, LocalCloud& cloud, Eigen::AlignedBox3d& box) {
+  std::vector<Eigen::Vector3f>& points = cloud.points();
+  if (!request.box) {
+    box = derivedBox(points, request.box_margin_m, request.ceiling_m);
+    return std::move(points);
+  }
+  requireSolidBox(*request.box);
+  box = request.input_frame == InputFrame::File ? cloud.toLocal(*request.box) : *request.box;
+  const std::size_t all = points.size();
+  std::vector<Eigen::Vector3f> inside;
+  for (const Eigen::Vector3f& p : points)
+    if (box.contains(p.cast<double>())) inside.push_back(p);
+  if (inside.empty()) {
+    throw std::runtime_error(request.cloud + ": none of its " + std::to_string(all) + " points lies in the box " +
+                             describe(*request.box) +
+                             (request.input_frame == InputFrame::File ? " (file coordinates; local " + describe(box) + ")"
+                                                                      : " (local frame)"));
+  }
+  if (inside.size() < all) spdlog::info("plan: kept {} of {} points inside the box", inside.size(), all);
+  return inside;
 }
 
 /// The start (given or the default), checked against the box and the map, and home under it.
-void placeStartAndHome(const PlanRequest& request, const config::MissionConfig& config,
+void placeStartAndHome(const std::optional<Eigen::Vector3d>& start, const config::MissionConfig& config,
                        const mapping::CollisionModel& model, const std::vector<Eigen::Vector3f>& points,
                        PlannedFlight& out) {
-  out.start = request.start ? *request.start : defaultStart(points, out.box, config);
-  const std::string name = request.start ? "the start" : "the default start (pass --start)";
+  out.start = start ? *start : defaultStart(points, out.box, config);
+  const std::string name = start ? "the start" : "the default start (pass --start)";
   if (!out.box.contains(out.start)) {
     throw std::invalid_argument(name + " " + describe(out.start) + " is outside the box " + describe(out.box));
   }
@@ -314,10 +408,31 @@ Eigen::Vector3d parsePosition(std::string_view text) {
   return {v[0], v[1], v[2]};
 }
 
+InputFrame parseInputFrame(std::string_view text) {
+  if (text == "file") return InputFrame::File;
+  if (text == "local") return InputFrame::Local;
+  throw std::invalid_argument("--bbox-crs \"" + std::string(text) + "\": expected file or local");
+}
+
+nlohmann::json cloudFrameJson(const CloudFrame& f) {
+  nlohmann::json origin = nullptr;
+  if (f.origin) origin = {{"lat", f.origin->lat}, {"lon", f.origin->lon}, {"alt", f.origin->alt}};
+  return {{"file_origin", vec(f.file_origin)},
+          {"crs", f.crs.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.crs)},
+          {"crs_source", f.crs_source},
+          {"transformation", f.transformation},
+          {"accuracy_m", f.accuracy_m},
+          {"vertical_datum", f.vertical_datum},
+          {"origin", origin},
+          {"mapping", f.mapping}};
+}
+
 PlannedFlight planFlight(const PlanRequest& request) {
   config::MissionConfig config = config::withRunSeed(request.config);
   PlannedFlight out;
-  out.cloud = loadBoxedCloud(request, out.box);
+  LocalCloud cloud(request);
+  out.frame = cloud.frame();
+  out.cloud = boxedCloud(request, cloud, out.box);
   out.cloud_points = out.cloud.size();
   spdlog::info("plan: {} points of {} in the box {}", out.cloud.size(), request.cloud, describe(out.box));
   config.planning.box_min = config.map.box_min = out.box.min();
@@ -328,7 +443,9 @@ PlannedFlight planFlight(const PlanRequest& request) {
   map.insertOccupiedOnly(out.cloud);
   const mapping::CollisionModel model(map, config.vehicle, mapping::UnknownPolicy::Optimistic);
   spdlog::info("plan: unknown space {}", unknownPolicyNote(config.vehicle));
-  placeStartAndHome(request, config, model, out.cloud, out);
+  const std::optional<Eigen::Vector3d> start =
+      request.start && request.input_frame == InputFrame::File ? cloud.toLocal(*request.start) : request.start;
+  placeStartAndHome(start, config, model, out.cloud, out);
 
   // The budget the route may use: take-off climbs straight to the start, landing descends.
   const planning::FlightLimits& limits = config.planning.limits;
@@ -353,8 +470,9 @@ PlannedFlight planFlight(const PlanRequest& request) {
                       holdsTime(out.route.route, config.flight_export.nbv_hold_s) + out.landing_s;
 
   // Geofence and altitude limits (the frame only matters for heights over the ellipsoid).
-  out.flight = FlightPlan{out.route.route, out.box, out.home,
-                          LocalFrame(request.origin.value_or(GeodeticOrigin{})), limits};
+  out.flight = FlightPlan{out.route.route, out.box, out.home, cloud.earth(), limits, cloud.vertical(),
+                          frameNote(out.frame), {}};
+  for (const nbv::Viewpoint& v : out.nbvs.viewpoints) out.flight->gaps[v.rank] = v.gap.cast<double>();
   out.violations = checkFlightPlan(*out.flight, config.flight_export, out.budget_s);
   requireFlyable(*out.flight, config.flight_export, out.budget_s);
   return out;
@@ -375,18 +493,18 @@ nlohmann::json planSummaryJson(const PlannedFlight& f, const PlanRequest& reques
   for (const DroppedView& d : f.dropped) dropped.push_back({{"rank", d.rank}, {"gain", d.gain}, {"reason", d.reason}});
   nlohmann::json violations = nlohmann::json::array();
   for (const Violation& v : f.violations) violations.push_back(v.message);
-  nlohmann::json origin = nullptr;
-  if (request.origin) origin = {{"lat", request.origin->lat}, {"lon", request.origin->lon}, {"alt", request.origin->alt}};
+  const nlohmann::json frame = cloudFrameJson(f.frame);
   nlohmann::json exports = nlohmann::json::array({"nbvs.json", "route.json", "plan_summary.json", "report.html"});
-  if (request.origin) {
-    for (const char* name : {kQgcPlanFile, kWaypointListFile, kKmlFile, kGeoJsonFile}) exports.push_back(name);
+  if (f.placed()) {
+    for (const char* name : kFlightExportFiles) exports.push_back(name);
   }
   return {{"cloud", request.cloud},
           {"cloud_points", f.cloud_points},
           {"box", {{"min", vec(f.box.min())}, {"max", vec(f.box.max())}, {"derived", !request.box.has_value()}}},
           {"start", vec(f.start)},
           {"home", vec(f.home)},
-          {"origin", origin},
+          {"origin", frame["origin"]},
+          {"frame", frame},
           {"unknown_space", unknownPolicyNote(c.vehicle)},
           {"backend", f.nbvs.backend},
           {"steps", f.nbvs.steps},
@@ -403,21 +521,26 @@ nlohmann::json planSummaryJson(const PlannedFlight& f, const PlanRequest& reques
                       {"route_budget_s", f.budget_s}}},
           {"violations", violations},
           {"files", exports},
-          {"geodetic_exports", request.origin ? "written" : "not written: no --origin (the cloud's ENU frame is not placed on the earth)"}};
+          {"geodetic_exports", f.placed() ? "written" : "not written: the cloud names no CRS and no --origin was given "
+                                                         "(its frame is not placed on the earth)"}};
 }
 
 void writePlanOutputs(const std::filesystem::path& dir, const PlannedFlight& flight, const PlanRequest& request) {
   std::filesystem::create_directories(dir);
-  const nlohmann::json nbvs = nbvsJson(flight.nbvs);
+  const nlohmann::json frame = cloudFrameJson(flight.frame);
+  nlohmann::json nbvs = nbvsJson(flight.nbvs);
+  nbvs["frame"] = frame;
   file_formats::writeFileAtomically(dir / "nbvs.json", nbvs.dump(2) + "\n");
-  planning::writeRouteJson((dir / "route.json").string(), flight.route, request.config.vehicle);
+  nlohmann::json route = nlohmann::json::parse(planning::routeToJson(flight.route, request.config.vehicle));
+  route["frame"] = frame;
+  file_formats::writeFileAtomically(dir / "route.json", route.dump(2) + "\n");
   const nlohmann::json summary = planSummaryJson(flight, request);
   file_formats::writeFileAtomically(dir / "plan_summary.json", summary.dump(2) + "\n");
-  if (request.origin) {
+  if (flight.placed()) {
     writeFlightExports(dir, flight.flight.value(), request.config.flight_export);
   } else {
-    spdlog::warn("plan: no --origin: nbvs.json, route.json and the report are written, the "
-                 "flight-controller missions (mission.plan, .waypoints, .kml, .geojson) are not");
+    spdlog::warn("plan: the cloud names no CRS and no --origin was given: nbvs.json, route.json and the report "
+                 "are written, the flight-controller missions (mission.plan, .waypoints, .kml, .geojson, .kmz) are not");
   }
 
   report::ReportData report;
@@ -428,7 +551,7 @@ void writePlanOutputs(const std::filesystem::path& dir, const PlannedFlight& fli
   report.gainCellSize = flight.gain_cell_size;
   for (const nbv::GainCell& g : flight.gain_cells) report.gain.push_back({g.centre, static_cast<float>(g.count)});
   report.nbvs = nbvs["nbvs"];
-  report.route = nlohmann::json::parse(planning::routeToJson(flight.route, request.config.vehicle));
+  report.route = route;
   report::writeReport(dir, report);
 }
 

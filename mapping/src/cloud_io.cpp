@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -20,12 +21,37 @@ void requireNonEmpty(const std::string& path) {
   if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0 && !ec)
     throw std::runtime_error(path + ": empty cloud file (0 bytes)");
 }
-}  // namespace
 
-LoadedCloud loadCloud(const std::string& path) {
+/// The shift of one axis (see LoadedCloud): none for a file in a local frame, else the centre.
+double axisShift(double lo, double hi) {
+  if (lo >= -kUnshiftedRange && hi <= kUnshiftedRange) return 0.0;
+  return std::round(0.5 * (lo + hi));
+}
+
+/// The file's points, shifted in double, then stored in float.
+LoadedCloud shifted(detail::RawCloud raw) {
+  LoadedCloud cloud;
+  cloud.format = std::move(raw.format);
+  cloud.crs = std::move(raw.crs);
+  cloud.dropped_non_finite = raw.dropped_non_finite;
+  for (const Eigen::Vector3d& p : raw.points) cloud.file_box.extend(p);
+  if (cloud.file_box.isEmpty()) return cloud;
+  for (int a = 0; a < 3; ++a) cloud.shift[a] = axisShift(cloud.file_box.min()[a], cloud.file_box.max()[a]);
+  cloud.points.reserve(raw.points.size());
+  for (const Eigen::Vector3d& p : raw.points) cloud.points.push_back((p - cloud.shift).cast<float>());
+  return cloud;
+}
+
+std::string describe(const Eigen::Vector3d& v) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", v.x(), v.y(), v.z());
+  return buf;
+}
+
+detail::RawCloud readRaw(const std::string& path) {
   requireNonEmpty(path);
   const std::string ext = detail::extensionOf(path);
-  LoadedCloud cloud;
+  detail::RawCloud cloud;
   if (ext == ".pcd") {
     cloud = detail::readPcd(path);
   } else if (ext == ".ply") {
@@ -48,17 +74,27 @@ LoadedCloud loadCloud(const std::string& path) {
                                                                         " are NaN/Inf)"
                                                                   : ": empty cloud (no points)"));
   }
-  spdlog::info("mapping: loaded {} points from {} ({}); a file has no sensor origins", cloud.points.size(),
-               path, cloud.format);
   return cloud;
 }
 
+LoadedCloud logged(const std::string& path, LoadedCloud cloud) {
+  spdlog::info("mapping: loaded {} points from {} ({}); a file has no sensor origins", cloud.points.size(),
+               path, cloud.format);
+  if (cloud.shift != Eigen::Vector3d::Zero())
+    spdlog::info("mapping: {}: bounds min {} max {}; stored less {} (the local frame's origin)", path,
+                 describe(cloud.file_box.min()), describe(cloud.file_box.max()), describe(cloud.shift));
+  return cloud;
+}
+}  // namespace
+
+LoadedCloud loadCloud(const std::string& path) { return logged(path, shifted(readRaw(path))); }
+
 LoadedCloud loadCloud(const std::string& path, const Eigen::AlignedBox3d& box) {
-  LoadedCloud cloud = loadCloud(path);
+  detail::RawCloud cloud = readRaw(path);
   const std::size_t all = cloud.points.size();
   std::size_t kept = 0;
-  for (const Eigen::Vector3f& p : cloud.points)
-    if (box.contains(p.cast<double>())) cloud.points[kept++] = p;
+  for (const Eigen::Vector3d& p : cloud.points)
+    if (box.contains(p)) cloud.points[kept++] = p;
   cloud.points.resize(kept);
   if (kept == 0) {
     char buf[256];
@@ -67,7 +103,7 @@ LoadedCloud loadCloud(const std::string& path, const Eigen::AlignedBox3d& box) {
     throw std::runtime_error(path + buf);
   }
   if (kept < all) spdlog::info("mapping: {}: kept {} of {} points inside the box", path, kept, all);
-  return cloud;
+  return logged(path, shifted(std::move(cloud)));
 }
 
 void saveCloud(const std::string& path, const std::vector<Eigen::Vector3f>& points) {

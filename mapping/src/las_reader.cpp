@@ -25,7 +25,7 @@ constexpr std::uint16_t kMinRecordLength[] = {20, 28, 26, 34, 57, 63, 30, 36, 38
 
 }  // namespace
 
-LoadedCloud readLas(const std::string& path) {
+RawCloud readLas(const std::string& path) {
   const MappedFile file(path);
   const std::string_view b = file.bytes();
   const auto fail = [&](const std::string& what) { throw std::runtime_error(path + ": " + what); };
@@ -67,7 +67,8 @@ LoadedCloud readLas(const std::string& path) {
     if (!std::isfinite(scale[i]) || scale[i] == 0.0 || !std::isfinite(offset[i]))
       fail("bad scale or offset in the header (axis " + std::to_string(i) + ")");
   }
-  LoadedCloud cloud;
+  RawCloud cloud;
+  cloud.crs = readLasCrs(path, b, minor, header_size);
   cloud.format = "las";
   cloud.points.reserve(std::size_t(count));
   for (std::uint64_t k = 0; k < count; ++k) {

@@ -33,7 +33,7 @@ namespace {
 }
 
 /// x, y, z of every point of a PCLPointCloud2, whatever their numeric type.
-LoadedCloud extractXyz(const std::string& path, const pcl::PCLPointCloud2& c, const char* format) {
+RawCloud extractXyz(const std::string& path, const pcl::PCLPointCloud2& c, const char* format) {
   const pcl::PCLPointField* f[3] = {nullptr, nullptr, nullptr};
   for (const pcl::PCLPointField& field : c.fields)
     for (int a = 0; a < 3; ++a)
@@ -46,7 +46,7 @@ LoadedCloud extractXyz(const std::string& path, const pcl::PCLPointCloud2& c, co
     if (f[a]->datatype < 1 || f[a]->datatype > 8 || f[a]->offset + width[f[a]->datatype] > c.point_step)
       fail(path, "field " + f[a]->name + " has a bad type or offset");
   }
-  LoadedCloud cloud;
+  RawCloud cloud;
   cloud.format = format;
   cloud.points.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -98,7 +98,7 @@ pcl::PointCloud<pcl::PointXYZ> toPcl(const std::vector<Eigen::Vector3f>& points)
 
 }  // namespace
 
-LoadedCloud readPcd(const std::string& path) {
+RawCloud readPcd(const std::string& path) {
   {
     const MappedFile file(path);
     file_formats::checkPcdLayout(path, file.bytes());
@@ -108,7 +108,7 @@ LoadedCloud readPcd(const std::string& path) {
   return extractXyz(path, c, "pcd");
 }
 
-LoadedCloud readPly(const std::string& path) {
+RawCloud readPly(const std::string& path) {
   {
     const MappedFile file(path);
     file_formats::checkPlyLayout(path, file.bytes());

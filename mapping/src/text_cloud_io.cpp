@@ -58,10 +58,10 @@ std::string lower(std::string_view s) {
 
 }  // namespace
 
-LoadedCloud readText(const std::string& path) {
+RawCloud readText(const std::string& path) {
   const MappedFile file(path);
   const std::string_view text = file.bytes();
-  LoadedCloud cloud;
+  RawCloud cloud;
   cloud.format = extensionOf(path) == ".csv" ? "csv" : "xyz";
   if (text.find('\0') != std::string_view::npos)
     throw std::runtime_error(path + ": binary data in a text cloud file");

@@ -102,6 +102,22 @@ void appendSweepOnArrival(Route& route, double turn, const FlightLimits& lim) {
   if (std::abs(turn) > kNoTurn) appendTurnInPlace(route, turn, lim);
 }
 
+Route withTurnsAtViews(const Route& route, double turn, const FlightLimits& lim) {
+  if (route.waypoints.empty()) return route;
+  Route out = startRoute(route.waypoints.front().position, route.waypoints.front().yaw);
+  Path leg{out.waypoints.back().position};
+  for (std::size_t i = 1; i < route.waypoints.size(); ++i) {
+    const Waypoint& w = route.waypoints[i];
+    if (w.position != leg.back()) leg.push_back(w.position);
+    const bool leg_ends = w.nbv_rank || i + 1 == route.waypoints.size();
+    if (!leg_ends) continue;
+    appendLeg(out, leg, w.yaw, w.nbv_rank, lim);
+    if (w.nbv_rank && std::abs(turn) > 0.0) appendTurnInPlace(out, turn, lim);
+    leg = {out.waypoints.back().position};
+  }
+  return out;
+}
+
 RouteState sampleRoute(const Route& route, double t, const FlightLimits& lim) {
   const auto& w = route.waypoints;
   if (w.empty()) return {};

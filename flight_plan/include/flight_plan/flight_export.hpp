@@ -3,12 +3,14 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "config/export_options.hpp"
 #include "flight_plan/geodetic.hpp"
+#include "flight_plan/georeference.hpp"
 #include "planning/flight_limits.hpp"
 #include "planning/route.hpp"
 
@@ -56,6 +58,13 @@ struct FlightPlan {
   /// The limits the route was timed for: vmax becomes the mission's cruise speed, the yaw
   /// rate that of ArduPilot's yaw commands.
   planning::FlightLimits limits;
+  /// The datum of the frame's altitudes, for absolute altitudes (AMSL, EGM96); null: the
+  /// origin's altitude is taken as above mean sea level, as given (`--origin`).
+  std::shared_ptr<const VerticalDatum> heights;
+  /// Where the local frame lies (CRS, file origin), in words, for the map viewers' exports.
+  std::string frame_note;
+  /// Each NBV's gap by rank, ENU m: DJI's gimbal pitches toward it.
+  std::map<int, Eigen::Vector3d> gaps;
 };
 
 /// The mission items of a plan, home excluded: a take-off above home to the start's height,
@@ -103,8 +112,13 @@ inline constexpr const char* kQgcPlanFile = "mission.plan";
 inline constexpr const char* kWaypointListFile = "mission.waypoints";
 inline constexpr const char* kKmlFile = "mission.kml";
 inline constexpr const char* kGeoJsonFile = "mission.geojson";
+inline constexpr const char* kDjiKmzFile = "mission.kmz";
 
-/// Writes all four exports into `folder` (created if missing), each atomically.
+/// Every file writeFlightExports() writes.
+inline constexpr const char* kFlightExportFiles[] = {kQgcPlanFile, kWaypointListFile, kKmlFile, kGeoJsonFile,
+                                                    kDjiKmzFile};
+
+/// Writes all the exports into `folder` (created if missing), each atomically.
 void writeFlightExports(const std::filesystem::path& folder, const FlightPlan& plan,
                         const config::ExportOptions& options);
 

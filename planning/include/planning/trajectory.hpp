@@ -38,6 +38,13 @@ void appendTurnInPlace(Route& route, double turn, const FlightLimits& limits);
 /// Updates flight_time_s.
 void appendSweepOnArrival(Route& route, double turn, const FlightLimits& limits);
 
+/// The route re-timed with a turn in place through `turn` rad (appendTurnInPlace) after each
+/// waypoint that carries an NBV rank, where the vehicle faces the gap: each leg after a turn
+/// starts from the heading the turn ended at. The waypoints' positions and the NBV headings
+/// are kept. This is the closed loop's view sweep for a route of many NBVs, flown in place
+/// (a flight controller's mission can say a turn in place, not a sweep during an approach).
+Route withTurnsAtViews(const Route& route, double turn, const FlightLimits& limits);
+
 /// Where the vehicle is at time t along the route (the simulator's and the tests' view).
 struct RouteState {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
