@@ -15,6 +15,8 @@ find_package(PROJ 9 CONFIG REQUIRED)
 # libzip through pkg-config: Debian 12's CMake config names zipcmp & co., which libzip-dev lacks.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+# libxml2: the tests read the DJI missions back as XML.
+find_package(LibXml2 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

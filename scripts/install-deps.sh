@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build ccache git pkg-config
   libeigen3-dev liboctomap-dev libompl-dev libfcl-dev libpcl-dev
   libembree-dev libassimp-dev libgeographiclib-dev
-  libproj-dev proj-data libzip-dev unzip
+  libproj-dev proj-data libzip-dev unzip libxml2-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcpp-httplib-dev chromium

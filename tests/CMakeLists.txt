@@ -47,7 +47,9 @@ nbv_add_test(test_flight_plan SOURCES
   flight_plan/test_geodetic.cpp
   flight_plan/test_flight_export.cpp
   flight_plan/test_flight_planning.cpp
-  LIBS nbv::flight_plan nbv::mapping nlohmann_json::nlohmann_json)
+  flight_plan/test_georeference.cpp
+  LIBS nbv::flight_plan nbv::mapping nlohmann_json::nlohmann_json PROJ::proj nbv::geographiclib PkgConfig::LIBZIP
+       LibXml2::LibXml2)
 nbv_add_test(test_mission SOURCES
   mission/test_coverage_log.cpp
   mission/test_flight.cpp

@@ -473,6 +473,9 @@ PlannedFlight planFlight(const PlanRequest& request) {
   out.flight = FlightPlan{out.route.route, out.box, out.home, cloud.earth(), limits, cloud.vertical(),
                           frameNote(out.frame), {}};
   for (const nbv::Viewpoint& v : out.nbvs.viewpoints) out.flight->gaps[v.rank] = v.gap.cast<double>();
+  // Absolute altitudes need the heights' datum placed: say so now, before any output.
+  if (out.placed() && out.flight->heights && config.flight_export.altitude_frame == config::AltitudeFrame::Absolute)
+    out.flight->heights->egm96Height(out.flight->frame.toGeodetic(out.home));
   out.violations = checkFlightPlan(*out.flight, config.flight_export, out.budget_s);
   requireFlyable(*out.flight, config.flight_export, out.budget_s);
   return out;

@@ -1,6 +1,12 @@
 #include <gtest/gtest.h>
+#include <libxml/parser.h>
+#include <libxml/tree.h>
+#include <zip.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -8,7 +14,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "flight_plan/dji_mission.hpp"
 #include "flight_plan/flight_export.hpp"
+#include "planning/trajectory.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -34,7 +42,7 @@ flight_plan::FlightPlan examplePlan() {
   limits.yaw_rate = 0.5;
   return flight_plan::FlightPlan{
       route, Eigen::AlignedBox3d(Eigen::Vector3d(-50, -50, 0), Eigen::Vector3d(50, 50, 40)),
-      Eigen::Vector3d(0, 0, 0), flight_plan::LocalFrame(kOrigin), limits};
+      Eigen::Vector3d(0, 0, 0), flight_plan::LocalFrame(kOrigin), limits, nullptr, "", {}};
 }
 
 class FlightExport : public ::testing::Test {
@@ -365,15 +373,13 @@ TEST_F(FlightExport, GeoJsonFollowsRfc7946) {
   EXPECT_GT(signedArea(latlon), 0.0);
 }
 
-TEST_F(FlightExport, WritesAllFourFilesIntoTheFolder) {
+TEST_F(FlightExport, WritesEveryFileIntoTheFolder) {
   flight_plan::writeFlightExports(dir_ / "out" / "flight", examplePlan(), {});
-  for (const char* name : {flight_plan::kQgcPlanFile, flight_plan::kWaypointListFile, flight_plan::kKmlFile,
-                           flight_plan::kGeoJsonFile}) {
+  for (const char* name : flight_plan::kFlightExportFiles) {
     EXPECT_GT(fs::file_size(dir_ / "out" / "flight" / name), 100u) << name;
   }
-  EXPECT_EQ(
-      std::distance(fs::directory_iterator(dir_ / "out" / "flight"), fs::directory_iterator{}),
-      4);  // no temporaries left
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "out" / "flight"), fs::directory_iterator{}),
+            std::size(flight_plan::kFlightExportFiles));  // no temporaries left
 }
 
 TEST(FlightPlanChecks, AFlyablePlanHasNoViolations) {
@@ -431,4 +437,314 @@ TEST(FlightPlanChecks, NbvHoldsCountAgainstTheBudget) {
   EXPECT_EQ(found[0].kind, flight_plan::Violation::Kind::OverBudget);
   EXPECT_TRUE(flight_plan::checkFlightPlan(examplePlan(), options, 110.0).empty());
   EXPECT_THROW(flight_plan::checkFlightPlan(examplePlan(), options, 0.0), std::invalid_argument);
+}
+
+// ---- the NBV turn (issue 33, item 4) ---------------------------------------------------------
+
+namespace {
+
+/// The example route with the closed loop's half turn in place at each NBV.
+flight_plan::FlightPlan turningPlan() {
+  flight_plan::FlightPlan plan = examplePlan();
+  plan.route = planning::withTurnsAtViews(plan.route, M_PI, plan.limits);
+  plan.gaps = {{1, Eigen::Vector3d(34, 20, 0)}, {2, Eigen::Vector3d(-25, 30, 15)}};
+  return plan;
+}
+
+/// Signed compass turn from heading a to b, deg, the short way (the steps are at most 90°).
+double compassTurn(double a, double b) { return std::remainder(b - a, 360.0); }
+
+struct ExportedTurn {
+  double degrees = 0.0;  ///< summed compass turn (clockwise positive)
+  double hold_s = 0.0;   ///< summed holds of the turn's waypoints
+  int steps = 0;
+};
+
+/// The turn the NAV_WAYPOINTs at the same position after the waypoint `at` make.
+ExportedTurn turnAt(const std::vector<flight_plan::MissionItem>& items, std::size_t at) {
+  ExportedTurn t;
+  double heading = items[at].params[3];
+  for (std::size_t k = at + 1; k < items.size(); ++k) {
+    const flight_plan::MissionItem& it = items[k];
+    if (it.command == flight_plan::mav::kCmdConditionYaw) continue;
+    if (it.command != flight_plan::mav::kCmdNavWaypoint || it.params[4] != items[at].params[4] ||
+        it.params[5] != items[at].params[5])
+      break;
+    t.degrees += compassTurn(heading, it.params[3]);
+    heading = it.params[3];
+    t.hold_s += it.params[0];
+    ++t.steps;
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST(ViewTurn, TheRouteCarriesTheHalfTurnAtEveryNbv) {
+  const flight_plan::FlightPlan plain = examplePlan(), turned = turningPlan();
+  const auto& w = turned.route.waypoints;
+  int nbvs = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (!w[i].nbv_rank) continue;
+    ++nbvs;
+    double turn = 0.0;
+    std::size_t k = i + 1;
+    for (; k < w.size() && w[k].position == w[i].position; ++k) turn += std::remainder(w[k].yaw - w[k - 1].yaw, 2 * M_PI);
+    EXPECT_NEAR(turn, M_PI, 1e-9) << "NBV " << *w[i].nbv_rank;
+    EXPECT_NEAR(w[k - 1].t - w[i].t, M_PI / turned.limits.yaw_rate, 1e-9);
+  }
+  EXPECT_EQ(nbvs, 2);
+  const planning::Route unturned = planning::withTurnsAtViews(plain.route, 0.0, plain.limits);
+  EXPECT_NEAR(turned.route.flight_time_s, unturned.flight_time_s + 2 * M_PI / plain.limits.yaw_rate, 1e-9);
+  EXPECT_EQ(w.back().position, plain.route.waypoints.back().position);
+}
+
+TEST(ViewTurn, MavlinkMissionsTurnAsTheRouteDoes) {
+  const flight_plan::FlightPlan plan = turningPlan();
+  for (const config::Autopilot autopilot : {config::Autopilot::PX4, config::Autopilot::ArduPilot}) {
+    config::ExportOptions options;
+    options.autopilot = autopilot;
+    const auto items = flight_plan::missionItems(plan, options);
+    int turns = 0;
+    const flight_plan::MissionItem* previous = nullptr;  // the NAV_WAYPOINT before
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      if (items[i].command != flight_plan::mav::kCmdNavWaypoint) continue;
+      const bool in_a_turn = previous && previous->params[4] == items[i].params[4] && previous->params[5] == items[i].params[5];
+      previous = &items[i];
+      if (in_a_turn) continue;
+      const ExportedTurn t = turnAt(items, i);
+      if (t.steps == 0) continue;
+      ++turns;
+      // ENU yaw +180° (counter-clockwise) is a compass turn of −180°, in quarter steps.
+      EXPECT_NEAR(t.degrees, -180.0, 1e-3);
+      EXPECT_EQ(t.steps, 2);
+      EXPECT_NEAR(t.hold_s, M_PI / plan.limits.yaw_rate, 1e-3);
+      if (autopilot == config::Autopilot::ArduPilot) {
+        // Each step's CONDITION_YAW turns counter-clockwise (param3 −1) to the step's heading.
+        for (std::size_t k = i + 1; k < items.size() && k < i + 5; ++k) {
+          if (items[k].command != flight_plan::mav::kCmdConditionYaw) continue;
+          EXPECT_EQ(items[k].params[2], -1.0);
+          EXPECT_EQ(items[k].params[0], items[k + 1].params[3]);
+        }
+      }
+    }
+    EXPECT_EQ(turns, 2);
+  }
+}
+
+// ---- DJI WPML (issue 33, item 3) ------------------------------------------------------------
+
+namespace {
+
+/// The entries of a zip, read with libzip: name → contents.
+std::map<std::string, std::string> unzipped(const fs::path& file) {
+  int code = 0;
+  zip_t* z = zip_open(file.c_str(), ZIP_RDONLY, &code);
+  EXPECT_NE(z, nullptr) << "libzip cannot open " << file << " (" << code << ")";
+  std::map<std::string, std::string> out;
+  if (!z) return out;
+  for (zip_int64_t i = 0; i < zip_get_num_entries(z, 0); ++i) {
+    zip_stat_t st;
+    zip_stat_index(z, zip_uint64_t(i), 0, &st);
+    std::string data(st.size, '\0');
+    zip_file_t* f = zip_fopen_index(z, zip_uint64_t(i), 0);
+    EXPECT_EQ(zip_fread(f, data.data(), st.size), zip_int64_t(st.size));
+    zip_fclose(f);
+    out[st.name] = data;
+  }
+  zip_close(z);
+  return out;
+}
+
+/// An XML document (libxml2), freed on scope exit.
+struct Xml {
+  explicit Xml(const std::string& text) : doc(xmlReadMemory(text.data(), int(text.size()), "wpml.xml", nullptr, 0)) {}
+  ~Xml() { xmlFreeDoc(doc); }
+  xmlDocPtr doc;
+};
+
+std::string nameOf(const xmlNode* n) {
+  const std::string local = reinterpret_cast<const char*>(n->name);
+  return n->ns && n->ns->prefix ? reinterpret_cast<const char*>(n->ns->prefix) + (":" + local) : local;
+}
+
+std::vector<const xmlNode*> children(const xmlNode* n) {
+  std::vector<const xmlNode*> out;
+  for (const xmlNode* c = n->children; c; c = c->next)
+    if (c->type == XML_ELEMENT_NODE) out.push_back(c);
+  return out;
+}
+
+/// The element names below `n`, in order, Placemarks counted once at the end.
+std::vector<std::string> childNames(const xmlNode* n) {
+  std::vector<std::string> names;
+  for (const xmlNode* c : children(n))
+    if (names.empty() || names.back() != nameOf(c)) names.push_back(nameOf(c));
+  return names;
+}
+
+const xmlNode* child(const xmlNode* n, const std::string& name) {
+  for (const xmlNode* c : children(n))
+    if (nameOf(c) == name) return c;
+  ADD_FAILURE() << "no " << name << " under " << nameOf(n);
+  return n;
+}
+
+std::string text(const xmlNode* n) {
+  xmlChar* t = xmlNodeGetContent(n);
+  std::string s = reinterpret_cast<const char*>(t);
+  xmlFree(t);
+  return s;
+}
+double number(const xmlNode* n, const std::string& name) { return std::stod(text(child(n, name))); }
+
+std::vector<const xmlNode*> placemarks(const xmlNode* folder) {
+  std::vector<const xmlNode*> out;
+  for (const xmlNode* c : children(folder))
+    if (nameOf(c) == "Placemark") out.push_back(c);
+  return out;
+}
+
+const xmlNode* folderOf(const Xml& x) { return child(child(xmlDocGetRootElement(x.doc), "Document"), "Folder"); }
+
+const std::vector<std::string> kMissionConfig = {
+    "wpml:flyToWaylineMode", "wpml:finishAction", "wpml:exitOnRCLost", "wpml:executeRCLostAction",
+    "wpml:takeOffSecurityHeight", "wpml:globalTransitionalSpeed"};
+
+}  // namespace
+
+TEST_F(FlightExport, DjiKmzHoldsBothWpmlDocumentsInTheSpecsOrder) {
+  const flight_plan::FlightPlan plan = turningPlan();
+  flight_plan::writeFlightExports(dir_, plan, config::ExportOptions{});
+  const auto entries = unzipped(dir_ / flight_plan::kDjiKmzFile);
+  ASSERT_EQ(entries.size(), 2u);
+  ASSERT_TRUE(entries.count("wpmz/template.kml") && entries.count("wpmz/waylines.wpml"));
+  if (std::system("unzip -v >/dev/null 2>&1") == 0) {  // the zip reads with the unzip program too
+    const fs::path listing = dir_ / "listing.txt";
+    ASSERT_EQ(std::system(("unzip -Z1 " + (dir_ / flight_plan::kDjiKmzFile).string() + " > " + listing.string()).c_str()), 0);
+    EXPECT_EQ(readText(listing), "wpmz/template.kml\nwpmz/waylines.wpml\n");
+  }
+
+  const Xml waylines(entries.at("wpmz/waylines.wpml")), tmpl(entries.at("wpmz/template.kml"));
+  ASSERT_NE(waylines.doc, nullptr);
+  ASSERT_NE(tmpl.doc, nullptr);
+  const xmlNode* kml = xmlDocGetRootElement(waylines.doc);
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(kml->ns->href)), "http://www.opengis.net/kml/2.2");
+  const xmlNode* doc = child(kml, "Document");
+  EXPECT_EQ(childNames(doc), (std::vector<std::string>{"wpml:missionConfig", "Folder"}));
+  std::vector<std::string> config = kMissionConfig;
+  config.insert(config.end(), {"wpml:globalRTHHeight", "wpml:droneInfo", "wpml:payloadInfo"});
+  EXPECT_EQ(childNames(child(doc, "wpml:missionConfig")), config);
+  EXPECT_EQ(text(child(child(doc, "wpml:missionConfig"), "wpml:finishAction")), "goHome");
+  EXPECT_EQ(number(child(child(doc, "wpml:missionConfig"), "wpml:droneInfo"), "wpml:droneEnumValue"), 89);  // M350 RTK
+  EXPECT_EQ(number(child(child(doc, "wpml:missionConfig"), "wpml:payloadInfo"), "wpml:payloadEnumValue"), 84);  // L2
+  const xmlNode* folder = child(doc, "Folder");
+  EXPECT_EQ(childNames(folder), (std::vector<std::string>{"wpml:templateId", "wpml:executeHeightMode", "wpml:waylineId",
+                                                          "wpml:autoFlightSpeed", "Placemark"}));
+  EXPECT_EQ(text(child(folder, "wpml:executeHeightMode")), "relativeToStartPoint");
+  const std::vector<std::string> point = {"Point", "wpml:index", "wpml:executeHeight", "wpml:waypointSpeed",
+                                          "wpml:waypointHeadingParam", "wpml:waypointTurnParam"};
+  for (const xmlNode* p : placemarks(folder)) {
+    std::vector<std::string> names = childNames(p);
+    if (names.size() == point.size() + 1) {
+      EXPECT_EQ(names.back(), "wpml:actionGroup");
+      names.pop_back();
+    }
+    EXPECT_EQ(names, point);
+  }
+
+  const xmlNode* tdoc = child(xmlDocGetRootElement(tmpl.doc), "Document");
+  EXPECT_EQ(childNames(tdoc), (std::vector<std::string>{"wpml:author", "wpml:missionConfig", "Folder"}));
+  config = kMissionConfig;
+  config.insert(config.end(), {"wpml:droneInfo", "wpml:payloadInfo"});
+  EXPECT_EQ(childNames(child(tdoc, "wpml:missionConfig")), config);
+  EXPECT_EQ(childNames(folderOf(tmpl)),
+            (std::vector<std::string>{"wpml:templateType", "wpml:templateId", "wpml:waylineCoordinateSysParam",
+                                      "wpml:autoFlightSpeed", "wpml:globalWaypointTurnMode", "wpml:gimbalPitchMode",
+                                      "wpml:globalHeight", "wpml:globalWaypointHeadingParam", "Placemark"}));
+  EXPECT_EQ(placemarks(folderOf(tmpl)).size(), placemarks(folder).size());
+}
+
+TEST_F(FlightExport, DjiWaylineFliesTheSameRouteAsTheQgcPlanAndTurnsByActions) {
+  const flight_plan::FlightPlan plan = turningPlan();
+  flight_plan::writeFlightExports(dir_, plan, config::ExportOptions{});
+  const json qgc = readJson(dir_ / "mission.plan");
+  // The QGC waypoints, one per position (a turn in place is the same position again).
+  std::vector<json> stops;
+  for (const json& item : qgc["mission"]["items"]) {
+    if (item["command"] != flight_plan::mav::kCmdNavWaypoint) continue;
+    const json& p = item["params"];
+    if (!stops.empty() && stops.back()["params"][4] == p[4] && stops.back()["params"][5] == p[5]) {
+      stops.back()["turn"].push_back(p[3]);
+      continue;
+    }
+    stops.push_back(item);
+    stops.back()["turn"] = json::array();
+  }
+  const Xml waylines(unzipped(dir_ / flight_plan::kDjiKmzFile).at("wpmz/waylines.wpml"));
+  const auto marks = placemarks(folderOf(waylines));
+  ASSERT_EQ(marks.size(), stops.size());
+  int turning = 0;
+  for (std::size_t i = 0; i < marks.size(); ++i) {
+    const std::string coords = text(child(child(marks[i], "Point"), "coordinates"));
+    const double lon = std::stod(coords.substr(0, coords.find(','))), lat = std::stod(coords.substr(coords.find(',') + 1));
+    const json& p = stops[i]["params"];
+    EXPECT_NEAR(lat, p[4].get<double>(), 1e-7) << "waypoint " << i;
+    EXPECT_NEAR(lon, p[5].get<double>(), 1e-7) << "waypoint " << i;
+    EXPECT_NEAR(number(marks[i], "wpml:executeHeight"), p[6].get<double>(), 0.01) << "waypoint " << i;
+    const double heading = p[3].get<double>();
+    EXPECT_NEAR(number(child(marks[i], "wpml:waypointHeadingParam"), "wpml:waypointHeadingAngle"),
+                heading > 180 ? heading - 360 : heading, 0.5);
+    std::vector<double> rotations;
+    std::string pitch;
+    for (const xmlNode* c : children(marks[i])) {
+      if (nameOf(c) != "wpml:actionGroup") continue;
+      for (const xmlNode* a : children(c)) {
+        if (nameOf(a) != "wpml:action") continue;
+        const std::string func = text(child(a, "wpml:actionActuatorFunc"));
+        const xmlNode* param = child(a, "wpml:actionActuatorFuncParam");
+        if (func == "rotateYaw") {
+          rotations.push_back(number(param, "wpml:aircraftHeading"));
+          EXPECT_EQ(text(child(param, "wpml:aircraftPathMode")), "counterClockwise");
+        }
+        if (func == "gimbalRotate") pitch = text(child(param, "wpml:gimbalPitchRotateAngle"));
+      }
+    }
+    ASSERT_EQ(rotations.size(), stops[i]["turn"].size()) << "waypoint " << i;
+    for (std::size_t k = 0; k < rotations.size(); ++k) {
+      const double expected = stops[i]["turn"][k].get<double>();
+      EXPECT_NEAR(std::remainder(rotations[k] - expected, 360.0), 0.0, 1e-3);
+    }
+    if (!rotations.empty()) {
+      ++turning;
+      EXPECT_FALSE(pitch.empty()) << "the gimbal pitches toward the gap at an NBV";
+    }
+  }
+  EXPECT_EQ(turning, 2);
+  // NBV 1 at (30, 20, 15) looks at its gap (34, 20, 0): down by atan(15 / 4), clamped to -90.
+  EXPECT_NEAR(number(child(child(child(marks[1], "wpml:actionGroup"), "wpml:action"), "wpml:actionActuatorFuncParam"),
+                     "wpml:gimbalPitchRotateAngle"),
+              -std::atan2(15.0, 4.0) * 180 / M_PI, 1e-3);
+}
+
+TEST_F(FlightExport, DjiAbsoluteHeightsAreEgm96AndEllipsoidal) {
+  const flight_plan::FlightPlan plan = turningPlan();
+  config::ExportOptions options;
+  options.altitude_frame = config::AltitudeFrame::Absolute;
+  options.dji_aircraft = config::DjiAircraft::M300Rtk;
+  options.dji_payload = config::DjiPayload::ZenmuseP1;
+  options.end = config::MissionEnd::Land;
+  const flight_plan::WpmlDocuments docs = flight_plan::wpmlDocuments(plan, options);
+  const Xml waylines(docs.waylines_wpml), tmpl(docs.template_kml);
+  EXPECT_EQ(text(child(folderOf(waylines), "wpml:executeHeightMode")), "WGS84");
+  EXPECT_EQ(text(child(child(folderOf(tmpl), "wpml:waylineCoordinateSysParam"), "wpml:heightMode")), "EGM96");
+  const xmlNode* config = child(child(xmlDocGetRootElement(waylines.doc), "Document"), "wpml:missionConfig");
+  EXPECT_EQ(number(child(config, "wpml:droneInfo"), "wpml:droneEnumValue"), 60);
+  EXPECT_EQ(number(child(config, "wpml:payloadInfo"), "wpml:payloadEnumValue"), 50);
+  EXPECT_EQ(text(child(config, "wpml:finishAction")), "autoLand");
+  const flight_plan::GeodeticPosition first = plan.frame.toGeodetic(plan.route.waypoints.front().position);
+  const double n = flight_plan::egm96Undulation(first.lat, first.lon);
+  EXPECT_NEAR(number(placemarks(folderOf(waylines)).front(), "wpml:executeHeight"), first.alt + n, 0.01);
+  EXPECT_NEAR(number(placemarks(folderOf(tmpl)).front(), "wpml:height"), first.alt, 0.01);
+  EXPECT_NEAR(number(placemarks(folderOf(tmpl)).front(), "wpml:ellipsoidHeight"), first.alt + n, 0.01);
 }

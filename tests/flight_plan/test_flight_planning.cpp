@@ -1,14 +1,18 @@
 // `nbv plan`'s pipeline (issue 8): a recorded cloud with one known gap gives that gap as NBV 1
 // and a flyable route over it; each bad input is a clear error.
 #include <gmock/gmock.h>
+#include <GeographicLib/Geodesic.hpp>
 #include <gtest/gtest.h>
+#include <proj.h>
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../support/las_file.hpp"
 #include "flight_plan/flight_planning.hpp"
 
 namespace {
@@ -81,6 +85,11 @@ class FlightPlanning : public ::testing::Test {
 nlohmann::json readJson(const fs::path& file) {
   std::ifstream in(file);
   return nlohmann::json::parse(in);
+}
+
+std::string readText(const fs::path& file) {
+  std::ifstream in(file);
+  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 TEST_F(FlightPlanning, TheGapIsNbvOneAndTheRouteFliesOverItAndBackHome) {
@@ -291,3 +300,161 @@ TEST(PlanArguments, MalformedTextIsAnErrorQuotingIt) {
 }
 
 }  // namespace
+
+// ---- the issue's reproductions: surveys in their native CRS (issue 33) ---------------------
+
+namespace {
+
+/// The test ground (6 m square, a hole at (4, 2)) as a survey tile: `at(x, y, z)` turns a
+/// position in metres of the tile into the file's coordinates.
+std::vector<Eigen::Vector3d> surveyGround(const std::function<Eigen::Vector3d(double, double, double)>& at) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i <= 20; ++i)
+    for (int j = 0; j <= 20; ++j) {
+      const double x = 0.3 * i, y = 0.3 * j;
+      if (!(std::abs(x - 4.0) < 0.75 && std::abs(y - 2.0) < 0.75)) pts.push_back(at(x, y, 1.0));
+    }
+  return pts;
+}
+
+/// PROJ's own (lat, lon) of file coordinates in `crs`.
+Eigen::Vector2d projLatLon(const char* crs, double x, double y) {
+  PJ_CONTEXT* c = proj_context_create();
+  proj_log_level(c, PJ_LOG_NONE);
+  PJ* raw = proj_create_crs_to_crs(c, crs, "EPSG:4326", nullptr);
+  PJ* op = proj_normalize_for_visualization(c, raw);
+  const PJ_COORD r = proj_trans(op, PJ_FWD, proj_coord(x, y, 0, 0));
+  proj_destroy(op);
+  proj_destroy(raw);
+  proj_context_destroy(c);
+  return {r.xy.y, r.xy.x};
+}
+
+double metresBetween(double lat1, double lon1, double lat2, double lon2) {
+  double s = 0.0;
+  GeographicLib::Geodesic::WGS84().Inverse(lat1, lon1, lat2, lon2, s);
+  return s;
+}
+
+}  // namespace
+
+// An AHN4-like LAS 1.2 tile in RD New + NAP (GeoTIFF keys as AHN writes them) at
+// x ≈ 121 900, y ≈ 487 400: used to fail with "beyond the map's key range"; now it plans,
+// is placed on the earth by its CRS (no --origin), and its exports agree with PROJ.
+TEST_F(FlightPlanning, AnAhnTileInRdNewPlansAndIsPlacedByItsCrs) {
+  const Eigen::Vector3d corner(121897.0, 487397.0, 10.0);  // NAP heights near 11 m
+  nbv_test::LasLayout ahn;
+  ahn.vlrs = {{"LASF_Projection", 34735,
+               nbv_test::geoKeyDirectory({{1024, 1}, {3072, 28992}, {3076, 9001}, {4096, 5709}, {4099, 9001}})}};
+  const fs::path tile = dir_ / "ahn_tile.las";
+  std::ofstream(tile, std::ios::binary) << nbv_test::lasFile(
+      ahn, surveyGround([&](double x, double y, double z) -> Eigen::Vector3d { return corner + Eigen::Vector3d(x, y, z); }));
+  request_.cloud = tile.string();
+  request_.box = Eigen::AlignedBox3d(corner, corner + Eigen::Vector3d(6, 6, 6));  // file coordinates
+  request_.start = corner + Eigen::Vector3d(1, 5, 4);
+  const flight_plan::PlannedFlight f = flight_plan::planFlight(request_);
+  ASSERT_TRUE(f.placed());
+  EXPECT_THAT(f.frame.crs, HasSubstr("RD New"));
+  EXPECT_EQ(f.frame.crs_source, "LAS GeoTIFF keys");
+  EXPECT_EQ(f.frame.file_origin, Eigen::Vector3d(121900, 487400, 0));
+  EXPECT_THAT(f.frame.vertical_datum, HasSubstr("NAP"));
+  ASSERT_FALSE(f.route.order.empty());
+  // The start, given in RD New, is exported where PROJ puts it (within 1 cm), at its NAP height.
+  const flight_plan::GeodeticPosition start = f.flight->frame.toGeodetic(f.start);
+  const Eigen::Vector2d ref = projLatLon("EPSG:28992", request_.start->x(), request_.start->y());
+  EXPECT_LT(metresBetween(start.lat, start.lon, ref.x(), ref.y()), 0.01);
+  EXPECT_NEAR(start.alt, request_.start->z(), 0.01);
+  // NBV 1 is the hole, found in the local frame (the hole's centre is 4, 2 m into the tile).
+  const Eigen::Vector3d hole = f.flight->frame.toLocal({projLatLon("EPSG:28992", corner.x() + 4, corner.y() + 2).x(),
+                                                         projLatLon("EPSG:28992", corner.x() + 4, corner.y() + 2).y(), 11.0});
+  EXPECT_LT((f.nbvs.viewpoints.front().gap.head<2>().cast<double>() - hole.head<2>()).norm(), 1.0);
+
+  const fs::path out = dir_ / "out";
+  flight_plan::writePlanOutputs(out, f, request_);
+  for (const char* file : {"nbvs.json", "route.json", "plan_summary.json"}) {
+    const nlohmann::json frame = readJson(out / file)["frame"];
+    EXPECT_EQ(frame["file_origin"], nlohmann::json({121900.0, 487400.0, 0.0})) << file;
+    EXPECT_THAT(frame["crs"].get<std::string>(), HasSubstr("RD New")) << file;
+    EXPECT_NEAR(frame["origin"]["lat"].get<double>(), 52.4, 0.1) << file;
+  }
+  for (const char* file : flight_plan::kFlightExportFiles) EXPECT_TRUE(fs::exists(out / file)) << file;
+  EXPECT_THAT(readText(out / flight_plan::kKmlFile), HasSubstr("121900"));
+
+  // Absolute altitudes need NAP placed against EGM96: without PROJ's NAP grid, a clear error.
+  request_.config.flight_export.altitude_frame = config::AltitudeFrame::Absolute;
+  try {
+    flight_plan::planFlight(request_);
+    ADD_FAILURE() << "absolute altitudes from NAP without its grid";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("NAP height"));
+  }
+  // --origin besides the CRS: which places the cloud?
+  request_.config.flight_export.altitude_frame = config::AltitudeFrame::RelativeToHome;
+  request_.origin = flight_plan::GeodeticOrigin{52.0, 5.0, 0.0};
+  EXPECT_THROW(flight_plan::planFlight(request_), std::invalid_argument);
+}
+
+// A US State Plane excerpt (NAD83 / New York East, US survey feet, NAVD88 heights in feet) at
+// x ≈ 637 000, y ≈ 849 000 as a LAS 1.4 point format 6 file with its OGC WKT, as USGS 3DEP
+// writes it; the box and start given in the local frame (--bbox-crs local).
+TEST_F(FlightPlanning, AStatePlaneExcerptInUsFeetPlansFromItsWkt) {
+  const double ft = 1200.0 / 3937.0;
+  const Eigen::Vector3d corner(637000.0, 849000.0, 100.0);
+  PJ_CONTEXT* c = proj_context_create();
+  PJ* crs = proj_create(c, "EPSG:2260+6360");
+  const std::string wkt = proj_as_wkt(c, crs, PJ_WKT1_GDAL, nullptr);
+  proj_destroy(crs);
+  proj_context_destroy(c);
+  nbv_test::LasLayout l;
+  l.minor = 4;
+  l.format = 6;
+  l.scale = 0.01;
+  l.vlrs = {{"LASF_Projection", 2112, wkt + std::string(1, '\0')}};
+  const fs::path tile = dir_ / "state_plane.las";
+  std::ofstream(tile, std::ios::binary) << nbv_test::lasFile(
+      l, surveyGround([&](double x, double y, double z) -> Eigen::Vector3d { return corner + Eigen::Vector3d(x, y, z) / ft; }));
+  request_.cloud = tile.string();
+  request_.box.reset();
+  request_.start.reset();
+  const flight_plan::PlannedFlight f = flight_plan::planFlight(request_);
+  ASSERT_TRUE(f.placed());
+  EXPECT_THAT(f.frame.crs, HasSubstr("New York East"));
+  EXPECT_EQ(f.frame.crs_source, "LAS OGC WKT VLR");
+  ASSERT_FALSE(f.route.order.empty());
+  // The cloud is 6 m across in the local frame: feet became metres.
+  EXPECT_NEAR(f.box.sizes().x(), 6.0 + 2 * request_.box_margin_m, 0.05);
+  EXPECT_NEAR(f.home.z(), (corner.z() + 1.0 / ft) * ft, 0.05);
+  // The local frame's origin is where PROJ puts the file origin.
+  const Eigen::Vector2d ref = projLatLon("EPSG:2260", f.frame.file_origin.x(), f.frame.file_origin.y());
+  EXPECT_LT(metresBetween(f.frame.origin->lat, f.frame.origin->lon, ref.x(), ref.y()), 0.01);
+
+  // The same, with the CRS given on the command line for a text cloud and the box in local metres.
+  std::string text;
+  for (const auto& p : surveyGround([&](double x, double y, double z) -> Eigen::Vector3d { return corner + Eigen::Vector3d(x, y, z) / ft; }))
+    text += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
+  std::ofstream(dir_ / "state_plane.xyz") << text;
+  request_.cloud = (dir_ / "state_plane.xyz").string();
+  request_.crs = "EPSG:2260+6360";
+  request_.input_frame = flight_plan::InputFrame::Local;
+  request_.box = f.box;
+  const flight_plan::PlannedFlight g = flight_plan::planFlight(request_);
+  EXPECT_EQ(g.frame.crs_source, "--crs");
+  EXPECT_TRUE(g.box.isApprox(f.box));
+  EXPECT_LT((g.frame.file_origin - f.frame.file_origin).norm(), 1.0);
+}
+
+TEST_F(FlightPlanning, EveryNbvIsSweptInPlaceAsTheClosedLoopSweepsIt) {
+  request_.config.particle.view_sweep_deg = 180.0;
+  const flight_plan::PlannedFlight f = flight_plan::planFlight(request_);
+  const auto& w = f.route.route.waypoints;
+  int nbvs = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (!w[i].nbv_rank) continue;
+    ++nbvs;
+    double turn = 0.0;
+    for (std::size_t k = i + 1; k < w.size() && w[k].position == w[i].position; ++k)
+      turn += std::remainder(w[k].yaw - w[k - 1].yaw, 2 * M_PI);
+    EXPECT_NEAR(turn, M_PI, 1e-9) << "NBV " << *w[i].nbv_rank;
+  }
+  EXPECT_EQ(nbvs, int(f.route.order.size()));
+}

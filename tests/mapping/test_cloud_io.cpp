@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mapping/cloud_io.hpp"
+#include "../support/las_file.hpp"
 
 namespace {
 
@@ -297,4 +298,93 @@ TEST(CloudIo, BoxFilterAndUnknownFormats) {
     EXPECT_NE(std::string(e.what()).find("none of its 3 points lies in the box"), std::string::npos) << e.what();
   }
   expectError(write("cloud.obj", "v 1 2 3\n"), "unknown cloud format");
+}
+
+// ---- georeferenced clouds (issue 33): double in, shifted, then float -------------------------
+
+namespace {
+
+/// An AHN-like tile excerpt: 200 points over 40 m x 30 m around RD New (121 900, 487 400),
+/// heights near 11 m NAP, each on the millimetre grid a LAS file stores.
+std::vector<Eigen::Vector3d> rdTile() {
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 10; ++j) pts.push_back({121880.0 + 2.001 * i, 487385.0 + 3.007 * j, 11.071 + 0.013 * i});
+  return pts;
+}
+
+}  // namespace
+
+TEST(CloudIo, FarCoordinatesAreShiftedBeforeFloatAndKeepTheirMillimetres) {
+  const auto pts = rdTile();
+  nbv_test::LasLayout layout;
+  layout.offset = {0.0, 300000.0, 0.0};  // a writer's round offset, far from the points
+  std::string text;
+  for (const auto& p : pts) text += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
+  for (const std::string& path : {write("tile.las", nbv_test::lasFile(layout, pts)), write("tile.xyz", text)}) {
+    SCOPED_TRACE(path);
+    const mapping::LoadedCloud c = mapping::loadCloud(path);
+    // The centre of the bounds, rounded; z lies near the file's origin and keeps its frame.
+    EXPECT_EQ(c.shift, Eigen::Vector3d(std::round(121880.0 + 0.5 * 19 * 2.001), std::round(487385.0 + 0.5 * 9 * 3.007), 0.0));
+    ASSERT_EQ(c.points.size(), pts.size());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < pts.size(); ++k) worst = std::max(worst, (c.points[k].cast<double>() + c.shift - pts[k]).norm());
+    EXPECT_LT(worst, 1e-5) << "m: a float of the file coordinate itself is 3 cm off here";
+    EXPECT_TRUE(c.file_box.min().isApprox(Eigen::Vector3d(121880.0, 487385.0, 11.071), 1e-12));
+  }
+}
+
+TEST(CloudIo, CloudsNearTheOriginKeepTheirFrame) {
+  const std::string path = tempPath("near.xyz");
+  mapping::saveCloud(path, {{-4000, 0, 0}, {4000, 10, 3}});
+  EXPECT_EQ(mapping::loadCloud(path).shift, Eigen::Vector3d::Zero());
+  mapping::saveCloud(path, {{0, 0, 0}, {5000, 10, 3}});
+  EXPECT_EQ(mapping::loadCloud(path).shift, Eigen::Vector3d(2500, 0, 0));
+}
+
+TEST(CloudIo, LasNamesItsCrsInGeoTiffKeysOrWkt) {
+  const auto pts = rdTile();
+  nbv_test::LasLayout ahn;  // LAS 1.2 as AHN writes it: projected CS and vertical CS keys
+  ahn.vlrs = {{"LASF_Projection", 34735, nbv_test::geoKeyDirectory({{1024, 1}, {3072, 28992}, {3076, 9001}, {4096, 5709}, {4099, 9001}})}};
+  mapping::LoadedCloud c = mapping::loadCloud(write("ahn.las", nbv_test::lasFile(ahn, pts)));
+  EXPECT_EQ(c.crs.definition, "EPSG:28992+5709");
+  EXPECT_EQ(c.crs.source, "LAS GeoTIFF keys");
+
+  ahn.vlrs[0].payload = nbv_test::geoKeyDirectory({{1024, 1}, {3072, 2260}, {4099, 9003}});  // units only for z
+  c = mapping::loadCloud(write("ft.las", nbv_test::lasFile(ahn, pts)));
+  EXPECT_EQ(c.crs.definition, "EPSG:2260");
+  EXPECT_DOUBLE_EQ(c.crs.vertical_unit_m, 1200.0 / 3937.0);
+
+  const std::string wkt = "COMPD_CS[\"NAD83 / New York East (ftUS) + NAVD88 height (ftUS)\",AUTHORITY[\"EPSG\",\"0\"]]";
+  nbv_test::LasLayout las14;
+  las14.minor = 4;
+  las14.format = 6;
+  las14.vlrs = {{"LASF_Projection", 2112, wkt + std::string(1, '\0')}};
+  c = mapping::loadCloud(write("wkt.las", nbv_test::lasFile(las14, pts)));
+  EXPECT_EQ(c.crs.definition, wkt);
+  EXPECT_EQ(c.crs.source, "LAS OGC WKT VLR");
+  las14.evlrs = las14.vlrs;  // LAS 1.4 may keep it after the points
+  las14.vlrs.clear();
+  EXPECT_EQ(mapping::loadCloud(write("evlr.las", nbv_test::lasFile(las14, pts))).crs.definition, wkt);
+  EXPECT_TRUE(mapping::loadCloud(write("none.las", nbv_test::lasFile({}, pts))).crs.empty());
+}
+
+TEST(CloudIo, MalformedCrsRecordsGetTheirErrors) {
+  const auto pts = rdTile();
+  nbv_test::LasLayout l;
+  l.vlrs = {{"LASF_Projection", 34735, nbv_test::geoKeyDirectory({{3072, 32767}})}};
+  expectError(write("user.las", nbv_test::lasFile(l, pts)), "ProjectedCSTypeGeoKey/GeographicTypeGeoKey is 32767");
+  l.vlrs[0].payload = nbv_test::geoKeyDirectory({{3072, 28992}}).substr(0, 12);
+  expectError(write("short.las", nbv_test::lasFile(l, pts)), "NumberOfKeys 1 needs 16 bytes, the record has 12");
+  l.vlrs[0].payload = std::string("\x02\x00\x01\x00\x00\x00\x00\x00", 8);
+  expectError(write("version.las", nbv_test::lasFile(l, pts)), "KeyDirectoryVersion 2");
+  l.vlrs[0].payload = nbv_test::geoKeyDirectory({{3072, 28992}, {4099, 9100}});
+  expectError(write("unit.las", nbv_test::lasFile(l, {pts[0], pts[1]})), "VerticalUnitsGeoKey 9100");
+  l.vlrs = {{"LASF_Projection", 2112, std::string(3, '\0')}};
+  expectError(write("wkt.las", nbv_test::lasFile(l, pts)), "OGC WKT CRS record (VLR 1 of 1) is empty");
+  l.vlrs = {{"LASF_Projection", 34735, nbv_test::geoKeyDirectory({{3072, 28992}})}};
+  std::string bytes = nbv_test::lasFile(l, pts);
+  const std::uint16_t too_long = 60000;
+  std::memcpy(&bytes[227 + 20], &too_long, 2);
+  expectError(write("vlr.las", bytes), "VLR 1 of 1: record length 60000 runs past the end of the file");
 }

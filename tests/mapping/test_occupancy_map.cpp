@@ -428,7 +428,8 @@ TEST(OccupancyMap, FromFileBuildsOccupiedOnlyMapsFromCloudsAndRejectsFarOnes) {
   EXPECT_EQ(OccupancyMap::fromFile(bt).occupancy({2.1, 0.1, 0.1}), Occupancy::Occupied);
 
   const std::string far = tempPath("far.xyz");
-  mapping::saveCloud(far, {{0.f, 0.f, 0.f}, {9000.f, 0.f, 0.f}});  // beyond +-8192 m at 0.25 m
+  // Wider than the key range (+-8192 m at 0.25 m) even about its centre: +-8500 m.
+  mapping::saveCloud(far, {{0.f, 0.f, 0.f}, {17000.f, 0.f, 0.f}});
   try {
     OccupancyMap::fromFile(far, params());
     FAIL() << "no error";
