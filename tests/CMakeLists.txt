@@ -122,7 +122,7 @@ nbv_plan_error(budget_too_short plan_short_budget.yaml "too short to reach any N
 nbv_plan_error(origin_malformed plan_small.yaml "geodetic origin \"47.3,abc,400\".*\"abc\" is not a number" --origin 47.3,abc,400)
 
 # The bad-input corpus: the nbv program itself on bad files and values, one test per case.
-nbv_add_test(test_bad_input SOURCES bad_input/test_bad_input.cpp LIBS nlohmann_json::nlohmann_json)
+nbv_add_test(test_bad_input SOURCES bad_input/test_bad_input.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
 target_compile_definitions(test_bad_input PRIVATE NBV_EXECUTABLE="$<TARGET_FILE:nbv>"
                            NBV_TEST_PLAN_DATA="${NBV_PLAN_DATA}"
                            NBV_LSAN_SUPPRESSIONS="${PROJECT_SOURCE_DIR}/fuzz/lsan.supp")

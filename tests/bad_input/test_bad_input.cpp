@@ -28,6 +28,7 @@
 #include <utility>
 #include <vector>
 
+#include "../support/las_file.hpp"
 #include "../support/nbv_process.hpp"
 
 extern char** environ;
@@ -160,6 +161,28 @@ Case world(const std::string& test, const std::string& name, const std::string& 
           {"explore", "--world", "{dir}/" + name, "--backend", "cpu", "--out", "{out}"},
           {"{dir}/" + name, std::move(what)},
           {{name, bytes}}};
+}
+
+/// The test ground as an AHN-like LAS 1.2 tile in RD New (corner 121 897, 487 397, NAP 10 m),
+/// its CRS in GeoTIFF keys as `keys` say.
+std::string rdTile(const std::vector<std::pair<std::uint16_t, std::uint16_t>>& keys) {
+  std::vector<Eigen::Vector3d> pts;
+  for (const auto& p : groundPoints()) pts.push_back(Eigen::Vector3d(121897.0 + p[0], 487397.0 + p[1], 10.0 + p[2]));
+  nbv_test::LasLayout l;
+  l.vlrs = {{"LASF_Projection", 34735, nbv_test::geoKeyDirectory(keys)}};
+  return nbv_test::lasFile(l, pts);
+}
+const std::vector<std::pair<std::uint16_t, std::uint16_t>> kAhnKeys = {{1024, 1}, {3072, 28992}, {4096, 5709}};
+
+/// `nbv plan` on an RD New tile file `{dir}/tile.las`, box and start in RD New.
+std::vector<std::string> planTile(const std::string& config = "{data}/plan_small.yaml") {
+  return {kPlan, "--cloud", "{dir}/tile.las", "--config", config, "--backend", "cpu", "--bbox",
+          "121897,487397,10,121903,487403,16", "--start", "121898,487402,14", "--out", "{out}"};
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 std::vector<Case> cases() {
@@ -367,6 +390,40 @@ std::vector<Case> cases() {
       world("WorldVertexTooFarAway", "far.obj", "v 0 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n",
             "has a vertex farther than 1e6 m from the origin"),
       world("WorldUnsupportedExtension", "scene.fbx", "Kaydara FBX Binary", "unsupported extension '.fbx'"),
+      // --- georeferenced clouds: CRS records, --crs, --bbox-crs, vertical datums (issue 33) --------
+      {"CrsUnknownToProj", planWith({"--crs", "EPSG:999999"}), {"EPSG:999999", "PROJ does not know it"}},
+      {"CrsEmpty", planWith({"--crs", ""}), {"--crs: empty"}},
+      {"CrsGeocentric", planWith({"--crs", "EPSG:4978"}), {"EPSG:4978", "not a projected or geographic 2-D CRS"}},
+      {"BboxCrsUnknown", planWith({"--bbox-crs", "grid"}), {"--bbox-crs", "grid", "expected file or local"}},
+      {"OriginBesideACrs", planWith({"--crs", "EPSG:28992", "--origin", "52,5,0"}),
+       {"--origin", "georeferenced", "drop --origin"}},
+      {"LasGeoKeyUserDefined", planTile(), {"{dir}/tile.las", "GeoKeyDirectory", "32767"},
+       {{"tile.las", rdTile({{3072, 32767}})}}},
+      {"LasGeoKeyUnknownEpsgCode", planTile(), {"EPSG:65000", "PROJ does not know it"},
+       {{"tile.las", rdTile({{3072, 65000}})}}},
+      {"LasGeoKeyDirectoryTruncated", planTile(), {"{dir}/tile.las", "NumberOfKeys 5 needs 48 bytes, the record has 32"},
+       {{"tile.las", [] {
+          std::string b = rdTile(kAhnKeys);  // 3 keys; the directory's header claims 5
+          const std::uint16_t claimed = 5;
+          std::memcpy(&b[227 + 54 + 6], &claimed, 2);
+          return b;
+        }()}}},
+      {"LasVlrPastTheEnd", planTile(), {"{dir}/tile.las", "VLR 1 of 1", "runs past the end of the file"},
+       {{"tile.las", [] {
+          std::string b = rdTile(kAhnKeys);
+          const std::uint16_t length = 65000;
+          std::memcpy(&b[227 + 20], &length, 2);
+          return b;
+        }()}}},
+      {"AbsoluteAltitudesFromNapWithoutItsGrid", planTile("{dir}/mission.yaml"), {"NAP height", "nlgeo2018"},
+       {{"tile.las", rdTile(kAhnKeys)},
+        {"mission.yaml", [] {
+          std::string yaml = readFile(std::string(NBV_TEST_PLAN_DATA) + "/plan_small.yaml");
+          return yaml.replace(yaml.find("export:\n"), 8, "export:\n  altitude_frame: absolute\n");
+        }()}}},
+      {"AhnTileInRdNewPlansWithoutOrigin", planTile(), {"RD New", "NBVs flown"}, {{"tile.las", rdTile(kAhnKeys)}}, {},
+       true},
+
       // --- some bad points among good ones: planned, with a warning -----------------------------
       {"XyzSomeNaNPointsDropped", planArgs("{dir}/some_nan.xyz"), {"dropped 3 non-finite points", "NBVs flown"},
        {{"some_nan.xyz", ground_xyz + "nan 1 1\n1 inf 1\n1 1 -inf\n"}}, {}, true},

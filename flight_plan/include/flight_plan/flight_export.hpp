@@ -72,6 +72,13 @@ struct FlightPlan {
 /// compass heading), then return to launch or a landing at home. Throws std::invalid_argument
 /// on an empty route, an inverted or flat geofence, non-finite positions, bad limits or
 /// options.
+/// A route waypoint at the same position as the one before is a turn in place (the NBV's
+/// view sweep, planning::withTurnsAtViews, in steps of at most 90°): its waypoint is held for
+/// the step's time (param1), so that the vehicle turns there before it flies on. PX4 turns to
+/// the waypoint's yaw (param4) during the hold (it yaws at MPC_YAWRAUTO_MAX, which must not be
+/// below the planning yaw rate); ArduPilot, which ignores param4, gets a MAV_CMD_CONDITION_YAW
+/// before it: absolute heading (param4 0), the route's yaw rate (param2), the turn's direction
+/// (param3: -1 counter-clockwise, 1 clockwise), run by ArduCopter during the held waypoint.
 std::vector<MissionItem> missionItems(const FlightPlan& plan, const config::ExportOptions& options);
 
 /// The planned home position as a MAVLink item (MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL):
