@@ -234,7 +234,8 @@ std::string frameNote(const CloudFrame& f) {
 class LocalCloud {
  public:
   explicit LocalCloud(const PlanRequest& request) {
-    mapping::LoadedCloud cloud = mapping::loadCloud(request.cloud);
+    mapping::LoadedCloud cloud = mapping::loadCloud(
+        request.cloud, request.crs ? mapping::FileFrame::Georeferenced : mapping::FileFrame::Auto);
     shift_ = cloud.shift;
     frame_.file_origin = cloud.shift;
     const std::string crs = request.crs.value_or(cloud.crs.definition);

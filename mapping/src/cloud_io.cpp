@@ -23,20 +23,23 @@ void requireNonEmpty(const std::string& path) {
 }
 
 /// The shift of one axis (see LoadedCloud): none for a file in a local frame, else the centre.
-double axisShift(double lo, double hi) {
+double axisShift(double lo, double hi, bool georeferenced) {
+  if (georeferenced) return std::round(0.5 * (lo + hi) * 1024.0) / 1024.0;
   if (lo >= -kUnshiftedRange && hi <= kUnshiftedRange) return 0.0;
   return std::round(0.5 * (lo + hi));
 }
 
 /// The file's points, shifted in double, then stored in float.
-LoadedCloud shifted(detail::RawCloud raw) {
+LoadedCloud shifted(detail::RawCloud raw, FileFrame frame) {
+  const bool georeferenced = frame == FileFrame::Georeferenced || !raw.crs.empty();
   LoadedCloud cloud;
   cloud.format = std::move(raw.format);
   cloud.crs = std::move(raw.crs);
   cloud.dropped_non_finite = raw.dropped_non_finite;
   for (const Eigen::Vector3d& p : raw.points) cloud.file_box.extend(p);
   if (cloud.file_box.isEmpty()) return cloud;
-  for (int a = 0; a < 3; ++a) cloud.shift[a] = axisShift(cloud.file_box.min()[a], cloud.file_box.max()[a]);
+  for (int a = 0; a < 3; ++a)
+    cloud.shift[a] = axisShift(cloud.file_box.min()[a], cloud.file_box.max()[a], georeferenced && a < 2);
   cloud.points.reserve(raw.points.size());
   for (const Eigen::Vector3d& p : raw.points) cloud.points.push_back((p - cloud.shift).cast<float>());
   return cloud;
@@ -87,7 +90,7 @@ LoadedCloud logged(const std::string& path, LoadedCloud cloud) {
 }
 }  // namespace
 
-LoadedCloud loadCloud(const std::string& path) { return logged(path, shifted(readRaw(path))); }
+LoadedCloud loadCloud(const std::string& path, FileFrame frame) { return logged(path, shifted(readRaw(path), frame)); }
 
 LoadedCloud loadCloud(const std::string& path, const Eigen::AlignedBox3d& box) {
   detail::RawCloud cloud = readRaw(path);
@@ -103,7 +106,7 @@ LoadedCloud loadCloud(const std::string& path, const Eigen::AlignedBox3d& box) {
     throw std::runtime_error(path + buf);
   }
   if (kept < all) spdlog::info("mapping: {}: kept {} of {} points inside the box", path, kept, all);
-  return logged(path, shifted(std::move(cloud)));
+  return logged(path, shifted(std::move(cloud), FileFrame::Auto));
 }
 
 void saveCloud(const std::string& path, const std::vector<Eigen::Vector3f>& points) {

@@ -45,6 +45,14 @@ flight_plan::FlightPlan examplePlan() {
       Eigen::Vector3d(0, 0, 0), flight_plan::LocalFrame(kOrigin), limits, nullptr, "", {}};
 }
 
+/// Options for absolute altitudes and a landing at home.
+config::ExportOptions absoluteLanding() {
+  config::ExportOptions options;
+  options.altitude_frame = config::AltitudeFrame::Absolute;
+  options.end = config::MissionEnd::Land;
+  return options;
+}
+
 class FlightExport : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -168,10 +176,8 @@ TEST_F(FlightExport, WaypointsCarryTheRoutesPositionsAndCompassHeadings) {
 
 TEST_F(FlightExport, AbsoluteFrameArduPilotAndLandingOptions) {
   const flight_plan::FlightPlan plan = examplePlan();
-  config::ExportOptions options;
-  options.altitude_frame = config::AltitudeFrame::Absolute;
+  config::ExportOptions options = absoluteLanding();
   options.autopilot = config::Autopilot::ArduPilot;
-  options.end = config::MissionEnd::Land;
   options.nbv_hold_s = 3.0;
   const std::vector<flight_plan::MissionItem> items = flight_plan::missionItems(plan, options);
 
@@ -729,11 +735,9 @@ TEST_F(FlightExport, DjiWaylineFliesTheSameRouteAsTheQgcPlanAndTurnsByActions) {
 
 TEST_F(FlightExport, DjiAbsoluteHeightsAreEgm96AndEllipsoidal) {
   const flight_plan::FlightPlan plan = turningPlan();
-  config::ExportOptions options;
-  options.altitude_frame = config::AltitudeFrame::Absolute;
+  config::ExportOptions options = absoluteLanding();
   options.dji_aircraft = config::DjiAircraft::M300Rtk;
   options.dji_payload = config::DjiPayload::ZenmuseP1;
-  options.end = config::MissionEnd::Land;
   const flight_plan::WpmlDocuments docs = flight_plan::wpmlDocuments(plan, options);
   const Xml waylines(docs.waylines_wpml), tmpl(docs.template_kml);
   EXPECT_EQ(text(child(folderOf(waylines), "wpml:executeHeightMode")), "WGS84");

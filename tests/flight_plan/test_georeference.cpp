@@ -196,3 +196,14 @@ TEST(Georeference, UnknownOrUnsupportedCrsIsAClearError) {
   expectError("EPSG:4978", "not a projected or geographic 2-D CRS");  // geocentric
   expectError("EPSG:5709", "not a projected or geographic 2-D CRS");  // a vertical CRS alone
 }
+
+TEST(Georeference, GeographicCoordinatesAreLongitudeThenLatitude) {
+  // A cloud in WGS 84 degrees (x = longitude, y = latitude, as text and LAS files hold them).
+  const Georeference g("EPSG:4326", {5.0, 52.0, 0.0});
+  EXPECT_NEAR(g.frame().origin().lat, 52.0, 1e-12);
+  EXPECT_NEAR(g.frame().origin().lon, 5.0, 1e-12);
+  const Eigen::Vector3d east = g.toLocal({5.001, 52.0, 10.0});
+  EXPECT_NEAR(east.x(), metresApart(52.0, 5.0, 52.0, 5.001), 1e-3);
+  EXPECT_NEAR(east.y(), 0.0, 1e-3);
+  EXPECT_NEAR(east.z(), 10.0, 0.01);
+}

@@ -388,3 +388,15 @@ TEST(CloudIo, MalformedCrsRecordsGetTheirErrors) {
   std::memcpy(&bytes[227 + 20], &too_long, 2);
   expectError(write("vlr.las", bytes), "VLR 1 of 1: record length 60000 runs past the end of the file");
 }
+
+TEST(CloudIo, GeoreferencedCloudsMoveToTheirCentreWhateverTheirSize) {
+  // Degrees of longitude and latitude are small numbers, but a float holds 5.387° only to 5 cm.
+  std::string text;
+  for (int k = 0; k < 10; ++k) text += std::to_string(5.387 + 1e-5 * k) + " " + std::to_string(52.155 + 1e-5 * k) + " 3\n";
+  const std::string path = write("degrees.xyz", text);
+  EXPECT_EQ(mapping::loadCloud(path).shift, Eigen::Vector3d::Zero());
+  const mapping::LoadedCloud c = mapping::loadCloud(path, mapping::FileFrame::Georeferenced);
+  EXPECT_NEAR(c.shift.x(), 5.38705, 1e-3);
+  EXPECT_EQ(c.shift.z(), 0.0);
+  for (int k = 0; k < 10; ++k) EXPECT_NEAR(c.points[k].x() + c.shift.x(), 5.387 + 1e-5 * k, 1e-9);
+}

@@ -29,8 +29,11 @@ struct CloudCrs {
 /// its millimetres: file coordinates = point + shift. Per axis the shift is 0 where every
 /// coordinate lies within ±kUnshiftedRange of the file's origin (such files keep their own
 /// frame, a float holds them to 0.5 mm), else the centre of the cloud's bounds on that axis,
-/// rounded to a whole unit. (The centre rather than a LAS header's offset: writers set the
-/// offset to 0 or to a round number kilometres away as often as near the points.)
+/// rounded to a whole unit. A georeferenced file (one that names a CRS, or FileFrame::
+/// Georeferenced) moves x and y to the centre whatever their size, rounded to 1/1024 unit:
+/// geographic degrees (5.387°, where a float's step is 5 cm) are small numbers too. (The
+/// centre rather than a LAS header's offset: writers set the offset to 0 or to a round number
+/// kilometres away as often as near the points.)
 struct LoadedCloud {
   std::vector<Eigen::Vector3f> points;  ///< file coordinates − shift, finite
   std::size_t dropped_non_finite = 0;   ///< NaN/Inf points left out (logged)
@@ -43,6 +46,12 @@ struct LoadedCloud {
 /// Coordinates within this distance of the file's origin are not shifted (file units).
 inline constexpr double kUnshiftedRange = 4096.0;
 
+/// What a cloud file's coordinates are known to be, for LoadedCloud's shift.
+enum class FileFrame {
+  Auto,           ///< georeferenced if the file names a CRS (a LAS header), else a local frame
+  Georeferenced,  ///< in a CRS given apart from the file (`nbv plan --crs`)
+};
+
 /// Reads a cloud, by extension: .pcd and .ply (PCL, after checking the header against the
 /// body), .xyz / .txt / .csv (whitespace, comma or semicolon separated; an optional header
 /// line naming x, y, z columns; '#' comments), .las (LAS 1.2-1.4, point formats 0-10;
@@ -50,7 +59,7 @@ inline constexpr double kUnshiftedRange = 4096.0;
 /// truncated body, no x/y/z fields, unparsable line, no finite point — throws
 /// std::runtime_error whose message starts with the path and names the problem.
 /// A LAS file's CRS comes from its WKT VLR or GeoTIFF keys; a malformed CRS record throws too.
-LoadedCloud loadCloud(const std::string& path);
+LoadedCloud loadCloud(const std::string& path, FileFrame frame = FileFrame::Auto);
 
 /// Same, keeping only the points inside `box` (file coordinates); no point inside is an error.
 LoadedCloud loadCloud(const std::string& path, const Eigen::AlignedBox3d& box);
