@@ -74,10 +74,8 @@ bool northFirst(PJ_CONTEXT* c, const PJ* crs) {
 double linearUnit(PJ_CONTEXT* c, const PJ* crs) {
   const Pj cs(proj_crs_get_coordinate_system(c, crs));
   double factor = 0.0;
-  const char* type = nullptr;
   if (!cs || !proj_cs_get_axis_info(c, cs.get(), 0, nullptr, nullptr, nullptr, &factor, nullptr, nullptr, nullptr))
     return 0.0;
-  (void)type;
   return factor;
 }
 

@@ -229,7 +229,7 @@ TEST_F(ConfigFile, DefaultDumpDocumentsEveryKeyAndLoadsBackToTheDefaults) {
   const std::vector<std::string> keys = config::missionConfigSection(any).keys();
   ASSERT_GE(keys.size(), 12u);
   EXPECT_EQ(keys.front(), "mission.flight_time_budget_s");
-  EXPECT_EQ(keys.back(), "export.max_altitude_m");
+  EXPECT_EQ(keys.back(), "export.dji_payload");
   for (const std::string& path : keys) {
     const std::string key = path.substr(path.rfind('.') + 1);
     const std::size_t at = yaml.find(" " + key + ": ");

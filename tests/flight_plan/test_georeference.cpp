@@ -106,6 +106,20 @@ TEST(Georeference, RdNewOriginAgainstItsPublishedControlValues) {
   proj_context_destroy(c);
 }
 
+TEST(Georeference, UtmAgainstSnydersPublishedExample) {
+  // Snyder, Map Projections - A Working Manual (USGS PP 1395), the ellipsoidal transverse
+  // Mercator example: 40°30' N, 73°30' W on Clarke 1866 in UTM zone 18 is x = 127 106.5 m
+  // (E = 627 106.5 m with the false easting), y = 4 484 124.4 m. NAD27 / UTM 18N to NAD27:
+  PJ_CONTEXT* c = proj_context_create();
+  PJ* raw = proj_create_crs_to_crs(c, "EPSG:26718", "EPSG:4267", nullptr);
+  PJ* utm = proj_normalize_for_visualization(c, raw);
+  const PJ_COORD r = proj_trans(utm, PJ_FWD, proj_coord(627106.5, 4484124.4, 0, 0));
+  EXPECT_LT(metresApart(r.xy.y, r.xy.x, 40.5, -73.5), 0.1);  // published to 0.1 m
+  proj_destroy(utm);
+  proj_destroy(raw);
+  proj_context_destroy(c);
+}
+
 TEST(Georeference, UtmAgreesWithGeographicLibsIndependentProjection) {
   const Georeference g("EPSG:32632", {500000.0, 5500000.0, 0.0});
   for (const Eigen::Vector3d p : {Eigen::Vector3d(500000, 5500000, 0), Eigen::Vector3d(520345.67, 5489012.34, 123.4),
