@@ -47,7 +47,9 @@ nbv_add_test(test_flight_plan SOURCES
   flight_plan/test_geodetic.cpp
   flight_plan/test_flight_export.cpp
   flight_plan/test_flight_planning.cpp
-  LIBS nbv::flight_plan nbv::mapping nlohmann_json::nlohmann_json)
+  flight_plan/test_georeference.cpp
+  LIBS nbv::flight_plan nbv::mapping nlohmann_json::nlohmann_json PROJ::proj nbv::geographiclib PkgConfig::LIBZIP
+       LibXml2::LibXml2)
 nbv_add_test(test_mission SOURCES
   mission/test_coverage_log.cpp
   mission/test_flight.cpp
@@ -120,7 +122,7 @@ nbv_plan_error(budget_too_short plan_short_budget.yaml "too short to reach any N
 nbv_plan_error(origin_malformed plan_small.yaml "geodetic origin \"47.3,abc,400\".*\"abc\" is not a number" --origin 47.3,abc,400)
 
 # The bad-input corpus: the nbv program itself on bad files and values, one test per case.
-nbv_add_test(test_bad_input SOURCES bad_input/test_bad_input.cpp LIBS nlohmann_json::nlohmann_json)
+nbv_add_test(test_bad_input SOURCES bad_input/test_bad_input.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
 target_compile_definitions(test_bad_input PRIVATE NBV_EXECUTABLE="$<TARGET_FILE:nbv>"
                            NBV_TEST_PLAN_DATA="${NBV_PLAN_DATA}"
                            NBV_LSAN_SUPPRESSIONS="${PROJECT_SOURCE_DIR}/fuzz/lsan.supp")
