@@ -1,13 +1,14 @@
 include(GoogleTest)
 
 # One GoogleTest program per module: nbv_add_test(NAME SOURCES... LIBS ...)
+# PROPERTIES: more test properties for every test of the program.
 function(nbv_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   nbv_target_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS ${name} TIMEOUT 600)
+                       PROPERTIES LABELS ${name} TIMEOUT 600 ${T_PROPERTIES})
 endfunction()
 
 nbv_add_test(test_nbv SOURCES nbv/test_grid.cpp nbv/test_cuda_device.cpp nbv/test_generator.cpp
@@ -33,6 +34,17 @@ nbv_add_test(test_mapping SOURCES
   mapping/test_cloud_io.cpp
   mapping/test_frontiers.cpp
   LIBS nbv::mapping nbv::octomap)
+# LAZ decoding against an independent decoder: laz-perf (tests/file_formats/laz, a test-time
+# tool that scripts/install-deps.sh installs) decodes the committed LAZ fixtures to LAS first.
+set(NBV_LAZ_DIR ${CMAKE_CURRENT_SOURCE_DIR}/file_formats/laz)
+set(NBV_LAZ_REFERENCE_DIR ${CMAKE_CURRENT_BINARY_DIR}/laz_reference)
+add_test(NAME laz.reference.lazperf
+         COMMAND ${NBV_NODE} ${NBV_LAZ_DIR}/lazperf.mjs decode-all ${NBV_LAZ_DIR}/data ${NBV_LAZ_REFERENCE_DIR})
+set_tests_properties(laz.reference.lazperf PROPERTIES FIXTURES_SETUP laz_reference TIMEOUT 120)
+nbv_add_test(test_laz SOURCES file_formats/test_laz.cpp LIBS nbv::file_formats nbv::mapping
+             PROPERTIES FIXTURES_REQUIRED laz_reference)
+target_compile_definitions(test_laz PRIVATE NBV_LAZ_DATA_DIR="${NBV_LAZ_DIR}/data"
+                           NBV_LAZ_REFERENCE_DIR="${NBV_LAZ_REFERENCE_DIR}")
 nbv_add_test(test_planning SOURCES
   planning/test_flight_limits.cpp
   planning/test_path_planner.cpp
@@ -95,6 +107,12 @@ add_test(NAME plan.cli.no_origin
          COMMAND nbv ${NBV_PLAN_ARGS} --bbox 0,0,0,6,6,6 --start 1,5,4 --out ${NBV_PLAN_OUT}_bare)
 set_tests_properties(plan.cli.no_origin PROPERTIES TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "no flight-controller missions")
+# The same cloud as LAZ (written by LASzip: format 7, chunks of 100 points, four scanner channels).
+add_test(NAME plan.cli.laz
+         COMMAND nbv plan --cloud ${NBV_PLAN_DATA}/ground_one_hole.laz --config ${NBV_PLAN_DATA}/plan_small.yaml
+                 --backend cpu --bbox 0,0,0,6,6,6 --start 1,5,4 --out ${NBV_PLAN_OUT}_laz)
+set_tests_properties(plan.cli.laz PROPERTIES TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "loaded 416 points from [^ ]*ground_one_hole.laz \\(laz\\).*NBVs flown")
 function(nbv_plan_error name config regex)
   add_test(NAME plan.cli.error.${name}
            COMMAND sh -c "\"$0\" \"$@\"; echo \"nbv exit code $?\"" $<TARGET_FILE:nbv> plan
@@ -118,6 +136,6 @@ nbv_plan_error(origin_malformed plan_small.yaml "geodetic origin \"47.3,abc,400\
 # The bad-input corpus: the nbv program itself on bad files and values, one test per case.
 nbv_add_test(test_bad_input SOURCES bad_input/test_bad_input.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_bad_input PRIVATE NBV_EXECUTABLE="$<TARGET_FILE:nbv>"
-                           NBV_TEST_PLAN_DATA="${NBV_PLAN_DATA}"
+                           NBV_TEST_PLAN_DATA="${NBV_PLAN_DATA}" NBV_LAZ_DATA_DIR="${NBV_LAZ_DIR}/data"
                            NBV_LSAN_SUPPRESSIONS="${PROJECT_SOURCE_DIR}/fuzz/lsan.supp")
 add_dependencies(test_bad_input nbv)

@@ -1,13 +1,16 @@
 #include <spdlog/spdlog.h>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
+#include "mapping/cloud_io.hpp"
 #include "mission/checkpoint.hpp"
 #include "mission/exploration_mission.hpp"
 #include "mission/explore_outputs.hpp"
@@ -47,6 +50,15 @@ sim_world::World loadWorld(const std::string& name_or_file, std::uint64_t seed) 
   if (std::filesystem::path(name).extension().empty() && !std::filesystem::exists(name, ec))
     throw std::invalid_argument("--world '" + name + "' is neither an embedded world (" + names +
                                 ") nor a world file");
+  std::string ext = std::filesystem::path(name).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".las" || ext == ".laz") {  // sim_world reads no LAS: mapping's reader does
+    const mapping::LoadedCloud cloud = mapping::loadCloud(name);
+    std::vector<Eigen::Vector3d> points;
+    points.reserve(cloud.points.size());
+    for (const Eigen::Vector3f& p : cloud.points) points.push_back(p.cast<double>());
+    return sim_world::World::fromCloud(name, points);
+  }
   return sim_world::World::fromFile(name);
 }
 
@@ -55,7 +67,7 @@ sim_world::World loadWorld(const std::string& name_or_file, std::uint64_t seed) 
 Command addExplore(CLI::App& app) {
   auto opt = std::make_shared<ExploreOptions>();
   app.add_option("--world", opt->world,
-                 "embedded world name (see `nbv worlds`) or a world file (.stl .obj .ply .pcd)");
+                 "embedded world name (see `nbv worlds`) or a world file (.stl .obj .ply .pcd .las .laz)");
   app.add_option("--planner", opt->planner, "exploration strategy")
       ->check(CLI::IsMember({"particle", "frontier", "nbvp"}));
   CLI::Option* seed = app.add_option("--seed", opt->seed, "random seed (overrides mission.seed)");

@@ -24,7 +24,7 @@ struct PlanOptions {
 
 Command addPlan(CLI::App& app) {
   auto opt = std::make_shared<PlanOptions>();
-  app.add_option("--cloud", opt->cloud, "point cloud (.pcd, .ply, .xyz, .txt, .csv, .las), ENU m")->required();
+  app.add_option("--cloud", opt->cloud, "point cloud (.pcd, .ply, .xyz, .txt, .csv, .las, .laz), ENU m")->required();
   app.add_option("--bbox", opt->bbox,
                  "xmin,ymin,zmin,xmax,ymax,zmax in m (default: the cloud's bounds, 2 m wider "
                  "and lower, 15 m of headroom)");

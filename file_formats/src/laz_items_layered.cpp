@@ -356,7 +356,7 @@ std::unique_ptr<LayeredItem> makeLayeredItem(const LazItem& item) {
         break;
     }
   }
-  throw std::runtime_error("item " + itemName(item.type) + " version " + std::to_string(item.version) +
+  throw std::runtime_error(itemName(item.type) + " version " + std::to_string(item.version) +
                            " is not supported by the layered compressor (POINT14, RGB14, RGBNIR14 and BYTE14, "
                            "versions 3 and 4)");
 }

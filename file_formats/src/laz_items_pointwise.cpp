@@ -320,7 +320,7 @@ std::unique_ptr<PointwiseItem> makePointwiseItem(const LazItem& item) {
         break;
     }
   }
-  throw std::runtime_error("item " + itemName(item.type) + " version " + std::to_string(item.version) +
+  throw std::runtime_error(itemName(item.type) + " version " + std::to_string(item.version) +
                            " is not supported by the point-wise compressor (POINT10, GPSTIME11, RGB12 and BYTE, "
                            "versions 1 and 2)");
 }

@@ -61,7 +61,7 @@ LazReader::LazReader(std::string path, std::string_view file, const LasPointData
   if (compressor_ == kPointwise) {
     // One stream from the point data to the end, no chunk table.
     const std::uint64_t bytes = file.size() > las.point_offset ? file.size() - las.point_offset : 0;
-    locateChunks({bytes}, {point_count_}, las.point_offset);
+    locateChunks({bytes}, {point_count_}, las.point_offset, file.size());
   } else {
     readChunkTable(file, las);
   }
@@ -109,10 +109,13 @@ void LazReader::readLaszipVlr(std::string_view file, const LasPointData& las) {
 void LazReader::checkItems(const LasPointData& las) const {
   const std::vector<LazItem> standard = standardItems(point_format_);
   const bool layered = point_format_ >= 6;
+  if (layered != (compressor_ == kLayeredChunked))
+    fail("point format " + std::to_string(point_format_) + " with LASzip compressor " + std::to_string(compressor_) +
+         (layered ? " (formats 6-10 need the layered compressor 3)" : " (formats 0-5 need compressor 1 or 2)"));
   std::size_t i = 0, total = 0;
   for (; i < items_.size(); ++i) {
     const LazItem& item = items_[i];
-    const std::string where = "LASzip item " + std::to_string(i + 1) + " of " + std::to_string(items_.size()) + ", ";
+    const std::string where = "LASzip item " + std::to_string(i + 1) + " of " + std::to_string(items_.size()) + ": ";
     if (i < standard.size() && (item.type != standard[i].type || item.size != standard[i].size))
       fail(where + describe(item) + ": point format " + std::to_string(point_format_) + " needs " +
            describe(standard[i]));
@@ -136,9 +139,6 @@ void LazReader::checkItems(const LasPointData& las) const {
   if (total != las.record_length)
     fail("the LASzip items hold " + std::to_string(total) + " bytes, the header's point record " +
          std::to_string(las.record_length));
-  if (layered != (compressor_ == kLayeredChunked))
-    fail("point format " + std::to_string(point_format_) + " with LASzip compressor " + std::to_string(compressor_) +
-         (layered ? " (formats 6-10 need the layered compressor 3)" : " (formats 0-5 need compressor 1 or 2)"));
 }
 
 void LazReader::readChunkTable(std::string_view file, const LasPointData& las) {
@@ -178,13 +178,11 @@ void LazReader::readChunkTable(std::string_view file, const LasPointData& las) {
            std::to_string(full + chunk_size_));
     counts.back() = point_count_ - full;
   }
-  locateChunks(sizes, counts, chunks_start);
-  if (chunks_.back().offset + chunks_.back().bytes > std::uint64_t(table))
-    fail("the chunks' sizes add up past the chunk table (at " + std::to_string(table) + ")");
+  locateChunks(sizes, counts, chunks_start, std::uint64_t(table));
 }
 
 void LazReader::locateChunks(const std::vector<std::uint64_t>& sizes, const std::vector<std::uint64_t>& counts,
-                             std::uint64_t first_offset) {
+                             std::uint64_t first_offset, std::uint64_t end) {
   const std::size_t n = sizes.size();
   std::uint64_t offset = first_offset, first_point = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -195,9 +193,9 @@ void LazReader::locateChunks(const std::vector<std::uint64_t>& sizes, const std:
     if (counts[i] > sizes[i] * kMaxPointsPerByte)
       fail(chunk + std::to_string(counts[i]) + " points in " + std::to_string(sizes[i]) +
            " bytes: more than LASzip can code");
-    if (offset + sizes[i] > file_.size())
+    if (offset + sizes[i] > end)  // the chunk table (or the file) ends the point data
       fail(chunk + "truncated (needs " + std::to_string(sizes[i]) + " bytes, " +
-           std::to_string(offset < file_.size() ? file_.size() - offset : 0) + " left)");
+           std::to_string(offset < end ? end - offset : 0) + " left)");
     chunks_.push_back({offset, sizes[i], first_point, counts[i]});
     offset += sizes[i];
     first_point += counts[i];

@@ -31,13 +31,11 @@ LoadedCloud loadCloud(const std::string& path) {
     cloud = detail::readPly(path);
   } else if (ext == ".xyz" || ext == ".txt" || ext == ".csv") {
     cloud = detail::readText(path);
-  } else if (ext == ".las") {
+  } else if (ext == ".las" || ext == ".laz") {  // the header tells which
     cloud = detail::readLas(path);
-  } else if (ext == ".laz") {
-    throw std::runtime_error(path + ": compressed LAZ is not supported (decompress it to .las)");
   } else {
     throw std::runtime_error(path + ": unknown cloud format '" + ext +
-                             "' (expected .pcd, .ply, .xyz, .txt, .csv or .las)");
+                             "' (expected .pcd, .ply, .xyz, .txt, .csv, .las or .laz)");
   }
   if (cloud.dropped_non_finite > 0)
     spdlog::warn("mapping: {}: dropped {} non-finite points", path, cloud.dropped_non_finite);

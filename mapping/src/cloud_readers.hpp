@@ -22,7 +22,7 @@ inline void addPoint(LoadedCloud& c, double x, double y, double z) {
 LoadedCloud readPcd(const std::string& path);   // pcl_cloud_io.cpp
 LoadedCloud readPly(const std::string& path);   // pcl_cloud_io.cpp
 LoadedCloud readText(const std::string& path);  // text_cloud_io.cpp
-LoadedCloud readLas(const std::string& path);   // las_reader.cpp
+LoadedCloud readLas(const std::string& path);   // las_reader.cpp (.las and .laz)
 void writePcd(const std::string& path, const std::vector<Eigen::Vector3f>& points);
 void writePly(const std::string& path, const std::vector<Eigen::Vector3f>& points);
 

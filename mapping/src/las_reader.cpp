@@ -1,12 +1,18 @@
-// LAS 1.0-1.4 (ASPRS), point data formats 0-10: only X, Y, Z are read. Every header value
-// the reader relies on is checked against the file before a point is touched.
+// LAS 1.0-1.4 (ASPRS), point data formats 0-10, and LAZ (LASzip-compressed LAS, decoded by
+// file_formats::LazReader): only X, Y, Z are read. Every header value the reader relies on is
+// checked against the file before a point is touched.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "cloud_readers.hpp"
+#include "file_formats/laz.hpp"
 #include "mapped_file.hpp"
 
 namespace mapping::detail {
@@ -22,6 +28,30 @@ T readLE(std::string_view b, std::size_t offset) {  // LAS is little-endian, as 
 
 // Shortest record of each point data format (LAS 1.4 R15, table "Point Data Record Format").
 constexpr std::uint16_t kMinRecordLength[] = {20, 28, 26, 34, 57, 63, 30, 36, 38, 59, 67};
+
+/// The points of a LAZ file, its chunks decoded on every core (each chunk is independent).
+std::vector<file_formats::LazPoint> decodeLaz(const std::string& path, std::string_view file,
+                                              const file_formats::LasPointData& las) {
+  const file_formats::LazReader laz(path, file, las);
+  std::vector<file_formats::LazPoint> points(std::size_t(las.point_count));
+  const std::size_t chunks = laz.chunkCount();
+  const std::size_t threads = std::min<std::size_t>(chunks, std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::exception_ptr> errors(threads);
+  const auto decode = [&](std::size_t t) {
+    try {
+      for (std::size_t k = t; k < chunks; k += threads) laz.decodePoints(k, points.data() + laz.chunkFirstPoint(k));
+    } catch (...) {
+      errors[t] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(decode, t);
+  decode(0);
+  for (std::thread& thread : pool) thread.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);  // the first chunk's error, in chunk order of the threads
+  return points;
+}
 
 }  // namespace
 
@@ -43,21 +73,22 @@ LoadedCloud readLas(const std::string& path) {
     fail("header size " + std::to_string(header_size) + " is below LAS 1." + std::to_string(minor) + "'s " +
          std::to_string(min_header));
   if (b.size() < header_size) fail("truncated inside the header");
-  if (format_byte & 0xC0) fail("compressed (LAZ) point data is not supported");
-  if (format_byte > 10) fail("unknown point data format " + std::to_string(format_byte));
-  if (record_length < kMinRecordLength[format_byte])
-    fail("point record length " + std::to_string(record_length) + " is below format " + std::to_string(format_byte) +
-         "'s " + std::to_string(kMinRecordLength[format_byte]));
+  const bool compressed = format_byte & 0x80;  // LASzip sets bit 7 (and 6)
+  const std::uint8_t format = compressed ? format_byte & 0x3F : format_byte;
+  if (format > 10) fail("unknown point data format " + std::to_string(format_byte));
+  if (record_length < kMinRecordLength[format])
+    fail("point record length " + std::to_string(record_length) + " is below format " + std::to_string(format) +
+         "'s " + std::to_string(kMinRecordLength[format]));
   if (point_offset < header_size)
     fail("offset to point data " + std::to_string(point_offset) + " lies inside the header");
   std::uint64_t count = readLE<std::uint32_t>(b, 107);
   if (minor >= 4) {
     const auto count64 = readLE<std::uint64_t>(b, 247);
-    if (count64 != 0 || format_byte >= 6) count = count64;
+    if (count64 != 0 || format >= 6) count = count64;
   }
   if (count == 0) fail("empty cloud (the header counts 0 points)");
   const std::uint64_t available = b.size() >= point_offset ? (b.size() - point_offset) / record_length : 0;
-  if (count > available)
+  if (!compressed && count > available)
     fail("truncated: the header counts " + std::to_string(count) + " points of " + std::to_string(record_length) +
          " bytes, the file holds " + std::to_string(available));
   double scale[3], offset[3];
@@ -67,14 +98,23 @@ LoadedCloud readLas(const std::string& path) {
     if (!std::isfinite(scale[i]) || scale[i] == 0.0 || !std::isfinite(offset[i]))
       fail("bad scale or offset in the header (axis " + std::to_string(i) + ")");
   }
+  // The point records: in the file, or decoded from LAZ chunks (x, y, z first in both).
+  std::vector<file_formats::LazPoint> decoded;
+  std::string_view records = b.substr(point_offset);
+  std::size_t stride = record_length;
+  if (compressed) {
+    decoded = decodeLaz(path, b, {header_size, readLE<std::uint32_t>(b, 100), point_offset, format, record_length, count});
+    records = {reinterpret_cast<const char*>(decoded.data()), decoded.size() * sizeof(file_formats::LazPoint)};
+    stride = sizeof(file_formats::LazPoint);
+  }
   LoadedCloud cloud;
-  cloud.format = "las";
+  cloud.format = compressed ? "laz" : "las";
   cloud.points.reserve(std::size_t(count));
   for (std::uint64_t k = 0; k < count; ++k) {
-    const std::size_t at = point_offset + std::size_t(k) * record_length;
-    addPoint(cloud, readLE<std::int32_t>(b, at) * scale[0] + offset[0],
-             readLE<std::int32_t>(b, at + 4) * scale[1] + offset[1],
-             readLE<std::int32_t>(b, at + 8) * scale[2] + offset[2]);
+    const std::size_t at = std::size_t(k) * stride;
+    addPoint(cloud, readLE<std::int32_t>(records, at) * scale[0] + offset[0],
+             readLE<std::int32_t>(records, at + 4) * scale[1] + offset[1],
+             readLE<std::int32_t>(records, at + 8) * scale[2] + offset[2]);
   }
   return cloud;
 }

@@ -213,11 +213,25 @@ void writeAtomically(const fs::path& file, const std::function<void(const fs::pa
   }
 }
 
-World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> box, CloudWorldParams cloud) {
-  // Voxel indices of points within kMaxCoordinate must fit an int.
+namespace {
+
+/// Voxel indices of points within kMaxCoordinate must fit an int.
+void checkVoxelSize(const CloudWorldParams& cloud) {
   if (!(cloud.voxel_size >= kMaxCoordinate / double(1 << 30)) || !std::isfinite(cloud.voxel_size))
     throw std::invalid_argument("sim_world: CloudWorldParams.voxel_size must be at least 1 mm, got " +
                                 std::to_string(cloud.voxel_size));
+}
+
+/// The mesh's bounds with a 2 m margin to fly in, the floor on the lowest point.
+Eigen::AlignedBox3d boundsWithMargin(const TriangleMesh& mesh) {
+  const Eigen::AlignedBox3d b = mesh.bounds();
+  return Eigen::AlignedBox3d(b.min() - Eigen::Vector3d(2, 2, 0), b.max() + Eigen::Vector3d(2, 2, 2));
+}
+
+}  // namespace
+
+World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> box, CloudWorldParams cloud) {
+  checkVoxelSize(cloud);
   std::error_code ec;
   if (!fs::exists(file, ec)) throw fileError(file, "does not exist");
   if (fs::is_directory(file, ec)) throw fileError(file, "is a directory, not a mesh or point cloud");
@@ -246,21 +260,22 @@ World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> b
   } else {
     throw fileError(file, "has an unsupported extension '" + ext + "' (use .stl, .obj, .ply or .pcd)");
   }
-  for (const auto& p : loaded.points) requireWithinReach(file, p);
-  bool solid = true;  // voxel surfaces are closed by construction
-  if (loaded.mesh.triangles.empty()) {
-    if (loaded.points.empty()) throw fileError(file, "holds no triangles and no points");
-    loaded.mesh = voxelSurface(loaded.points, cloud.voxel_size);
-  } else {
-    solid = isWatertight(loaded.mesh);
-  }
+  if (loaded.mesh.triangles.empty()) return fromCloud(file, loaded.points, box, cloud);
   for (const auto& v : loaded.mesh.vertices) requireWithinReach(file, v);
-  if (!box) {
-    // The file's bounds with a 2 m margin to fly in, the floor on the lowest point.
-    const Eigen::AlignedBox3d b = loaded.mesh.bounds();
-    box = Eigen::AlignedBox3d(b.min() - Eigen::Vector3d(2, 2, 0), b.max() + Eigen::Vector3d(2, 2, 2));
-  }
+  const bool solid = isWatertight(loaded.mesh);
+  if (!box) box = boundsWithMargin(loaded.mesh);
   return fromMesh(file.stem().string(), std::move(loaded.mesh), box, std::nullopt, solid);
+}
+
+World World::fromCloud(const fs::path& source, const std::vector<Eigen::Vector3d>& points,
+                       std::optional<Eigen::AlignedBox3d> box, CloudWorldParams cloud) {
+  checkVoxelSize(cloud);
+  if (points.empty()) throw fileError(source, "holds no triangles and no points");
+  for (const auto& p : points) requireWithinReach(source, p);
+  TriangleMesh mesh = voxelSurface(points, cloud.voxel_size);  // closed by construction
+  for (const auto& v : mesh.vertices) requireWithinReach(source, v);
+  if (!box) box = boundsWithMargin(mesh);
+  return fromMesh(source.stem().string(), std::move(mesh), box, std::nullopt, true);
 }
 
 void World::exportMesh(const fs::path& file) const {

@@ -120,6 +120,25 @@ std::string lasFile(std::uint32_t header_count, std::uint32_t points,
   return h + body;
 }
 
+/// The committed LAZ fixture tests/file_formats/laz/data/NAME (LASzip-written; format 1: 4
+/// chunks of 400 points, 1300 in all), with `edit` applied.
+std::string lazFixture(const std::string& name, const std::function<void(std::string&)>& edit = {}) {
+  std::ifstream in(std::string(NBV_LAZ_DATA_DIR) + "/" + name, std::ios::binary);
+  std::string b{std::istreambuf_iterator<char>(in), {}};
+  if (edit) edit(b);
+  return b;
+}
+template <class T>
+void putAt(std::string& b, std::size_t at, T v) {
+  std::memcpy(&b[at], &v, sizeof v);
+}
+/// Where the LAZ file `b` keeps its chunk table's offset (at the point data offset).
+std::size_t chunkTableOffsetAt(const std::string& b) {
+  std::uint32_t point_offset;
+  std::memcpy(&point_offset, &b[96], 4);
+  return point_offset;
+}
+
 /// A binary STL that claims `claimed` triangles and holds `held`.
 std::string binaryStl(std::uint32_t claimed, std::uint32_t held) {
   std::string s(80, ' ');
@@ -266,7 +285,38 @@ std::vector<Case> cases() {
       cloud("LasPointsInsideHeader", "offset.las",
             lasFile(3, 3, [](std::string& h) { const std::uint32_t o = 100; std::memcpy(&h[96], &o, 4); }),
             "offset to point data 100 lies inside the header"),
-      cloud("LazRefused", "cloud.laz", lasFile(3, 3), "compressed LAZ is not supported"),
+      cloud("LazWithoutLaszipVlr", "novlr.laz", lasFile(3, 3, [](std::string& h) { h[104] = char(0x80); }),
+            "compressed (LAZ) point data without a LASzip VLR"),
+      cloud("LazFileCutShort", "cut.laz", lazFixture("f1.laz", [](std::string& b) { b.resize(b.size() * 2 / 3); }),
+            "lies outside the point data"),
+      cloud("LazChunkCutShort", "chunk.laz", lazFixture("f1.laz", [](std::string& b) {
+              // chunk 3's second half is gone, the chunk table moved up behind it
+              const std::size_t at = chunkTableOffsetAt(b);
+              std::uint64_t table;
+              std::memcpy(&table, &b[at], 8);
+              const std::size_t cut = at + 8 + std::size_t(table - at - 8) * 5 / 8;
+              b = b.substr(0, cut) + b.substr(std::size_t(table));
+              putAt<std::uint64_t>(b, at, cut);
+            }),
+            "chunk 3 of 4: truncated (needs"),
+      cloud("LazChunkTableOffsetWrong", "offset.laz",
+            lazFixture("f1.laz", [](std::string& b) { putAt<std::uint64_t>(b, chunkTableOffsetAt(b), 1u << 30); }),
+            "the chunk table's offset 1073741824 lies outside the point data"),
+      cloud("LazUnknownCompressor", "compressor.laz",
+            lazFixture("f1.laz", [](std::string& b) { putAt<std::uint16_t>(b, b.find("laszip encoded") + 52, 9); }),
+            "unknown LASzip compressor 9"),
+      cloud("LazUnknownItemVersion", "version.laz",
+            lazFixture("f1.laz", [](std::string& b) { putAt<std::uint16_t>(b, b.find("laszip encoded") + 52 + 38, 7); }),
+            "POINT10 version 7 is not supported"),
+      cloud("LazPointCountLies", "count.laz",
+            lazFixture("f1.laz", [](std::string& b) { putAt<std::uint32_t>(b, 107, 5000); }),
+            "the header counts 5000 points, 4 chunks of 400 hold 1201 to 1600"),
+      cloud("LazChunkCountLies", "chunks.laz", lazFixture("f1.laz", [](std::string& b) {
+              std::uint64_t table;
+              std::memcpy(&table, &b[chunkTableOffsetAt(b)], 8);
+              putAt<std::uint32_t>(b, std::size_t(table) + 4, 2);
+            }),
+            "the header counts 1300 points, 2 chunks of 400 hold 401 to 800"),
       cloud("UnknownCloudExtension", "cloud.e57", "whatever", "unknown cloud format '.e57'"),
       // --- mission YAML -------------------------------------------------------------------------
       {"ConfigMissing", planArgs("{data}/ground_one_hole.xyz", "{dir}/none.yaml"),
@@ -344,6 +394,8 @@ std::vector<Case> cases() {
       {"WorldIsAFolder", {"explore", "--world", "{dir}/scene.obj", "--backend", "cpu", "--out", "{out}"},
        {"{dir}/scene.obj", "is a directory"}, {}, {"scene.obj"}},
       world("WorldEmptyStl", "empty.stl", "", "is empty"),
+      world("WorldLazCutShort", "cut.laz", lazFixture("f7.laz", [](std::string& b) { b.resize(b.size() / 2); }),
+            "lies outside the point data"),
       world("WorldStlRandomBytes", "random.stl", randomBytes(3000, 4), "could not be read"),
       world("WorldStlClaimsMoreTriangles", "short.stl", binaryStl(1000, 1), "could not be read"),
       world("WorldObjFaceIndexOutOfRange", "index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", "index.obj"),

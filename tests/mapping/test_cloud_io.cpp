@@ -220,9 +220,9 @@ TEST(CloudIo, MalformedLasFilesGetTheirErrors) {
   s[0] = 'X';
   expectError(write("sig.las", s), "LASF");
   s = good;
-  s[104] = char(0x81);
-  expectError(write("laz.las", s), "compressed");
-  expectError(tempPath("cloud.laz"), "LAZ");
+  s[104] = char(0x81);  // LASzip's compression bit, but no LASzip VLR
+  expectError(write("laz.las", s), "compressed (LAZ) point data without a LASzip VLR");
+  expectError(write("cloud.laz", s), "without a LASzip VLR");
   s = good;
   s[105] = 10;
   s[106] = 0;

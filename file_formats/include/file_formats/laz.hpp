@@ -83,7 +83,7 @@ class LazReader {
   void checkItems(const LasPointData& las) const;
   void readChunkTable(std::string_view file, const LasPointData& las);
   void locateChunks(const std::vector<std::uint64_t>& sizes, const std::vector<std::uint64_t>& counts,
-                    std::uint64_t first_offset);
+                    std::uint64_t first_offset, std::uint64_t end);
   template <class Sink>
   void decodeChunk(std::size_t chunk, LazFields fields, Sink&& sink) const;
   [[noreturn]] void fail(const std::string& what) const;

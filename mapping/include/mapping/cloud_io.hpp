@@ -12,13 +12,13 @@ namespace mapping {
 struct LoadedCloud {
   std::vector<Eigen::Vector3f> points;  ///< m, finite
   std::size_t dropped_non_finite = 0;   ///< NaN/Inf points left out (logged)
-  std::string format;                   ///< "pcd", "ply", "xyz", "csv" or "las"
+  std::string format;                   ///< "pcd", "ply", "xyz", "csv", "las" or "laz"
 };
 
 /// Reads a cloud, by extension: .pcd and .ply (PCL, after checking the header against the
 /// body), .xyz / .txt / .csv (whitespace, comma or semicolon separated; an optional header
-/// line naming x, y, z columns; '#' comments), .las (LAS 1.2-1.4, point formats 0-10;
-/// compressed .laz is refused). Any problem — missing file, unknown extension, lying header,
+/// line naming x, y, z columns; '#' comments), .las (LAS 1.2-1.4, point formats 0-10) and
+/// .laz (LASzip-compressed LAS: formats 0-3 and 6-8, chunks decoded on every core). Any problem — missing file, unknown extension, lying header,
 /// truncated body, no x/y/z fields, unparsable line, no finite point — throws
 /// std::runtime_error whose message starts with the path and names the problem.
 LoadedCloud loadCloud(const std::string& path);

@@ -23,7 +23,7 @@ namespace mission {
 
 /// What to plan.
 struct PlanRequest {
-  std::string cloud;  ///< the recorded cloud (.pcd .ply .xyz .txt .csv .las), ENU m
+  std::string cloud;  ///< the recorded cloud (.pcd .ply .xyz .txt .csv .las .laz), ENU m
   /// The mapping box, ENU m; none: the cloud's bounds, `box_margin_m` wider and lower, and
   /// `ceiling_m` above its highest point.
   std::optional<Eigen::AlignedBox3d> box;

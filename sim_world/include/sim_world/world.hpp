@@ -48,6 +48,12 @@ class World {
   static World fromFile(const std::filesystem::path& file,
                         std::optional<Eigen::AlignedBox3d> box = {}, CloudWorldParams cloud = {});
 
+  /// A point-cloud map already read (by a reader of a format this module does not parse,
+  /// such as mapping's LAS/LAZ reader) from `source`, which names the world and its errors:
+  /// every occupied voxel of `cloud.voxel_size` becomes a small solid cube, as in fromFile.
+  static World fromCloud(const std::filesystem::path& source, const std::vector<Eigen::Vector3d>& points,
+                         std::optional<Eigen::AlignedBox3d> box = {}, CloudWorldParams cloud = {});
+
   /// A world of the given triangles. Without `box`: the mesh bounds. `solid_interiors` says
   /// that the mesh is made of closed, outward-oriented shapes and terrain surfaces (as the
   /// procedural worlds are), so that crossing parity tells solid from free space; if false,
