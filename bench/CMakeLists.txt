@@ -13,3 +13,6 @@ target_link_libraries(bench_planning PRIVATE nbv::planning nbv::mapping nbv::omp
 add_executable(bench_sim_world bench_sim_world.cpp)
 target_link_libraries(bench_sim_world PRIVATE nbv::sim_world
                                               benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(bench_laz bench_laz.cpp)
+target_link_libraries(bench_laz PRIVATE nbv::file_formats nbv::mapping spdlog::spdlog benchmark::benchmark)

@@ -1,5 +1,5 @@
 // libFuzzer target: mapping::loadCloud on one cloud format, chosen at build time by
-// NBV_FUZZ_EXTENSION (".pcd", ".ply", ".xyz", ".las"; .csv and .txt share .xyz's parser).
+// NBV_FUZZ_EXTENSION (".pcd", ".ply", ".xyz", ".las", ".laz"; .csv and .txt share .xyz's parser).
 #include "fuzz_input.hpp"
 #include "mapping/cloud_io.hpp"
 

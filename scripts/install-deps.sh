@@ -30,12 +30,15 @@ else
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-# three.js, esbuild and playwright-core for the report page (web/package-lock.json), once
-# per change of the lock file.
-web="$(cd "$(dirname "$0")/.." && pwd)/web"
-if [ "$web/node_modules/.package-lock.json" -nt "$web/package-lock.json" ]; then
-  echo "install-deps: web/node_modules up to date"
-else
-  echo "install-deps: npm ci in web/"
-  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
-fi
+# Node packages, once per change of each lock file: three.js, esbuild and playwright-core for
+# the report page (web/); laz-perf, an independent LAZ decoder the LAZ tests compare with
+# (tests/file_formats/laz/, a test-time tool only).
+root="$(cd "$(dirname "$0")/.." && pwd)"
+for dir in "$root/web" "$root/tests/file_formats/laz"; do
+  if [ "$dir/node_modules/.package-lock.json" -nt "$dir/package-lock.json" ]; then
+    echo "install-deps: ${dir#"$root"/}/node_modules up to date"
+  else
+    echo "install-deps: npm ci in ${dir#"$root"/}/"
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+done

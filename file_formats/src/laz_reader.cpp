@@ -1,6 +1,7 @@
 // The LAZ file around the items: the LASzip VLR, the chunk table, and the chunk loop
 // (see laz.hpp). Every count and offset the file gives is checked against the file before
 // anything is allocated or read by it.
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -70,17 +71,20 @@ LazReader::LazReader(std::string path, std::string_view file, const LasPointData
 void LazReader::fail(const std::string& what) const { throw std::runtime_error(path_ + ": " + what); }
 
 void LazReader::readLaszipVlr(std::string_view file, const LasPointData& las) {
+  // VLRs lie between the header and the point data (which may claim to start past the end).
+  const std::size_t vlrs_end = std::min<std::size_t>(las.point_offset, file.size());
   std::size_t at = las.header_size;
   for (std::uint32_t v = 0; v < las.vlr_count; ++v) {
-    if (at + kVlrHeaderBytes > las.point_offset)
+    if (at + kVlrHeaderBytes > vlrs_end)
       fail("VLR " + std::to_string(v + 1) + " of " + std::to_string(las.vlr_count) +
-           " runs past the offset to point data");
+           " runs past the offset to point data or the end of the file");
     const std::string_view user_id = file.substr(at + 2, 16);
     const auto record_id = loadLE<std::uint16_t>(reinterpret_cast<const std::uint8_t*>(file.data() + at + 18));
     const auto length = loadLE<std::uint16_t>(reinterpret_cast<const std::uint8_t*>(file.data() + at + 20));
     const std::size_t body = at + kVlrHeaderBytes;
-    if (body + length > las.point_offset)
-      fail("VLR " + std::to_string(v + 1) + " (" + std::to_string(length) + " bytes) runs past the offset to point data");
+    if (body + length > vlrs_end)
+      fail("VLR " + std::to_string(v + 1) + " (" + std::to_string(length) +
+           " bytes) runs past the offset to point data or the end of the file");
     if (user_id.substr(0, user_id.find('\0')) == "laszip encoded" && record_id == kLaszipRecordId) {
       const auto* b = reinterpret_cast<const std::uint8_t*>(file.data() + body);
       if (length < kLaszipVlrBytes) fail("the LASzip VLR has " + std::to_string(length) + " bytes, fewer than 34");

@@ -2,6 +2,7 @@
 // file_formats::LazReader): only X, Y, Z are read. Every header value the reader relies on is
 // checked against the file before a point is touched.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -30,26 +31,32 @@ T readLE(std::string_view b, std::size_t offset) {  // LAS is little-endian, as 
 constexpr std::uint16_t kMinRecordLength[] = {20, 28, 26, 34, 57, 63, 30, 36, 38, 59, 67};
 
 /// The points of a LAZ file, its chunks decoded on every core (each chunk is independent).
+/// A bad chunk stops every thread; the first bad chunk's error is the one thrown.
 std::vector<file_formats::LazPoint> decodeLaz(const std::string& path, std::string_view file,
                                               const file_formats::LasPointData& las) {
   const file_formats::LazReader laz(path, file, las);
   std::vector<file_formats::LazPoint> points(std::size_t(las.point_count));
   const std::size_t chunks = laz.chunkCount();
   const std::size_t threads = std::min<std::size_t>(chunks, std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::exception_ptr> errors(threads);
+  std::atomic<std::size_t> first_bad{chunks};
+  std::vector<std::exception_ptr> errors(chunks);
   const auto decode = [&](std::size_t t) {
-    try {
-      for (std::size_t k = t; k < chunks; k += threads) laz.decodePoints(k, points.data() + laz.chunkFirstPoint(k));
-    } catch (...) {
-      errors[t] = std::current_exception();
+    for (std::size_t k = t; k < chunks && k < first_bad; k += threads) {
+      try {
+        laz.decodePoints(k, points.data() + laz.chunkFirstPoint(k));
+      } catch (...) {
+        errors[k] = std::current_exception();
+        for (std::size_t seen = first_bad; k < seen && !first_bad.compare_exchange_weak(seen, k);) {
+        }
+        return;
+      }
     }
   };
   std::vector<std::thread> pool;
   for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(decode, t);
   decode(0);
   for (std::thread& thread : pool) thread.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);  // the first chunk's error, in chunk order of the threads
+  if (first_bad < chunks) std::rethrow_exception(errors[first_bad]);
   return points;
 }
 
@@ -100,12 +107,14 @@ LoadedCloud readLas(const std::string& path) {
   }
   // The point records: in the file, or decoded from LAZ chunks (x, y, z first in both).
   std::vector<file_formats::LazPoint> decoded;
-  std::string_view records = b.substr(point_offset);
+  std::string_view records;
   std::size_t stride = record_length;
   if (compressed) {
     decoded = decodeLaz(path, b, {header_size, readLE<std::uint32_t>(b, 100), point_offset, format, record_length, count});
     records = {reinterpret_cast<const char*>(decoded.data()), decoded.size() * sizeof(file_formats::LazPoint)};
     stride = sizeof(file_formats::LazPoint);
+  } else {
+    records = b.substr(point_offset);  // the file holds the points (checked above)
   }
   LoadedCloud cloud;
   cloud.format = compressed ? "laz" : "las";

@@ -300,6 +300,25 @@ TEST_F(BadLaz, ALayerSizeThatLies) {
   expectError(b, {"chunk 1 of 4", "truncated", "the z layer needs 1000000 bytes"});
 }
 
+TEST_F(BadLaz, LoadCloudNamesTheFirstBadChunkWhateverThreadDecodedIt) {
+  const LasPointData d = pointData(f7);
+  const LazReader good("f7.laz", f7, d);
+  std::string b = f7;
+  for (std::size_t k : {3u, 1u})  // the point counts of chunks 2 and 4 lie
+    put<std::uint32_t>(b, std::size_t(good.chunkOffset(k)) + d.record_length, 7);
+  const fs::path path = fs::temp_directory_path() / "nbv_laz_two_bad_chunks.laz";
+  std::ofstream(path, std::ios::binary) << b;
+  try {
+    mapping::loadCloud(path.string());
+    ADD_FAILURE() << "loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string() + ": chunk 2 of 4: holds 7 points, the chunk table says 400"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove(path);
+}
+
 // Random damage inside the chunks: an error or points, never a crash or a hang (ASan runs this).
 TEST_F(BadLaz, RandomDamageInsideChunksNeverCrashes) {
   std::uint32_t state = 12345;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "sim_world/world.hpp"
 
@@ -122,6 +123,23 @@ TEST_F(Files, PointCloudsBecomeSolidVoxels) {
   const World cloud = World::fromFile(write("patch.ply", ply));
   EXPECT_NEAR(*cloud.raycast(Vector3d(2.1, 2.1, 5), -Vector3d::UnitZ(), 10.0), 5.0 - 1.2, 1e-5);
   EXPECT_THROW(World::fromFile(dir_ / "patch.ply", {}, {0.0}), std::invalid_argument);
+
+  // The same points read by another module's reader (a LAS/LAZ file): the same world.
+  std::vector<Vector3d> points;
+  for (double x = 0.05; x < 4.0; x += 0.1)
+    for (double y = 0.05; y < 4.0; y += 0.1) points.emplace_back(x, y, 1.05);
+  const World read = World::fromCloud(dir_ / "patch.laz", points);
+  EXPECT_EQ(read.name(), "patch");
+  EXPECT_EQ(read.mesh().vertices, pcd.mesh().vertices);
+  EXPECT_EQ(read.mesh().triangles, pcd.mesh().triangles);
+  EXPECT_TRUE(read.box().isApprox(pcd.box()));
+  EXPECT_TRUE(read.insideSolid(Vector3d(2.1, 2.1, 1.1)));
+  try {
+    World::fromCloud(dir_ / "far.laz", {Vector3d(0, 5.4e6, 0)});
+    ADD_FAILURE() << "a point 5400 km away accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("far.laz"), std::string::npos) << e.what();
+  }
   expectRejected(write("bad.ply", "ply\nformat ascii 1.0\nelement vertex 50\nproperty float x\nend_header\n1\n"),
                  "bad.ply");
 }

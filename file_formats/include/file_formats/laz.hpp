@@ -63,6 +63,8 @@ class LazReader {
   std::size_t chunkCount() const { return chunks_.size(); }
   std::uint64_t chunkFirstPoint(std::size_t chunk) const { return chunks_[chunk].first_point; }
   std::uint64_t chunkPoints(std::size_t chunk) const { return chunks_[chunk].points; }
+  std::uint64_t chunkOffset(std::size_t chunk) const { return chunks_[chunk].offset; }  ///< in the file
+  std::uint64_t chunkBytes(std::size_t chunk) const { return chunks_[chunk].bytes; }
 
   /// Decodes chunk `chunk` (< chunkCount()) into `records`: chunkPoints(chunk) whole LAS
   /// point records of record_length bytes. Safe to call for different chunks at once.
