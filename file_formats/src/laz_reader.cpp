@@ -20,10 +20,11 @@ constexpr std::uint16_t kLaszipRecordId = 22204;
 constexpr std::uint32_t kVariableChunkSize = 0xFFFFFFFFu;
 constexpr std::size_t kVlrHeaderBytes = 54;
 constexpr std::size_t kLaszipVlrBytes = 34;  // before the items, 6 bytes each
-// An arithmetic coder spends a small fraction of a bit on a field that keeps its value,
-// never less than its models allow: a point costs at least about 1/1000 byte. A chunk that
-// claims more points than 4096 a byte lies (and would cost time and memory without end).
-constexpr std::uint64_t kMaxPointsPerByte = 4096;
+// An arithmetic coder spends a small fraction of a bit on a field that keeps its value, but
+// never nothing: LASzip codes a chunk of 50,000 identical points (every field constant, the
+// most a file can compress) in about 310 bytes, 160 points a byte. A chunk that claims more
+// than 1024 a byte lies (and would cost time and memory for points that are not there).
+constexpr std::uint64_t kMaxPointsPerByte = 1024;
 
 enum Compressor : std::uint16_t { kNone = 0, kPointwise = 1, kPointwiseChunked = 2, kLayeredChunked = 3 };
 

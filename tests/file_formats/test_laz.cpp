@@ -2,7 +2,8 @@
 // were written by LASzip 3.5.1 itself: survey-like points (clusters of ground, roofs and
 // trees; up to 15 returns; scan angle, intensity, GPS time with flight-line jumps, RGB, NIR,
 // extra bytes; one or four scanner channels) in point formats 0-3 and 6-8, chunks of 400
-// with a partial last one, variable chunks, item versions 1-4, compressors 1-3. The LAS they
+// with a partial last one, variable chunks, item versions 1-4, compressors 1-3; and two files
+// of 200,000 identical points (the most a file compresses: 160 points a byte). The LAS they
 // are compared with is the same file decoded by laz-perf (the CTest fixture
 // laz.reference.lazperf runs it) or, where laz-perf has no decoder (item versions 1 and 4,
 // compressor 1), the LAS that LASzip wrote from the same points, committed beside the LAZ.
@@ -76,7 +77,8 @@ std::vector<std::uint8_t> decodeAllRecords(const LazReader& laz, const LasPointD
 const std::vector<std::string> kFixtures = {
     "f0",           "f1",      "f1_extra3",           "f1_pointwise",  "f1_v1_extra2",          "f2",
     "f3",           "f3_v1",   "f3_variable",         "f6",            "f6_4channels",          "f7",
-    "f7_4channels_extra2",     "f7_variable_4channels", "f8",          "f8_4channels_v4"};
+    "f7_4channels_extra2",     "f7_variable_4channels", "f8",          "f8_4channels_v4",
+    "f1_constant",  "f6_constant"};  // 200,000 identical points: the most a file compresses
 
 class LazFixture : public ::testing::TestWithParam<std::string> {
  protected:
@@ -120,7 +122,9 @@ TEST_P(LazFixture, XyzAndClassificationAloneEqualTheLasFile) {
     ASSERT_EQ(std::memcmp(&points[p].z, r + 8, 4), 0) << "point " << p;
     ASSERT_EQ(points[p].classification, cls) << "point " << p;
   }
-  EXPECT_GE(classes.size(), 4u) << "the fixture should hold several classes";
+  if (GetParam().find("constant") == std::string::npos) {
+    EXPECT_GE(classes.size(), 4u) << "the fixture should hold several classes";
+  }
 }
 
 TEST_P(LazFixture, ChunksDecodeAloneInAnyOrder) {

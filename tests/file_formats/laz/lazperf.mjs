@@ -6,8 +6,9 @@
 //                                            DIR/NAME.las beside them (laz-perf does not read
 //                                            LASzip's item version 1 or 4, nor compressor 1: those
 //                                            fixtures carry the LAS that LASzip wrote)
-//   node lazperf.mjs bench IN.laz [SECONDS]  decode speed: whole-file decodes for about SECONDS,
-//                                            one JSON line {"file", "points", "points_per_s", ...}
+//   node lazperf.mjs bench IN.laz [SECONDS]  decode speed: whole-file decodes for about SECONDS (one
+//                                            thread), one JSON line: points per second of wall
+//                                            time and of the process's CPU time
 import { existsSync, mkdirSync, readdirSync, readFileSync, writeFileSync, renameSync } from "node:fs";
 import { basename, join } from "node:path";
 import { createRequire } from "node:module";
@@ -66,6 +67,7 @@ async function bench(inPath, seconds) {
   const laz = readFileSync(inPath);
   await decodeAll(LazPerf, laz);  // warm-up (JIT, WebAssembly tier-up)
   let runs = 0, points = 0;
+  const cpu0 = process.cpuUsage();
   const start = process.hrtime.bigint();
   let elapsed = 0;
   while (elapsed < seconds || runs < 3) {
@@ -73,8 +75,11 @@ async function bench(inPath, seconds) {
     ++runs;
     elapsed = Number(process.hrtime.bigint() - start) / 1e9;
   }
+  const cpu = process.cpuUsage(cpu0);
+  const cpuSeconds = (cpu.user + cpu.system) / 1e6;  // a shared machine lends less than the wall time
   console.log(JSON.stringify({ decoder: "laz-perf 0.0.7 (node " + process.version + ", wasm)", file: basename(inPath),
-                               points, runs, seconds: elapsed, points_per_s: (points * runs) / elapsed }));
+                               points, runs, wall_s: elapsed, cpu_s: cpuSeconds,
+                               points_per_s: (points * runs) / elapsed, points_per_cpu_s: (points * runs) / cpuSeconds }));
 }
 
 const [command, ...args] = process.argv.slice(2);
