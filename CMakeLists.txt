@@ -19,12 +19,16 @@ include(NbvOptions)   # ccache, warnings, sanitizers
 include(NbvCuda)      # NBV_CUDA=AUTO|ON|OFF -> NBV_HAVE_CUDA
 include(NbvDependencies)
 
+add_subdirectory(parallel)
 add_subdirectory(nbv)
 add_subdirectory(file_formats)
 add_subdirectory(sim_world)
 add_subdirectory(mapping)
 add_subdirectory(planning)
+add_subdirectory(config)
+add_subdirectory(report)
 add_subdirectory(mission)
+add_subdirectory(flight_plan)
 add_subdirectory(examples)
 
 option(NBV_BUILD_TESTS "Build the GoogleTest suites" ON)

@@ -1,7 +1,9 @@
-# nbv::file_formats — layout checks of .pcd/.ply files before PCL or Assimp reads them, and
-# the LAZ (LASzip) point decompressor (shared by mapping and sim_world; standard library only).
+# nbv::file_formats — layout checks of .pcd/.ply files before PCL or Assimp reads them, the
+# atomic file writer every module writes its outputs with, and the LAZ (LASzip) point
+# decompressor (shared by mapping and sim_world; depends on the standard library only).
 add_library(nbv_file_formats
   src/layout_check.cpp
+  src/atomic_file.cpp
   src/laz_codec.cpp
   src/laz_items_pointwise.cpp
   src/laz_items_layered.cpp

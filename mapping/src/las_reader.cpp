@@ -1,7 +1,6 @@
 // LAS 1.0-1.4 (ASPRS), point data formats 0-10, and LAZ (LASzip-compressed LAS, decoded by
 // file_formats::LazReader): only X, Y, Z are read. Every header value the reader relies on is
 // checked against the file before a point is touched.
-#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -9,12 +8,12 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "cloud_readers.hpp"
 #include "file_formats/laz.hpp"
 #include "mapped_file.hpp"
+#include "parallel/parallel_for.hpp"
 
 namespace mapping::detail {
 
@@ -31,31 +30,24 @@ T readLE(std::string_view b, std::size_t offset) {  // LAS is little-endian, as 
 constexpr std::uint16_t kMinRecordLength[] = {20, 28, 26, 34, 57, 63, 30, 36, 38, 59, 67};
 
 /// The points of a LAZ file, its chunks decoded on every core (each chunk is independent).
-/// A bad chunk stops every thread; the first bad chunk's error is the one thrown.
+/// A bad chunk stops the chunks after it; the first bad chunk's error is the one thrown.
 std::vector<file_formats::LazPoint> decodeLaz(const std::string& path, std::string_view file,
                                               const file_formats::LasPointData& las) {
   const file_formats::LazReader laz(path, file, las);
   std::vector<file_formats::LazPoint> points(std::size_t(las.point_count));
   const std::size_t chunks = laz.chunkCount();
-  const std::size_t threads = std::min<std::size_t>(chunks, std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<std::size_t> first_bad{chunks};
   std::vector<std::exception_ptr> errors(chunks);
-  const auto decode = [&](std::size_t t) {
-    for (std::size_t k = t; k < chunks && k < first_bad; k += threads) {
-      try {
-        laz.decodePoints(k, points.data() + laz.chunkFirstPoint(k));
-      } catch (...) {
-        errors[k] = std::current_exception();
-        for (std::size_t seen = first_bad; k < seen && !first_bad.compare_exchange_weak(seen, k);) {
-        }
-        return;
+  parallel::parallelFor(chunks, 0, [&](std::size_t k) {
+    if (k > first_bad) return;
+    try {
+      laz.decodePoints(k, points.data() + laz.chunkFirstPoint(k));
+    } catch (...) {
+      errors[k] = std::current_exception();
+      for (std::size_t seen = first_bad; k < seen && !first_bad.compare_exchange_weak(seen, k);) {
       }
     }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(decode, t);
-  decode(0);
-  for (std::thread& thread : pool) thread.join();
+  });
   if (first_bad < chunks) std::rethrow_exception(errors[first_bad]);
   return points;
 }

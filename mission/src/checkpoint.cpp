@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "mapping/cloud_io.hpp"
-#include "mission/atomic_file.hpp"
+#include "file_formats/atomic_file.hpp"
 #include "mission/explore_outputs.hpp"
 
 namespace mission {
@@ -82,14 +82,14 @@ void saveCheckpoint(const fs::path& dir, const RunIdentity& run, const MissionSn
   int previous = -1;
   if (fs::exists(folder(dir) / "latest")) previous = std::stoi(readFile(folder(dir) / "latest"));
   if (previous < 0) {
-    MissionConfig config = mission.config();
-    writeFileAtomically(folder(dir) / "config.yaml", missionConfigSection(config).dump("nbv explore checkpoint"));
-    writeFileAtomically(folder(dir) / "run.json", json{{"world", run.world}, {"planner", run.planner}}.dump(2) + "\n");
+    config::MissionConfig config = mission.config();
+    file_formats::writeFileAtomically(folder(dir) / "config.yaml", config::missionConfigSection(config).dump("nbv explore checkpoint"));
+    file_formats::writeFileAtomically(folder(dir) / "run.json", json{{"world", run.world}, {"planner", run.planner}}.dump(2) + "\n");
   }
   mission.map().save(mapFile(dir, n).string());
   mapping::saveCloud(cloudFile(dir, n).string(), mission.cloud().points());
-  writeFileAtomically(stateFile(dir, n), snapshotJson(snapshot).dump() + "\n");
-  writeFileAtomically(folder(dir) / "latest", std::to_string(n) + "\n");
+  file_formats::writeFileAtomically(stateFile(dir, n), snapshotJson(snapshot).dump() + "\n");
+  file_formats::writeFileAtomically(folder(dir) / "latest", std::to_string(n) + "\n");
   if (previous >= 0 && previous != n) {
     for (const fs::path& old : {stateFile(dir, previous), mapFile(dir, previous), cloudFile(dir, previous)}) {
       fs::remove(old);
@@ -139,7 +139,7 @@ LoadedCheckpoint loadCheckpoint(const fs::path& dir) {
   } catch (const std::exception& e) {
     throw std::runtime_error(stateFile(dir, n).string() + ": " + e.what());
   }
-  MissionConfig config = loadMissionConfig(folder(dir) / "config.yaml");
+  config::MissionConfig config = config::loadMissionConfig(folder(dir) / "config.yaml");
   mapping::OccupancyMap map = mapping::OccupancyMap::load(mapFile(dir, n).string(), config.map);
   std::vector<Eigen::Vector3f> cloud = mapping::loadCloud(cloudFile(dir, n).string()).points;
   return LoadedCheckpoint{{run.at("world").get<std::string>(), run.at("planner").get<std::string>()},
