@@ -27,7 +27,7 @@ struct PlanOptions {
 Command addPlan(CLI::App& app) {
   auto opt = std::make_shared<PlanOptions>();
   app.add_option("--cloud", opt->cloud,
-                 "point cloud (.pcd, .ply, .xyz, .txt, .csv, .las): local metres, or in the CRS its LAS "
+                 "point cloud (.pcd, .ply, .xyz, .txt, .csv, .las, .laz): local metres, or in the CRS its LAS "
                  "header or --crs names")
       ->required();
   CLI::Option* crs = app.add_option("--crs", opt->crs,

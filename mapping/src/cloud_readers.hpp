@@ -32,7 +32,7 @@ inline void addPoint(RawCloud& c, double x, double y, double z) {
 RawCloud readPcd(const std::string& path);   // pcl_cloud_io.cpp
 RawCloud readPly(const std::string& path);   // pcl_cloud_io.cpp
 RawCloud readText(const std::string& path);  // text_cloud_io.cpp
-RawCloud readLas(const std::string& path);   // las_reader.cpp
+RawCloud readLas(const std::string& path);   // las_reader.cpp (.las and .laz)
 /// The CRS a LAS file's VLRs (and LAS 1.4 EVLRs) name: the OGC WKT record, else the GeoTIFF
 /// GeoKeyDirectory; none: empty. A record that runs past the file, a malformed key directory,
 /// a user-defined (32767) GeoTIFF code or an empty WKT throws, naming the record and field.

@@ -30,7 +30,7 @@ enum class InputFrame {
 
 /// What to plan.
 struct PlanRequest {
-  /// The recorded cloud (.pcd .ply .xyz .txt .csv .las): in a local frame (metres), or in a
+  /// The recorded cloud (.pcd .ply .xyz .txt .csv .las .laz): in a local frame (metres), or in a
   /// CRS the LAS header or `crs` names.
   std::string cloud;
   /// The cloud's CRS for PROJ ("EPSG:28992", "EPSG:2260+6360", WKT), given for any format;

@@ -37,7 +37,7 @@ struct CloudCrs {
 struct LoadedCloud {
   std::vector<Eigen::Vector3f> points;  ///< file coordinates − shift, finite
   std::size_t dropped_non_finite = 0;   ///< NaN/Inf points left out (logged)
-  std::string format;                   ///< "pcd", "ply", "xyz", "csv" or "las"
+  std::string format;                   ///< "pcd", "ply", "xyz", "csv", "las" or "laz"
   Eigen::Vector3d shift = Eigen::Vector3d::Zero();  ///< file coordinates of points' origin
   Eigen::AlignedBox3d file_box;  ///< the points' bounds in file coordinates (double)
   CloudCrs crs;                  ///< the CRS the file names (LAS headers), if any
@@ -54,8 +54,8 @@ enum class FileFrame {
 
 /// Reads a cloud, by extension: .pcd and .ply (PCL, after checking the header against the
 /// body), .xyz / .txt / .csv (whitespace, comma or semicolon separated; an optional header
-/// line naming x, y, z columns; '#' comments), .las (LAS 1.2-1.4, point formats 0-10;
-/// compressed .laz is refused). Any problem — missing file, unknown extension, lying header,
+/// line naming x, y, z columns; '#' comments), .las (LAS 1.2-1.4, point formats 0-10) and
+/// .laz (LASzip-compressed LAS: formats 0-3 and 6-8, chunks decoded on every core). Any problem — missing file, unknown extension, lying header,
 /// truncated body, no x/y/z fields, unparsable line, no finite point — throws
 /// std::runtime_error whose message starts with the path and names the problem.
 /// A LAS file's CRS comes from its WKT VLR or GeoTIFF keys; a malformed CRS record throws too.
