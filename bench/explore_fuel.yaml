@@ -14,19 +14,19 @@ mission:
   flight_time_budget_s: 1800
 planning:
   flight:
-    vmax: 2.0
-    amax: 2.0
-    yaw_rate: 0.9
+    vmax_mps: 2.0
+    amax_mps2: 2.0
+    yaw_rate_radps: 0.9
 mapping:
   # FUEL: sdf_map/resolution 0.1, max_ray_length 4.5
-  resolution: 0.1
-  max_range: 4.5
-  no_return_clear_range: 4.5
+  resolution_m: 0.1
+  max_range_m: 4.5
+  no_return_clear_range_m: 4.5
 # FUEL inflates obstacles by 0.2 m around a point vehicle; ours is a 0.2 m sphere with a 0.1 m margin.
 vehicle:
   shape: sphere
-  size: [0.2, 0.2, 0.2]
-  safety_margin: 0.1
+  size_m: [0.2, 0.2, 0.2]
+  safety_margin_m: 0.1
 sensors:
   depth_camera:
     # FUEL: 640 x 480 at fx = fy = 387.2 (79 x 64 deg), every second pixel used; the paper
@@ -37,13 +37,13 @@ sensors:
     vfov_deg: 60
     width: 80
     height: 60
-    min_range: 0.2
-    max_range: 4.5
+    min_range_m: 0.2
+    max_range_m: 4.5
     rate_hz: 10
 coverage:
   samples_per_m2: 4
-  tau: 0.1
-  voxel_size: 0.25
+  tau_m: 0.1
+  voxel_size_m: 0.25
 # The frontier baseline's distances are made for the outdoor 30 m scanner: with the default
 # 4 m it gave up after 3.6 % of the maze (every frontier cell near one flown to) and 85 % of
 # the bridge. Scaled to the camera, of 1.5/1.0, 2.0/1.5 and 3.0/2.5 m tried on both scenes

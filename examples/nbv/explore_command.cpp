@@ -1,19 +1,22 @@
 #include <spdlog/spdlog.h>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
+#include "mapping/cloud_io.hpp"
 #include "mission/checkpoint.hpp"
 #include "mission/exploration_mission.hpp"
 #include "mission/explore_outputs.hpp"
-#include "mission/live_view.hpp"
-#include "mission/mission_config.hpp"
-#include "mission/progress.hpp"
+#include "report/live_view.hpp"
+#include "config/mission_config.hpp"
+#include "report/progress.hpp"
 #include "sim_world/catalog.hpp"
 
 namespace nbv_cli {
@@ -47,6 +50,15 @@ sim_world::World loadWorld(const std::string& name_or_file, std::uint64_t seed) 
   if (std::filesystem::path(name).extension().empty() && !std::filesystem::exists(name, ec))
     throw std::invalid_argument("--world '" + name + "' is neither an embedded world (" + names +
                                 ") nor a world file");
+  std::string ext = std::filesystem::path(name).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".las" || ext == ".laz") {  // sim_world reads no LAS: mapping's reader does
+    const mapping::LoadedCloud cloud = mapping::loadCloud(name);
+    std::vector<Eigen::Vector3d> points;
+    points.reserve(cloud.points.size());
+    for (const Eigen::Vector3f& p : cloud.points) points.push_back(p.cast<double>());
+    return sim_world::World::fromCloud(name, points);
+  }
   return sim_world::World::fromFile(name);
 }
 
@@ -55,7 +67,7 @@ sim_world::World loadWorld(const std::string& name_or_file, std::uint64_t seed) 
 Command addExplore(CLI::App& app) {
   auto opt = std::make_shared<ExploreOptions>();
   app.add_option("--world", opt->world,
-                 "embedded world name (see `nbv worlds`) or a world file (.stl .obj .ply .pcd)");
+                 "embedded world name (see `nbv worlds`) or a world file (.stl .obj .ply .pcd .las .laz)");
   app.add_option("--planner", opt->planner,
                  "exploration strategy: particle (the paper's NBVs), fuel (FUEL's frontier clusters and global tour), "
                  "frontier (nearest frontier) or nbvp (receding-horizon RRT)")
@@ -82,11 +94,11 @@ Command addExplore(CLI::App& app) {
       opt->world = resumed->run.world;
       opt->planner = resumed->run.planner;
     }
-    mission::MissionConfig config = resumed ? resumed->config
-                                    : opt->config.empty() ? mission::MissionConfig{}
-                                                          : mission::loadMissionConfig(opt->config);
+    config::MissionConfig config = resumed ? resumed->config
+                                    : opt->config.empty() ? config::MissionConfig{}
+                                                          : config::loadMissionConfig(opt->config);
     if (opt->print_config) {
-      std::fputs(mission::missionConfigSection(config).dump("nbv mission configuration").c_str(), stdout);
+      std::fputs(config::missionConfigSection(config).dump("nbv mission configuration").c_str(), stdout);
       return 0;
     }
     if (seed->count() > 0) config.mission.seed = opt->seed;
@@ -112,13 +124,13 @@ Command addExplore(CLI::App& app) {
       so_far.termination = "running (checkpoint after round " + std::to_string(so_far.rounds) + ")";
       mission::writeExploreOutputs(opt->out, so_far, run, world, /*png=*/false);
     };
-    std::unique_ptr<mission::LiveView> view;
+    std::unique_ptr<report::LiveView> view;
     if (opt->view) {
-      view = std::make_unique<mission::LiveView>(mission::LiveView::Options{opt->view_port, {}});
+      view = std::make_unique<report::LiveView>(report::LiveView::Options{opt->view_port, {}});
       view->start();
       spdlog::info("explore: live view at {}", view->url());
     }
-    mission::ProgressBar bar("explore", config.mission.flight_time_budget_s);
+    report::ProgressBar bar("explore", config.mission.flight_time_budget_s);
     double next_view_t = 0.0;
     const mission::MissionResult result = run.run([&](const mission::MissionResult& so_far) {
       const mission::CoverageSample c = so_far.coverage.last();

@@ -20,6 +20,7 @@
 
 #include "cloud_readers.hpp"
 #include "file_formats/layout_check.hpp"
+#include "file_formats/atomic_file.hpp"
 #include "file_util.hpp"
 #include "mapped_file.hpp"
 
@@ -32,7 +33,7 @@ namespace {
 }
 
 /// x, y, z of every point of a PCLPointCloud2, whatever their numeric type.
-LoadedCloud extractXyz(const std::string& path, const pcl::PCLPointCloud2& c, const char* format) {
+RawCloud extractXyz(const std::string& path, const pcl::PCLPointCloud2& c, const char* format) {
   const pcl::PCLPointField* f[3] = {nullptr, nullptr, nullptr};
   for (const pcl::PCLPointField& field : c.fields)
     for (int a = 0; a < 3; ++a)
@@ -45,7 +46,7 @@ LoadedCloud extractXyz(const std::string& path, const pcl::PCLPointCloud2& c, co
     if (f[a]->datatype < 1 || f[a]->datatype > 8 || f[a]->offset + width[f[a]->datatype] > c.point_step)
       fail(path, "field " + f[a]->name + " has a bad type or offset");
   }
-  LoadedCloud cloud;
+  RawCloud cloud;
   cloud.format = format;
   cloud.points.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -97,7 +98,7 @@ pcl::PointCloud<pcl::PointXYZ> toPcl(const std::vector<Eigen::Vector3f>& points)
 
 }  // namespace
 
-LoadedCloud readPcd(const std::string& path) {
+RawCloud readPcd(const std::string& path) {
   {
     const MappedFile file(path);
     file_formats::checkPcdLayout(path, file.bytes());
@@ -107,7 +108,7 @@ LoadedCloud readPcd(const std::string& path) {
   return extractXyz(path, c, "pcd");
 }
 
-LoadedCloud readPly(const std::string& path) {
+RawCloud readPly(const std::string& path) {
   {
     const MappedFile file(path);
     file_formats::checkPlyLayout(path, file.bytes());
@@ -119,15 +120,15 @@ LoadedCloud readPly(const std::string& path) {
 
 void writePcd(const std::string& path, const std::vector<Eigen::Vector3f>& points) {
   const auto c = toPcl(points);
-  writeFileAtomicallyByName(path, [&](const std::string& tmp) {
-    if (pcl::io::savePCDFileBinary(tmp, c) < 0) fail(path, "PCL could not write it");
+  file_formats::writeFileAtomicallyByName(path, [&](const std::filesystem::path& tmp) {
+    if (pcl::io::savePCDFileBinary(tmp.string(), c) < 0) fail(path, "PCL could not write it");
   });
 }
 
 void writePly(const std::string& path, const std::vector<Eigen::Vector3f>& points) {
   const auto c = toPcl(points);
-  writeFileAtomicallyByName(path, [&](const std::string& tmp) {
-    if (pcl::io::savePLYFileBinary(tmp, c) < 0) fail(path, "PCL could not write it");
+  file_formats::writeFileAtomicallyByName(path, [&](const std::filesystem::path& tmp) {
+    if (pcl::io::savePLYFileBinary(tmp.string(), c) < 0) fail(path, "PCL could not write it");
   });
 }
 

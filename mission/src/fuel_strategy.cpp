@@ -49,7 +49,7 @@ nbv::Viewpoint reportViewpoint(const FuelViewpoint& v, const mapping::TrackedFro
 
 class FuelStrategy : public ExplorationStrategy {
  public:
-  FuelStrategy(const FuelStrategyParams& params, planning::PlanningParams planning, SensorView view)
+  FuelStrategy(const config::FuelStrategyParams& params, planning::PlanningParams planning, SensorView view)
       : params_(params.scale_with_sensor_range ? params.scaled(view.rangeM() / params.reference_range_m) : params),
         planning_(std::move(planning)),
         view_(view) {}
@@ -350,7 +350,7 @@ class FuelStrategy : public ExplorationStrategy {
     return Eigen::Vector3d::Zero();
   }
 
-  FuelStrategyParams params_;
+  config::FuelStrategyParams params_;
   planning::PlanningParams planning_;
   SensorView view_;
   std::optional<mapping::FrontierStructure> fis_;
@@ -366,7 +366,7 @@ class FuelStrategy : public ExplorationStrategy {
 
 }  // namespace
 
-std::unique_ptr<ExplorationStrategy> makeFuelStrategy(const MissionConfig& config) {
+std::unique_ptr<ExplorationStrategy> makeFuelStrategy(const config::MissionConfig& config) {
   return std::make_unique<FuelStrategy>(config.fuel, config.planning, SensorView::of(config));
 }
 

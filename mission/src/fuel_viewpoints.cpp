@@ -46,16 +46,16 @@ SensorView SensorView::band(double min_elevation_deg, double max_elevation_deg, 
   return v;
 }
 
-SensorView SensorView::of(const MissionConfig& c) {
+SensorView SensorView::of(const config::MissionConfig& c) {
   const auto fused = [&](double sensor_range) {
     return c.map.max_range > 0.0 ? std::min(sensor_range, c.map.max_range) : sensor_range;
   };
   switch (c.mission.sensor) {
-    case SensorKind::DepthCamera:
+    case config::SensorKind::DepthCamera:
       return frustum(c.camera.hfov_deg, c.camera.vfov_deg, fused(c.camera.max_range), c.camera.mount);
-    case SensorKind::Lidar3D:
+    case config::SensorKind::Lidar3D:
       return band(c.lidar.elevation_min_deg, c.lidar.elevation_max_deg, fused(c.lidar.max_range), 0.0);
-    case SensorKind::Hokuyo2D: {
+    case config::SensorKind::Hokuyo2D: {
       // The fan's middle beam points down: its edges rise fov / 2 - 90 deg above the horizontal.
       // Fixed (or nodding) it sweeps round only when the vehicle turns: half a turn does it.
       const bool rotating = c.hokuyo.motion == sim_world::Hokuyo2DParams::Motion::Rotating;
@@ -86,7 +86,7 @@ int countVisibleCells(const Eigen::Vector3d& position, double yaw, const std::ve
   return visible;
 }
 
-std::vector<FuelViewpoint> sampleViewpoints(const mapping::TrackedFrontier& cluster, const FuelStrategyParams& p,
+std::vector<FuelViewpoint> sampleViewpoints(const mapping::TrackedFrontier& cluster, const config::FuelStrategyParams& p,
                                             const SensorView& view, const planning::PathPlanner& planner,
                                             const mapping::FrontierTracker& tracker) {
   std::vector<FuelViewpoint> views;

@@ -28,6 +28,7 @@
 #include <utility>
 #include <vector>
 
+#include "../support/las_file.hpp"
 #include "../support/nbv_process.hpp"
 
 extern char** environ;
@@ -120,6 +121,25 @@ std::string lasFile(std::uint32_t header_count, std::uint32_t points,
   return h + body;
 }
 
+/// The committed LAZ fixture tests/file_formats/laz/data/NAME (LASzip-written; format 1: 4
+/// chunks of 400 points, 1300 in all), with `edit` applied.
+std::string lazFixture(const std::string& name, const std::function<void(std::string&)>& edit = {}) {
+  std::ifstream in(std::string(NBV_LAZ_DATA_DIR) + "/" + name, std::ios::binary);
+  std::string b{std::istreambuf_iterator<char>(in), {}};
+  if (edit) edit(b);
+  return b;
+}
+template <class T>
+void putAt(std::string& b, std::size_t at, T v) {
+  std::memcpy(&b[at], &v, sizeof v);
+}
+/// Where the LAZ file `b` keeps its chunk table's offset (at the point data offset).
+std::size_t chunkTableOffsetAt(const std::string& b) {
+  std::uint32_t point_offset;
+  std::memcpy(&point_offset, &b[96], 4);
+  return point_offset;
+}
+
 /// A binary STL that claims `claimed` triangles and holds `held`.
 std::string binaryStl(std::uint32_t claimed, std::uint32_t held) {
   std::string s(80, ' ');
@@ -160,6 +180,28 @@ Case world(const std::string& test, const std::string& name, const std::string& 
           {"explore", "--world", "{dir}/" + name, "--backend", "cpu", "--out", "{out}"},
           {"{dir}/" + name, std::move(what)},
           {{name, bytes}}};
+}
+
+/// The test ground as an AHN-like LAS 1.2 tile in RD New (corner 121 897, 487 397, NAP 10 m),
+/// its CRS in GeoTIFF keys as `keys` say.
+std::string rdTile(const std::vector<std::pair<std::uint16_t, std::uint16_t>>& keys) {
+  std::vector<Eigen::Vector3d> pts;
+  for (const auto& p : groundPoints()) pts.push_back(Eigen::Vector3d(121897.0 + p[0], 487397.0 + p[1], 10.0 + p[2]));
+  nbv_test::LasLayout l;
+  l.vlrs = {{"LASF_Projection", 34735, nbv_test::geoKeyDirectory(keys)}};
+  return nbv_test::lasFile(l, pts);
+}
+const std::vector<std::pair<std::uint16_t, std::uint16_t>> kAhnKeys = {{1024, 1}, {3072, 28992}, {4096, 5709}};
+
+/// `nbv plan` on an RD New tile file `{dir}/tile.las`, box and start in RD New.
+std::vector<std::string> planTile(const std::string& config = "{data}/plan_small.yaml") {
+  return {kPlan, "--cloud", "{dir}/tile.las", "--config", config, "--backend", "cpu", "--bbox",
+          "121897,487397,10,121903,487403,16", "--start", "121898,487402,14", "--out", "{out}"};
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 std::vector<Case> cases() {
@@ -266,7 +308,38 @@ std::vector<Case> cases() {
       cloud("LasPointsInsideHeader", "offset.las",
             lasFile(3, 3, [](std::string& h) { const std::uint32_t o = 100; std::memcpy(&h[96], &o, 4); }),
             "offset to point data 100 lies inside the header"),
-      cloud("LazRefused", "cloud.laz", lasFile(3, 3), "compressed LAZ is not supported"),
+      cloud("LazWithoutLaszipVlr", "novlr.laz", lasFile(3, 3, [](std::string& h) { h[104] = char(0x80); }),
+            "compressed (LAZ) point data without a LASzip VLR"),
+      cloud("LazFileCutShort", "cut.laz", lazFixture("f1.laz", [](std::string& b) { b.resize(b.size() * 2 / 3); }),
+            "lies outside the point data"),
+      cloud("LazChunkCutShort", "chunk.laz", lazFixture("f1.laz", [](std::string& b) {
+              // chunk 3's second half is gone, the chunk table moved up behind it
+              const std::size_t at = chunkTableOffsetAt(b);
+              std::uint64_t table;
+              std::memcpy(&table, &b[at], 8);
+              const std::size_t cut = at + 8 + std::size_t(table - at - 8) * 5 / 8;
+              b = b.substr(0, cut) + b.substr(std::size_t(table));
+              putAt<std::uint64_t>(b, at, cut);
+            }),
+            "chunk 3 of 4: truncated (needs"),
+      cloud("LazChunkTableOffsetWrong", "offset.laz",
+            lazFixture("f1.laz", [](std::string& b) { putAt<std::uint64_t>(b, chunkTableOffsetAt(b), 1u << 30); }),
+            "the chunk table's offset 1073741824 lies outside the point data"),
+      cloud("LazUnknownCompressor", "compressor.laz",
+            lazFixture("f1.laz", [](std::string& b) { putAt<std::uint16_t>(b, b.find("laszip encoded") + 52, 9); }),
+            "unknown LASzip compressor 9"),
+      cloud("LazUnknownItemVersion", "version.laz",
+            lazFixture("f1.laz", [](std::string& b) { putAt<std::uint16_t>(b, b.find("laszip encoded") + 52 + 38, 7); }),
+            "POINT10 version 7 is not supported"),
+      cloud("LazPointCountLies", "count.laz",
+            lazFixture("f1.laz", [](std::string& b) { putAt<std::uint32_t>(b, 107, 5000); }),
+            "the header counts 5000 points, 4 chunks of 400 hold 1201 to 1600"),
+      cloud("LazChunkCountLies", "chunks.laz", lazFixture("f1.laz", [](std::string& b) {
+              std::uint64_t table;
+              std::memcpy(&table, &b[chunkTableOffsetAt(b)], 8);
+              putAt<std::uint32_t>(b, std::size_t(table) + 4, 2);
+            }),
+            "the header counts 1300 points, 2 chunks of 400 hold 401 to 800"),
       cloud("UnknownCloudExtension", "cloud.e57", "whatever", "unknown cloud format '.e57'"),
       // --- mission YAML -------------------------------------------------------------------------
       {"ConfigMissing", planArgs("{data}/ground_one_hole.xyz", "{dir}/none.yaml"),
@@ -284,12 +357,12 @@ std::vector<Case> cases() {
       config("ConfigSectionIsANumber", "planning: 5\n", "planning: expected a map of settings, got \"5\""),
       config("ConfigZeroParticles", "particle:\n  simulation:\n    particle_count: 0\n",
              "particle.simulation.particle_count"),
-      config("ConfigNegativeRadius", "particle:\n  simulation:\n    particle_radius: -0.25\n",
+      config("ConfigNegativeRadius", "particle:\n  simulation:\n    particle_radius_m: -0.25\n",
              "particle.simulation.particle_radius"),
       config("ConfigParticleCountOverCap", "particle:\n  simulation:\n    particle_count: 100000000\n",
              "mission.yaml:3: particle.simulation.particle_count: must be in [1, 16777216], got 100000000"),
-      config("ConfigVectorOfTwo", "vehicle:\n  size: [0.3, 0.3]\n",
-             "vehicle.size: expected a list of 3 numbers [x, y, z], got a list"),
+      config("ConfigVectorOfTwo", "vehicle:\n  size_m: [0.3, 0.3]\n",
+             "vehicle.size_m: expected a list of 3 numbers [x, y, z], got a list"),
       config("ConfigUnknownChoice", "particle:\n  backend: gpu\n",
              "particle.backend: expected one of auto, cpu, cuda, got \"gpu\""),
       config("ConfigNegativeSeed", "mission:\n  seed: -1\n",
@@ -298,7 +371,7 @@ std::vector<Case> cases() {
              "mission.max_rounds: value 99999999999 does not fit"),
       config("ConfigReserveOverBudget", "mission:\n  flight_time_budget_s: 300\n  reserve_s: 400\n",
              "reserve_s (400) must be less than flight_time_budget_s (300)"),
-      config("ConfigNaN", "planning:\n  flight:\n    vmax: .nan\n", "planning.flight.vmax: expected a number"),
+      config("ConfigNaN", "planning:\n  flight:\n    vmax_mps: .nan\n", "planning.flight.vmax_mps: expected a number"),
       config("ConfigFuelUnknownKey", "fuel:\n  refine: true\n", "mission.yaml:2: fuel.refine: unknown key"),
       config("ConfigFuelRingsInverted", "fuel:\n  candidate_rmin_m: 4\n  candidate_rmax_m: 2\n",
              "fuel: candidate_rmax_m (2) must be at least candidate_rmin_m (4)"),
@@ -314,14 +387,14 @@ std::vector<Case> cases() {
        {kPlan, "--cloud", "{data}/ground_one_hole.xyz", "--config", "{dir}/morton.yaml", "--backend", "cpu",
         "--bbox", "0,0,0,513,513,2049", "--start", "1,5,4", "--out", "{out}"},
        {"hash_cell_size = 1", "cell_order morton", "2^30 spatial-hash keys"},
-       {{"morton.yaml", "particle:\n  simulation:\n    particle_radius: 0.5\n    cell_order: morton\n"
-                        "    gain_cell_horizontal: 4\n    gain_cell_vertical: 4\n"}}},
+       {{"morton.yaml", "particle:\n  simulation:\n    particle_radius_m: 0.5\n    cell_order: morton\n"
+                        "    gain_cell_horizontal_m: 4\n    gain_cell_vertical_m: 4\n"}}},
       {"TablesExceedHostMemory",
        {kPlan, "--cloud", "{data}/ground_one_hole.xyz", "--config", "{dir}/big.yaml", "--backend", "cpu", "--bbox",
         "0,0,0,512,512,512", "--start", "1,5,4", "--out", "{out}"},
        {"nbv cpu: the simulation tables need", "(particles 1792, spatial hash 16384, gain grid 16384)",
         "MiB available"},
-       {{"big.yaml", "particle:\n  simulation:\n    particle_count: 16777216\n    gain_cell_vertical: 0.5\n"}},
+       {{"big.yaml", "particle:\n  simulation:\n    particle_count: 16777216\n    gain_cell_vertical_m: 0.5\n"}},
        {},
        false,
        34690.0 * 1048576.0},
@@ -338,7 +411,7 @@ std::vector<Case> cases() {
        {"unknown world 'atlantis'", "valid names: urban"}},
       {"ObservableSeedWithoutFlag", {"worlds", "--seed", "2"}, {"--seed requires --observable"}},
       {"ObservableBadConfig", {"worlds", "--observable", "--world", "urban", "--config", "{dir}/mission.yaml"},
-       {"{dir}/mission.yaml", "coverage.tau: must be > 0"}, {{"mission.yaml", "coverage: {tau: -1}\n"}}},
+       {"{dir}/mission.yaml", "coverage.tau_m: must be > 0"}, {{"mission.yaml", "coverage: {tau_m: -1}\n"}}},
       // --- world files for `nbv explore` ----------------------------------------------------------
       {"WorldMissing", {"explore", "--world", "{dir}/nowhere.stl", "--backend", "cpu", "--out", "{out}"},
        {"{dir}/nowhere.stl", "does not exist"}},
@@ -347,6 +420,8 @@ std::vector<Case> cases() {
       {"WorldIsAFolder", {"explore", "--world", "{dir}/scene.obj", "--backend", "cpu", "--out", "{out}"},
        {"{dir}/scene.obj", "is a directory"}, {}, {"scene.obj"}},
       world("WorldEmptyStl", "empty.stl", "", "is empty"),
+      world("WorldLazCutShort", "cut.laz", lazFixture("f7.laz", [](std::string& b) { b.resize(b.size() / 2); }),
+            "lies outside the point data"),
       world("WorldStlRandomBytes", "random.stl", randomBytes(3000, 4), "could not be read"),
       world("WorldStlClaimsMoreTriangles", "short.stl", binaryStl(1000, 1), "could not be read"),
       world("WorldObjFaceIndexOutOfRange", "index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", "index.obj"),
@@ -370,6 +445,40 @@ std::vector<Case> cases() {
       world("WorldVertexTooFarAway", "far.obj", "v 0 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n",
             "has a vertex farther than 1e6 m from the origin"),
       world("WorldUnsupportedExtension", "scene.fbx", "Kaydara FBX Binary", "unsupported extension '.fbx'"),
+      // --- georeferenced clouds: CRS records, --crs, --bbox-crs, vertical datums (issue 33) --------
+      {"CrsUnknownToProj", planWith({"--crs", "EPSG:999999"}), {"EPSG:999999", "PROJ does not know it"}},
+      {"CrsEmpty", planWith({"--crs", ""}), {"--crs: empty"}},
+      {"CrsGeocentric", planWith({"--crs", "EPSG:4978"}), {"EPSG:4978", "not a projected or geographic 2-D CRS"}},
+      {"BboxCrsUnknown", planWith({"--bbox-crs", "grid"}), {"--bbox-crs", "grid", "expected file or local"}},
+      {"OriginBesideACrs", planWith({"--crs", "EPSG:28992", "--origin", "52,5,0"}),
+       {"--origin", "georeferenced", "drop --origin"}},
+      {"LasGeoKeyUserDefined", planTile(), {"{dir}/tile.las", "GeoKeyDirectory", "32767"},
+       {{"tile.las", rdTile({{3072, 32767}})}}},
+      {"LasGeoKeyUnknownEpsgCode", planTile(), {"EPSG:65000", "PROJ does not know it"},
+       {{"tile.las", rdTile({{3072, 65000}})}}},
+      {"LasGeoKeyDirectoryTruncated", planTile(), {"{dir}/tile.las", "NumberOfKeys 5 needs 48 bytes, the record has 32"},
+       {{"tile.las", [] {
+          std::string b = rdTile(kAhnKeys);  // 3 keys; the directory's header claims 5
+          const std::uint16_t claimed = 5;
+          std::memcpy(&b[227 + 54 + 6], &claimed, 2);
+          return b;
+        }()}}},
+      {"LasVlrPastTheEnd", planTile(), {"{dir}/tile.las", "VLR 1 of 1", "runs past the end of the file"},
+       {{"tile.las", [] {
+          std::string b = rdTile(kAhnKeys);
+          const std::uint16_t length = 65000;
+          std::memcpy(&b[227 + 20], &length, 2);
+          return b;
+        }()}}},
+      {"AbsoluteAltitudesFromNapWithoutItsGrid", planTile("{dir}/mission.yaml"), {"NAP height", "nlgeo2018"},
+       {{"tile.las", rdTile(kAhnKeys)},
+        {"mission.yaml", [] {
+          std::string yaml = readFile(std::string(NBV_TEST_PLAN_DATA) + "/plan_small.yaml");
+          return yaml.replace(yaml.find("export:\n"), 8, "export:\n  altitude_frame: absolute\n");
+        }()}}},
+      {"AhnTileInRdNewPlansWithoutOrigin", planTile(), {"RD New", "NBVs flown"}, {{"tile.las", rdTile(kAhnKeys)}}, {},
+       true},
+
       // --- some bad points among good ones: planned, with a warning -----------------------------
       {"XyzSomeNaNPointsDropped", planArgs("{dir}/some_nan.xyz"), {"dropped 3 non-finite points", "NBVs flown"},
        {{"some_nan.xyz", ground_xyz + "nan 1 1\n1 inf 1\n1 1 -inf\n"}}, {}, true},

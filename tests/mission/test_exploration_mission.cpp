@@ -9,45 +9,27 @@
 
 #include "mission/exploration_mission.hpp"
 #include "mission/explore_outputs.hpp"
-#include "sim_world/mesh.hpp"
+#include "small_world.hpp"
 
 namespace {
 
 using Eigen::AlignedBox3d;
 using Eigen::Vector3d;
 
-/// A 24 x 24 x 12 m box: a ground slab and two blocks; home in a free corner.
-sim_world::World smallWorld() {
-  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
-  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(2, -4, 0), Vector3d(6, 4, 5))));
-  mesh.append(sim_world::makeBox(AlignedBox3d(Vector3d(-6, 3, 0), Vector3d(-2, 7, 3))));
-  return sim_world::World::fromMesh("small", mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)),
-                                    Vector3d(-9, -9, 0));
-}
+using mission_test::groundAnd;
+using mission_test::smallWorld;
 
-/// smallWorld's ground slab, box and home (-9, -9, 0), with one block instead of its two.
-sim_world::World groundAnd(const std::string& name, const AlignedBox3d& block) {
-  sim_world::TriangleMesh mesh = sim_world::makeBox(AlignedBox3d(Vector3d(-14, -14, -1), Vector3d(14, 14, 0)));
-  mesh.append(sim_world::makeBox(block));
-  return sim_world::World::fromMesh(name, mesh, AlignedBox3d(Vector3d(-12, -12, 0), Vector3d(12, 12, 12)),
-                                    Vector3d(-9, -9, 0));
-}
-
-mission::MissionConfig smallConfig() {
-  mission::MissionConfig c;
+config::MissionConfig smallConfig() {
+  config::MissionConfig c = mission_test::lightConfig();  // 1 deg beams: a lighter sensor for a test
   c.mission.flight_time_budget_s = 150.0;
   c.mission.reserve_s = 10.0;
   c.mission.takeoff_altitude_m = 8.0;
   c.mission.max_rounds = 12;
-  c.hokuyo.beams = 271;  // 1 deg steps: a lighter sensor for a test
-  c.hokuyo.rate_hz = 20.0;
   c.particle.backend = nbv::Backend::Cpu;
   c.particle.simulation.particle_count = 2048;
   c.particle.simulation.max_steps = 600;
   c.particle.simulation.max_time_ms = 0.0;  // steps, not wall time, end a round: the same flight on any machine
   c.particle.simulation.merge_radius = 3.0f;
-  c.coverage.samples_per_m2 = 2.0;
-  c.coverage.voxel_size = 1.0;
   return c;
 }
 
@@ -97,7 +79,7 @@ INSTANTIATE_TEST_SUITE_P(All, Planners, ::testing::Values("particle", "fuel", "f
 // The downward fan sees one line while the vehicle hovers: each strategy's routes end with its
 // own turn in place (view_sweep_deg), appended by the loop, at the yaw rate.
 TEST(ViewSweep, EachPlannersRoutesEndWithItsTurnInPlace) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 3;
   c.particle.view_sweep_deg = 135.0;
   c.particle.view_sweep_on_arrival = false;
@@ -123,7 +105,7 @@ TEST(ViewSweep, EachPlannersRoutesEndWithItsTurnInPlace) {
 // The particle planner sweeps its turn as the route's last segment arrives (by default): the
 // arrival's sweep and the turn in place after it, if any, add up to view_sweep_deg.
 TEST(ViewSweep, TheParticlePlannerSweepsOnArrival) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 3;
   c.particle.view_sweep_deg = 135.0;
   ASSERT_TRUE(c.particle.view_sweep_on_arrival);
@@ -143,7 +125,7 @@ TEST(ViewSweep, TheParticlePlannerSweepsOnArrival) {
 // battery) on the CPU backend covers 90 % of a small world, without a contact, and lands.
 // Only what the world's size dictates differs: a climb of 8 m and a merge radius of 3 m.
 TEST(DefaultMission, CoversNinetyPercentOfASmallWorldOnTheCpu) {
-  mission::MissionConfig c;
+  config::MissionConfig c;
   c.particle.backend = nbv::Backend::Cpu;
   c.mission.takeoff_altitude_m = 8.0;
   c.mission.coverage_target = 0.9;
@@ -166,7 +148,7 @@ double secondsOfRounds(const mission::MissionResult& r) {
 // is computed during the end of the route before it, and the vehicle waits only for what is
 // left of it. With planning ahead off it hovers for every round in full.
 TEST(RoundsAhead, TheVehicleWaitsOnlyForWhatARoundHasLeft) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.loop.plan_ahead_factor = 0.0;
   const mission::MissionResult hovering = mission::ExplorationMission(c, smallWorld(), "particle").run();
   EXPECT_EQ(hovering.rounds_planned_ahead, 0);
@@ -185,7 +167,7 @@ TEST(RoundsAhead, TheVehicleWaitsOnlyForWhatARoundHasLeft) {
 }
 
 TEST(Termination, CoverageTargetEndsTheMission) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.coverage_target = 0.05;
   mission::ExplorationMission run(c, smallWorld(), "frontier");
   const mission::MissionResult r = run.run();
@@ -194,7 +176,7 @@ TEST(Termination, CoverageTargetEndsTheMission) {
 }
 
 TEST(Termination, RoundLimitEndsTheMission) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1;
   mission::ExplorationMission run(c, smallWorld(), "frontier");
   const mission::MissionResult r = run.run();
@@ -203,7 +185,7 @@ TEST(Termination, RoundLimitEndsTheMission) {
 }
 
 TEST(Termination, BudgetEndsTheMissionWithTheReserveKept) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.flight_time_budget_s = 40.0;
   c.mission.reserve_s = 5.0;
   mission::ExplorationMission run(c, smallWorld(), "frontier");
@@ -217,7 +199,7 @@ TEST(Termination, BudgetEndsTheMissionWithTheReserveKept) {
 TEST(Termination, ASealedPocketEndsWithAReasonNotAHang) {
   // A closed hollow box: its inside stays unknown and unreachable for good.
   const auto world = groundAnd("pocket", AlignedBox3d(Vector3d(-3, -3, 0), Vector3d(3, 3, 4)));
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1000;
   c.mission.flight_time_budget_s = 900.0;
   for (const char* planner : {"particle", "fuel", "frontier"}) {
@@ -232,7 +214,7 @@ TEST(Termination, ASealedPocketEndsWithAReasonNotAHang) {
 // ---- fault injection: the mission carries on, or ends safely at home ------------------------
 
 TEST(Faults, NoisySensingAndABackendLostMidRunStillExploreSafely) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.hokuyo.noise = {0.05, 0.3};               // 5 cm range noise, 30 % of the beams dropped
   c.localisation.position_noise = 0.05;       // 5 cm
   c.localisation.yaw_noise = M_PI / 180.0;    // 1 degree
@@ -245,7 +227,7 @@ TEST(Faults, NoisySensingAndABackendLostMidRunStillExploreSafely) {
 }
 
 TEST(Faults, PlannerTimeOutsEndTheMissionSafelyAtHome) {
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.planning.time_budget_s = 1e-4;  // OMPL gives up on nearly every query
   for (const char* planner : {"particle", "frontier"}) {
     mission::ExplorationMission run(c, smallWorld(), planner);
@@ -260,7 +242,7 @@ TEST(Faults, PlannerTimeOutsEndTheMissionSafelyAtHome) {
 // home that the operator missed is hit, and the contact says when, where and in which phase.
 TEST(Faults, AContactIsRecordedWithItsPhaseAndWhatTheMapSaid) {
   const sim_world::World world = groundAnd("beam over home", AlignedBox3d(Vector3d(-11, -11, 4), Vector3d(-7, -7, 4.5)));
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1;
   mission::ExplorationMission run(c, world, "frontier");
   const mission::MissionResult r = run.run();
@@ -281,7 +263,7 @@ TEST(Faults, AContactIsRecordedWithItsPhaseAndWhatTheMapSaid) {
 // map cell to spare, so that the next hits on the face do not close it in again.
 TEST(Escape, AVehicleTooCloseToAWallMovesOffWithACellToSpare) {
   const sim_world::World world = groundAnd("wall beside home", AlignedBox3d(Vector3d(-12, -8.1, 0), Vector3d(-6, -7.9, 12)));
-  mission::MissionConfig c = smallConfig();
+  config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1;
   c.loop.free_bubble_radius_m = 3.0;  // room around the climb's top, which one scan leaves unknown
   mission::ExplorationMission run(c, world, "frontier");

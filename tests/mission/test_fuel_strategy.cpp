@@ -129,8 +129,8 @@ TEST(FuelView, ACameraSeesTheFrontierCellsInItsFrustumAndInSight) {
 }
 
 TEST(FuelView, TheMissionsSensorGivesTheView) {
-  mission::MissionConfig c;
-  c.mission.sensor = mission::SensorKind::Hokuyo2D;
+  config::MissionConfig c;
+  c.mission.sensor = config::SensorKind::Hokuyo2D;
   mission::SensorView v = mission::SensorView::of(c);
   EXPECT_EQ(v.sweepDeg(), 180.0);
   EXPECT_EQ(v.rangeM(), 30.0);
@@ -139,7 +139,7 @@ TEST(FuelView, TheMissionsSensorGivesTheView) {
   EXPECT_FALSE(v.sees(Vector3d::Zero(), 0, Vector3d(5, 0, 5.2)));  // above the fan's edge
   c.hokuyo.motion = sim_world::Hokuyo2DParams::Motion::Rotating;
   EXPECT_EQ(mission::SensorView::of(c).sweepDeg(), 0.0) << "a rotating fan sweeps by itself";
-  c.mission.sensor = mission::SensorKind::DepthCamera;
+  c.mission.sensor = config::SensorKind::DepthCamera;
   c.camera.max_range = 4.5;
   c.map.max_range = 4.0;
   v = mission::SensorView::of(c);
@@ -161,7 +161,7 @@ TEST(FuelViewpoints, RingSamplesInFreeSpaceFaceTheClusterAndAreRankedByWhatTheyS
   const planning::PathPlanner planner(collision, pp);
   const mapping::TrackedFrontier cluster = mapping::makeFrontier(frontierLayer(), 0.3);
   const mission::SensorView camera = mission::SensorView::frustum(80, 60, 4.5, {});
-  const mission::FuelStrategyParams params;
+  const config::FuelStrategyParams params;
   const auto views = mission::sampleViewpoints(cluster, params, camera, planner, r.tracker);
   ASSERT_GE(views.size(), 10u);
   for (std::size_t k = 0; k < views.size(); ++k) {
@@ -178,7 +178,7 @@ TEST(FuelViewpoints, RingSamplesInFreeSpaceFaceTheClusterAndAreRankedByWhatTheyS
       EXPECT_LE(v.visible, views[k - 1].visible);
     }
   }
-  mission::FuelStrategyParams strict = params;
+  config::FuelStrategyParams strict = params;
   strict.min_visible_cells = 10000;
   EXPECT_TRUE(mission::sampleViewpoints(cluster, strict, camera, planner, r.tracker).empty());
 }
@@ -275,8 +275,8 @@ sim_world::World smallRoom() {
   return sim_world::World::fromMesh("room", m, AlignedBox3d(Vector3d(0, 0, 0), Vector3d(10, 8, 3)), Vector3d(1.5, 1.5, 0));
 }
 
-mission::MissionConfig fuelRoomConfig() {
-  mission::MissionConfig c = mission::loadMissionConfig(std::string(NBV_BENCH_CONFIG_DIR) + "/explore_fuel.yaml");
+config::MissionConfig fuelRoomConfig() {
+  config::MissionConfig c = config::loadMissionConfig(std::string(NBV_BENCH_CONFIG_DIR) + "/explore_fuel.yaml");
   c.map.resolution = 0.2;  // lighter than the paper's 0.1 m, for a test
   c.camera.width = 96;
   c.camera.height = 72;
@@ -290,7 +290,7 @@ mission::MissionConfig fuelRoomConfig() {
 }  // namespace
 
 TEST(FuelInTheLoop, ExploresASmallRoomToNinetyPercentWithoutContactAndSaysWhyItEnds) {
-  const mission::MissionConfig c = fuelRoomConfig();
+  const config::MissionConfig c = fuelRoomConfig();
   mission::ExplorationMission run(c, smallRoom(), "fuel");
   const mission::MissionResult r = run.run();
   EXPECT_TRUE(r.collisions.empty());
@@ -302,7 +302,7 @@ TEST(FuelInTheLoop, ExploresASmallRoomToNinetyPercentWithoutContactAndSaysWhyItE
 }
 
 TEST(FuelInTheLoop, ASceneWhereNoViewpointSeesAFrontierEndsWithThatReason) {
-  mission::MissionConfig c = fuelRoomConfig();
+  config::MissionConfig c = fuelRoomConfig();
   c.fuel.min_visible_cells = 100000;  // no sample can see that many cells
   const mission::MissionResult r = mission::ExplorationMission(c, smallRoom(), "fuel").run();
   EXPECT_NE(r.termination.find("no viewpoint sees more than 100000 cells"), std::string::npos) << r.termination;

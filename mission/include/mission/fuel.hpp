@@ -7,10 +7,9 @@
 #include <functional>
 #include <vector>
 
+#include "config/mission_config.hpp"
 #include "mapping/frontier_structure.hpp"
 #include "mapping/frontiers.hpp"
-#include "mission/fuel_params.hpp"
-#include "mission/mission_config.hpp"
 #include "planning/flight_limits.hpp"
 #include "planning/path_planner.hpp"
 
@@ -30,7 +29,7 @@ class SensorView {
   static SensorView band(double min_elevation_deg, double max_elevation_deg, double range_m, double sweep_deg);
   /// The mission's sensor (mission.sensor and its section), its range capped by what the map
   /// fuses (mapping.max_range).
-  static SensorView of(const MissionConfig& config);
+  static SensorView of(const config::MissionConfig& config);
 
   /// Whether `point` lies in the view of a vehicle at `position` facing `yaw`, within range.
   bool sees(const Eigen::Vector3d& position, double yaw, const Eigen::Vector3d& point) const;
@@ -65,7 +64,7 @@ int countVisibleCells(const Eigen::Vector3d& position, double yaw, const std::ve
 /// a sample where the vehicle is valid (`planner`: in the box, free of occupied and unknown
 /// space) faces the mean bearing of the cluster's down-sampled cells and is kept when it sees
 /// more than min_visible_cells of them. Best first (most cells seen; ties in sampling order).
-std::vector<FuelViewpoint> sampleViewpoints(const mapping::TrackedFrontier& cluster, const FuelStrategyParams& params,
+std::vector<FuelViewpoint> sampleViewpoints(const mapping::TrackedFrontier& cluster, const config::FuelStrategyParams& params,
                                             const SensorView& view, const planning::PathPlanner& planner,
                                             const mapping::FrontierTracker& tracker);
 
