@@ -34,6 +34,8 @@ def row(summary, tags):
         "t50_s": s["t50_s"], "t80_s": s["t80_s"], "t95_s": s["t95_s"],
         "surface_150s": coverage_at(s["coverage"], 150.0),
         "surface_300s": coverage_at(s["coverage"], 300.0),
+        # When exploration ended (FUEL's exploration time); older summaries lack it.
+        "exploration_time_s": s.get("exploration_time_s"),
         "flight_time_s": s["flight_time_s"], "path_length_m": s["path_length_m"],
         "rounds": s["rounds"], "rounds_by_goal": s.get("rounds_by_goal", {}),
         "round_ms_mean": s["round_ms"]["mean"], "round_ms_max": s["round_ms"]["max"],
@@ -107,13 +109,13 @@ def ratios(planner, files):
 
 def table(files):
     fmt = lambda v: "-" if v is None else f"{v:.0f}"
-    print("| world | planner | seed | surface % | T50 s | T80 s | T95 s | flight s | path m | rounds | ms/round | collisions |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| world | planner | seed | surface % | T50 s | T80 s | T95 s | explored s | flight s | path m | rounds | ms/round | collisions |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for f in files:
         for line in pathlib.Path(f).read_text().splitlines():
             r = json.loads(line)
             print(f"| {r['world']} | {r['planner']} | {r['seed']} | {100 * r['surface']:.1f} | {fmt(r['t50_s'])} | "
-                  f"{fmt(r['t80_s'])} | {fmt(r['t95_s'])} | {fmt(r['flight_time_s'])} | {fmt(r['path_length_m'])} | "
+                  f"{fmt(r['t80_s'])} | {fmt(r['t95_s'])} | {fmt(r.get('exploration_time_s'))} | {fmt(r['flight_time_s'])} | {fmt(r['path_length_m'])} | "
                   f"{r['rounds']} | {fmt(r['round_ms_mean'])} | {r['collisions']} |")
 
 
