@@ -13,6 +13,8 @@ add_library(nbv_mission
   src/particle_strategy.cpp
   src/frontier_strategy.cpp
   src/nbvp_strategy.cpp
+  src/fuel_strategy.cpp
+  src/fuel_viewpoints.cpp
   src/unknown_in_view.cpp
 )
 add_library(nbv::mission ALIAS nbv_mission)

@@ -43,6 +43,10 @@ MissionResult ExplorationRun::run(const std::optional<MissionSnapshot>& resume,
   }
   flight_.setTurnBack(
       [this](const Eigen::Vector3d& p, double t) { return onlyTimeToGetHome(p, t); });
+  flight_.setReplanDue([this](const VehicleState& now, double flown_s) {
+    MapState state{map_, flight_.collision(), cloud_, box_, flight_.frontiers()};
+    return strategy_->replanDue(state, now, flown_s);
+  });
   next_checkpoint_t_ = flight_.t() + config_.loop.checkpoint_interval_s;
   while (result_.termination.empty()) {
     result_.termination = stopRule();
@@ -50,6 +54,7 @@ MissionResult ExplorationRun::run(const std::optional<MissionSnapshot>& resume,
     checkpointIfDue(checkpoint);
     result_.termination = exploreRound();
   }
+  result_.exploration_time_s = flight_.t();
   spdlog::info("[{:7.1f} s] exploration ends: {}", flight_.t(), result_.termination);
   returnAndLand();
   return std::move(result_);
@@ -201,6 +206,7 @@ std::string ExplorationRun::exploreRound() {
 void ExplorationRun::returnAndLand() {
   enter(MissionPhase::ReturnHome);
   flight_.setTurnBack({});  // the way home is what the reserve is kept for
+  flight_.setReplanDue({});
   flight_.escapeToFreeSpace(config_.loop.escape_radius_m);
   returnHome(flight_, config_, above_home_, result_);
   enter(MissionPhase::Land);

@@ -48,6 +48,12 @@ class Flight {
   using TurnBack = std::function<bool(const Eigen::Vector3d& position, double t)>;
   void setTurnBack(TurnBack turn_back) { turn_back_ = std::move(turn_back); }
 
+  /// Called along a re-validated route, every scan batch, with the vehicle's (estimated)
+  /// state and the seconds flown on it, until the next round is planned ahead: true ends the
+  /// route at its next waypoint (ExplorationStrategy::replanDue).
+  using ReplanDue = std::function<bool(const VehicleState& now, double flown_s)>;
+  void setReplanDue(ReplanDue replan_due) { replan_due_ = std::move(replan_due); }
+
   /// The next round, computed while a route is flown: `start` is called once, when what is
   /// left of the route takes no longer than `lead_s`, with the map as it then stands and the
   /// vehicle's state where the route ends.
@@ -56,9 +62,10 @@ class Flight {
     std::function<void(const VehicleState& route_end)> start;
   };
 
-  /// Flies `route` (its first waypoint is where the vehicle is) while scanning. Returns false
-  /// when re-validation found the rest of the route blocked, or the turn-back rule fired,
-  /// and the vehicle stopped.
+  /// Flies `route` (its first waypoint is where the vehicle is) while scanning, to its end or
+  /// to the waypoint where the strategy asked to plan again (setReplanDue). Returns false when
+  /// re-validation found the rest of the route blocked, or the turn-back rule fired, and the
+  /// vehicle stopped.
   bool fly(const planning::Route& route, const char* phase, bool revalidate = true,
            const RoundAhead* ahead = nullptr);
 
@@ -114,6 +121,7 @@ class Flight {
   bool touching_ = false;
   std::string phase_ = "take-off";
   TurnBack turn_back_;
+  ReplanDue replan_due_;
 };
 
 /// A route of one straight leg (take-off, landing).
