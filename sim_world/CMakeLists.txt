@@ -4,6 +4,8 @@ add_library(nbv_sim_world
   src/mesh.cpp
   src/world.cpp
   src/world_io.cpp
+  src/world_settings.cpp
+  src/start.cpp
   src/procedural.cpp
   src/trajectory.cpp
   src/vehicle.cpp

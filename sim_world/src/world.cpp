@@ -6,6 +6,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include "sim_world/start.hpp"
 #include "world_impl.hpp"
 
 namespace sim_world {
@@ -188,12 +189,13 @@ World World::fromMesh(std::string name, TriangleMesh mesh, std::optional<Eigen::
   if (home) {
     impl->home = *home;
   } else {
-    // The take-off corner, on the first surface below the box top there (or the box floor).
-    const Eigen::Vector3d size = impl->box.sizes();
-    const Eigen::Vector3d top(impl->box.min().x() + std::min(4.0, size.x() / 4),
-                              impl->box.min().y() + std::min(4.0, size.y() / 4), impl->box.max().z());
-    const auto down = world.raycast(top, -Eigen::Vector3d::UnitZ(), size.z());
-    impl->home = top - Eigen::Vector3d(0, 0, down.value_or(size.z()));
+    try {
+      impl->home = defaultHome(world, StartParams{});
+    } catch (const std::invalid_argument&) {
+      // No spot fits the default vehicle: the corner on the box floor, which a mission refuses.
+      const Eigen::Vector3d size = impl->box.sizes();
+      impl->home = impl->box.min() + Eigen::Vector3d(std::min(4.0, size.x() / 4), std::min(4.0, size.y() / 4), 0);
+    }
   }
   return world;
 }

@@ -213,11 +213,8 @@ void writeAtomically(const fs::path& file, const std::function<void(const fs::pa
   }
 }
 
-World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> box, CloudWorldParams cloud) {
-  // Voxel indices of points within kMaxCoordinate must fit an int.
-  if (!(cloud.voxel_size >= kMaxCoordinate / double(1 << 30)) || !std::isfinite(cloud.voxel_size))
-    throw std::invalid_argument("sim_world: CloudWorldParams.voxel_size must be at least 1 mm, got " +
-                                std::to_string(cloud.voxel_size));
+World World::fromFile(const fs::path& file, const WorldSettings& settings) {
+  settings.validate();
   std::error_code ec;
   if (!fs::exists(file, ec)) throw fileError(file, "does not exist");
   if (fs::is_directory(file, ec)) throw fileError(file, "is a directory, not a mesh or point cloud");
@@ -246,21 +243,40 @@ World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> b
   } else {
     throw fileError(file, "has an unsupported extension '" + ext + "' (use .stl, .obj, .ply or .pcd)");
   }
-  for (const auto& p : loaded.points) requireWithinReach(file, p);
+  // Into the world's frame: z up, metres (a proper rotation: outward faces stay outward).
+  const Eigen::Matrix3d to_world = metresPer(settings.units) * settings.scale * upAxisRotation(settings.up_axis);
+  for (auto& p : loaded.points) requireWithinReach(file, p = to_world * p);
   bool solid = true;  // voxel surfaces are closed by construction
   if (loaded.mesh.triangles.empty()) {
     if (loaded.points.empty()) throw fileError(file, "holds no triangles and no points");
-    loaded.mesh = voxelSurface(loaded.points, cloud.voxel_size);
+    loaded.mesh = voxelSurface(loaded.points, settings.cloud_voxel_m);
   } else {
+    for (auto& v : loaded.mesh.vertices) v = to_world * v;
     solid = isWatertight(loaded.mesh);
   }
   for (const auto& v : loaded.mesh.vertices) requireWithinReach(file, v);
-  if (!box) {
-    // The file's bounds with a 2 m margin to fly in, the floor on the lowest point.
+  Eigen::AlignedBox3d box;
+  if (const auto given = settings.box()) {
+    box = *given;
+  } else {
+    // The file's bounds with a margin to fly in, the floor on the lowest point.
     const Eigen::AlignedBox3d b = loaded.mesh.bounds();
-    box = Eigen::AlignedBox3d(b.min() - Eigen::Vector3d(2, 2, 0), b.max() + Eigen::Vector3d(2, 2, 2));
+    const double m = settings.box_margin_m;
+    box = Eigen::AlignedBox3d(b.min() - Eigen::Vector3d(m, m, 0), b.max() + Eigen::Vector3d(m, m, m));
   }
-  return fromMesh(file.stem().string(), std::move(loaded.mesh), box, std::nullopt, solid);
+  if (settings.home && !box.contains(*settings.home)) {
+    const Eigen::Vector3d& h = *settings.home;
+    throw fileError(file, "has its home (" + std::to_string(h.x()) + ", " + std::to_string(h.y()) + ", " +
+                              std::to_string(h.z()) + ") outside its box " +
+                              (settings.box() ? "(box_min - box_max)" : "(derived from the mesh's bounds)"));
+  }
+  if (settings.floor) {
+    // A closed slab, so that a closed mesh keeps its solid interiors; its sides lie past the box.
+    const Eigen::Vector3d past(1, 1, 0);
+    loaded.mesh.append(makeBox(Eigen::AlignedBox3d(box.min() - past - Eigen::Vector3d(0, 0, 0.5),
+                                                   Eigen::Vector3d(box.max().x(), box.max().y(), box.min().z()) + past)));
+  }
+  return fromMesh(file.stem().string(), std::move(loaded.mesh), box, settings.home, solid);
 }
 
 void World::exportMesh(const fs::path& file) const {

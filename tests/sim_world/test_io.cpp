@@ -48,6 +48,14 @@ std::string binaryStlCube(std::size_t keep_bytes = std::string::npos) {
   return s.substr(0, keep_bytes);
 }
 
+/// Settings that give the world this box.
+sim_world::WorldSettings inBox(const Eigen::AlignedBox3d& box) {
+  sim_world::WorldSettings s;
+  s.box_min = box.min();
+  s.box_max = box.max();
+  return s;
+}
+
 void expectRejected(const fs::path& file, const std::string& hint) {
   try {
     World::fromFile(file);
@@ -121,7 +129,9 @@ TEST_F(Files, PointCloudsBecomeSolidVoxels) {
                           "\nproperty float x\nproperty float y\nproperty float z\nend_header\n" + pts.str();
   const World cloud = World::fromFile(write("patch.ply", ply));
   EXPECT_NEAR(*cloud.raycast(Vector3d(2.1, 2.1, 5), -Vector3d::UnitZ(), 10.0), 5.0 - 1.2, 1e-5);
-  EXPECT_THROW(World::fromFile(dir_ / "patch.ply", {}, {0.0}), std::invalid_argument);
+  sim_world::WorldSettings no_voxels;
+  no_voxels.cloud_voxel_m = 0.0;
+  EXPECT_THROW(World::fromFile(dir_ / "patch.ply", no_voxels), std::invalid_argument);
   expectRejected(write("bad.ply", "ply\nformat ascii 1.0\nelement vertex 50\nproperty float x\nend_header\n1\n"),
                  "bad.ply");
 }
@@ -131,7 +141,7 @@ TEST_F(Files, ExportsRoundTrip) {
   for (const std::string ext : {".ply", ".obj"}) {
     const fs::path f = dir_ / ("world" + ext);
     w.exportMesh(f);
-    const World back = World::fromFile(f, w.box());
+    const World back = World::fromFile(f, inBox(w.box()));
     EXPECT_EQ(back.mesh().triangles.size(), w.mesh().triangles.size()) << ext;
     EXPECT_NEAR(back.mesh().area(), w.mesh().area(), 1e-3 * w.mesh().area()) << ext;
     EXPECT_TRUE(back.homePosition().isApprox(w.homePosition(), 1e-6)) << "the same corner, on the ground";
@@ -141,7 +151,9 @@ TEST_F(Files, ExportsRoundTrip) {
   EXPECT_FALSE(fs::exists(dir_ / "world.ply.tmp"));
   const fs::path gt = dir_ / "truth.pcd";
   w.exportGroundTruth(gt, 0.5);
-  const World cloud = World::fromFile(gt, w.box(), {0.5});
+  sim_world::WorldSettings voxels = inBox(w.box());
+  voxels.cloud_voxel_m = 0.5;
+  const World cloud = World::fromFile(gt, voxels);
   EXPECT_GT(cloud.mesh().triangles.size(), 1000u);
   std::ifstream in(gt);
   std::string line;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sim_world/mesh.hpp"
+#include "sim_world/world_settings.hpp"
 
 namespace sim_world {
 
@@ -25,11 +26,6 @@ struct SurfaceCrossing {
   bool entering = false;  ///< true: from free space into solid (the face looks at the ray)
 };
 
-/// How point clouds become solid geometry when a world is loaded from a .pcd/.ply cloud.
-struct CloudWorldParams {
-  double voxel_size = 0.2;  ///< m, edge of the solid cube each occupied voxel becomes
-};
-
 /// The ground truth the vehicle flies in: a triangle mesh in metres, the mission's bounding
 /// box, a home position, and an Embree scene over the mesh (BVH built once, on construction).
 /// Copies share the immutable scene, so a World is cheap to pass around and safe to query from
@@ -41,12 +37,13 @@ class World {
   static World procedural(const std::string& name, unsigned seed);
 
   /// A mesh file (.stl ascii/binary, .obj, .ply with faces) or a point-cloud map (.pcd, .ply
-  /// without faces: every occupied voxel of `cloud.voxel_size` becomes a small solid cube).
-  /// Units are metres. Without `box`, the file's bounds with a 2 m margin (floor at the lowest
-  /// point). Throws std::runtime_error naming the file when it is missing, empty or broken.
+  /// without faces: every occupied voxel of `settings.cloud_voxel_m` becomes a small solid
+  /// cube), turned and scaled into the world's frame by `settings` (up axis, units, scale),
+  /// in the settings' box or the derived one, with their ground slab and home. Throws
+  /// std::runtime_error naming the file when it is missing, empty or broken, or when the home
+  /// lies outside the box; std::invalid_argument for bad settings (WorldSettings::validate).
   /// See hasSolidInteriors() for what an open mesh means.
-  static World fromFile(const std::filesystem::path& file,
-                        std::optional<Eigen::AlignedBox3d> box = {}, CloudWorldParams cloud = {});
+  static World fromFile(const std::filesystem::path& file, const WorldSettings& settings = {});
 
   /// A world of the given triangles. Without `box`: the mesh bounds. `solid_interiors` says
   /// that the mesh is made of closed, outward-oriented shapes and terrain surfaces (as the
@@ -60,9 +57,11 @@ class World {
   const Eigen::AlignedBox3d& box() const;
   const TriangleMesh& mesh() const;
 
-  /// Where a mission takes off and lands. Procedural worlds: (min.x + 4, min.y + 4) on the
-  /// ground, with a column of at least 5 m radius free of obstacles up to the box top. Other
-  /// worlds: the same corner, on the first surface below the box top there (or the box floor).
+  /// Where a mission takes off and lands, on the ground. Procedural worlds: (min.x + 4,
+  /// min.y + 4) on the ground, with a column of at least 5 m radius free of obstacles up to the
+  /// box top. Other worlds: the home given, else defaultHome() for the default vehicle
+  /// (start.hpp), else (no spot fits it) that corner on the box floor. A mission checks it
+  /// against its own vehicle (freeStart) before it flies.
   const Eigen::Vector3d& homePosition() const;
 
   /// Range to the first surface along `unit_dir` within `max_range`, if any.
