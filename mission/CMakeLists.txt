@@ -15,6 +15,7 @@ add_library(nbv_mission
   src/nbvp_strategy.cpp
   src/unknown_in_view.cpp
   src/flight_planning.cpp
+  src/world_loading.cpp
 )
 add_library(nbv::mission ALIAS nbv_mission)
 target_include_directories(nbv_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -7,6 +7,7 @@ add_library(nbv_sim_world
   src/world_settings.cpp
   src/start.cpp
   src/procedural.cpp
+  src/indoor_scenes.cpp
   src/trajectory.cpp
   src/vehicle.cpp
   src/sensor.cpp

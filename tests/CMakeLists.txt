@@ -25,6 +25,9 @@ nbv_add_test(test_sim_world SOURCES
   sim_world/test_coverage.cpp
   sim_world/test_observability.cpp
   sim_world/test_io.cpp
+  sim_world/test_world_settings.cpp
+  sim_world/test_start.cpp
+  sim_world/test_indoor_worlds.cpp
   LIBS nbv::sim_world)
 nbv_add_test(test_mapping SOURCES
   mapping/test_occupancy_map.cpp

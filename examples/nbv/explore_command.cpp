@@ -14,7 +14,7 @@
 #include "mission/live_view.hpp"
 #include "mission/mission_config.hpp"
 #include "mission/progress.hpp"
-#include "sim_world/catalog.hpp"
+#include "mission/world_loading.hpp"
 
 namespace nbv_cli {
 
@@ -30,25 +30,11 @@ struct ExploreOptions {
   bool print_config = false;
   bool view = false;
   int view_port = 8765;
+  mission::WorldOptions world_options;
 };
 
 /// Mission time between live-view updates, s.
 constexpr double kLiveViewInterval = 5.0;
-
-/// An embedded world by name, else a world file.
-sim_world::World loadWorld(const std::string& name_or_file, std::uint64_t seed) {
-  const std::string name = name_or_file.empty() ? sim_world::defaultWorldName() : name_or_file;
-  std::string names;
-  for (const auto& entry : sim_world::catalog()) {
-    if (entry.name == name) return sim_world::World::procedural(name, static_cast<unsigned>(seed));
-    names += (names.empty() ? "" : ", ") + entry.name;
-  }
-  std::error_code ec;
-  if (std::filesystem::path(name).extension().empty() && !std::filesystem::exists(name, ec))
-    throw std::invalid_argument("--world '" + name + "' is neither an embedded world (" + names +
-                                ") nor a world file");
-  return sim_world::World::fromFile(name);
-}
 
 }  // namespace
 
@@ -69,7 +55,10 @@ Command addExplore(CLI::App& app) {
   CLI::Option* resume = app.add_option("--resume", opt->resume,
                  "go on from the last checkpoint of an earlier run's output folder (its world, planner, "
                  "seed and configuration; outputs stay there)");
-  for (const char* other : {"--world", "--planner", "--seed", "--config", "--out"}) resume->excludes(other);
+  addWorldOptions(app, opt->world_options);
+  for (const char* other : {"--world", "--planner", "--seed", "--config", "--out", "--up-axis", "--units", "--scale",
+                            "--box", "--home", "--floor"})
+    resume->excludes(other);
   app.add_flag("--print-config", opt->print_config,
                "print the mission YAML with every key, its documentation and value, and exit");
   return [opt, seed, backend] {
@@ -80,16 +69,15 @@ Command addExplore(CLI::App& app) {
       opt->world = resumed->run.world;
       opt->planner = resumed->run.planner;
     }
-    mission::MissionConfig config = resumed ? resumed->config
-                                    : opt->config.empty() ? mission::MissionConfig{}
-                                                          : mission::loadMissionConfig(opt->config);
+    mission::MissionConfig config = resumed ? resumed->config : mission::loadRunConfig(opt->world, opt->config);
+    mission::applyWorldOptions(opt->world_options, config.world);
     if (opt->print_config) {
       std::fputs(mission::missionConfigSection(config).dump("nbv mission configuration").c_str(), stdout);
       return 0;
     }
     if (seed->count() > 0) config.mission.seed = opt->seed;
     if (backend->count() > 0) config.particle.backend = parseBackend(opt->backend);
-    const sim_world::World world = loadWorld(opt->world, config.mission.seed);
+    const sim_world::World world = mission::loadMissionWorld(opt->world, config);
     spdlog::info("explore: world {}, planner {}, seed {}", world.name(), opt->planner,
                  config.mission.seed);
 
@@ -138,6 +126,16 @@ Command addExplore(CLI::App& app) {
                  result.rounds, result.collisions.size(), opt->out);
     return result.collisions.empty() ? 0 : 3;
   };
+}
+
+void addWorldOptions(CLI::App& app, mission::WorldOptions& o) {
+  app.add_option("--up-axis", o.up_axis, "world file: the axis that points up (+x -x +y -y +z -z; overrides world.up_axis)");
+  app.add_option("--units", o.units, "world file: the unit of its coordinates (m cm mm; overrides world.units)");
+  app.add_option("--scale", o.scale, "world file: a factor on every coordinate, after units (overrides world.scale)");
+  app.add_option("--box", o.box,
+                 "world file: the mission box xmin,ymin,zmin,xmax,ymax,zmax in m (overrides world.box_min/box_max)");
+  app.add_option("--home", o.home, "the home x,y,z in m, on the ground (overrides world.home)");
+  app.add_flag("--floor", o.floor, "world file: add a ground slab whose top is the box floor (world.floor)");
 }
 
 }  // namespace nbv_cli

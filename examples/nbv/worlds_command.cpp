@@ -21,6 +21,7 @@ struct WorldsOptions {
   std::uint64_t seed = 1;
   std::string config;
   int rays = 256;
+  mission::WorldOptions world_options;
 };
 
 double degrees(double rad) { return rad * 180.0 / M_PI; }
@@ -54,16 +55,16 @@ sim_world::ObservabilityParams observabilityOf(const mission::MissionConfig& c, 
 /// One world's line: how much of its coverage samples the vehicle could ever see.
 void printObservable(const std::string& name, const mission::MissionConfig& config, int rays) {
   const auto began = std::chrono::steady_clock::now();
-  const sim_world::World world = sim_world::World::procedural(name, static_cast<unsigned>(config.mission.seed));
+  const sim_world::World world = mission::loadMissionWorld(name, config);
   const sim_world::ObservabilityParams params = observabilityOf(config, rays);
-  // Above home, as the take-off climbs, and clear of the box top.
-  const Eigen::Vector3d& home = world.homePosition();
+  // Where the take-off climb ends, clear of the box top by a voxel more.
+  const Eigen::Vector3d climb_top = mission::checkedStart(world, config).climb_top;
   const double top = world.box().max().z() - params.clearance_m - params.voxel_size_m;
-  const Eigen::Vector3d start(home.x(), home.y(), std::min(home.z() + config.mission.takeoff_altitude_m, top));
+  const Eigen::Vector3d start(climb_top.x(), climb_top.y(), std::min(climb_top.z(), top));
   const sim_world::Coverage coverage(world, config.coverage);
   const auto seen = sim_world::observableSamples(world, coverage.samples(), start, params);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-  std::printf("%-12s seed %-3llu %8zu samples  %5.1f%% observable  (%.0f s)\n", name.c_str(),
+  std::printf("%-12s seed %-3llu %8zu samples  %5.1f%% observable  (%.0f s)\n", world.name().c_str(),
               static_cast<unsigned long long>(config.mission.seed), coverage.samples().size(),
               100.0 * seen.size() / std::max<std::size_t>(1, coverage.samples().size()), seconds);
 }
@@ -75,19 +76,22 @@ Command addWorlds(CLI::App& app) {
   app.add_flag("--observable", opt->observable,
                "for each world, the share of its ground-truth surface that the mission's sensor can see from "
                "anywhere the vehicle can fly: the ceiling of surface coverage");
-  app.add_option("--world", opt->world, "only this embedded world (with --observable)");
+  app.add_option("--world", opt->world, "only this embedded world or world file (with --observable)");
   CLI::Option* seed = app.add_option("--seed", opt->seed, "world seed (with --observable; overrides mission.seed)");
   app.add_option("--config", opt->config, "mission YAML: sensor, vehicle and coverage (with --observable)");
   app.add_option("--rays", opt->rays, "rays tried from each surface sample (with --observable)")
       ->check(CLI::Range(1, 1 << 16));
-  for (const char* needs : {"--world", "--seed", "--config", "--rays"})
+  addWorldOptions(app, opt->world_options);
+  for (const char* needs : {"--world", "--seed", "--config", "--rays", "--up-axis", "--units", "--scale", "--box",
+                            "--home", "--floor"})
     app.get_option(needs)->needs("--observable");
   return [opt, seed] {
     if (!opt->observable) {
       for (const auto& w : sim_world::catalog()) std::printf("%-12s %s\n", w.name.c_str(), w.description.c_str());
       return 0;
     }
-    mission::MissionConfig config = opt->config.empty() ? mission::MissionConfig{} : mission::loadMissionConfig(opt->config);
+    mission::MissionConfig config = mission::loadRunConfig(opt->world, opt->config);
+    mission::applyWorldOptions(opt->world_options, config.world);
     if (seed->count() > 0) config.mission.seed = opt->seed;
     if (!opt->world.empty()) {
       printObservable(opt->world, config, opt->rays);

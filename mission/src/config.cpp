@@ -172,6 +172,8 @@ struct ConfigSection::Impl {
       }
       if (field->section) {
         apply(*field->section, kv.second, full);
+      } else if (field->nullable && kv.second.IsNull()) {
+        field->set(std::monostate{});
       } else if (!field->set(read(*field, kv.second, full))) {
         const std::string what =
             kv.second.IsScalar() ? "value " + kv.second.Scalar() : std::string("a component");
@@ -196,6 +198,7 @@ struct ConfigSection::Impl {
 
   static std::string text(const Field& f, const std::string& path) {
     const Value v = f.get();
+    if (std::holds_alternative<std::monostate>(v)) return "~";
     switch (f.kind) {
       case Kind::Real:
         return text(f, std::get<double>(v));
@@ -231,6 +234,7 @@ struct ConfigSection::Impl {
     const std::string range = f.range.describe();
     if (!range.empty()) c += ", " + range;
     if (f.kind == Kind::Choice) c += "; one of: " + listed(f.choices);
+    if (f.nullable) c += "; ~ = none";
     return c;
   }
 

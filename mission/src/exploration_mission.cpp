@@ -11,6 +11,7 @@
 
 #include "mapping/collision_model.hpp"
 #include "mission/strategies.hpp"
+#include "mission/world_loading.hpp"
 #include "planning/path_planner.hpp"
 #include "planning/route_planner.hpp"
 #include "planning/route_validator.hpp"
@@ -59,9 +60,7 @@ sim_world::VehicleParams vehicleParams(const MissionConfig& c) {
 /// them, the frontiers. Holds the mission clock.
 class Flight {
  public:
-  static constexpr double kGroundClearance = 0.05;  ///< m between the vehicle and the ground
-
-  Flight(const MissionConfig& config, const sim_world::World& world, mapping::OccupancyMap& map,
+  Flight(const MissionConfig& config, const sim_world::World& world, const sim_world::Start& start, mapping::OccupancyMap& map,
          mapping::FusedCloud& cloud, MissionResult& result, const MissionProgress& progress,
          bool keep_frontiers)
       : config_(config),
@@ -78,9 +77,8 @@ class Flight {
         keep_frontiers_(keep_frontiers),
         rng_(config.mission.seed) {
     // The vehicle stands on the ground: its centre is its own radius above home.
-    pose_.position = world.homePosition() +
-                     Eigen::Vector3d(0, 0, config.vehicle.boundingRadius() + kGroundClearance);
-    collision_.setFreeBubble(pose_.position, config.loop.free_bubble_radius_m);
+    pose_.position = start.lift_off;
+    collision_.setFreeBubble(pose_.position, start.lift_off_bubble_m);
     result_.trajectory.push_back(pose_);
     sampleCoverage(true);
   }
@@ -437,7 +435,8 @@ struct Round {
 class ExplorationRun {
  public:
   ExplorationRun(const MissionConfig& config, const std::string& planner, const sim_world::World& world,
-                 mapping::OccupancyMap& map, mapping::FusedCloud& cloud, const MissionProgress& progress)
+                 const sim_world::Start& start, mapping::OccupancyMap& map, mapping::FusedCloud& cloud,
+                 const MissionProgress& progress)
       : config_(config),
         mp_(config.mission),
         box_(world.box()),
@@ -445,11 +444,10 @@ class ExplorationRun {
         cloud_(cloud),
         strategy_(makeStrategy(planner, config, box_)),
         result_(named(planner, world.name(), config.mission.seed)),
-        flight_(config, world, map, cloud, result_, progress, strategy_->readsFrontiers()),
-        home_(flight_.pose().position),
-        above_home_(home_.x(), home_.y(),
-                    std::min(home_.z() + mp_.takeoff_altitude_m,
-                             box_.max().z() - config.vehicle.boundingRadius() - config.vehicle.safety_margin)) {
+        flight_(config, world, start, map, cloud, result_, progress, strategy_->readsFrontiers()),
+        home_(start.lift_off),
+        above_home_(start.climb_top),
+        bubble_m_(start.climb_top_bubble_m) {
     plan_ahead_.start = [this](const VehicleState& route_end) {
       ahead_ = planRound(route_end, " (planned ahead)");
       ++result_.rounds_planned_ahead;
@@ -493,13 +491,14 @@ class ExplorationRun {
 
   void takeOffAndScan() {
     const planning::FlightLimits& lim = config_.planning.limits;
-    // The take-off column is clear (the operator chose it; the worlds guarantee it), though the
-    // downward scanner sees it only from above: the climb is not re-validated.
+    // The take-off column is clear (sim_world::freeStart checked it against the ground truth,
+    // as the operator would look), though the downward scanner sees it only from above: the
+    // climb is not re-validated.
     enter(MissionPhase::TakeOff);
     flight_.fly(straightRoute(flight_.pose(), above_home_, lim), "take-off",
                 /*revalidate=*/false);
     // The downward scanner never sees the space the vehicle climbed into: it stays free.
-    flight_.collision().setFreeBubble(above_home_, config_.loop.free_bubble_radius_m);
+    flight_.collision().setFreeBubble(above_home_, bubble_m_);
     enter(MissionPhase::InitialScan);
     planning::Route turn = planning::startRoute(flight_.pose().position, flight_.pose().yaw);
     planning::appendTurnInPlace(turn, 2.0 * M_PI, lim);
@@ -509,7 +508,7 @@ class ExplorationRun {
   void resumeFrom(const MissionSnapshot& snapshot) {
     result_ = snapshot.result;
     flight_.resume(snapshot);
-    flight_.collision().setFreeBubble(above_home_, config_.loop.free_bubble_radius_m);
+    flight_.collision().setFreeBubble(above_home_, bubble_m_);
     failures_ = snapshot.empty_rounds;
     spdlog::info("[{:7.1f} s] resumed after round {} (surface coverage {:.1f}%)", flight_.t(), result_.rounds,
                  100.0 * result_.coverage.last().surface);
@@ -645,6 +644,7 @@ class ExplorationRun {
   MissionResult result_;
   Flight flight_;  // fills result_
   const Eigen::Vector3d home_, above_home_;
+  const double bubble_m_;  ///< the free bubble's radius at above_home_
   std::optional<Round> ahead_;
   Flight::RoundAhead plan_ahead_;
   int failures_ = 0;  ///< rounds in a row with nowhere to go
@@ -659,7 +659,8 @@ ExplorationMission::ExplorationMission(MissionConfig config, sim_world::World wo
       world_(std::move(world)),
       planner_(std::move(planner)),
       map_(config_.map),
-      cloud_(config_.map) {
+      cloud_(config_.map),
+      start_(checkedStart(world_, config_)) {
   config_.planning.box_min = world_.box().min();
   config_.planning.box_max = world_.box().max();
 }
@@ -674,7 +675,7 @@ void ExplorationMission::resumeFrom(MissionSnapshot snapshot, mapping::Occupancy
 }
 
 MissionResult ExplorationMission::run(const MissionProgress& progress, const CheckpointSink& checkpoint) {
-  ExplorationRun run(config_, planner_, world_, map_, cloud_, progress);
+  ExplorationRun run(config_, planner_, world_, start_, map_, cloud_, progress);
   return run.run(resume_, checkpoint);
 }
 

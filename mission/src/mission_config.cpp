@@ -403,6 +403,70 @@ void bindConfig(ConfigSection& s, sim_world::DepthCameraParams& p) {
   bindSensorCommon(s, p, "frames per second");
 }
 
+namespace {
+/// The preset's optics over the camera's fields, refused where a field was set otherwise too.
+void bindCameraPreset(ConfigSection& s, sim_world::DepthCameraParams& camera, sim_world::DepthCameraPreset& preset) {
+  using sim_world::DepthCameraPreset;
+  s.addChoice("preset", preset,
+              {{"custom", DepthCameraPreset::Custom},
+               {"indoor_80x60", DepthCameraPreset::Indoor80x60},
+               {"indoor_90x74", DepthCameraPreset::Indoor90x74}},
+              "optics of an indoor planner's camera, over hfov_deg, vfov_deg, width, height and max_range "
+              "(leave those out): indoor_80x60 = 80 x 60 deg to 4.5 m (FUEL's), indoor_90x74 = 90 x 73.7 deg "
+              "to 5 m; custom = the keys as given")
+      .check([&camera, &preset] {
+        const sim_world::DepthCameraParams defaults, with = sim_world::withPreset(camera, preset);
+        const auto clash = [&](const char* key, double given, double preset_value, double default_value) {
+          if (given != preset_value && given != default_value)
+            throw std::invalid_argument(std::string(key) + " (" + detail::formatNumber(given) +
+                                        ") is set beside preset, which sets it to " +
+                                        detail::formatNumber(preset_value) + ": give one or the other");
+        };
+        clash("hfov_deg", camera.hfov_deg, with.hfov_deg, defaults.hfov_deg);
+        clash("vfov_deg", camera.vfov_deg, with.vfov_deg, defaults.vfov_deg);
+        clash("width", camera.width, with.width, defaults.width);
+        clash("height", camera.height, with.height, defaults.height);
+        clash("max_range", camera.max_range, with.max_range, defaults.max_range);
+        camera = with;
+      });
+}
+}  // namespace
+
+void bindConfig(ConfigSection& s, sim_world::WorldSettings& w) {
+  using sim_world::UpAxis;
+  s.addChoice("up_axis", w.up_axis,
+              {{"+z", UpAxis::PlusZ}, {"z", UpAxis::PlusZ}, {"-z", UpAxis::MinusZ}, {"+y", UpAxis::PlusY},
+               {"y", UpAxis::PlusY}, {"-y", UpAxis::MinusY}, {"+x", UpAxis::PlusX}, {"x", UpAxis::PlusX},
+               {"-x", UpAxis::MinusX}},
+              "world files: the file's axis that points up (it becomes +z)")
+      .addChoice("units", w.units,
+                 {{"m", sim_world::LengthUnit::Metre}, {"cm", sim_world::LengthUnit::Centimetre},
+                  {"mm", sim_world::LengthUnit::Millimetre}},
+                 "world files: the unit of the file's coordinates")
+      .add("scale", w.scale, "world files: a further factor on every coordinate, after units", "",
+           Range::positive())
+      .add("box_min", w.box_min,
+           "world files: the mission box's lowest corner (in the world's frame: after up_axis, units, scale); "
+           "~ = the mesh's bounds with box_margin_m around and above, the floor on its lowest point",
+           "m")
+      .add("box_max", w.box_max, "world files: the mission box's highest corner; ~ = derived as box_min", "m")
+      .add("box_margin_m", w.box_margin_m, "world files: the derived box's margin around and above the mesh", "m",
+           Range::nonNegative())
+      .add("home", w.home,
+           "where the mission takes off and lands, on the ground; ~ = the world's own (world files: the free "
+           "spot nearest the box's min + 4 m corner)",
+           "m")
+      .add("floor", w.floor, "world files: add a ground slab whose top is the box floor (meshes without ground)")
+      .add("home_search_radius_m", w.home_search_radius_m,
+           "a home where the vehicle does not fit moves to the nearest free start this close, else the run is "
+           "refused; 0 = never moved",
+           "m", Range::nonNegative())
+      .add("cloud_voxel_m", w.cloud_voxel_m,
+           "point-cloud worlds (.pcd, .ply without faces): each occupied voxel of this edge becomes a solid cube",
+           "m", Range::atLeast(0.001))
+      .check([&w] { w.validate(); });
+}
+
 void bindConfig(ConfigSection& s, sim_world::VehicleParams& p) {
   s.add("sample_dt", p.sample_dt, "spacing of the simulated trajectory's knots", "s",
         Range::positive())
@@ -438,17 +502,20 @@ ConfigSection missionConfigSection(MissionConfig& c) {
   ConfigSection& sensors = root.section("sensors", "the simulated scanners (mission.sensor picks one)");
   bindConfig(sensors.section("hokuyo2d", "2-D laser fan under the vehicle (the paper's)"), c.hokuyo);
   bindConfig(sensors.section("lidar3d", "16-beam spinning LIDAR"), c.lidar);
-  bindConfig(sensors.section("depth_camera", "depth camera"), c.camera);
+  ConfigSection& camera = sensors.section("depth_camera", "depth camera");
+  bindConfig(camera, c.camera);
+  bindCameraPreset(camera, c.camera, c.camera_preset);
   bindConfig(root.section("localisation", "the simulated vehicle's pose error"), c.localisation);
   bindConfig(root.section("coverage", "how coverage is measured against ground truth"), c.coverage);
   bindConfig(root.section("export", "flight-controller missions of `nbv plan`"), c.flight_export);
+  bindConfig(root.section("world", "the world flown in: how a world file is read, its box and the home"),
+             c.world);
   return root;
 }
 
-MissionConfig loadMissionConfig(const std::filesystem::path& file) {
-  MissionConfig config;
-  missionConfigSection(config).loadFile(file);
-  return config;
+MissionConfig loadMissionConfig(const std::filesystem::path& file, MissionConfig base) {
+  missionConfigSection(base).loadFile(file);
+  return base;
 }
 
 std::string defaultMissionConfigYaml() {

@@ -9,6 +9,8 @@ const std::vector<WorldEntry>& catalog() {
       {"forest", "forest on rolling terrain: trunks and canopies, many small gaps"},
       {"industrial", "industrial site: tanks, pipe racks, scaffolding, a tower"},
       {"quarry", "quarry with a cliff, overhangs and a cave mouth"},
+      {"office", "indoor office, 15 x 30 x 2 m (FALCON's office): rooms off a corridor, doors, desks, a ceiling"},
+      {"duplex", "indoor two-storey office, 20 x 20 x 4 m (FALCON's duplex): rooms on both, an atrium between"},
   };
   return entries;
 }

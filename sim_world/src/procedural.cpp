@@ -1,4 +1,4 @@
-// The five embedded worlds of catalog(). Each fills the box [-32, 32] x [-32, 32] x [0, 32] m,
+// The five outdoor worlds of catalog() (the indoor ones: indoor_scenes.cpp). Each fills the box [-32, 32] x [-32, 32] x [0, 32] m,
 // keeps a column of kHomeClear m radius around the home corner (-28, -28) free for take-off,
 // stays below kCeiling so a vehicle can fly over everything, and draws sizes and placements
 // from the seed. Geometry that would face the box walls runs past them, so every surface left
@@ -330,6 +330,8 @@ ProceduralScene buildProceduralScene(const std::string& name, unsigned seed) {
   if (name == "forest") return forest(seed);
   if (name == "industrial") return industrial(seed);
   if (name == "quarry") return quarry(seed);
+  if (name == "office") return indoorOffice(seed);
+  if (name == "duplex") return indoorDuplex(seed);
   std::ostringstream msg;
   msg << "sim_world: unknown world '" << name << "'; valid names:";
   for (const auto& w : catalog()) msg << ' ' << w.name;

@@ -192,4 +192,19 @@ DepthCamera::DepthCamera(const DepthCameraParams& p)
           }(),
           p.rate_hz, p.min_range, p.max_range, p.noise, p.mount) {}
 
+DepthCameraParams withPreset(DepthCameraParams p, DepthCameraPreset preset) {
+  switch (preset) {
+    case DepthCameraPreset::Indoor80x60:
+      p.hfov_deg = 80.0, p.vfov_deg = 60.0, p.width = 144, p.height = 108, p.max_range = 4.5;
+      break;
+    case DepthCameraPreset::Indoor90x74:
+      p.hfov_deg = 90.0, p.vfov_deg = 2.0 * std::atan(240.0 / 320.0) / kDeg, p.width = 160, p.height = 131;
+      p.max_range = 5.0;
+      break;
+    case DepthCameraPreset::Custom:
+      break;
+  }
+  return p;
+}
+
 }  // namespace sim_world

@@ -69,12 +69,13 @@ std::optional<std::string> whyNotFree(const World& world, const Eigen::Vector3d&
   if (world.insideSolid(lift_off)) return "the vehicle would rest inside a solid";
   if (world.clearance(lift_off, r) < r - kSlack) return "the resting vehicle touches a surface";
   // The climb: to climb_m, under the box top, and under a ceiling halfway to it.
-  double top = std::min(lift_off.z() + p.climb_m, box.max().z() - rm);
+  double top = lift_off.z() + p.climb_m;
   const double reach = box.max().z() - lift_off.z();
   if (const auto up = reach > 0 ? world.raycast(lift_off, Eigen::Vector3d::UnitZ(), reach) : std::nullopt) {
     const double ceiling = lift_off.z() + *up;
-    if (ceiling - rm < top) top = std::min(top, 0.5 * (home.z() + ceiling));
+    if (ceiling - rm <= top) top = std::min(top, 0.5 * (home.z() + ceiling));
   }
+  top = std::min(top, box.max().z() - rm);
   if (top < lift_off.z()) return "there is no room to climb: the box top or a ceiling is too low for the vehicle";
   const Eigen::Vector3d climb_top(lift_off.x(), lift_off.y(), top);
   // Up the column the vehicle keeps its radius and margin, less only towards its ground.

@@ -187,6 +187,13 @@ World World::fromMesh(std::string name, TriangleMesh mesh, std::optional<Eigen::
 
   World world(impl);
   if (home) {
+    if (!impl->box.contains(*home)) {
+      const auto xyz = [](const Eigen::Vector3d& v) {
+        return "(" + std::to_string(v.x()) + ", " + std::to_string(v.y()) + ", " + std::to_string(v.z()) + ")";
+      };
+      throw std::invalid_argument("sim_world: world '" + impl->name + "': home " + xyz(*home) +
+                                  " lies outside its box " + xyz(impl->box.min()) + " - " + xyz(impl->box.max()));
+    }
     impl->home = *home;
   } else {
     try {
@@ -200,9 +207,9 @@ World World::fromMesh(std::string name, TriangleMesh mesh, std::optional<Eigen::
   return world;
 }
 
-World World::procedural(const std::string& name, unsigned seed) {
+World World::procedural(const std::string& name, unsigned seed, std::optional<Eigen::Vector3d> home) {
   ProceduralScene s = buildProceduralScene(name, seed);
-  return fromMesh(name, std::move(s.mesh), s.box, s.home);
+  return fromMesh(name, std::move(s.mesh), s.box, home.value_or(s.home));
 }
 
 const std::string& World::name() const { return impl_->name; }

@@ -42,5 +42,8 @@ struct ProceduralScene {
   Eigen::Vector3d home;
 };
 ProceduralScene buildProceduralScene(const std::string& name, unsigned seed);
+/// The indoor worlds (indoor_scenes.cpp).
+ProceduralScene indoorOffice(unsigned seed);
+ProceduralScene indoorDuplex(unsigned seed);
 
 }  // namespace sim_world

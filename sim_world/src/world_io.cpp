@@ -264,12 +264,6 @@ World World::fromFile(const fs::path& file, const WorldSettings& settings) {
     const double m = settings.box_margin_m;
     box = Eigen::AlignedBox3d(b.min() - Eigen::Vector3d(m, m, 0), b.max() + Eigen::Vector3d(m, m, m));
   }
-  if (settings.home && !box.contains(*settings.home)) {
-    const Eigen::Vector3d& h = *settings.home;
-    throw fileError(file, "has its home (" + std::to_string(h.x()) + ", " + std::to_string(h.y()) + ", " +
-                              std::to_string(h.z()) + ") outside its box " +
-                              (settings.box() ? "(box_min - box_max)" : "(derived from the mesh's bounds)"));
-  }
   if (settings.floor) {
     // A closed slab, so that a closed mesh keeps its solid interiors; its sides lie past the box.
     const Eigen::Vector3d past(1, 1, 0);

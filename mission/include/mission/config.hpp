@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -62,7 +63,8 @@ class ConfigSection {
   ~ConfigSection();
 
   /// Registers a field: a number (float, double, any integer type), bool, std::string or a
-  /// 3-vector (Eigen::Vector3d/3f, `[x, y, z]`). `field` must outlive the section. `doc` is
+  /// 3-vector (Eigen::Vector3d/3f, `[x, y, z]`), or a std::optional of one, which YAML's null
+  /// (`~`, or the key with no value) empties. `field` must outlive the section. `doc` is
   /// required; `unit` and `range` are shown in the dump and `range` is enforced on load
   /// (per component for vectors).
   template <typename T>
@@ -101,8 +103,9 @@ class ConfigSection {
   struct Choice {
     std::size_t index;
   };
+  /// std::monostate: an empty optional.
   using Value = std::variant<double, std::int64_t, std::uint64_t, bool, std::string, Choice,
-                             std::array<double, 3>>;
+                             std::array<double, 3>, std::monostate>;
   enum class Kind { Real, Integer, Unsigned, Boolean, Text, Choice, Vector };
 
  private:
@@ -111,6 +114,7 @@ class ConfigSection {
     Kind kind = Kind::Real;
     Range range;
     bool single_precision = false;          ///< float storage: dumped with float digits
+    bool nullable = false;                  ///< a std::optional: null empties it
     std::vector<std::string> choices;       ///< Kind::Choice
     std::function<bool(const Value&)> set;  ///< false: the value does not fit the C++ type
     std::function<Value()> get;
@@ -119,6 +123,10 @@ class ConfigSection {
 
   ConfigSection& addField(Field field);
   Field* find(const std::string& key);
+  template <typename T>
+  struct IsOptional : std::false_type {};
+  template <typename T>
+  struct IsOptional<std::optional<T>> : std::true_type {};
   template <typename T>
   static constexpr bool isVector3() {
     if constexpr (std::is_base_of_v<Eigen::MatrixBase<T>, T>) {
@@ -146,7 +154,27 @@ ConfigSection& ConfigSection::add(std::string key, T& field, std::string doc, st
   f.doc = std::move(doc);
   f.unit = std::move(unit);
   f.range = range;
-  if constexpr (std::is_same_v<T, bool>) {
+  if constexpr (IsOptional<T>::value) {
+    // The value's own field, bound to a scratch value that the optional is copied through.
+    auto scratch = std::make_shared<typename T::value_type>();
+    ConfigSection inner;
+    inner.add(f.key, *scratch, f.doc, f.unit, range);
+    Field& g = inner.fields_.back();
+    f.kind = g.kind;
+    f.single_precision = g.single_precision;
+    f.nullable = true;
+    f.set = [&field, scratch, set = std::move(g.set)](const Value& v) {
+      if (std::holds_alternative<std::monostate>(v)) return field.reset(), true;
+      if (!set(v)) return false;
+      field = *scratch;
+      return true;
+    };
+    f.get = [&field, scratch, get = std::move(g.get)]() -> Value {
+      if (!field) return std::monostate{};
+      *scratch = *field;
+      return get();
+    };
+  } else if constexpr (std::is_same_v<T, bool>) {
     f.kind = Kind::Boolean;
     f.set = [&field](const Value& v) { return field = std::get<bool>(v), true; };
     f.get = [&field] { return Value(field); };

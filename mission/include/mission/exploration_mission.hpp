@@ -11,6 +11,7 @@
 #include "mission/mission_config.hpp"
 #include "nbv/viewpoint.hpp"
 #include "planning/route.hpp"
+#include "sim_world/start.hpp"
 #include "sim_world/trajectory.hpp"
 #include "sim_world/world.hpp"
 
@@ -85,6 +86,8 @@ using CheckpointSink = std::function<void(const MissionSnapshot& snapshot)>;
 /// all of it when there was no route to fly (the first round, after a cut-short route).
 class ExplorationMission {
  public:
+  /// Checks the start first (checkedStart): a home where the vehicle does not fit is moved, or
+  /// the mission refused with std::invalid_argument naming it.
   ExplorationMission(MissionConfig config, sim_world::World world, std::string planner);
   MissionResult run(const MissionProgress& progress = {}, const CheckpointSink& checkpoint = {});
 
@@ -98,6 +101,8 @@ class ExplorationMission {
   const mapping::OccupancyMap& map() const { return map_; }
   const mapping::FusedCloud& cloud() const { return cloud_; }
   const MissionConfig& config() const { return config_; }
+  /// Where the vehicle takes off, as checked against the ground truth.
+  const sim_world::Start& start() const { return start_; }
 
  private:
   MissionConfig config_;
@@ -106,6 +111,7 @@ class ExplorationMission {
   mapping::OccupancyMap map_;
   mapping::FusedCloud cloud_;
   std::optional<MissionSnapshot> resume_;
+  sim_world::Start start_;
 };
 
 }  // namespace mission

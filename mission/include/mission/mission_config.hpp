@@ -13,6 +13,7 @@
 #include "sim_world/coverage.hpp"
 #include "sim_world/sensor.hpp"
 #include "sim_world/vehicle.hpp"
+#include "sim_world/world_settings.hpp"
 
 /// The mission YAML (`nbv explore --config FILE`): one file with a section per module,
 /// embedded defaults, every key documented (print them with defaultMissionConfigYaml()).
@@ -189,9 +190,12 @@ struct MissionConfig {
   sim_world::Hokuyo2DParams hokuyo;    ///< section `sensors.hokuyo2d`
   sim_world::SpinningLidarParams lidar;  ///< section `sensors.lidar3d`
   sim_world::DepthCameraParams camera;   ///< section `sensors.depth_camera`
+  /// `sensors.depth_camera.preset`: applied over `camera` when the YAML is loaded.
+  sim_world::DepthCameraPreset camera_preset = sim_world::DepthCameraPreset::Custom;
   sim_world::VehicleParams localisation;  ///< section `localisation` (its limits: planning.flight)
   sim_world::CoverageParams coverage;  ///< section `coverage`
   ExportOptions flight_export;         ///< section `export` (`nbv plan`'s flight-controller files)
+  sim_world::WorldSettings world;      ///< section `world` (world files, the home; mission/world_loading.hpp)
 };
 
 /// Registers a struct's fields into a section (one binder per parameter struct).
@@ -212,12 +216,14 @@ void bindConfig(ConfigSection& section, sim_world::DepthCameraParams& params);
 void bindConfig(ConfigSection& section, sim_world::VehicleParams& params);
 void bindConfig(ConfigSection& section, sim_world::CoverageParams& params);
 void bindConfig(ConfigSection& section, ExportOptions& options);
+void bindConfig(ConfigSection& section, sim_world::WorldSettings& settings);
 
 /// The whole mission YAML's layout, bound to `config`.
 ConfigSection missionConfigSection(MissionConfig& config);
 
-/// The defaults overridden by `file` (see ConfigSection::loadFile for the errors).
-MissionConfig loadMissionConfig(const std::filesystem::path& file);
+/// `base` (the defaults unless given) overridden by `file` (see ConfigSection::loadFile for
+/// the errors).
+MissionConfig loadMissionConfig(const std::filesystem::path& file, MissionConfig base = {});
 
 /// Every key with its documentation, unit, range and default value, as loadable YAML.
 std::string defaultMissionConfigYaml();

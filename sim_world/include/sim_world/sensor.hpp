@@ -137,4 +137,17 @@ class DepthCamera : public Sensor {
   std::string name() const override { return "depth_camera"; }
 };
 
+/// Depth cameras as indoor exploration planners fly them: their fields of view and range,
+/// pixels at about the default's 0.56 deg spacing. The mission YAML selects one
+/// (`sensors.depth_camera.preset`).
+enum class DepthCameraPreset {
+  Custom,       ///< the fields as given
+  Indoor80x60,  ///< 80 x 60 deg to 4.5 m, 144 x 108 pixels: FUEL's benchmark camera (Zhou et al. 2021)
+  Indoor90x74,  ///< 90 x 73.7 deg to 5 m, 160 x 131 pixels: a 640 x 480 camera of 320 px focal length
+};
+
+/// `base` with the preset's fields of view, pixels and maximum range; its rate, noise, minimum
+/// range and mount kept. Custom: `base` as it is.
+DepthCameraParams withPreset(DepthCameraParams base, DepthCameraPreset preset);
+
 }  // namespace sim_world

@@ -32,9 +32,10 @@ struct SurfaceCrossing {
 /// several threads at once.
 class World {
  public:
-  /// One of catalog()'s worlds, generated from `seed` (same seed, same world).
-  /// Throws std::invalid_argument naming the valid names for an unknown one.
-  static World procedural(const std::string& name, unsigned seed);
+  /// One of catalog()'s worlds, generated from `seed` (same seed, same world), with its own
+  /// home unless `home` is given. Throws std::invalid_argument naming the valid names for an
+  /// unknown one.
+  static World procedural(const std::string& name, unsigned seed, std::optional<Eigen::Vector3d> home = {});
 
   /// A mesh file (.stl ascii/binary, .obj, .ply with faces) or a point-cloud map (.pcd, .ply
   /// without faces: every occupied voxel of `settings.cloud_voxel_m` becomes a small solid
@@ -45,7 +46,8 @@ class World {
   /// See hasSolidInteriors() for what an open mesh means.
   static World fromFile(const std::filesystem::path& file, const WorldSettings& settings = {});
 
-  /// A world of the given triangles. Without `box`: the mesh bounds. `solid_interiors` says
+  /// A world of the given triangles. Without `box`: the mesh bounds. A `home` outside the box
+  /// is refused (std::invalid_argument). `solid_interiors` says
   /// that the mesh is made of closed, outward-oriented shapes and terrain surfaces (as the
   /// procedural worlds are), so that crossing parity tells solid from free space; if false,
   /// insideSolid() is always false and only surfaces count for collisions and ground truth.

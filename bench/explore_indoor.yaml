@@ -1,0 +1,47 @@
+# Indoor scenes (issue 32: office, duplex; docs/benchmarks.md "Indoor worlds"):
+#   JOBS=2 scripts/explore-bench.sh OUT office,duplex 1,2,3 particle,frontier,nbvp -- --config bench/explore_indoor.yaml
+# The depth camera as the indoor planners fly it (FUEL's 80 x 60 deg to 4.5 m, forward,
+# level), an indoor vehicle (0.2 m radius, 0.15 m margin) under FUEL's limits (2 m/s,
+# 2 m/s^2, 0.9 rad/s yaw) and a finer map. Every planner's distances are scaled from the
+# outdoor defaults (a 30 m scanner, 64 m worlds) to the camera's 4.5 m and rooms of 4-7 m:
+# view gains counted to the camera's range and within its field of view, goals searched and
+# remembered over 1.5 m instead of 3-4 m, NBV views lifted within a storey.
+mission:
+  sensor: depth_camera
+  flight_time_budget_s: 600
+  reserve_s: 30
+sensors:
+  depth_camera:
+    preset: indoor_80x60
+vehicle:
+  size: [0.2, 0.2, 0.2]
+  safety_margin: 0.15
+planning:
+  flight:
+    vmax: 2.0
+    amax: 2.0
+    yaw_rate: 0.9
+mapping:
+  resolution: 0.2
+particle:
+  visited_gap_radius_m: 1.5
+  frontier_goal_spacing_m: 3
+  frontier_goal_standoff_m: 1
+  view_gain_range_m: 4.5
+  view_gain_max_elevation_deg: 30
+  simulation:
+    cpu_threads: 1
+    view_lift: 0.5
+    view_lift_max: 1.0
+    view_standoff: 1.0
+    view_clearance: 0.5
+    merge_radius: 2.5
+frontier:
+  goal_radius_m: 1.5
+  min_goal_distance_m: 1.0
+nbvp:
+  max_edge_m: 2.0
+  gain_range_m: 4.5
+coverage:
+  samples_per_m2: 4
+  voxel_size: 0.5
