@@ -2,14 +2,12 @@
 #   JOBS=2 scripts/explore-bench.sh OUT office,duplex 1,2,3 particle,frontier,nbvp -- --config bench/explore_indoor.yaml
 # The depth camera as the indoor planners fly it (FUEL's 80 x 60 deg to 4.5 m, forward,
 # level), an indoor vehicle (0.2 m radius, 0.15 m margin) under FUEL's limits (2 m/s,
-# 2 m/s^2, 0.9 rad/s yaw) and a finer map. Every planner's distances are scaled from the
-# outdoor defaults (a 30 m scanner, 64 m worlds) to the camera's 4.5 m and rooms of 4-7 m:
+# 2 m/s^2, 0.9 rad/s yaw), a finer map, and the paper's density of particles per m^2 of
+# floor. Every planner's distances are scaled from the outdoor defaults (a 30 m scanner, 64 m worlds) to the camera's 4.5 m and rooms of 4-7 m:
 # view gains counted to the camera's range and within its field of view, goals searched and
 # remembered over 1.5 m instead of 3-4 m, NBV views lifted within a storey.
 mission:
   sensor: depth_camera
-  flight_time_budget_s: 600
-  reserve_s: 30
 sensors:
   depth_camera:
     preset: indoor_80x60
@@ -31,6 +29,7 @@ particle:
   view_gain_max_elevation_deg: 30
   simulation:
     cpu_threads: 1
+    particle_count: 2048  # the paper's 16384 over 64 x 64 m: 4 per m^2 of floor, as here
     view_lift: 0.5
     view_lift_max: 1.0
     view_standoff: 1.0

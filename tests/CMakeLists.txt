@@ -54,6 +54,7 @@ nbv_add_test(test_mission SOURCES
   mission/test_flight_planning.cpp
   mission/test_nbvp_strategy.cpp
   mission/test_particle_strategy.cpp
+  mission/test_world_files.cpp
   LIBS nbv::mission nlohmann_json::nlohmann_json)
 target_compile_definitions(test_mission PRIVATE NBV_BENCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/bench")
 nbv_add_test(test_crash_safety SOURCES mission/test_crash_safety.cpp

@@ -14,6 +14,7 @@
 #include "mission/report.hpp"
 #include "number_text.hpp"
 #include "planning/route_json.hpp"
+#include "planning/route_planner.hpp"
 #include "planning/route_validator.hpp"
 #include "planning/trajectory.hpp"
 
@@ -234,8 +235,25 @@ void placeStartAndHome(const PlanRequest& request, const MissionConfig& config,
     throw std::invalid_argument(name + " " + describe(out.start) + " is outside the box " + describe(out.box));
   }
   if (!model.isFree(out.start)) {
-    throw std::invalid_argument(name + " " + describe(out.start) +
-                                " is in an obstacle: the vehicle (with its safety margin) touches the cloud there");
+    // The nearest free position within reach (world.home_search_radius_m, as a mission's home is
+    // moved), sideways or up: below, unknown space under a surface seen from above counts as free.
+    const double radius = config.world.home_search_radius_m;
+    const auto free = [&](const Eigen::Vector3d& p) {
+      return p.z() >= out.start.z() && out.box.contains(p) && model.isFree(p);
+    };
+    const std::vector<Eigen::Vector3d> offsets =
+        radius > 0.0 ? planning::latticeOffsets(radius, model.resolution()) : std::vector<Eigen::Vector3d>{};
+    const auto o = std::find_if(offsets.begin(), offsets.end(), [&](const Eigen::Vector3d& d) { return free(out.start + d); });
+    if (o == offsets.end()) {
+      throw std::invalid_argument(name + " " + describe(out.start) +
+                                  " is in an obstacle: the vehicle (with its safety margin) touches the cloud there, "
+                                  "and no free position lies within world.home_search_radius_m " +
+                                  formatNumber(radius) + " m of it");
+    }
+    spdlog::warn("plan: {} {} is in an obstacle (the vehicle with its safety margin touches the cloud); moved {:.2f} m "
+                 "to the nearest free position {}",
+                 name, describe(out.start), o->norm(), describe(out.start + *o));
+    out.start += *o;
   }
   const double footprint = config.vehicle.inflatedHalfExtents().head<2>().maxCoeff();
   const double ground = highestPointNear(points, out.start.head<2>(), footprint, out.start.z())
@@ -324,8 +342,9 @@ PlannedFlight planFlight(const PlanRequest& request) {
   config.planning.box_max = config.map.box_max = out.box.max();
 
   // The map: occupied cells only (see unknownPolicyNote).
-  mapping::OccupancyMap map(config.map);
-  map.insertOccupiedOnly(out.cloud);
+  out.map = std::make_shared<mapping::OccupancyMap>(config.map);
+  const mapping::OccupancyMap& map = *out.map;
+  out.map->insertOccupiedOnly(out.cloud);
   const mapping::CollisionModel model(map, config.vehicle, mapping::UnknownPolicy::Optimistic);
   spdlog::info("plan: unknown space {}", unknownPolicyNote(config.vehicle));
   placeStartAndHome(request, config, model, out.cloud, out);
@@ -377,7 +396,7 @@ nlohmann::json planSummaryJson(const PlannedFlight& f, const PlanRequest& reques
   for (const Violation& v : f.violations) violations.push_back(v.message);
   nlohmann::json origin = nullptr;
   if (request.origin) origin = {{"lat", request.origin->lat}, {"lon", request.origin->lon}, {"alt", request.origin->alt}};
-  nlohmann::json exports = nlohmann::json::array({"nbvs.json", "route.json", "plan_summary.json", "report.html"});
+  nlohmann::json exports = nlohmann::json::array({"nbvs.json", "route.json", "plan_summary.json", "map.bt", "report.html"});
   if (request.origin) {
     for (const char* name : {kQgcPlanFile, kWaypointListFile, kKmlFile, kGeoJsonFile}) exports.push_back(name);
   }
@@ -413,6 +432,7 @@ void writePlanOutputs(const std::filesystem::path& dir, const PlannedFlight& fli
   planning::writeRouteJson((dir / "route.json").string(), flight.route, request.config.vehicle);
   const nlohmann::json summary = planSummaryJson(flight, request);
   writeFileAtomically(dir / "plan_summary.json", summary.dump(2) + "\n");
+  flight.map->save((dir / "map.bt").string());
   if (request.origin) {
     writeFlightExports(dir, flight.flight.value(), request.config.flight_export);
   } else {

@@ -36,7 +36,15 @@ class ParticleStrategy : public ExplorationStrategy {
         fallback_(config.frontier, planning_),
         unknown_in_view_(params_.view_gain_rays, params_.view_gain_range_m, box, params_.view_gain_max_elevation_deg),
         box_{box.min().cast<float>(), box.max().cast<float>()},
-        generator_(nbv::NbvGenerator::create(params_.backend, params_.simulation, box_)) {}
+        generator_(nbv::NbvGenerator::create(params_.backend, params_.simulation, box_)) {
+    const double height = box.sizes().z(), lift = params_.simulation.view_lift;
+    if (height < lift) {
+      spdlog::warn("particle: the box is {:.1f} m tall, less than particle.simulation.view_lift ({:.1f} m) above a gap "
+                   "on its floor: no NBV view fits in it, so the routes fly frontier goals only{}; for a low box (a "
+                   "storey) lower view_lift and view_lift_max (bench/explore_indoor.yaml)",
+                   height, lift, params_.frontier_goals > 0 || params_.frontier_fallback ? "" : " (and there are none)");
+    }
+  }
 
   std::string name() const override { return "particle"; }
   std::string backend() const override { return generator_->backendName() + fell_back_; }

@@ -41,7 +41,7 @@ double groundBelow(const World& world, const Eigen::Vector3d& top) {
   const double floor = world.box().min().z();
   if (top.z() <= floor) return floor;
   const auto down = world.raycast(top, -Eigen::Vector3d::UnitZ(), top.z() - floor);
-  return down ? top.z() - *down : floor;
+  return down ? std::max(floor, top.z() - *down) : floor;  // a float hit may fall a hair below the floor
 }
 
 /// Offsets in the horizontal plane of this step within `radius` (the origin first), nearest first.
@@ -136,7 +136,7 @@ Eigen::Vector3d defaultHome(const World& world, const StartParams& p) {
     const Eigen::Vector3d top(xy.x(), xy.y(), box.max().z());
     std::vector<double> grounds;
     for (const SurfaceCrossing& c : world.crossings(top, -Eigen::Vector3d::UnitZ(), size.z()))
-      grounds.push_back(top.z() - c.range);
+      grounds.push_back(std::max(box.min().z(), top.z() - c.range));
     grounds.push_back(box.min().z());
     std::sort(grounds.begin(), grounds.end());
     for (double z : grounds) {

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -226,7 +227,7 @@ TEST_F(ConfigFile, DefaultDumpDocumentsEveryKeyAndLoadsBackToTheDefaults) {
   const std::vector<std::string> keys = mission::missionConfigSection(any).keys();
   ASSERT_GE(keys.size(), 12u);
   EXPECT_EQ(keys.front(), "mission.flight_time_budget_s");
-  EXPECT_EQ(keys.back(), "export.max_altitude_m");
+  EXPECT_EQ(keys.back(), "world.cloud_voxel_m");
   for (const std::string& path : keys) {
     const std::string key = path.substr(path.rfind('.') + 1);
     const std::size_t at = yaml.find(" " + key + ": ");
@@ -352,10 +353,85 @@ TEST(BenchConfigs, LoadAndSetTheirScanner) {
   EXPECT_EQ(noise.hokuyo.beams, 271);
   EXPECT_DOUBLE_EQ(noise.hokuyo.noise.dropout, 0.3);
   EXPECT_EQ(full.hokuyo.beams, defaults.hokuyo.beams);
+  const mission::MissionConfig indoor = mission::loadMissionConfig(dir / "explore_indoor.yaml");
+  EXPECT_EQ(indoor.mission.sensor, mission::SensorKind::DepthCamera);
+  EXPECT_EQ(indoor.camera_preset, sim_world::DepthCameraPreset::Indoor80x60);
+  EXPECT_EQ(indoor.camera.max_range, 4.5);
   EXPECT_DOUBLE_EQ(full.hokuyo.rate_hz, defaults.hokuyo.rate_hz);
   for (const auto* c : {&light, &full}) {
     EXPECT_DOUBLE_EQ(c->coverage.samples_per_m2, 2.0);
     EXPECT_DOUBLE_EQ(c->coverage.voxel_size, 1.0);
     EXPECT_EQ(c->particle.simulation.cpu_threads, 1u);
   }
+}
+
+TEST(ConfigSection, AnOptionalIsEmptiedByNullAndDumpedAsTilde) {
+  std::optional<Eigen::Vector3d> home;
+  std::optional<double> limit = 2.0;
+  mission::ConfigSection s;
+  s.add("home", home, "where", "m").add("limit", limit, "how far", "m", mission::Range::positive());
+  EXPECT_NE(s.dump().find("# where [m]; ~ = none\nhome: ~\n"), std::string::npos) << s.dump();
+  EXPECT_NE(s.dump().find("limit: 2\n"), std::string::npos) << s.dump();
+  s.loadText("home: [1, 2, 3]\nlimit: ~\n");
+  ASSERT_TRUE(home.has_value());
+  EXPECT_EQ(*home, Eigen::Vector3d(1, 2, 3));
+  EXPECT_FALSE(limit.has_value());
+  s.loadText("home:\nlimit: 0.5\n");
+  EXPECT_FALSE(home.has_value());
+  EXPECT_EQ(limit, 0.5);
+  try {
+    s.loadText("limit: -1\n", "o.yaml");
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("o.yaml:1: limit: must be > 0, got -1"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ConfigFile, TheWorldSectionSetsAWorldFilesFrameBoxAndHome) {
+  const mission::MissionConfig c = mission::loadMissionConfig(
+      write("world:\n  up_axis: y\n  units: mm\n  scale: 2\n  box_min: [0, 0, 0]\n  box_max: [12, 9, 2.5]\n"
+            "  home: [1.5, 1.5, 0]\n  floor: true\n"));
+  EXPECT_EQ(c.world.up_axis, sim_world::UpAxis::PlusY);
+  EXPECT_EQ(c.world.units, sim_world::LengthUnit::Millimetre);
+  EXPECT_EQ(c.world.scale, 2.0);
+  EXPECT_EQ(c.world.box_max, Eigen::Vector3d(12, 9, 2.5));
+  EXPECT_EQ(c.world.home, Eigen::Vector3d(1.5, 1.5, 0));
+  EXPECT_TRUE(c.world.floor);
+  // Dumped and loaded back, unset corners included.
+  mission::MissionConfig again = c;
+  const mission::MissionConfig back = mission::loadMissionConfig(write(mission::missionConfigSection(again).dump()));
+  EXPECT_EQ(back.world.box_min, c.world.box_min);
+  EXPECT_EQ(back.world.up_axis, sim_world::UpAxis::PlusY);
+  mission::MissionConfig defaults;
+  EXPECT_FALSE(mission::loadMissionConfig(write(mission::missionConfigSection(defaults).dump())).world.home);
+  // Bad values name the key and the value.
+  EXPECT_NE(rejection("world:\n  up_axis: w\n").find("world.up_axis: expected one of +z, z, -z, +y, y, -y, +x, x, -x, got \"w\""),
+            std::string::npos);
+  EXPECT_NE(rejection("world:\n  scale: 0\n").find("world.scale: must be > 0, got 0"), std::string::npos);
+  EXPECT_NE(rejection("world:\n  scale: -1\n").find("world.scale: must be > 0, got -1"), std::string::npos);
+  EXPECT_NE(rejection("world:\n  box_min: [0, 0, 0]\n  box_max: [10, 10, 3]\n  home: [20, 5, 0]\n")
+                .find("world: home [20, 5, 0] lies outside the box box_min [0, 0, 0] - box_max [10, 10, 3]"),
+            std::string::npos);
+  EXPECT_NE(rejection("world:\n  box_max: [10, 10, 3]\n").find("world: box_max is given without box_min"),
+            std::string::npos);
+}
+
+TEST_F(ConfigFile, ADepthCameraPresetSetsTheOpticsOfAnIndoorPlannersCamera) {
+  const mission::MissionConfig c =
+      mission::loadMissionConfig(write("sensors:\n  depth_camera:\n    preset: indoor_80x60\n    rate_hz: 10\n"));
+  EXPECT_EQ(c.camera_preset, sim_world::DepthCameraPreset::Indoor80x60);
+  EXPECT_EQ(c.camera.hfov_deg, 80.0);
+  EXPECT_EQ(c.camera.vfov_deg, 60.0);
+  EXPECT_EQ(c.camera.max_range, 4.5);
+  EXPECT_EQ(c.camera.rate_hz, 10.0) << "what the preset does not set is kept";
+  const mission::MissionConfig d = mission::loadMissionConfig(write("sensors:\n  depth_camera:\n    preset: indoor_90x74\n"));
+  EXPECT_EQ(d.camera.hfov_deg, 90.0);
+  EXPECT_NEAR(d.camera.vfov_deg, 73.74, 0.01);
+  EXPECT_EQ(d.camera.max_range, 5.0);
+  // A dump with the preset's values loads back; a key set otherwise beside the preset is refused.
+  mission::MissionConfig again = c;
+  EXPECT_EQ(mission::loadMissionConfig(write(mission::missionConfigSection(again).dump())).camera.hfov_deg, 80.0);
+  EXPECT_NE(rejection("sensors:\n  depth_camera:\n    preset: indoor_80x60\n    max_range: 8\n")
+                .find("sensors.depth_camera: max_range (8) is set beside preset, which sets it to 4.5"),
+            std::string::npos);
 }

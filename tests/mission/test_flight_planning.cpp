@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <octomap/OcTree.h>
 
 #include "mission/flight_planning.hpp"
 
@@ -132,6 +133,14 @@ TEST_F(FlightPlanning, TheGapIsNbvOneAndTheRouteFliesOverItAndBackHome) {
   EXPECT_TRUE(fs::exists(out / mission::kKmlFile));
   EXPECT_EQ(readJson(out / mission::kGeoJsonFile)["type"], "FeatureCollection");
   EXPECT_TRUE(fs::exists(out / "report.html"));
+  // map.bt is the cloud's OctoMap, as octovis reads it: the ground occupied, the hole not.
+  octomap::OcTree tree(0.1);
+  ASSERT_TRUE(tree.readBinary((out / "map.bt").string()));
+  EXPECT_DOUBLE_EQ(tree.getResolution(), request_.config.map.resolution);
+  const octomap::OcTreeNode* ground = tree.search(1.2, 4.2, 1.0);
+  ASSERT_NE(ground, nullptr);
+  EXPECT_TRUE(tree.isNodeOccupied(ground));
+  EXPECT_EQ(tree.search(4.0, 2.0, 1.0), nullptr) << "the hole is unknown";
   const nlohmann::json summary = readJson(out / "plan_summary.json");
   EXPECT_THAT(summary["unknown_space"].get<std::string>(), HasSubstr("optimistic"));
   EXPECT_EQ(summary["nbvs_flown"].size(), placed.route.order.size());
@@ -224,12 +233,23 @@ TEST_F(FlightPlanning, AStartOutsideTheBoxOrInAnObstacleIsAnError) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("outside the box"));
   }
-  request_.start = Eigen::Vector3d(3, 3, 1.2);  // 0.2 m over the ground, radius + margin 0.5 m
+  // 0.2 m over the ground, radius + margin 0.5 m: moved up to the nearest free position.
+  request_.start = Eigen::Vector3d(1, 5, 1.2);
+  request_.config.flight_export.min_altitude_m = 0.5;  // the free position is under a metre up
+  const mission::PlannedFlight moved = mission::planFlight(request_);
+  EXPECT_NEAR(moved.start.x(), 1.0, 1e-9);
+  EXPECT_NEAR(moved.start.y(), 5.0, 1e-9);
+  EXPECT_GE(moved.start.z(), 1.5);
+  EXPECT_LE((moved.start - *request_.start).norm(), request_.config.world.home_search_radius_m);
+  EXPECT_TRUE(moved.route.route.waypoints.front().position.isApprox(moved.start));
+  // Not moved further than world.home_search_radius_m: refused, naming the start.
+  request_.config.world.home_search_radius_m = 0.2;
   try {
     mission::planFlight(request_);
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("in an obstacle"));
+    EXPECT_THAT(e.what(), HasSubstr("the start (1, 5, 1.2) is in an obstacle"));
+    EXPECT_THAT(e.what(), HasSubstr("no free position lies within world.home_search_radius_m 0.2 m"));
   }
 }
 

@@ -2,6 +2,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "mission/flight_export.hpp"
 #include "mission/geodetic.hpp"
+#include "mapping/occupancy_map.hpp"
 #include "mission/mission_config.hpp"
 #include "nbv/generator.hpp"
 #include "planning/route_planner.hpp"
@@ -53,6 +55,7 @@ struct PlannedFlight {
   std::size_t cloud_points = 0;                     ///< points of the cloud inside the box
   std::vector<Eigen::Vector3f> cloud;               ///< those points
   std::vector<Eigen::Vector3f> colliders;           ///< the collider cloud the particles hit
+  std::shared_ptr<mapping::OccupancyMap> map;       ///< the cloud's occupied cells (map.bt)
   std::vector<nbv::GainCell> gain_cells;            ///< G_IG's non-zero cells
   float gain_cell_size = 0.0F;                      ///< horizontal gain-cell edge, m
   nbv::NbvResult nbvs;                              ///< every NBV the particles found
@@ -68,8 +71,10 @@ struct PlannedFlight {
   std::optional<FlightPlan> flight;
 };
 
-/// Runs the pipeline. Throws std::invalid_argument naming the value for a bad request: a box
-/// inverted or flat, a start outside the box or in an obstacle, a budget too short for any
+/// Runs the pipeline. A start in an obstacle is moved to the nearest free position within
+/// world.home_search_radius_m (logged). Throws std::invalid_argument naming the value for a
+/// bad request: a box inverted or flat, a start outside the box or in an obstacle with no free
+/// position within reach, a budget too short for any
 /// NBV, a route outside the altitude limits or the geofence; std::runtime_error for the cloud
 /// file (unreadable, no point in the box) and when no NBV is worth a flight.
 PlannedFlight planFlight(const PlanRequest& request);
@@ -89,7 +94,8 @@ nlohmann::json nbvsJson(const nbv::NbvResult& result);
 nlohmann::json planSummaryJson(const PlannedFlight& flight, const PlanRequest& request);
 
 /// Writes into `dir` (created), each file atomically: nbvs.json, route.json,
-/// plan_summary.json, report.html and, with an origin, mission.plan, mission.waypoints,
+/// plan_summary.json, map.bt (the cloud's OctoMap: occupied cells, as octovis opens it),
+/// report.html and, with an origin, mission.plan, mission.waypoints,
 /// mission.kml and mission.geojson.
 void writePlanOutputs(const std::filesystem::path& dir, const PlannedFlight& flight,
                       const PlanRequest& request);
