@@ -30,7 +30,8 @@ Command addPlan(CLI::App& app) {
                  "and lower, 15 m of headroom)");
   app.add_option("--start", opt->start,
                  "route start and end x,y,z in m, in the air above home (default: above the "
-                 "box's minimum corner at mission.takeoff_altitude_m over the ground)");
+                 "box's minimum corner at mission.takeoff_altitude_m over the ground); in the cloud, "
+                 "moved to the nearest free position within world.home_search_radius_m");
   app.add_option("--origin", opt->origin,
                  "geodetic origin lat,lon,alt (WGS-84) of the cloud's frame; without it no "
                  "flight-controller missions are written");

@@ -131,6 +131,30 @@ std::string binaryStl(std::uint32_t claimed, std::uint32_t held) {
   return s;
 }
 
+/// An ASCII STL of the closed cube [0, 2]^3, z up.
+std::string asciiStlCube() {
+  const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  std::string s = "solid cube\n";
+  for (const auto& f : faces) {
+    s += "facet normal 0 0 0\nouter loop\n";
+    for (int corner : f)
+      s += "vertex " + std::to_string(2 * (corner & 1)) + " " + std::to_string((corner & 2)) + " " +
+           std::to_string((corner & 4) / 2) + "\n";
+    s += "endloop\nendfacet\n";
+  }
+  return s + "endsolid cube\n";
+}
+
+/// `nbv explore` on the cube with extra options and files; the message must hold `what`.
+Case cubeWorld(const std::string& test, std::vector<std::string> extra, std::vector<std::string> what,
+               std::vector<std::pair<std::string, std::string>> files = {}) {
+  std::vector<std::string> args = {"explore", "--world", "{dir}/cube.stl", "--backend", "cpu", "--out", "{out}"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  files.emplace_back("cube.stl", asciiStlCube());
+  return {test, args, std::move(what), std::move(files)};
+}
+
 const std::string kPlan = "plan";
 std::vector<std::string> planArgs(const std::string& cloud, const std::string& config = "{data}/plan_small.yaml") {
   return {kPlan, "--cloud", cloud, "--config", config, "--backend", "cpu", "--bbox", "0,0,0,6,6,6", "--start", "1,5,4",
@@ -332,7 +356,9 @@ std::vector<Case> cases() {
        {"--colliders: Value -1 not in range 0 to 2147483647"}},
       {"PlanWithoutCloud", {kPlan, "--backend", "cpu", "--out", "{out}"}, {"--cloud is required"}},
       {"ObservableUnknownWorld", {"worlds", "--observable", "--world", "atlantis"},
-       {"unknown world 'atlantis'", "valid names: urban"}},
+       {"--world 'atlantis' is neither an embedded world (urban", "nor a world file"}},
+      {"ObservableWorldFileUnknownUpAxis", {"worlds", "--observable", "--world", "{dir}/cube.stl", "--up-axis", "q"},
+       {"--up-axis:1: up_axis: expected one of"}, {{"cube.stl", asciiStlCube()}}},
       {"ObservableSeedWithoutFlag", {"worlds", "--seed", "2"}, {"--seed requires --observable"}},
       {"ObservableBadConfig", {"worlds", "--observable", "--world", "urban", "--config", "{dir}/mission.yaml"},
        {"{dir}/mission.yaml", "coverage.tau: must be > 0"}, {{"mission.yaml", "coverage: {tau: -1}\n"}}},
@@ -367,6 +393,34 @@ std::vector<Case> cases() {
       world("WorldVertexTooFarAway", "far.obj", "v 0 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n",
             "has a vertex farther than 1e6 m from the origin"),
       world("WorldUnsupportedExtension", "scene.fbx", "Kaydara FBX Binary", "unsupported extension '.fbx'"),
+      // --- a world file's settings (world section, sidecar, options) and its start -----------------
+      cubeWorld("WorldUnknownUpAxisOption", {"--up-axis", "w"},
+                {"--up-axis:1: up_axis: expected one of +z, z, -z, +y, y, -y, +x, x, -x, got \"w\""}),
+      cubeWorld("WorldUnknownUpAxisInYaml", {"--config", "{dir}/mission.yaml"},
+                {"{dir}/mission.yaml:2: world.up_axis: expected one of", "got \"sideways\""},
+                {{"mission.yaml", "world:\n  up_axis: sideways\n"}}),
+      cubeWorld("WorldScaleZero", {"--scale", "0"}, {"--scale:1: scale: must be > 0, got 0"}),
+      cubeWorld("WorldScaleNegativeInSidecar", {}, {"{dir}/cube.yaml:1: scale: must be > 0, got -2"},
+                {{"cube.yaml", "scale: -2\n"}}),
+      cubeWorld("WorldBoxNotContainingTheHome", {"--box", "0,0,0,4,4,3", "--home", "10,1,0"},
+                {"home [10, 1, 0] lies outside the box box_min [0, 0, 0] - box_max [4, 4, 3]"}),
+      cubeWorld("WorldBoxInYamlNotContainingTheHome", {"--config", "{dir}/mission.yaml"},
+                {"{dir}/mission.yaml:2: world: home [1, 9, 0] lies outside the box"},
+                {{"mission.yaml", "world:\n  box_min: [0, 0, 0]\n  box_max: [4, 4, 3]\n  home: [1, 9, 0]\n"}}),
+      cubeWorld("WorldHomeOutsideTheDerivedBox", {"--home", "500,0,0"},
+                {"home (500.000000, 0.000000, 0.000000) lies outside its box (-2.000000, -2.000000, 0.000000)"}),
+      cubeWorld("WorldHomeInsideASolidIsRefused", {"--home", "1,1,0", "--config", "{dir}/mission.yaml"},
+                {"the home (1.000, 1.000, 0.000) does not fit the vehicle", "inside a solid",
+                 "no free start within 0 m"},
+                {{"mission.yaml", "world:\n  home_search_radius_m: 0\n"}}),
+      {"WorldFileSettingWithAnEmbeddedWorld",
+       {"explore", "--world", "urban", "--up-axis", "y", "--backend", "cpu", "--out", "{out}"},
+       {"world.up_axis applies to world files; 'urban' is an embedded world"}},
+      {"PlanStartInAnObstacleWithNoFreePositionNear",
+       {kPlan, "--cloud", "{data}/ground_one_hole.xyz", "--config", "{dir}/mission.yaml", "--backend", "cpu",
+        "--bbox", "0,0,0,6,6,6", "--start", "1,5,1", "--out", "{out}"},
+       {"is in an obstacle", "no free position lies within world.home_search_radius_m 0 m"},
+       {{"mission.yaml", "world:\n  home_search_radius_m: 0\n"}}},
       // --- some bad points among good ones: planned, with a warning -----------------------------
       {"XyzSomeNaNPointsDropped", planArgs("{dir}/some_nan.xyz"), {"dropped 3 non-finite points", "NBVs flown"},
        {{"some_nan.xyz", ground_xyz + "nan 1 1\n1 inf 1\n1 1 -inf\n"}}, {}, true},
