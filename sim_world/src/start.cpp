@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "describe.hpp"
 #include "require_positive.hpp"
 
 namespace sim_world {
@@ -19,13 +20,6 @@ constexpr double kColumnStep = 0.1;
 constexpr double kSlack = 1e-3;
 /// The default home is searched on a grid of this step over the box floor, m.
 constexpr double kDefaultHomeStep = 0.5;
-
-std::string describe(const Eigen::Vector3d& p) {
-  std::ostringstream s;
-  s.precision(3);
-  s << std::fixed << '(' << p.x() << ", " << p.y() << ", " << p.z() << ')';
-  return s.str();
-}
 
 void validate(const StartParams& p) {
   requirePositive(p.vehicle_radius_m, kOwner, "vehicle_radius_m");

@@ -6,6 +6,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include "describe.hpp"
 #include "sim_world/start.hpp"
 #include "world_impl.hpp"
 
@@ -188,11 +189,9 @@ World World::fromMesh(std::string name, TriangleMesh mesh, std::optional<Eigen::
   World world(impl);
   if (home) {
     if (!impl->box.contains(*home)) {
-      const auto xyz = [](const Eigen::Vector3d& v) {
-        return "(" + std::to_string(v.x()) + ", " + std::to_string(v.y()) + ", " + std::to_string(v.z()) + ")";
-      };
-      throw std::invalid_argument("sim_world: world '" + impl->name + "': home " + xyz(*home) +
-                                  " lies outside its box " + xyz(impl->box.min()) + " - " + xyz(impl->box.max()));
+      throw std::invalid_argument("sim_world: world '" + impl->name + "': home " + describe(*home) +
+                                  " lies outside its box " + describe(impl->box.min()) + " - " +
+                                  describe(impl->box.max()));
     }
     impl->home = *home;
   } else {

@@ -1,18 +1,13 @@
 #include "sim_world/world_settings.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include "describe.hpp"
 
 namespace sim_world {
 
 namespace {
-
-std::string describe(const Eigen::Vector3d& p) {
-  std::ostringstream s;
-  s << '[' << p.x() << ", " << p.y() << ", " << p.z() << ']';
-  return s.str();
-}
 
 void requireNonNegative(double v, const char* field) {
   if (!(v >= 0.0) || !std::isfinite(v))

@@ -410,7 +410,7 @@ TEST_F(ConfigFile, TheWorldSectionSetsAWorldFilesFrameBoxAndHome) {
   EXPECT_NE(rejection("world:\n  scale: 0\n").find("world.scale: must be > 0, got 0"), std::string::npos);
   EXPECT_NE(rejection("world:\n  scale: -1\n").find("world.scale: must be > 0, got -1"), std::string::npos);
   EXPECT_NE(rejection("world:\n  box_min: [0, 0, 0]\n  box_max: [10, 10, 3]\n  home: [20, 5, 0]\n")
-                .find("world: home [20, 5, 0] lies outside the box box_min [0, 0, 0] - box_max [10, 10, 3]"),
+                .find("world: home (20, 5, 0) lies outside the box box_min (0, 0, 0) - box_max (10, 10, 3)"),
             std::string::npos);
   EXPECT_NE(rejection("world:\n  box_max: [10, 10, 3]\n").find("world: box_max is given without box_min"),
             std::string::npos);

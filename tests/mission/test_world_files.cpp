@@ -125,7 +125,7 @@ TEST_F(WorldFiles, AHomeInsideAWallIsMovedOrRefusedNeverFlown) {
     mission::ExplorationMission refused(config, world, "frontier");
     FAIL() << "a home inside a wall was flown from";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("the home (6.000, 6.000, 0.000) does not fit the vehicle"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("the home (6, 6, 0) does not fit the vehicle"), std::string::npos)
         << e.what();
   }
 }
@@ -170,7 +170,7 @@ TEST_F(WorldFiles, TheSidecarTheMissionYamlAndTheCommandLineSetTheWorldInTurn) {
   bad = {};
   bad.box = "0,0,0,4,4,3";
   bad.home = "5,5,0";
-  refused(bad, "home [5, 5, 0] lies outside the box");
+  refused(bad, "home (5, 5, 0) lies outside the box");
   write("maze.yaml", "up_axis: sideways\n");
   try {
     mission::loadRunConfig(maze.string(), "");

@@ -73,7 +73,7 @@ TEST(Start, AHomeWithNoFreeStartWithinReachIsRefusedByItsPosition) {
     FAIL() << "a home inside a wall was accepted";
   } catch (const std::invalid_argument& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("(5.000, 3.000, 0.000)"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("(5, 3, 0)"), std::string::npos) << msg;
     EXPECT_NE(msg.find("inside a solid"), std::string::npos) << msg;
     EXPECT_NE(msg.find("no free start within 0 m"), std::string::npos) << msg;
   }

@@ -142,13 +142,13 @@ TEST_F(WorldFiles, BadSettingsAreRefusedByName) {
   s.box_min = Vector3d(0, 0, 0);
   refused(s, "box_min is given without box_max");
   s.box_max = Vector3d(10, -1, 3);
-  refused(s, "box_min [0, 0, 0] must be below box_max [10, -1, 3]");
+  refused(s, "box_min (0, 0, 0) must be below box_max (10, -1, 3)");
   s.box_max = Vector3d(10, 10, 3);
   s.home = Vector3d(11, 5, 0);
-  refused(s, "home [11, 5, 0] lies outside the box box_min [0, 0, 0] - box_max [10, 10, 3]");
+  refused(s, "home (11, 5, 0) lies outside the box box_min (0, 0, 0) - box_max (10, 10, 3)");
   s = {};
   s.home = Vector3d(50, 5, 0);  // outside the derived box
-  refused(s, "home (50.000000, 5.000000, 0.000000) lies outside its box");
+  refused(s, "home (50, 5, 0) lies outside its box");
 }
 
 TEST(WorldSettingsFiles, TheSidecarSitsBesideTheWorldFile) {
