@@ -13,8 +13,8 @@ namespace {
 
 /// One key of the section `world` set from text, as the YAML would set it.
 void setKey(sim_world::WorldSettings& settings, const std::string& option, const std::string& yaml) {
-  ConfigSection section;
-  bindConfig(section, settings);
+  config::ConfigSection section;
+  config::bindConfig(section, settings);
   section.loadText(yaml, option);
 }
 
@@ -59,17 +59,17 @@ bool applySidecar(const std::filesystem::path& world_file, sim_world::WorldSetti
   const std::filesystem::path sidecar = sim_world::sidecarPath(world_file);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(sidecar, ec)) return false;
-  ConfigSection section;
-  bindConfig(section, settings);
+  config::ConfigSection section;
+  config::bindConfig(section, settings);
   section.loadFile(sidecar);
   return true;
 }
 
-MissionConfig loadRunConfig(const std::string& world, const std::string& config_file) {
-  MissionConfig config;
-  if (!isEmbeddedWorld(world) && applySidecar(world, config.world))
+config::MissionConfig loadRunConfig(const std::string& world, const std::string& config_file) {
+  config::MissionConfig run;
+  if (!isEmbeddedWorld(world) && applySidecar(world, run.world))
     spdlog::info("world settings from {}", sim_world::sidecarPath(world).string());
-  return config_file.empty() ? config : loadMissionConfig(config_file, std::move(config));
+  return config_file.empty() ? run : config::loadMissionConfig(config_file, std::move(run));
 }
 
 void applyWorldOptions(const WorldOptions& o, sim_world::WorldSettings& settings) {
@@ -84,7 +84,7 @@ void applyWorldOptions(const WorldOptions& o, sim_world::WorldSettings& settings
   if (o.floor) settings.floor = true;
 }
 
-sim_world::World loadMissionWorld(const std::string& name_or_file, const MissionConfig& config) {
+sim_world::World loadMissionWorld(const std::string& name_or_file, const config::MissionConfig& config) {
   const std::string name = name_or_file.empty() ? sim_world::defaultWorldName() : name_or_file;
   if (isEmbeddedWorld(name)) {
     if (const std::string key = fileOnlySettingGiven(config.world); !key.empty())
@@ -100,7 +100,7 @@ sim_world::World loadMissionWorld(const std::string& name_or_file, const Mission
   return sim_world::World::fromFile(name, config.world);
 }
 
-sim_world::StartParams startParams(const MissionConfig& config) {
+sim_world::StartParams startParams(const config::MissionConfig& config) {
   sim_world::StartParams p;
   p.vehicle_radius_m = config.vehicle.boundingRadius();
   p.safety_margin_m = config.vehicle.safety_margin;
@@ -110,7 +110,7 @@ sim_world::StartParams startParams(const MissionConfig& config) {
   return p;
 }
 
-sim_world::Start checkedStart(const sim_world::World& world, const MissionConfig& config) {
+sim_world::Start checkedStart(const sim_world::World& world, const config::MissionConfig& config) {
   const Eigen::Vector3d& asked = world.homePosition();
   const sim_world::Start start = sim_world::freeStart(world, asked, startParams(config));
   if (start.moved_m > 0.0) {

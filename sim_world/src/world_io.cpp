@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include "file_formats/atomic_file.hpp"
 #include "file_formats/layout_check.hpp"
 #include "world_impl.hpp"
 
@@ -201,18 +202,6 @@ void writeMeshObj(const TriangleMesh& m, const fs::path& file) {
 
 }  // namespace
 
-void writeAtomically(const fs::path& file, const std::function<void(const fs::path&)>& write) {
-  const fs::path tmp = file.string() + ".tmp";
-  try {
-    write(tmp);
-    fs::rename(tmp, file);
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw;
-  }
-}
-
 World World::fromFile(const fs::path& file, const WorldSettings& settings) {
   settings.validate();
   std::error_code ec;
@@ -277,7 +266,7 @@ void World::exportMesh(const fs::path& file) const {
   const std::string ext = lowerExtension(file);
   if (ext != ".ply" && ext != ".obj")
     throw std::invalid_argument("sim_world: cannot export a mesh as '" + file.string() + "' (use .ply or .obj)");
-  writeAtomically(file, [&](const fs::path& tmp) {
+  file_formats::writeFileAtomicallyByName(file, [&](const fs::path& tmp) {
     if (ext == ".ply") writeMeshPly(impl_->mesh, tmp);
     else writeMeshObj(impl_->mesh, tmp);
   });
@@ -289,7 +278,7 @@ void World::exportGroundTruth(const fs::path& file, double per_m2) const {
   pcl::PointCloud<pcl::PointXYZ> cloud;
   for (const auto& p : surfaceSamples(per_m2, 0))
     cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
-  writeAtomically(file, [&](const fs::path& tmp) {
+  file_formats::writeFileAtomicallyByName(file, [&](const fs::path& tmp) {
     if (pcl::io::savePCDFileBinary(tmp.string(), cloud) != 0)
       throw std::runtime_error("sim_world: could not write '" + file.string() + "'");
   });

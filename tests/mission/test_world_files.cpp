@@ -50,7 +50,7 @@ TEST_F(WorldFiles, AYUpMazeOfSingleSidedWallsIsExploredWithTheDepthCameraWithout
   nbv_test::writeYUpStl(nbv_test::serpentineMaze(), maze, 1000.0);  // in millimetres
   // The sidecar: its frame, units and box (the walls' top: the vehicle stays in the corridors).
   write("maze.yaml", "up_axis: y\nunits: mm\nbox_min: [0, 0, 0]\nbox_max: [12, 9, 2.5]\n");
-  const mission::MissionConfig config = mission::loadRunConfig(maze.string(), write("m.yaml", kIndoorMission).string());
+  const config::MissionConfig config = mission::loadRunConfig(maze.string(), write("m.yaml", kIndoorMission).string());
   const sim_world::World world = mission::loadMissionWorld(maze.string(), config);
   EXPECT_TRUE(world.mesh().bounds().isApprox(AlignedBox3d(Vector3d(0, 0, 0), Vector3d(12, 9, 2.5)), 1e-6))
       << "upright, in metres";
@@ -81,7 +81,7 @@ TEST_F(WorldFiles, APointCloudWorldIsExploredWithoutContact) {
                                               "COUNT 1 1 1\nWIDTH " + std::to_string(n) +
                                               "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(n) +
                                               "\nDATA ascii\n" + pts.str());
-  mission::MissionConfig config;
+  config::MissionConfig config;
   config.mission.flight_time_budget_s = 150.0;
   config.mission.reserve_s = 10.0;
   config.mission.takeoff_altitude_m = 6.0;
@@ -103,7 +103,7 @@ TEST_F(WorldFiles, AHomeInsideAWallIsMovedOrRefusedNeverFlown) {
   m.append(sim_world::makeBox(AlignedBox3d(Vector3d(5.5, 0, 0), Vector3d(6.5, 12, 4))));
   const sim_world::World world =
       sim_world::World::fromMesh("wall", m, AlignedBox3d(Vector3d(0, 0, 0), Vector3d(12, 12, 8)), Vector3d(6, 6, 0));
-  mission::MissionConfig config;
+  config::MissionConfig config;
   config.mission.max_rounds = 1;
   config.mission.takeoff_altitude_m = 5.0;
   config.hokuyo.beams = 271;
@@ -134,7 +134,7 @@ TEST_F(WorldFiles, TheSidecarTheMissionYamlAndTheCommandLineSetTheWorldInTurn) {
   const fs::path maze = dir_ / "maze.stl";
   nbv_test::writeYUpStl(nbv_test::serpentineMaze(), maze);
   write("maze.yaml", "up_axis: y\nscale: 2\nfloor: true\n");
-  mission::MissionConfig c = mission::loadRunConfig(maze.string(), write("m.yaml", "world:\n  scale: 3\n").string());
+  config::MissionConfig c = mission::loadRunConfig(maze.string(), write("m.yaml", "world:\n  scale: 3\n").string());
   EXPECT_EQ(c.world.up_axis, sim_world::UpAxis::PlusY) << "from the sidecar";
   EXPECT_TRUE(c.world.floor);
   EXPECT_EQ(c.world.scale, 3.0) << "the mission YAML over the sidecar";
@@ -181,7 +181,7 @@ TEST_F(WorldFiles, TheSidecarTheMissionYamlAndTheCommandLineSetTheWorldInTurn) {
         << e.what();
   }
   // A file's settings with an embedded world are refused: they would be ignored.
-  mission::MissionConfig embedded;
+  config::MissionConfig embedded;
   embedded.world.up_axis = sim_world::UpAxis::PlusY;
   try {
     mission::loadMissionWorld("urban", embedded);

@@ -2,7 +2,7 @@
 #include <filesystem>
 #include <string>
 
-#include "mission/mission_config.hpp"
+#include "config/mission_config.hpp"
 #include "sim_world/start.hpp"
 #include "sim_world/world.hpp"
 
@@ -23,7 +23,7 @@ bool applySidecar(const std::filesystem::path& world_file, sim_world::WorldSetti
 
 /// The configuration of a run in `world`: the defaults, the world file's sidecar (logged when
 /// there is one), then the mission YAML `config_file` (none when empty).
-MissionConfig loadRunConfig(const std::string& world, const std::string& config_file);
+config::MissionConfig loadRunConfig(const std::string& world, const std::string& config_file);
 
 /// World settings from the command line; "" = not given. Each given one replaces its key of
 /// the section `world`, checked as the YAML's key is (the message names the option).
@@ -41,14 +41,14 @@ void applyWorldOptions(const WorldOptions& options, sim_world::WorldSettings& se
 /// default), else the world file, read with config.world. Throws std::invalid_argument for a
 /// name that is neither, and for settings that only world files take (up_axis, units, scale,
 /// the box, floor, cloud_voxel_m) given with an embedded world.
-sim_world::World loadMissionWorld(const std::string& name_or_file, const MissionConfig& config);
+sim_world::World loadMissionWorld(const std::string& name_or_file, const config::MissionConfig& config);
 
 /// The start a mission's vehicle and take-off must fit: its bounding radius and safety
 /// margin, mission.takeoff_altitude_m, loop.free_bubble_radius_m, world.home_search_radius_m.
-sim_world::StartParams startParams(const MissionConfig& config);
+sim_world::StartParams startParams(const config::MissionConfig& config);
 
 /// sim_world::freeStart at the world's home for the mission's vehicle, with a log line when
 /// the home was moved; std::invalid_argument naming the home when no start within reach fits.
-sim_world::Start checkedStart(const sim_world::World& world, const MissionConfig& config);
+sim_world::Start checkedStart(const sim_world::World& world, const config::MissionConfig& config);
 
 }  // namespace mission
