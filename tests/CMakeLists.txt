@@ -114,7 +114,13 @@ nbv_plan_error(origin_out_of_range plan_small.yaml "geodetic origin: latitude 91
 nbv_plan_error(box_inverted plan_small.yaml "inverted or flat" --bbox 6,0,0,0,6,6)
 nbv_plan_error(box_flat plan_small.yaml "inverted or flat" --bbox 0,0,1,6,6,1)
 nbv_plan_error(start_outside_box plan_small.yaml "outside the box" --bbox 0,0,0,6,6,6 --start 9,3,4)
-nbv_plan_error(start_in_obstacle plan_small.yaml "in an obstacle" --bbox 0,0,0,6,6,6 --start 3,3,1.1)
+# A start in the cloud moves to the nearest free position, sideways or up, and says so (the
+# refusal with no free position near: tests/bad_input; here the moved start then lies under
+# export.min_altitude_m, which is refused after).
+add_test(NAME plan.cli.start_in_obstacle_moved
+         COMMAND nbv ${NBV_PLAN_ARGS} --bbox 0,0,0,6,6,6 --start 3,3,1.1 --out ${NBV_PLAN_OUT}_moved)
+set_tests_properties(plan.cli.start_in_obstacle_moved PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION
+                     "the start \\(3, 3, 1.1\\) is in an obstacle .* moved 0.75 m to the nearest free position \\(3, 3, 1.85\\)")
 nbv_plan_error(bbox_malformed plan_small.yaml "--bbox.*is not a finite number" --bbox 0,0,0,6,6,x)
 nbv_plan_error(start_malformed plan_small.yaml "--start.*expected 3" --bbox 0,0,0,6,6,6 --start 1,5)
 nbv_plan_error(budget_too_short plan_short_budget.yaml "too short to reach any NBV"
