@@ -133,8 +133,8 @@ void addWorldOptions(CLI::App& app, mission::WorldOptions& o) {
   app.add_option("--units", o.units, "world file: the unit of its coordinates (m cm mm; overrides world.units)");
   app.add_option("--scale", o.scale, "world file: a factor on every coordinate, after units (overrides world.scale)");
   app.add_option("--box", o.box,
-                 "world file: the mission box xmin,ymin,zmin,xmax,ymax,zmax in m (overrides world.box_min/box_max)");
-  app.add_option("--home", o.home, "the home x,y,z in m, on the ground (overrides world.home)");
+                 "world file: the mission box xmin,ymin,zmin,xmax,ymax,zmax in m (overrides world.box_min_m/box_max_m)");
+  app.add_option("--home", o.home, "the home x,y,z in m, on the ground (overrides world.home_m)");
   app.add_flag("--floor", o.floor, "world file: add a ground slab whose top is the box floor (world.floor)");
 }
 

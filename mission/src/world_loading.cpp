@@ -39,7 +39,7 @@ std::string fileOnlySettingGiven(const sim_world::WorldSettings& s) {
   if (s.up_axis != d.up_axis) return "up_axis";
   if (s.units != d.units) return "units";
   if (s.scale != d.scale) return "scale";
-  if (s.box_min || s.box_max) return "box_min/box_max";
+  if (s.box_min || s.box_max) return "box_min_m/box_max_m";
   if (s.box_margin_m != d.box_margin_m) return "box_margin_m";
   if (s.floor != d.floor) return "floor";
   if (s.cloud_voxel_m != d.cloud_voxel_m) return "cloud_voxel_m";
@@ -78,9 +78,9 @@ void applyWorldOptions(const WorldOptions& o, sim_world::WorldSettings& settings
   if (!o.scale.empty()) setKey(settings, "--scale", "scale: " + o.scale);
   if (!o.box.empty()) {
     const std::vector<std::string> corners = splitTriples("--box", o.box, 2);
-    setKey(settings, "--box", "box_min: [" + corners[0] + "]\nbox_max: [" + corners[1] + "]");
+    setKey(settings, "--box", "box_min_m: [" + corners[0] + "]\nbox_max_m: [" + corners[1] + "]");
   }
-  if (!o.home.empty()) setKey(settings, "--home", "home: [" + splitTriples("--home", o.home, 1)[0] + "]");
+  if (!o.home.empty()) setKey(settings, "--home", "home_m: [" + splitTriples("--home", o.home, 1)[0] + "]");
   if (o.floor) settings.floor = true;
 }
 

@@ -139,7 +139,7 @@ Eigen::Vector3d defaultHome(const World& world, const StartParams& p) {
     }
   }
   throw std::invalid_argument("sim_world: world '" + world.name() + "' has no free spot for a vehicle of radius " +
-                              std::to_string(p.vehicle_radius_m) + " m to take off from (give world.home)");
+                              std::to_string(p.vehicle_radius_m) + " m to take off from (give world.home_m)");
 }
 
 }  // namespace sim_world

@@ -38,8 +38,8 @@ class WorldFiles : public ::testing::Test {
 const char* kIndoorMission =
     "mission:\n  sensor: depth_camera\n  flight_time_budget_s: 400\n  reserve_s: 30\n"
     "sensors:\n  depth_camera:\n    preset: indoor_80x60\n    rate_hz: 10\n"
-    "vehicle:\n  size: [0.2, 0.2, 0.2]\n  safety_margin: 0.15\n"
-    "mapping:\n  resolution: 0.2\n"
+    "vehicle:\n  size_m: [0.2, 0.2, 0.2]\n  safety_margin_m: 0.15\n"
+    "mapping:\n  resolution_m: 0.2\n"
     "frontier:\n  goal_radius_m: 1.5\n  min_goal_distance_m: 1.0\n"
     "coverage:\n  samples_per_m2: 4\n";
 
@@ -49,7 +49,7 @@ TEST_F(WorldFiles, AYUpMazeOfSingleSidedWallsIsExploredWithTheDepthCameraWithout
   const fs::path maze = dir_ / "maze.stl";
   nbv_test::writeYUpStl(nbv_test::serpentineMaze(), maze, 1000.0);  // in millimetres
   // The sidecar: its frame, units and box (the walls' top: the vehicle stays in the corridors).
-  write("maze.yaml", "up_axis: y\nunits: mm\nbox_min: [0, 0, 0]\nbox_max: [12, 9, 2.5]\n");
+  write("maze.yaml", "up_axis: y\nunits: mm\nbox_min_m: [0, 0, 0]\nbox_max_m: [12, 9, 2.5]\n");
   const config::MissionConfig config = mission::loadRunConfig(maze.string(), write("m.yaml", kIndoorMission).string());
   const sim_world::World world = mission::loadMissionWorld(maze.string(), config);
   EXPECT_TRUE(world.mesh().bounds().isApprox(AlignedBox3d(Vector3d(0, 0, 0), Vector3d(12, 9, 2.5)), 1e-6))
