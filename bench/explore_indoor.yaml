@@ -12,15 +12,15 @@ sensors:
   depth_camera:
     preset: indoor_80x60
 vehicle:
-  size: [0.2, 0.2, 0.2]
-  safety_margin: 0.15
+  size_m: [0.2, 0.2, 0.2]
+  safety_margin_m: 0.15
 planning:
   flight:
-    vmax: 2.0
-    amax: 2.0
-    yaw_rate: 0.9
+    vmax_mps: 2.0
+    amax_mps2: 2.0
+    yaw_rate_radps: 0.9
 mapping:
-  resolution: 0.2
+  resolution_m: 0.2
 particle:
   visited_gap_radius_m: 1.5
   frontier_goal_spacing_m: 3
@@ -30,11 +30,11 @@ particle:
   simulation:
     cpu_threads: 1
     particle_count: 2048  # the paper's 16384 over 64 x 64 m: 4 per m^2 of floor, as here
-    view_lift: 0.5
-    view_lift_max: 1.0
-    view_standoff: 1.0
-    view_clearance: 0.5
-    merge_radius: 2.5
+    view_lift_m: 0.5
+    view_lift_max_m: 1.0
+    view_standoff_m: 1.0
+    view_clearance_m: 0.5
+    merge_radius_m: 2.5
 frontier:
   goal_radius_m: 1.5
   min_goal_distance_m: 1.0
@@ -43,4 +43,4 @@ nbvp:
   gain_range_m: 4.5
 coverage:
   samples_per_m2: 4
-  voxel_size: 0.5
+  voxel_size_m: 0.5

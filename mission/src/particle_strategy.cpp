@@ -39,9 +39,9 @@ class ParticleStrategy : public ExplorationStrategy {
         generator_(nbv::NbvGenerator::create(params_.backend, params_.simulation, box_)) {
     const double height = box.sizes().z(), lift = params_.simulation.view_lift;
     if (height < lift) {
-      spdlog::warn("particle: the box is {:.1f} m tall, less than particle.simulation.view_lift ({:.1f} m) above a gap "
+      spdlog::warn("particle: the box is {:.1f} m tall, less than particle.simulation.view_lift_m ({:.1f} m) above a gap "
                    "on its floor: no NBV view fits in it, so the routes fly frontier goals only{}; for a low box (a "
-                   "storey) lower view_lift and view_lift_max (bench/explore_indoor.yaml)",
+                   "storey) lower view_lift_m and view_lift_max_m (bench/explore_indoor.yaml)",
                    height, lift, params_.frontier_goals > 0 || params_.frontier_fallback ? "" : " (and there are none)");
     }
   }

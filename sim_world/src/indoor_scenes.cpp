@@ -21,6 +21,7 @@ constexpr double kShell = 0.3;       // m, thickness of floor, ceiling and outer
 constexpr double kDoorWidth = 1.4;   // m, a door's opening
 constexpr double kDoorHeight = 1.8;  // m, under the lintel (per storey, from its floor)
 constexpr double kHomeClear = 1.5;   // m, nothing stands this close to home
+constexpr double kDoorClear = 0.6;   // m, no partition meets a wall this close to its door
 
 Box box(double x0, double y0, double z0, double x1, double y1, double z1) { return Box(V3(x0, y0, z0), V3(x1, y1, z1)); }
 
@@ -52,6 +53,7 @@ class Building {
       wall(along_x, at, a, b, z0 + kDoorHeight, z1);  // the lintel
       // Furniture keeps 1 m clear on both sides of the door.
       doors_.push_back(along_x ? box(a, at - 1.0, z0, b, at + 1.0, z1) : box(at - 1.0, a, z0, at + 1.0, b, z1));
+      openings_.push_back(footprint(along_x, at, a, b, z0));
     }
     std::sort(openings.begin(), openings.end());
     double start = from;
@@ -85,11 +87,25 @@ class Building {
     }
   }
 
+  /// Whether a partition (as partition() takes it) would meet another wall within kDoorClear
+  /// of that wall's door, narrowing or closing it.
+  bool narrowsADoor(bool along_x, double at, double from, double to, double z0) const {
+    Box f = footprint(along_x, at, from, to, z0);
+    f.min() -= V3(kDoorClear, kDoorClear, 0);
+    f.max() += V3(kDoorClear, kDoorClear, 0);
+    return std::any_of(openings_.begin(), openings_.end(), [&](const Box& o) { return o.intersects(f); });
+  }
+
   ProceduralScene finish(double home_z) {
     return {std::move(mesh_), inside_, V3(home_.x(), home_.y(), home_z)};
   }
 
  private:
+  /// A wall's footprint over [a, b] along its length, half a storey up from z0.
+  static Box footprint(bool along_x, double at, double a, double b, double z0) {
+    const double h = kWall / 2, z = z0 + 0.5;
+    return along_x ? box(a, at - h, z, b, at + h, z) : box(at - h, a, z, at + h, b, z);
+  }
   void wall(bool along_x, double at, double a, double b, double z0, double z1) {
     const double h = kWall / 2;
     add(along_x ? box(a, at - h, z0, b, at + h, z1) : box(at - h, a, z0, at + h, b, z1));
@@ -119,7 +135,8 @@ class Building {
   std::mt19937 rng_;
   Box inside_;
   Eigen::Vector2d home_;
-  std::vector<Box> doors_;  ///< the space in front of each door, both sides
+  std::vector<Box> doors_;     ///< the space in front of each door, both sides
+  std::vector<Box> openings_;  ///< each door's opening, in its wall
   TriangleMesh mesh_;
 };
 
@@ -142,16 +159,27 @@ void splitRooms(Building& b, double x0, double y0, double x1, double y1, double 
     b.furnish(x0, y0, x1, y1, z0);
     return;
   }
-  double at = b.uniform(lo + min_room, hi - min_room);
-  const double home_at = along_x ? home.y() : home.x();
-  if (std::abs(at - home_at) < kHomeClear) at = home_at + (at < home_at ? -kHomeClear : kHomeClear);
+  // A place for the wall clear of home and of the doors of the walls it meets; none: a leaf.
+  constexpr int kTries = 8;
+  const double home_at = along_x ? home.y() : home.x(), from = along_x ? x0 : y0, to = along_x ? x1 : y1;
+  double at = 0.0;
+  int tries = 0;
+  for (; tries < kTries; ++tries) {
+    at = b.uniform(lo + min_room, hi - min_room);
+    if (std::abs(at - home_at) < kHomeClear) at = home_at + (at < home_at ? -kHomeClear : kHomeClear);
+    if (!b.narrowsADoor(along_x, at, from, to, z0)) break;
+  }
+  if (tries == kTries) {
+    b.furnish(x0, y0, x1, y1, z0);
+    return;
+  }
   std::vector<std::pair<double, double>> openings;
   const double k0 = along_x ? keep_open.min().y() : keep_open.min().x(), k1 = along_x ? keep_open.max().y() : keep_open.max().x();
   if (at > k0 - kWall && at < k1 + kWall) {
     openings.push_back(along_x ? std::pair(keep_open.min().x(), keep_open.max().x())
                                : std::pair(keep_open.min().y(), keep_open.max().y()));
   }
-  b.partition(along_x, at, along_x ? x0 : y0, along_x ? x1 : y1, z0, z1, true, openings);
+  b.partition(along_x, at, from, to, z0, z1, true, openings);
   if (along_x) {
     splitRooms(b, x0, y0, x1, at, z0, z1, min_room, keep_open, home, depth - 1);
     splitRooms(b, x0, at, x1, y1, z0, z1, min_room, keep_open, home, depth - 1);
