@@ -41,7 +41,7 @@ constexpr double kLiveViewInterval = 5.0;
 Command addExplore(CLI::App& app) {
   auto opt = std::make_shared<ExploreOptions>();
   app.add_option("--world", opt->world,
-                 "embedded world name (see `nbv worlds`) or a world file (.stl .obj .ply .pcd)");
+                 "embedded world name (see `nbv worlds`) or a world file (.stl .obj .ply .pcd .las .laz)");
   app.add_option("--planner", opt->planner, "exploration strategy")
       ->check(CLI::IsMember({"particle", "frontier", "nbvp"}));
   CLI::Option* seed = app.add_option("--seed", opt->seed, "random seed (overrides mission.seed)");

@@ -2,9 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cctype>
 #include <stdexcept>
 #include <vector>
 
+#include "mapping/cloud_io.hpp"
 #include "sim_world/catalog.hpp"
 
 namespace mission {
@@ -97,7 +99,20 @@ sim_world::World loadMissionWorld(const std::string& name_or_file, const config:
     for (const auto& entry : sim_world::catalog()) names += (names.empty() ? "" : ", ") + entry.name;
     throw std::invalid_argument("--world '" + name + "' is neither an embedded world (" + names + ") nor a world file");
   }
-  return sim_world::World::fromFile(name, config.world);
+  std::string ext = std::filesystem::path(name).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".las" && ext != ".laz") return sim_world::World::fromFile(name, config.world);
+  // sim_world reads no LAS: mapping's reader does (a georeferenced one is moved to its centre).
+  config.world.validate();
+  const mapping::LoadedCloud cloud = mapping::loadCloud(name);
+  if (!cloud.shift.isZero())
+    spdlog::info("world {}: its points are moved by -({:.3f}, {:.3f}, {:.3f}) (file coordinates of its centre); "
+                 "world.box_min_m, box_max_m and home_m are in that frame",
+                 name, cloud.shift.x(), cloud.shift.y(), cloud.shift.z());
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(cloud.points.size());
+  for (const Eigen::Vector3f& p : cloud.points) points.push_back(p.cast<double>());
+  return sim_world::World::fromCloud(name, std::move(points), config.world);
 }
 
 sim_world::StartParams startParams(const config::MissionConfig& config) {

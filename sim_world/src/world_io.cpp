@@ -18,6 +18,8 @@
 
 #include "file_formats/atomic_file.hpp"
 #include "file_formats/layout_check.hpp"
+#include "file_formats/number_text.hpp"
+#include "describe.hpp"
 #include "world_impl.hpp"
 
 namespace fs = std::filesystem;
@@ -200,6 +202,45 @@ void writeMeshObj(const TriangleMesh& m, const fs::path& file) {
   if (!out) throw std::runtime_error("sim_world: could not write '" + file.string() + "'");
 }
 
+/// Loaded triangles or points in the world's frame (z up, metres: `settings`' up axis, units
+/// and scale), in the settings' box or the derived one, with their ground slab and home.
+World placedWorld(const fs::path& source, Loaded loaded, const WorldSettings& settings) {
+  // A proper rotation: outward faces stay outward.
+  const Eigen::Matrix3d to_world = metresPer(settings.units) * settings.scale * upAxisRotation(settings.up_axis);
+  for (auto& p : loaded.points) requireWithinReach(source, p = to_world * p);
+  bool solid = true;  // voxel surfaces are closed by construction
+  if (loaded.mesh.triangles.empty()) {
+    if (loaded.points.empty()) throw fileError(source, "holds no triangles and no points");
+    loaded.mesh = voxelSurface(loaded.points, settings.cloud_voxel_m);
+  } else {
+    for (auto& v : loaded.mesh.vertices) v = to_world * v;
+    solid = isWatertight(loaded.mesh);
+  }
+  for (const auto& v : loaded.mesh.vertices) requireWithinReach(source, v);
+  Eigen::AlignedBox3d box;
+  if (const auto given = settings.box()) {
+    box = *given;
+  } else {
+    // The file's bounds with a margin to fly in, the floor on the lowest point.
+    const Eigen::AlignedBox3d b = loaded.mesh.bounds();
+    const double m = settings.box_margin_m;
+    box = Eigen::AlignedBox3d(b.min() - Eigen::Vector3d(m, m, 0), b.max() + Eigen::Vector3d(m, m, m));
+  }
+  if (settings.home && !box.contains(*settings.home))
+    throw std::invalid_argument("sim_world: world file '" + source.string() + "': home_m " + describe(*settings.home) +
+                                " lies outside the box derived from it " + describe(box.min()) + " - " +
+                                describe(box.max()) + " (its bounds, box_margin_m " +
+                                file_formats::formatNumber(settings.box_margin_m) +
+                                " m wider and above): give a home within it, or box_min_m and box_max_m");
+  if (settings.floor) {
+    // A closed slab, so that a closed mesh keeps its solid interiors; its sides lie past the box.
+    const Eigen::Vector3d past(1, 1, 0);
+    loaded.mesh.append(makeBox(Eigen::AlignedBox3d(box.min() - past - Eigen::Vector3d(0, 0, 0.5),
+                                                   Eigen::Vector3d(box.max().x(), box.max().y(), box.min().z()) + past)));
+  }
+  return World::fromMesh(source.stem().string(), std::move(loaded.mesh), box, settings.home, solid);
+}
+
 }  // namespace
 
 World World::fromFile(const fs::path& file, const WorldSettings& settings) {
@@ -232,34 +273,14 @@ World World::fromFile(const fs::path& file, const WorldSettings& settings) {
   } else {
     throw fileError(file, "has an unsupported extension '" + ext + "' (use .stl, .obj, .ply or .pcd)");
   }
-  // Into the world's frame: z up, metres (a proper rotation: outward faces stay outward).
-  const Eigen::Matrix3d to_world = metresPer(settings.units) * settings.scale * upAxisRotation(settings.up_axis);
-  for (auto& p : loaded.points) requireWithinReach(file, p = to_world * p);
-  bool solid = true;  // voxel surfaces are closed by construction
-  if (loaded.mesh.triangles.empty()) {
-    if (loaded.points.empty()) throw fileError(file, "holds no triangles and no points");
-    loaded.mesh = voxelSurface(loaded.points, settings.cloud_voxel_m);
-  } else {
-    for (auto& v : loaded.mesh.vertices) v = to_world * v;
-    solid = isWatertight(loaded.mesh);
-  }
-  for (const auto& v : loaded.mesh.vertices) requireWithinReach(file, v);
-  Eigen::AlignedBox3d box;
-  if (const auto given = settings.box()) {
-    box = *given;
-  } else {
-    // The file's bounds with a margin to fly in, the floor on the lowest point.
-    const Eigen::AlignedBox3d b = loaded.mesh.bounds();
-    const double m = settings.box_margin_m;
-    box = Eigen::AlignedBox3d(b.min() - Eigen::Vector3d(m, m, 0), b.max() + Eigen::Vector3d(m, m, m));
-  }
-  if (settings.floor) {
-    // A closed slab, so that a closed mesh keeps its solid interiors; its sides lie past the box.
-    const Eigen::Vector3d past(1, 1, 0);
-    loaded.mesh.append(makeBox(Eigen::AlignedBox3d(box.min() - past - Eigen::Vector3d(0, 0, 0.5),
-                                                   Eigen::Vector3d(box.max().x(), box.max().y(), box.min().z()) + past)));
-  }
-  return fromMesh(file.stem().string(), std::move(loaded.mesh), box, settings.home, solid);
+  return placedWorld(file, std::move(loaded), settings);
+}
+
+World World::fromCloud(const fs::path& source, std::vector<Eigen::Vector3d> points, const WorldSettings& settings) {
+  settings.validate();
+  Loaded loaded;
+  loaded.points = std::move(points);
+  return placedWorld(source, std::move(loaded), settings);
 }
 
 void World::exportMesh(const fs::path& file) const {

@@ -30,15 +30,15 @@ void WorldSettings::validate() const {
   if (!(cloud_voxel_m >= 1e-3) || !std::isfinite(cloud_voxel_m))
     throw std::invalid_argument("cloud_voxel_m must be at least 0.001 (1 mm), got " + std::to_string(cloud_voxel_m));
   if (box_min.has_value() != box_max.has_value())
-    throw std::invalid_argument(std::string(box_min ? "box_min" : "box_max") + " is given without " +
-                                (box_min ? "box_max" : "box_min") + ": give both corners of the box, or neither");
+    throw std::invalid_argument(std::string(box_min ? "box_min_m" : "box_max_m") + " is given without " +
+                                (box_min ? "box_max_m" : "box_min_m") + ": give both corners of the box, or neither");
   if (const auto b = box()) {
     if (!(b->min().array() < b->max().array()).all())
-      throw std::invalid_argument("box_min " + describe(*box_min) + " must be below box_max " + describe(*box_max) +
+      throw std::invalid_argument("box_min_m " + describe(*box_min) + " must be below box_max_m " + describe(*box_max) +
                                   " on every axis");
     if (home && !b->contains(*home))
-      throw std::invalid_argument("home " + describe(*home) + " lies outside the box box_min " + describe(*box_min) +
-                                  " - box_max " + describe(*box_max));
+      throw std::invalid_argument("home_m " + describe(*home) + " lies outside the box box_min_m " + describe(*box_min) +
+                                  " - box_max_m " + describe(*box_max));
   }
 }
 

@@ -170,7 +170,7 @@ TEST_F(WorldFiles, TheSidecarTheMissionYamlAndTheCommandLineSetTheWorldInTurn) {
   bad = {};
   bad.box = "0,0,0,4,4,3";
   bad.home = "5,5,0";
-  refused(bad, "home (5, 5, 0) lies outside the box");
+  refused(bad, "home_m (5, 5, 0) lies outside the box");
   write("maze.yaml", "up_axis: sideways\n");
   try {
     mission::loadRunConfig(maze.string(), "");

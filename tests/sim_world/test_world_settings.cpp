@@ -140,15 +140,15 @@ TEST_F(WorldFiles, BadSettingsAreRefusedByName) {
   refused(s, "scale must be > 0, got -2");
   s = {};
   s.box_min = Vector3d(0, 0, 0);
-  refused(s, "box_min is given without box_max");
+  refused(s, "box_min_m is given without box_max_m");
   s.box_max = Vector3d(10, -1, 3);
-  refused(s, "box_min (0, 0, 0) must be below box_max (10, -1, 3)");
+  refused(s, "box_min_m (0, 0, 0) must be below box_max_m (10, -1, 3)");
   s.box_max = Vector3d(10, 10, 3);
   s.home = Vector3d(11, 5, 0);
-  refused(s, "home (11, 5, 0) lies outside the box box_min (0, 0, 0) - box_max (10, 10, 3)");
+  refused(s, "home_m (11, 5, 0) lies outside the box box_min_m (0, 0, 0) - box_max_m (10, 10, 3)");
   s = {};
   s.home = Vector3d(50, 5, 0);  // outside the derived box
-  refused(s, "home (50, 5, 0) lies outside its box");
+  refused(s, "maze.stl': home_m (50, 5, 0) lies outside the box derived from it");
 }
 
 TEST(WorldSettingsFiles, TheSidecarSitsBesideTheWorldFile) {

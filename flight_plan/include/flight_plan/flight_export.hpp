@@ -3,12 +3,14 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "config/export_options.hpp"
 #include "flight_plan/geodetic.hpp"
+#include "flight_plan/georeference.hpp"
 #include "planning/flight_limits.hpp"
 #include "planning/route.hpp"
 
@@ -56,6 +58,13 @@ struct FlightPlan {
   /// The limits the route was timed for: vmax becomes the mission's cruise speed, the yaw
   /// rate that of ArduPilot's yaw commands.
   planning::FlightLimits limits;
+  /// The datum of the frame's altitudes, for absolute altitudes (AMSL, EGM96); null: the
+  /// origin's altitude is taken as above mean sea level, as given (`--origin`).
+  std::shared_ptr<const VerticalDatum> heights;
+  /// Where the local frame lies (CRS, file origin), in words, for the map viewers' exports.
+  std::string frame_note;
+  /// Each NBV's gap by rank, ENU m: DJI's gimbal pitches toward it.
+  std::map<int, Eigen::Vector3d> gaps;
 };
 
 /// The mission items of a plan, home excluded: a take-off above home to the start's height,
@@ -63,6 +72,13 @@ struct FlightPlan {
 /// compass heading), then return to launch or a landing at home. Throws std::invalid_argument
 /// on an empty route, an inverted or flat geofence, non-finite positions, bad limits or
 /// options.
+/// A route waypoint at the same position as the one before is a turn in place (the NBV's
+/// view sweep, planning::withTurnsAtViews, in steps of at most 90°): its waypoint is held for
+/// the step's time (param1), so that the vehicle turns there before it flies on. PX4 turns to
+/// the waypoint's yaw (param4) during the hold (it yaws at MPC_YAWRAUTO_MAX, which must not be
+/// below the planning yaw rate); ArduPilot, which ignores param4, gets a MAV_CMD_CONDITION_YAW
+/// before it: absolute heading (param4 0), the route's yaw rate (param2), the turn's direction
+/// (param3: -1 counter-clockwise, 1 clockwise), run by ArduCopter during the held waypoint.
 std::vector<MissionItem> missionItems(const FlightPlan& plan, const config::ExportOptions& options);
 
 /// The planned home position as a MAVLink item (MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL):
@@ -103,8 +119,13 @@ inline constexpr const char* kQgcPlanFile = "mission.plan";
 inline constexpr const char* kWaypointListFile = "mission.waypoints";
 inline constexpr const char* kKmlFile = "mission.kml";
 inline constexpr const char* kGeoJsonFile = "mission.geojson";
+inline constexpr const char* kDjiKmzFile = "mission.kmz";
 
-/// Writes all four exports into `folder` (created if missing), each atomically.
+/// Every file writeFlightExports() writes.
+inline constexpr const char* kFlightExportFiles[] = {kQgcPlanFile, kWaypointListFile, kKmlFile, kGeoJsonFile,
+                                                    kDjiKmzFile};
+
+/// Writes all the exports into `folder` (created if missing), each atomically.
 void writeFlightExports(const std::filesystem::path& folder, const FlightPlan& plan,
                         const config::ExportOptions& options);
 

@@ -41,10 +41,16 @@ class World {
   /// without faces: every occupied voxel of `settings.cloud_voxel_m` becomes a small solid
   /// cube), turned and scaled into the world's frame by `settings` (up axis, units, scale),
   /// in the settings' box or the derived one, with their ground slab and home. Throws
-  /// std::runtime_error naming the file when it is missing, empty or broken, or when the home
-  /// lies outside the box; std::invalid_argument for bad settings (WorldSettings::validate).
+  /// std::runtime_error naming the file when it is missing, empty or broken; std::invalid_argument
+  /// for bad settings (WorldSettings::validate) and a home outside the derived box.
   /// See hasSolidInteriors() for what an open mesh means.
   static World fromFile(const std::filesystem::path& file, const WorldSettings& settings = {});
+
+  /// A point-cloud map already read (by a reader of a format this module does not parse,
+  /// such as mapping's LAS/LAZ reader) from `source`, which names the world and its errors:
+  /// every occupied voxel becomes a small solid cube, placed by `settings`, as in fromFile.
+  static World fromCloud(const std::filesystem::path& source, std::vector<Eigen::Vector3d> points,
+                         const WorldSettings& settings = {});
 
   /// A world of the given triangles. Without `box`: the mesh bounds. A `home` outside the box
   /// is refused (std::invalid_argument). `solid_interiors` says
