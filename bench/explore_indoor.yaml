@@ -1,5 +1,7 @@
-# Indoor scenes (issue 32: office, duplex; docs/benchmarks.md "Indoor worlds"):
-#   JOBS=2 scripts/explore-bench.sh OUT office,duplex 1,2,3 particle,frontier,nbvp -- --config bench/explore_indoor.yaml
+# The indoor preset of the three indoor benchmark scenes (issue 32; docs/benchmarks.md "Indoor
+# scenes"): fuel_maze (FUEL's Large Maze, 20 x 80 x 3 m, from the fuel branch), office (FALCON's,
+# 15 x 30 x 2 m) and duplex (FALCON's two-storey office, 20 x 20 x 4 m), every planner:
+#   JOBS=N scripts/explore-bench.sh OUT fuel_maze,office,duplex 1,2,3,4,5 particle,frontier,nbvp,fuel -- --config bench/explore_indoor.yaml
 # The depth camera as the indoor planners fly it (FUEL's 80 x 60 deg to 4.5 m, forward,
 # level), an indoor vehicle (0.2 m radius, 0.15 m margin) under FUEL's limits (2 m/s,
 # 2 m/s^2, 0.9 rad/s yaw), a finer map, and the paper's density of particles per m^2 of

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "../support/stl_fixtures.hpp"
+#include "../support/temp_dir.hpp"
 #include "mission/exploration_mission.hpp"
 #include "mission/world_loading.hpp"
 
@@ -17,20 +18,9 @@ using Eigen::Vector3d;
 
 namespace {
 
-class WorldFiles : public ::testing::Test {
+class WorldFiles : public nbv_test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("nbv_world_files_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  fs::path dir_;
+  WorldFiles() : TempDirTest("nbv_world_files_") {}
 };
 
 /// The indoor mission of bench/explore_indoor.yaml, lighter: FUEL's depth camera (80 x 60 deg

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <vector>
 
+#include "../support/temp_dir.hpp"
 #include "sim_world/world.hpp"
 
 using sim_world::World;
@@ -14,21 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class Files : public ::testing::Test {
+class Files : public nbv_test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sim_world_io_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& bytes) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << bytes;
-    return p;
-  }
-  fs::path dir_;
+  Files() : TempDirTest("sim_world_io_") {}
 };
 
 /// Binary STL of a 2 m cube at the origin, optionally cut short.

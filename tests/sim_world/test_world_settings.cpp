@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <vector>
 
 #include "../support/stl_fixtures.hpp"
+#include "../support/temp_dir.hpp"
 #include "sim_world/world.hpp"
 
 using sim_world::UpAxis;
@@ -14,16 +16,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class WorldFiles : public ::testing::Test {
+class WorldFiles : public nbv_test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sim_world_settings_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  WorldFiles() : TempDirTest("sim_world_settings_") {}
 };
 
 /// A tower 1 x 2 m in plan and 5 m tall, closed, z up.
@@ -55,6 +50,32 @@ TEST_F(WorldFiles, AYUpMeshStandsUprightWithUpAxisY) {
   // The derived box: 2 m around and above, the floor on the lowest point.
   EXPECT_TRUE(standing.box().min().isApprox(Vector3d(-2, -2, 0)));
   EXPECT_TRUE(standing.box().max().isApprox(Vector3d(3, 4, 7)));
+}
+
+TEST_F(WorldFiles, ACloudReadElsewhereIsPlacedByTheSameSettings) {
+  // A pillar 1 x 1 m and 4 m tall as a Y-up cloud in millimetres (file x, y, z = x, z, -y), as
+  // a LAS/LAZ file read by mapping's reader would hand it over.
+  std::vector<Vector3d> points;
+  for (double x = 0.05; x < 1.0; x += 0.1)
+    for (double y = 0.05; y < 1.0; y += 0.1)
+      for (double z = 0.05; z < 4.0; z += 0.1) points.emplace_back(1000 * x, 1000 * z, -1000 * y);
+  WorldSettings s = up(UpAxis::PlusY);
+  s.units = sim_world::LengthUnit::Millimetre;
+  s.home = Vector3d(-1.5, -1.5, 0);
+  const World pillar = World::fromCloud(dir_ / "pillar.laz", points, s);
+  EXPECT_EQ(pillar.name(), "pillar");
+  EXPECT_NEAR(pillar.mesh().bounds().sizes().z(), 4.0, 1e-6) << "upright, in metres";
+  EXPECT_TRUE(pillar.insideSolid(Vector3d(0.5, 0.5, 2.0)));
+  EXPECT_TRUE(pillar.homePosition().isApprox(*s.home));
+  s.home = Vector3d(50, 0, 0);
+  try {
+    World::fromCloud(dir_ / "pillar.laz", points, s);
+    ADD_FAILURE() << "a home outside the derived box";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pillar.laz': home_m (50, 0, 0) lies outside the box derived from it"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(WorldFiles, EveryUpAxisTakesItsAxisToZ) {
