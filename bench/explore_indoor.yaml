@@ -38,6 +38,10 @@ particle:
     view_clearance_m: 0.5
     merge_radius_m: 2.5
 frontier:
+  # Indoors the nearest frontier cells lie behind a wall or a slab as often as not (near, but
+  # far to fly): with 8 tried, the duplex's seed 1 ended at 38 % (no frontier reachable),
+  # with 32 at 95 %.
+  max_candidates: 32
   goal_radius_m: 1.5
   min_goal_distance_m: 1.0
 nbvp:
