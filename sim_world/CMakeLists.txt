@@ -8,6 +8,8 @@ add_library(nbv_sim_world
   src/start.cpp
   src/procedural.cpp
   src/indoor_scenes.cpp
+  src/fuel_scenes.cpp
+  src/maze.cpp
   src/trajectory.cpp
   src/vehicle.cpp
   src/sensor.cpp

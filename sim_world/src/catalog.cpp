@@ -11,6 +11,8 @@ const std::vector<WorldEntry>& catalog() {
       {"quarry", "quarry with a cliff, overhangs and a cave mouth"},
       {"office", "indoor office, 15 x 30 x 2 m (FALCON's office): rooms off a corridor, doors, desks, a ceiling"},
       {"duplex", "indoor two-storey office, 20 x 20 x 4 m (FALCON's duplex): rooms on both, an atrium between"},
+      {"fuel_bridge", "FUEL's Bridge scene, 10 x 20 x 5 m: a deck on piers over crates (bench/explore_fuel.yaml)"},
+      {"fuel_maze", "FUEL's Large Maze, 20 x 80 x 3 m: corridors 4 m wide, walls to the top (bench/explore_fuel.yaml)"},
   };
   return entries;
 }

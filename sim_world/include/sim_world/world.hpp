@@ -67,7 +67,8 @@ class World {
 
   /// Where a mission takes off and lands, on the ground. Procedural worlds: (min.x + 4,
   /// min.y + 4) on the ground, with a column of at least 5 m radius free of obstacles up to the
-  /// box top. Other worlds: the home given, else defaultHome() for the default vehicle
+  /// box top (the indoor worlds and FUEL's scenes fuel_bridge and fuel_maze: a free spot in
+  /// their corner). Other worlds: the home given, else defaultHome() for the default vehicle
   /// (start.hpp), else (no spot fits it) that corner on the box floor. A mission checks it
   /// against its own vehicle (freeStart) before it flies.
   const Eigen::Vector3d& homePosition() const;
