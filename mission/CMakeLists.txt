@@ -16,6 +16,7 @@ add_library(nbv_mission
   src/fuel_strategy.cpp
   src/fuel_viewpoints.cpp
   src/unknown_in_view.cpp
+  src/world_loading.cpp
 )
 add_library(nbv::mission ALIAS nbv_mission)
 target_include_directories(nbv_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

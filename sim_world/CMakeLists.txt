@@ -4,7 +4,10 @@ add_library(nbv_sim_world
   src/mesh.cpp
   src/world.cpp
   src/world_io.cpp
+  src/world_settings.cpp
+  src/start.cpp
   src/procedural.cpp
+  src/indoor_scenes.cpp
   src/fuel_scenes.cpp
   src/maze.cpp
   src/trajectory.cpp

@@ -28,6 +28,9 @@ nbv_add_test(test_sim_world SOURCES
   sim_world/test_coverage.cpp
   sim_world/test_observability.cpp
   sim_world/test_io.cpp
+  sim_world/test_world_settings.cpp
+  sim_world/test_start.cpp
+  sim_world/test_indoor_worlds.cpp
   LIBS nbv::sim_world)
 nbv_add_test(test_mapping SOURCES
   mapping/test_occupancy_map.cpp
@@ -72,6 +75,7 @@ nbv_add_test(test_mission SOURCES
   mission/test_exploration_mission.cpp
   mission/test_nbvp_strategy.cpp
   mission/test_particle_strategy.cpp
+  mission/test_world_files.cpp
   mission/test_fuel_strategy.cpp
   LIBS nbv::mission nlohmann_json::nlohmann_json)
 target_compile_definitions(test_mission PRIVATE NBV_BENCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/bench")
@@ -105,7 +109,7 @@ add_test(NAME plan.cli.flight
                  --out ${NBV_PLAN_OUT})
 set_tests_properties(plan.cli.flight PROPERTIES FIXTURES_SETUP plan_cli TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "NBVs flown.*outputs in")
-foreach(file mission.plan mission.waypoints mission.kml mission.geojson nbvs.json route.json plan_summary.json report.html)
+foreach(file mission.plan mission.waypoints mission.kml mission.geojson nbvs.json route.json plan_summary.json map.bt report.html)
   add_test(NAME plan.cli.output.${file} COMMAND ${CMAKE_COMMAND} -E cat ${NBV_PLAN_OUT}/${file})
   set_tests_properties(plan.cli.output.${file} PROPERTIES FIXTURES_REQUIRED plan_cli)
 endforeach()
@@ -113,6 +117,7 @@ set_tests_properties(plan.cli.output.mission.plan PROPERTIES PASS_REGULAR_EXPRES
 set_tests_properties(plan.cli.output.mission.waypoints PROPERTIES PASS_REGULAR_EXPRESSION "^QGC WPL 110")
 set_tests_properties(plan.cli.output.nbvs.json PROPERTIES PASS_REGULAR_EXPRESSION "\"rank\": 1")
 set_tests_properties(plan.cli.output.plan_summary.json PROPERTIES PASS_REGULAR_EXPRESSION "optimistic")
+set_tests_properties(plan.cli.output.map.bt PROPERTIES PASS_REGULAR_EXPRESSION "^# Octomap OcTree binary file")
 add_test(NAME plan.cli.no_origin
          COMMAND nbv ${NBV_PLAN_ARGS} --bbox 0,0,0,6,6,6 --start 1,5,4 --out ${NBV_PLAN_OUT}_bare)
 set_tests_properties(plan.cli.no_origin PROPERTIES TIMEOUT 300
@@ -136,7 +141,13 @@ nbv_plan_error(origin_out_of_range plan_small.yaml "geodetic origin: latitude 91
 nbv_plan_error(box_inverted plan_small.yaml "inverted or flat" --bbox 6,0,0,0,6,6)
 nbv_plan_error(box_flat plan_small.yaml "inverted or flat" --bbox 0,0,1,6,6,1)
 nbv_plan_error(start_outside_box plan_small.yaml "outside the box" --bbox 0,0,0,6,6,6 --start 9,3,4)
-nbv_plan_error(start_in_obstacle plan_small.yaml "in an obstacle" --bbox 0,0,0,6,6,6 --start 3,3,1.1)
+# A start in the cloud moves to the nearest free position, sideways or up, and says so (the
+# refusal with no free position near: tests/bad_input; here the moved start then lies under
+# export.min_altitude_m, which is refused after).
+add_test(NAME plan.cli.start_in_obstacle_moved
+         COMMAND nbv ${NBV_PLAN_ARGS} --bbox 0,0,0,6,6,6 --start 3,3,1.1 --out ${NBV_PLAN_OUT}_moved)
+set_tests_properties(plan.cli.start_in_obstacle_moved PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION
+                     "the start \\(3, 3, 1.1\\) is in an obstacle .* moved 0.75 m to the nearest free position \\(3, 3, 1.85\\)")
 nbv_plan_error(bbox_malformed plan_small.yaml "--bbox.*is not a finite number" --bbox 0,0,0,6,6,x)
 nbv_plan_error(start_malformed plan_small.yaml "--start.*expected 3" --bbox 0,0,0,6,6,6 --start 1,5)
 nbv_plan_error(budget_too_short plan_short_budget.yaml "too short to reach any NBV"

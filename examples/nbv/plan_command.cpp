@@ -38,7 +38,8 @@ Command addPlan(CLI::App& app) {
                  "wider and lower, 15 m of headroom)");
   app.add_option("--start", opt->start,
                  "route start and end x,y,z in the --bbox-crs frame, in the air above home (default: above "
-                 "the box's minimum corner at mission.takeoff_altitude_m over the ground)");
+                 "the box's minimum corner at mission.takeoff_altitude_m over the ground); in the cloud, moved to the nearest free position within "
+                 "world.home_search_radius_m");
   app.add_option("--bbox-crs", opt->bbox_crs,
                  "frame of --bbox and --start: file (the cloud's coordinates, its CRS's where it has one) or "
                  "local (the outputs' ENU frame)");

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "mission/exploration_run.hpp"
+#include "mission/world_loading.hpp"
 
 namespace mission {
 
@@ -13,7 +14,8 @@ ExplorationMission::ExplorationMission(config::MissionConfig config, sim_world::
       world_(std::move(world)),
       planner_(std::move(planner)),
       map_(config_.map),
-      cloud_(config_.map) {
+      cloud_(config_.map),
+      start_(checkedStart(world_, config_)) {
   config_.planning.box_min = world_.box().min();
   config_.planning.box_max = world_.box().max();
 }
@@ -28,7 +30,7 @@ void ExplorationMission::resumeFrom(MissionSnapshot snapshot, mapping::Occupancy
 }
 
 MissionResult ExplorationMission::run(const MissionProgress& progress, const CheckpointSink& checkpoint) {
-  ExplorationRun run(config_, planner_, world_, map_, cloud_, progress);
+  ExplorationRun run(config_, planner_, world_, start_, map_, cloud_, progress);
   return run.run(resume_, checkpoint);
 }
 

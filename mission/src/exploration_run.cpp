@@ -13,8 +13,9 @@
 namespace mission {
 
 ExplorationRun::ExplorationRun(const config::MissionConfig& config, const std::string& planner,
-                               const sim_world::World& world, mapping::OccupancyMap& map,
-                               mapping::FusedCloud& cloud, const MissionProgress& progress)
+                               const sim_world::World& world, const sim_world::Start& start,
+                               mapping::OccupancyMap& map, mapping::FusedCloud& cloud,
+                               const MissionProgress& progress)
     : config_(config),
       mp_(config.mission),
       box_(world.box()),
@@ -22,12 +23,10 @@ ExplorationRun::ExplorationRun(const config::MissionConfig& config, const std::s
       cloud_(cloud),
       strategy_(makeStrategy(planner, config, box_)),
       result_(named(planner, world.name(), config.mission.seed)),
-      flight_(config, world, map, cloud, result_, progress, strategy_->readsFrontiers()),
-      home_(flight_.pose().position),
-      above_home_(home_.x(), home_.y(),
-                  std::min(home_.z() + mp_.takeoff_altitude_m, box_.max().z() -
-                                                                   config.vehicle.boundingRadius() -
-                                                                   config.vehicle.safety_margin)) {
+      flight_(config, world, start, map, cloud, result_, progress, strategy_->readsFrontiers()),
+      home_(start.lift_off),
+      above_home_(start.climb_top),
+      bubble_m_(start.climb_top_bubble_m) {
   plan_ahead_.start = [this](const VehicleState& route_end) {
     ahead_ = planRound(route_end, " (planned ahead)");
     ++result_.rounds_planned_ahead;
@@ -76,13 +75,14 @@ void ExplorationRun::enter(MissionPhase phase) const {
 
 void ExplorationRun::takeOffAndScan() {
   const planning::FlightLimits& lim = config_.planning.limits;
-  // The take-off column is clear (the operator chose it; the worlds guarantee it), though the
-  // downward scanner sees it only from above: the climb is not re-validated.
+  // The take-off column is clear (sim_world::freeStart checked it against the ground truth,
+  // as the operator would look), though the downward scanner sees it only from above: the
+  // climb is not re-validated.
   enter(MissionPhase::TakeOff);
   flight_.fly(straightRoute(flight_.pose(), above_home_, lim), "take-off",
               /*revalidate=*/false);
   // The downward scanner never sees the space the vehicle climbed into: it stays free.
-  flight_.collision().setFreeBubble(above_home_, config_.loop.free_bubble_radius_m);
+  flight_.collision().setFreeBubble(above_home_, bubble_m_);
   enter(MissionPhase::InitialScan);
   planning::Route turn = planning::startRoute(flight_.pose().position, flight_.pose().yaw);
   planning::appendTurnInPlace(turn, 2.0 * M_PI, lim);
@@ -92,7 +92,7 @@ void ExplorationRun::takeOffAndScan() {
 void ExplorationRun::resumeFrom(const MissionSnapshot& snapshot) {
   result_ = snapshot.result;
   flight_.resume(snapshot);
-  flight_.collision().setFreeBubble(above_home_, config_.loop.free_bubble_radius_m);
+  flight_.collision().setFreeBubble(above_home_, bubble_m_);
   failures_ = snapshot.empty_rounds;
   spdlog::info("[{:7.1f} s] resumed after round {} (surface coverage {:.1f}%)", flight_.t(),
                result_.rounds, 100.0 * result_.coverage.last().surface);

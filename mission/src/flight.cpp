@@ -38,7 +38,7 @@ sim_world::VehicleParams vehicleParams(const config::MissionConfig& c) {
 
 }  // namespace
 
-Flight::Flight(const config::MissionConfig& config, const sim_world::World& world,
+Flight::Flight(const config::MissionConfig& config, const sim_world::World& world, const sim_world::Start& start,
                mapping::OccupancyMap& map, mapping::FusedCloud& cloud, MissionResult& result,
                const MissionProgress& progress, bool keep_frontiers)
     : config_(config),
@@ -55,9 +55,8 @@ Flight::Flight(const config::MissionConfig& config, const sim_world::World& worl
       keep_frontiers_(keep_frontiers),
       rng_(config.mission.seed) {
   // The vehicle stands on the ground: its centre is its own radius above home.
-  pose_.position = world.homePosition() +
-                   Eigen::Vector3d(0, 0, config.vehicle.boundingRadius() + kGroundClearance);
-  collision_.setFreeBubble(pose_.position, config.loop.free_bubble_radius_m);
+  pose_.position = start.lift_off;
+  collision_.setFreeBubble(pose_.position, start.lift_off_bubble_m);
   result_.trajectory.push_back(pose_);
   sampleCoverage(true);
 }

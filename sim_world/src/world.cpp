@@ -6,6 +6,8 @@
 #include <thread>
 #include <unordered_map>
 
+#include "describe.hpp"
+#include "sim_world/start.hpp"
 #include "world_impl.hpp"
 
 namespace sim_world {
@@ -186,21 +188,27 @@ World World::fromMesh(std::string name, TriangleMesh mesh, std::optional<Eigen::
 
   World world(impl);
   if (home) {
+    if (!impl->box.contains(*home)) {
+      throw std::invalid_argument("sim_world: world '" + impl->name + "': home " + describe(*home) +
+                                  " lies outside its box " + describe(impl->box.min()) + " - " +
+                                  describe(impl->box.max()));
+    }
     impl->home = *home;
   } else {
-    // The take-off corner, on the first surface below the box top there (or the box floor).
-    const Eigen::Vector3d size = impl->box.sizes();
-    const Eigen::Vector3d top(impl->box.min().x() + std::min(4.0, size.x() / 4),
-                              impl->box.min().y() + std::min(4.0, size.y() / 4), impl->box.max().z());
-    const auto down = world.raycast(top, -Eigen::Vector3d::UnitZ(), size.z());
-    impl->home = top - Eigen::Vector3d(0, 0, down.value_or(size.z()));
+    try {
+      impl->home = defaultHome(world, StartParams{});
+    } catch (const std::invalid_argument&) {
+      // No spot fits the default vehicle: the corner on the box floor, which a mission refuses.
+      const Eigen::Vector3d size = impl->box.sizes();
+      impl->home = impl->box.min() + Eigen::Vector3d(std::min(4.0, size.x() / 4), std::min(4.0, size.y() / 4), 0);
+    }
   }
   return world;
 }
 
-World World::procedural(const std::string& name, unsigned seed) {
+World World::procedural(const std::string& name, unsigned seed, std::optional<Eigen::Vector3d> home) {
   ProceduralScene s = buildProceduralScene(name, seed);
-  return fromMesh(name, std::move(s.mesh), s.box, s.home);
+  return fromMesh(name, std::move(s.mesh), s.box, home.value_or(s.home));
 }
 
 const std::string& World::name() const { return impl_->name; }

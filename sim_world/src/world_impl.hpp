@@ -37,6 +37,9 @@ struct ProceduralScene {
   Eigen::Vector3d home;
 };
 ProceduralScene buildProceduralScene(const std::string& name, unsigned seed);
+/// The indoor worlds (indoor_scenes.cpp).
+ProceduralScene indoorOffice(unsigned seed);
+ProceduralScene indoorDuplex(unsigned seed);
 /// FUEL's benchmark scenes at their boxes' size (fuel_scenes.cpp).
 ProceduralScene fuelBridge(unsigned seed);
 ProceduralScene fuelMaze(unsigned seed);

@@ -18,6 +18,8 @@
 
 #include "file_formats/atomic_file.hpp"
 #include "file_formats/layout_check.hpp"
+#include "file_formats/number_text.hpp"
+#include "describe.hpp"
 #include "world_impl.hpp"
 
 namespace fs = std::filesystem;
@@ -200,23 +202,49 @@ void writeMeshObj(const TriangleMesh& m, const fs::path& file) {
   if (!out) throw std::runtime_error("sim_world: could not write '" + file.string() + "'");
 }
 
-/// Voxel indices of points within kMaxCoordinate must fit an int.
-void checkVoxelSize(const CloudWorldParams& cloud) {
-  if (!(cloud.voxel_size >= kMaxCoordinate / double(1 << 30)) || !std::isfinite(cloud.voxel_size))
-    throw std::invalid_argument("sim_world: CloudWorldParams.voxel_size must be at least 1 mm, got " +
-                                std::to_string(cloud.voxel_size));
-}
-
-/// The mesh's bounds with a 2 m margin to fly in, the floor on the lowest point.
-Eigen::AlignedBox3d boundsWithMargin(const TriangleMesh& mesh) {
-  const Eigen::AlignedBox3d b = mesh.bounds();
-  return Eigen::AlignedBox3d(b.min() - Eigen::Vector3d(2, 2, 0), b.max() + Eigen::Vector3d(2, 2, 2));
+/// Loaded triangles or points in the world's frame (z up, metres: `settings`' up axis, units
+/// and scale), in the settings' box or the derived one, with their ground slab and home.
+World placedWorld(const fs::path& source, Loaded loaded, const WorldSettings& settings) {
+  // A proper rotation: outward faces stay outward.
+  const Eigen::Matrix3d to_world = metresPer(settings.units) * settings.scale * upAxisRotation(settings.up_axis);
+  for (auto& p : loaded.points) requireWithinReach(source, p = to_world * p);
+  bool solid = true;  // voxel surfaces are closed by construction
+  if (loaded.mesh.triangles.empty()) {
+    if (loaded.points.empty()) throw fileError(source, "holds no triangles and no points");
+    loaded.mesh = voxelSurface(loaded.points, settings.cloud_voxel_m);
+  } else {
+    for (auto& v : loaded.mesh.vertices) v = to_world * v;
+    solid = isWatertight(loaded.mesh);
+  }
+  for (const auto& v : loaded.mesh.vertices) requireWithinReach(source, v);
+  Eigen::AlignedBox3d box;
+  if (const auto given = settings.box()) {
+    box = *given;
+  } else {
+    // The file's bounds with a margin to fly in, the floor on the lowest point.
+    const Eigen::AlignedBox3d b = loaded.mesh.bounds();
+    const double m = settings.box_margin_m;
+    box = Eigen::AlignedBox3d(b.min() - Eigen::Vector3d(m, m, 0), b.max() + Eigen::Vector3d(m, m, m));
+  }
+  if (settings.home && !box.contains(*settings.home))
+    throw std::invalid_argument("sim_world: world file '" + source.string() + "': home_m " + describe(*settings.home) +
+                                " lies outside the box derived from it " + describe(box.min()) + " - " +
+                                describe(box.max()) + " (its bounds, box_margin_m " +
+                                file_formats::formatNumber(settings.box_margin_m) +
+                                " m wider and above): give a home within it, or box_min_m and box_max_m");
+  if (settings.floor) {
+    // A closed slab, so that a closed mesh keeps its solid interiors; its sides lie past the box.
+    const Eigen::Vector3d past(1, 1, 0);
+    loaded.mesh.append(makeBox(Eigen::AlignedBox3d(box.min() - past - Eigen::Vector3d(0, 0, 0.5),
+                                                   Eigen::Vector3d(box.max().x(), box.max().y(), box.min().z()) + past)));
+  }
+  return World::fromMesh(source.stem().string(), std::move(loaded.mesh), box, settings.home, solid);
 }
 
 }  // namespace
 
-World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> box, CloudWorldParams cloud) {
-  checkVoxelSize(cloud);
+World World::fromFile(const fs::path& file, const WorldSettings& settings) {
+  settings.validate();
   std::error_code ec;
   if (!fs::exists(file, ec)) throw fileError(file, "does not exist");
   if (fs::is_directory(file, ec)) throw fileError(file, "is a directory, not a mesh or point cloud");
@@ -245,22 +273,14 @@ World World::fromFile(const fs::path& file, std::optional<Eigen::AlignedBox3d> b
   } else {
     throw fileError(file, "has an unsupported extension '" + ext + "' (use .stl, .obj, .ply or .pcd)");
   }
-  if (loaded.mesh.triangles.empty()) return fromCloud(file, loaded.points, box, cloud);
-  for (const auto& v : loaded.mesh.vertices) requireWithinReach(file, v);
-  const bool solid = isWatertight(loaded.mesh);
-  if (!box) box = boundsWithMargin(loaded.mesh);
-  return fromMesh(file.stem().string(), std::move(loaded.mesh), box, std::nullopt, solid);
+  return placedWorld(file, std::move(loaded), settings);
 }
 
-World World::fromCloud(const fs::path& source, const std::vector<Eigen::Vector3d>& points,
-                       std::optional<Eigen::AlignedBox3d> box, CloudWorldParams cloud) {
-  checkVoxelSize(cloud);
-  if (points.empty()) throw fileError(source, "holds no triangles and no points");
-  for (const auto& p : points) requireWithinReach(source, p);
-  TriangleMesh mesh = voxelSurface(points, cloud.voxel_size);  // closed by construction
-  for (const auto& v : mesh.vertices) requireWithinReach(source, v);
-  if (!box) box = boundsWithMargin(mesh);
-  return fromMesh(source.stem().string(), std::move(mesh), box, std::nullopt, true);
+World World::fromCloud(const fs::path& source, std::vector<Eigen::Vector3d> points, const WorldSettings& settings) {
+  settings.validate();
+  Loaded loaded;
+  loaded.points = std::move(points);
+  return placedWorld(source, std::move(loaded), settings);
 }
 
 void World::exportMesh(const fs::path& file) const {

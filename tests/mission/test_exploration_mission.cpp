@@ -9,6 +9,7 @@
 
 #include "mission/exploration_mission.hpp"
 #include "mission/explore_outputs.hpp"
+#include "mission/flight.hpp"
 #include "small_world.hpp"
 
 namespace {
@@ -238,14 +239,26 @@ TEST(Faults, PlannerTimeOutsEndTheMissionSafelyAtHome) {
   }
 }
 
-// The climb is not re-validated (the operator vouches for the take-off column): a beam over
-// home that the operator missed is hit, and the contact says when, where and in which phase.
+// A beam over home: the start check sees it as a ceiling, and the climb ends halfway up to it,
+// never touching it. A flight given a start that was not checked (as the climb was before
+// freeStart) hits it, and the contact says when, where and in which phase.
 TEST(Faults, AContactIsRecordedWithItsPhaseAndWhatTheMapSaid) {
   const sim_world::World world = groundAnd("beam over home", AlignedBox3d(Vector3d(-11, -11, 4), Vector3d(-7, -7, 4.5)));
   config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1;
-  mission::ExplorationMission run(c, world, "frontier");
-  const mission::MissionResult r = run.run();
+  mission::ExplorationMission checked(c, world, "frontier");
+  EXPECT_NEAR(checked.start().climb_top.z(), 2.0, 1e-6) << "halfway to the beam";
+  EXPECT_TRUE(checked.run().collisions.empty());
+
+  sim_world::Start unchecked = checked.start();
+  unchecked.climb_top.z() = 8.0;  // through the beam
+  mapping::OccupancyMap map(c.map);
+  mapping::FusedCloud cloud(c.map);
+  mission::MissionResult r;
+  const mission::MissionProgress no_progress;  // the flight keeps a reference
+  mission::Flight flight(c, world, unchecked, map, cloud, r, no_progress, false);
+  flight.fly(mission::straightRoute(flight.pose(), unchecked.climb_top, c.planning.limits), "take-off",
+             /*revalidate=*/false);
   ASSERT_FALSE(r.collisions.empty());
   const mission::Contact& first = r.collisions.front();
   EXPECT_EQ(first.phase, "take-off");
@@ -260,12 +273,14 @@ TEST(Faults, AContactIsRecordedWithItsPhaseAndWhatTheMapSaid) {
 
 // A wall 0.9 m beside the take-off column: once scanned, the cells on its face lie within the
 // vehicle's 0.8 m (radius and margin), and the vehicle moves off to where it is free with a
-// map cell to spare, so that the next hits on the face do not close it in again.
+// map cell to spare, so that the next hits on the face do not close it in again. The free
+// bubble holds no surface (sim_world::freeStart: 0.9 m here), so the fan turns with the mount
+// and sees above the vehicle too, which the fixed downward fan leaves unknown.
 TEST(Escape, AVehicleTooCloseToAWallMovesOffWithACellToSpare) {
   const sim_world::World world = groundAnd("wall beside home", AlignedBox3d(Vector3d(-12, -8.1, 0), Vector3d(-6, -7.9, 12)));
   config::MissionConfig c = smallConfig();
   c.mission.max_rounds = 1;
-  c.loop.free_bubble_radius_m = 3.0;  // room around the climb's top, which one scan leaves unknown
+  c.hokuyo.motion = sim_world::Hokuyo2DParams::Motion::Rotating;
   mission::ExplorationMission run(c, world, "frontier");
   const mission::MissionResult r = run.run();
   EXPECT_TRUE(r.collisions.empty());

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mission/exploration_run.hpp"
+#include "mission/world_loading.hpp"
 #include "small_world.hpp"
 
 namespace {
@@ -34,7 +35,7 @@ struct Loop {
   explicit Loop(const config::MissionConfig& c) : config(c), world(blockWorld()), map(c.map), cloud(c.map) {}
   mission::MissionResult run(const std::optional<mission::MissionSnapshot>& resume = {},
                              const mission::CheckpointSink& sink = {}) {
-    mission::ExplorationRun r(config, "frontier", world, map, cloud, progress);
+    mission::ExplorationRun r(config, "frontier", world, mission::checkedStart(world, config), map, cloud, progress);
     return r.run(resume, sink);
   }
   config::MissionConfig config;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "mission/flight.hpp"
+#include "mission/world_loading.hpp"
 #include "planning/trajectory.hpp"
 #include "small_world.hpp"
 
@@ -19,9 +20,10 @@ struct Rig {
   explicit Rig(config::MissionConfig c = mission_test::lightConfig())
       : config(std::move(c)),
         world(blockWorld()),
+        start(mission::checkedStart(world, config)),
         map(config.map),
         cloud(config.map),
-        flight(config, world, map, cloud, result, progress, /*keep_frontiers=*/false) {}
+        flight(config, world, start, map, cloud, result, progress, /*keep_frontiers=*/false) {}
 
   planning::Route lineTo(const Vector3d& to) const {
     return mission::straightRoute(flight.pose(), to, config.planning.limits);
@@ -29,6 +31,7 @@ struct Rig {
 
   config::MissionConfig config;
   sim_world::World world;
+  sim_world::Start start;
   mapping::OccupancyMap map;
   mapping::FusedCloud cloud;
   mission::MissionResult result;
@@ -40,7 +43,7 @@ struct Rig {
 
 TEST(Flight, StandsOnTheGroundAtHomeUntilItFlies) {
   Rig rig;
-  const double lift = rig.config.vehicle.boundingRadius() + mission::Flight::kGroundClearance;
+  const double lift = rig.config.vehicle.boundingRadius() + sim_world::kGroundClearance;
   EXPECT_TRUE(rig.flight.pose().position.isApprox(Vector3d(-9, -9, lift)));
   EXPECT_EQ(rig.flight.t(), 0.0);
   ASSERT_EQ(rig.result.trajectory.size(), 1u);

@@ -7,6 +7,7 @@
 #include "mapping/occupancy_map.hpp"
 #include "mission/mission_result.hpp"
 #include "config/mission_config.hpp"
+#include "sim_world/start.hpp"
 #include "sim_world/world.hpp"
 
 namespace mission {
@@ -20,6 +21,8 @@ namespace mission {
 /// all of it when there was no route to fly (the first round, after a cut-short route).
 class ExplorationMission {
  public:
+  /// Checks the start first (checkedStart): a home where the vehicle does not fit is moved, or
+  /// the mission refused with std::invalid_argument naming it.
   ExplorationMission(config::MissionConfig config, sim_world::World world, std::string planner);
   MissionResult run(const MissionProgress& progress = {}, const CheckpointSink& checkpoint = {});
 
@@ -33,6 +36,8 @@ class ExplorationMission {
   const mapping::OccupancyMap& map() const { return map_; }
   const mapping::FusedCloud& cloud() const { return cloud_; }
   const config::MissionConfig& config() const { return config_; }
+  /// Where the vehicle takes off, as checked against the ground truth.
+  const sim_world::Start& start() const { return start_; }
 
  private:
   config::MissionConfig config_;
@@ -41,6 +46,7 @@ class ExplorationMission {
   mapping::OccupancyMap map_;
   mapping::FusedCloud cloud_;
   std::optional<MissionSnapshot> resume_;
+  sim_world::Start start_;
 };
 
 }  // namespace mission

@@ -25,8 +25,9 @@ struct Round {
 /// strategy and the round planned ahead.
 class ExplorationRun {
  public:
+  /// `start`: where the vehicle takes off (checkedStart).
   ExplorationRun(const config::MissionConfig& config, const std::string& planner,
-                 const sim_world::World& world, mapping::OccupancyMap& map,
+                 const sim_world::World& world, const sim_world::Start& start, mapping::OccupancyMap& map,
                  mapping::FusedCloud& cloud, const MissionProgress& progress);
   ExplorationRun(const ExplorationRun&) = delete;  // plan_ahead_ and flight_ point into this one
   ExplorationRun& operator=(const ExplorationRun&) = delete;
@@ -80,6 +81,7 @@ class ExplorationRun {
   MissionResult result_;
   Flight flight_;  // fills result_
   const Eigen::Vector3d home_, above_home_;
+  const double bubble_m_;  ///< the free bubble's radius at above_home_
   std::optional<Round> ahead_;
   Flight::RoundAhead plan_ahead_;
   int failures_ = 0;  ///< rounds in a row with nowhere to go

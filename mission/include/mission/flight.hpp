@@ -18,6 +18,7 @@
 #include "planning/route.hpp"
 #include "sim_world/coverage.hpp"
 #include "sim_world/sensor.hpp"
+#include "sim_world/start.hpp"
 #include "sim_world/vehicle.hpp"
 #include "sim_world/world.hpp"
 
@@ -28,9 +29,8 @@ namespace mission {
 /// them, the frontiers. Holds the mission clock.
 class Flight {
  public:
-  static constexpr double kGroundClearance = 0.05;  ///< m between the vehicle and the ground
-
-  Flight(const config::MissionConfig& config, const sim_world::World& world,
+  /// The vehicle rests at `start`'s lift-off position, its free bubble around it.
+  Flight(const config::MissionConfig& config, const sim_world::World& world, const sim_world::Start& start,
          mapping::OccupancyMap& map, mapping::FusedCloud& cloud, MissionResult& result,
          const MissionProgress& progress, bool keep_frontiers);
 
