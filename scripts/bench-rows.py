@@ -4,6 +4,7 @@
     scripts/bench-rows.py [--tag K=V ...] SUMMARY_OR_DIR... > rows.jsonl
     scripts/bench-rows.py --table rows.jsonl [rows.jsonl ...]   # the markdown table of the rows
     scripts/bench-rows.py --ratios particle rows.jsonl...   # its T95 against the best other planner's, by world
+    scripts/bench-rows.py --means rows.jsonl...   # means over seeds by world, planner (variant) and backend
     scripts/bench-rows.py --bench [--tag K=V ...] BENCH.json... > rows.jsonl   # `nbv bench --json` files
 
 A DIR argument stands for every */summary.json and *.json summary below it. Each row keeps
@@ -107,6 +108,26 @@ def ratios(planner, files):
                   f"{', '.join(m + f'{r:.2f}' for r, m in rs)} | **{mean:.2f}** |")
 
 
+def means(files):
+    """Per world and planner (and variant, backend): the mean over seeds of what a table compares."""
+    groups = {}
+    for r in load(files):
+        key = (r["world"], r["planner"] + (f" ({r['variant']})" if r.get("variant") else ""), r.get("backend") or "")
+        groups.setdefault(key, []).append(r)
+    avg = lambda v: sum(v) / len(v)
+    print("| world | planner | backend | flights | reached 95 % | mean T95 s (reached) | mean explored s | "
+          "mean surface % | mean path m | ms/round | collisions | landed home |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for (world, planner, backend), rows in sorted(groups.items()):
+        t95 = [r["t95_s"] for r in rows if r["t95_s"] is not None]
+        explored = [r["exploration_time_s"] for r in rows if r.get("exploration_time_s") is not None]
+        fmt = lambda v: f"{avg(v):.0f}" if v else "-"
+        print(f"| {world} | {planner} | {backend.split(' ')[0]} | {len(rows)} | {len(t95)} | {fmt(t95)} | {fmt(explored)} | "
+              f"{100 * avg([r['surface'] for r in rows]):.1f} | {avg([r['path_length_m'] for r in rows]):.0f} | "
+              f"{avg([r['round_ms_mean'] for r in rows]):.0f} | {sum(r['collisions'] for r in rows)} | "
+              f"{sum(1 for r in rows if r.get('landed_home'))} |")
+
+
 def table(files):
     fmt = lambda v: "-" if v is None else f"{v:.0f}"
     print("| world | planner | seed | surface % | T50 s | T80 s | T95 s | explored s | flight s | path m | rounds | ms/round | collisions |")
@@ -124,11 +145,14 @@ def main():
     ap.add_argument("--tag", action="append", default=[], help="K=V added to every row")
     ap.add_argument("--table", action="store_true", help="print the markdown table of JSONL files")
     ap.add_argument("--ratios", metavar="PLANNER", help="PLANNER's T95 against the best other planner's")
+    ap.add_argument("--means", action="store_true", help="means over seeds by world and planner")
     ap.add_argument("--bench", action="store_true", help="rows of `nbv bench --json` files")
     ap.add_argument("paths", nargs="+")
     a = ap.parse_args()
     if a.table:
         return table(a.paths)
+    if a.means:
+        return means(a.paths)
     if a.ratios:
         return ratios(a.ratios, a.paths)
     tags = dict(t.split("=", 1) for t in a.tag)
