@@ -2,13 +2,13 @@
 # The closed-loop benchmark of issue 7: every world x seeds x planners through `nbv explore`,
 # then a table of T50/T80/T95, flight time, path length and compute per round.
 #   [JOBS=N] [NO_TABLE=1] scripts/explore-bench.sh OUT_DIR [WORLDS] [SEEDS] [PLANNERS] [-- extra explore options]
-# WORLDS, SEEDS, PLANNERS are comma lists (default: every embedded world, 1..5, all planners);
+# WORLDS, SEEDS, PLANNERS are comma lists (default: every embedded world of the paper's scale, 1..5, all planners);
 # NBV names the program (default build/bin/nbv). The table also says whether every output is
 # there and whole (summary, map, cloud, trajectory).
 set -euo pipefail
 out=${1:?usage: explore-bench.sh OUT_DIR [WORLDS] [SEEDS] [PLANNERS] [-- options]}
 nbv=${NBV:-build/bin/nbv}
-worlds=${2:-$("$nbv" worlds | awk '{print $1}' | paste -sd,)}
+worlds=${2:-$("$nbv" worlds | grep -v 'survey scale' | awk '{print $1}' | paste -sd,)}
 seeds=${3:-1,2,3,4,5}
 planners=${4:-particle,frontier,nbvp}
 shift $(( $# < 4 ? $# : 4 )); [ "${1:-}" = "--" ] && shift

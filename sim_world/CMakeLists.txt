@@ -5,6 +5,7 @@ add_library(nbv_sim_world
   src/world.cpp
   src/world_io.cpp
   src/procedural.cpp
+  src/procedural_town.cpp
   src/trajectory.cpp
   src/vehicle.cpp
   src/sensor.cpp

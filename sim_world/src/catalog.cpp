@@ -9,6 +9,10 @@ const std::vector<WorldEntry>& catalog() {
       {"forest", "forest on rolling terrain: trunks and canopies, many small gaps"},
       {"industrial", "industrial site: tanks, pipe racks, scaffolding, a tower"},
       {"quarry", "quarry with a cliff, overhangs and a cave mouth"},
+      {"town",
+       "survey scale, 512 x 512 x 48 m: a town of 36 m blocks (courtyards, towers, arcades, canopies, "
+       "parks) at a forest edge",
+       true},
   };
   return entries;
 }

@@ -330,6 +330,7 @@ ProceduralScene buildProceduralScene(const std::string& name, unsigned seed) {
   if (name == "forest") return forest(seed);
   if (name == "industrial") return industrial(seed);
   if (name == "quarry") return quarry(seed);
+  if (name == "town") return townScene(seed);
   std::ostringstream msg;
   msg << "sim_world: unknown world '" << name << "'; valid names:";
   for (const auto& w : catalog()) msg << ' ' << w.name;

@@ -37,5 +37,7 @@ struct ProceduralScene {
   Eigen::Vector3d home;
 };
 ProceduralScene buildProceduralScene(const std::string& name, unsigned seed);
+/// The survey-scale town at a forest edge (procedural_town.cpp).
+ProceduralScene townScene(unsigned seed);
 
 }  // namespace sim_world

@@ -124,3 +124,31 @@ TEST(Worlds, TheBridgeDeckSpansOpenAirAndTheQuarryHasACave) {
     EXPECT_LT(deepest, 40.0) << "seed " << seed << ": the cave has a back wall";
   }
 }
+
+TEST(Worlds, TheTownIsSurveyScaleSeededWithAFreeHomeRoomAboveAndHiddenGaps) {
+  const World a = World::procedural("town", 4), b = World::procedural("town", 4);
+  EXPECT_TRUE(a.box().sizes().isApprox(Vector3d(512, 512, 48)));
+  EXPECT_EQ(a.mesh().vertices, b.mesh().vertices);
+  EXPECT_NE(a.mesh().vertices, World::procedural("town", 5).mesh().vertices);
+  EXPECT_GT(a.mesh().area(), 2.0 * 512 * 512) << "buildings and trees over the ground";
+  const Vector3d home = a.homePosition();
+  EXPECT_NEAR(home.x(), a.box().min().x() + 4, 1e-9);
+  EXPECT_NEAR(home.y(), a.box().min().y() + 4, 1e-9);
+  EXPECT_NEAR(a.raycast(home + Vector3d(0, 0, 5), -Vector3d::UnitZ(), 10.0).value_or(0.0), 5.0, 0.01);
+  for (double h = 3.5; h < a.box().max().z() - 1.0; h += 2.0)
+    for (double ang = 0; ang < 2 * M_PI; ang += M_PI / 4)
+      EXPECT_FALSE(a.collides(home + Vector3d(4 * std::cos(ang), 4 * std::sin(ang), h), 1.0));
+  for (double x = a.box().min().x() + 1; x < a.box().max().x(); x += 4.0)
+    for (double y = a.box().min().y() + 1; y < a.box().max().y(); y += 4.0)
+      ASSERT_FALSE(a.collides(Vector3d(x, y, a.box().max().z() - 3.0), 1.5)) << x << ", " << y;
+  const double share = hiddenGapShare(a);
+  EXPECT_GT(share, 0.01) << "no gateways, arcades, canopies or crowns";
+  EXPECT_LT(share, 0.9);
+}
+
+TEST(Worlds, OnlyTheTownIsMarkedSurveyScale) {
+  for (const auto& e : sim_world::catalog()) {
+    const World w = World::procedural(e.name, 1);
+    EXPECT_EQ(e.survey_scale, w.box().sizes().x() > 64.0) << e.name;
+  }
+}

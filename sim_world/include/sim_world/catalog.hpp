@@ -8,6 +8,9 @@ namespace sim_world {
 struct WorldEntry {
   std::string name;
   std::string description;
+  /// Larger than the paper's 64 x 64 x 32 m box (a survey of several batteries): left out of
+  /// the planner tables' default world list (scripts/explore-bench.sh).
+  bool survey_scale = false;
 };
 
 /// The embedded worlds, the default of `nbv explore` first.
