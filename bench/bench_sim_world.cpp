@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "sim_world/coverage.hpp"
 #include "sim_world/sensor.hpp"
 #include "sim_world/world.hpp"
 
@@ -75,5 +76,29 @@ void BM_BuildWorld(benchmark::State& state, const char* world) {
 BENCHMARK_CAPTURE(BM_BuildWorld, urban, "urban")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BuildWorld, forest, "forest")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BuildWorld, quarry, "quarry")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BuildWorld, town, "town")->Unit(benchmark::kMillisecond);
+
+// The ground truth a flight measures coverage against (surface samples, their lookup grid and
+// the box's voxels), at the mission's defaults and at the survey settings of
+// bench/explore_town.yaml: its build time, and its size in the counters.
+void BM_GroundTruth(benchmark::State& state, const char* world, double per_m2, double voxel_m) {
+  const sim_world::World w = sim_world::World::procedural(world, 1);
+  sim_world::CoverageParams p;
+  p.samples_per_m2 = per_m2;
+  p.voxel_size = voxel_m;
+  std::size_t samples = 0, voxels = 0, bytes = 0;
+  for (auto _ : state) {
+    const sim_world::Coverage c(w, p);
+    samples = c.samples().size();
+    voxels = c.voxelCentres().size();
+    bytes = c.memoryBytes();
+  }
+  state.counters["samples"] = double(samples);
+  state.counters["voxels"] = double(voxels);
+  state.counters["MiB"] = double(bytes) / 1048576.0;
+}
+BENCHMARK_CAPTURE(BM_GroundTruth, urban_default, "urban", 10.0, 0.5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_GroundTruth, town_default, "town", 10.0, 0.5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_GroundTruth, town_survey, "town", 2.0, 2.0)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

@@ -27,6 +27,13 @@ void bindConfig(ConfigSection& s, MissionParams& p) {
         "flight time the battery allows, take-off to landing", "s", Range::positive())
       .add("reserve_s", p.reserve_s, "flight time kept back beyond the flight home", "s",
            Range::nonNegative())
+      .add("batteries", p.batteries,
+           "sorties the mission may fly: when only the way home is left, the vehicle lands at home, "
+           "swaps its battery and takes off again while batteries are left; 1 = one flight", "",
+           Range::atLeast(1))
+      .add("battery_swap_s", p.battery_swap_s,
+           "time on the ground at home between two sorties (counts to mission time, not flight time)", "s",
+           Range::nonNegative())
       .add("takeoff_altitude_m", p.takeoff_altitude_m,
            "height above home climbed to before the initial scan (capped below the box top)", "m",
            Range::positive())

@@ -116,7 +116,8 @@ Command addExplore(CLI::App& app) {
       view->start();
       spdlog::info("explore: live view at {}", view->url());
     }
-    report::ProgressBar bar("explore", config.mission.flight_time_budget_s);
+    const config::MissionParams& mp = config.mission;
+    report::ProgressBar bar("explore", mp.batteries * mp.flight_time_budget_s + (mp.batteries - 1) * mp.battery_swap_s);
     double next_view_t = 0.0;
     const mission::MissionResult result = run.run([&](const mission::MissionResult& so_far) {
       const mission::CoverageSample c = so_far.coverage.last();

@@ -25,7 +25,7 @@ fs::path cloudFile(const fs::path& dir, int n) { return folder(dir) / ("cloud-" 
 json snapshotJson(const MissionSnapshot& s) {
   const MissionResult& r = s.result;
   json coverage = json::array(), trajectory = json::array();
-  for (const CoverageSample& c : r.coverage.samples()) coverage.push_back({c.t, c.surface, c.volume});
+  for (const CoverageSample& c : r.coverage.samples()) coverage.push_back({c.t, c.surface, c.volume, c.flight_t});
   for (const sim_world::Pose& p : r.trajectory) {
     trajectory.push_back({p.t, p.position.x(), p.position.y(), p.position.z(), p.yaw});
   }
@@ -34,6 +34,7 @@ json snapshotJson(const MissionSnapshot& s) {
           {"rounds_planned_ahead", r.rounds_planned_ahead}, {"rounds_discarded", r.rounds_discarded},
           {"collisions", r.collisions}, {"time_s", r.time_s}, {"compute_ms", r.compute_ms},
           {"upkeep_ms", r.upkeep_ms}, {"round_ms", r.round_ms}, {"rounds_by_goal", r.rounds_by_goal}, {"coverage", coverage}, {"trajectory", trajectory},
+          {"sorties", r.sorties},
           {"covered", s.covered}, {"empty_rounds", s.empty_rounds}};
 }
 
@@ -54,7 +55,11 @@ MissionSnapshot snapshotFromJson(const json& j) {
   r.upkeep_ms = j.at("upkeep_ms").get<std::map<std::string, double>>();
   r.round_ms = j.at("round_ms").get<std::vector<double>>();
   r.rounds_by_goal = j.at("rounds_by_goal").get<std::map<std::string, int>>();
-  for (const json& c : j.at("coverage")) r.coverage.add({c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>()});
+  for (const json& c : j.at("coverage")) {
+    r.coverage.add({c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>(), c.at(3).get<double>()});
+  }
+  r.sorties = j.at("sorties").get<std::vector<Sortie>>();
+  if (r.sorties.empty() || !r.sorties.back().flying()) throw std::invalid_argument("no sortie is in flight");
   for (const json& p : j.at("trajectory")) {
     r.trajectory.push_back({Eigen::Vector3d(p.at(1).get<double>(), p.at(2).get<double>(), p.at(3).get<double>()),
                             p.at(4).get<double>(), p.at(0).get<double>()});

@@ -14,14 +14,14 @@ void CoverageLog::add(const CoverageSample& sample) {
   samples_.push_back(sample);
 }
 
-std::optional<double> CoverageLog::timeToSurface(double fraction) const {
+std::optional<double> CoverageLog::timeToSurface(double fraction, double CoverageSample::*clock) const {
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     const CoverageSample& s = samples_[i];
     if (s.surface < fraction) continue;
-    if (i == 0) return s.t;
+    if (i == 0) return s.*clock;
     const CoverageSample& p = samples_[i - 1];
     const double span = s.surface - p.surface;
-    return span > 0.0 ? p.t + (fraction - p.surface) / span * (s.t - p.t) : s.t;
+    return span > 0.0 ? p.*clock + (fraction - p.surface) / span * (s.*clock - p.*clock) : s.*clock;
   }
   return std::nullopt;
 }

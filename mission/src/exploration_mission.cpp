@@ -21,6 +21,8 @@ ExplorationMission::ExplorationMission(config::MissionConfig config, sim_world::
 void ExplorationMission::resumeFrom(MissionSnapshot snapshot, mapping::OccupancyMap map,
                                     const std::vector<Eigen::Vector3f>& cloud) {
   if (snapshot.result.trajectory.empty()) throw std::invalid_argument("a snapshot without a trajectory cannot be resumed");
+  if (snapshot.result.sorties.empty() || !snapshot.result.sorties.back().flying())
+    throw std::invalid_argument("a snapshot without a sortie in flight cannot be resumed");
   map_ = std::move(map);
   cloud_ = mapping::FusedCloud(config_.map);
   cloud_.insert(cloud);

@@ -12,6 +12,18 @@
 
 namespace mission {
 
+namespace {
+/// The stop rule that a battery swap answers.
+constexpr const char* kFlightTimeBudget = "flight-time budget";
+
+/// The index of the first pose flown at or after mission time `since`.
+std::size_t firstPoseSince(const std::vector<sim_world::Pose>& poses, double since) {
+  const auto first = std::lower_bound(poses.begin(), poses.end(), since,
+                                      [](const sim_world::Pose& p, double t) { return p.t < t; });
+  return static_cast<std::size_t>(first - poses.begin());
+}
+}  // namespace
+
 ExplorationRun::ExplorationRun(const config::MissionConfig& config, const std::string& planner,
                                const sim_world::World& world, mapping::OccupancyMap& map,
                                mapping::FusedCloud& cloud, const MissionProgress& progress)
@@ -41,17 +53,21 @@ MissionResult ExplorationRun::run(const std::optional<MissionSnapshot>& resume,
   } else {
     takeOffAndScan();
   }
-  flight_.setTurnBack(
-      [this](const Eigen::Vector3d& p, double t) { return onlyTimeToGetHome(p, t); });
+  armTurnBack();
   next_checkpoint_t_ = flight_.t() + config_.loop.checkpoint_interval_s;
   while (result_.termination.empty()) {
     result_.termination = stopRule();
+    if (result_.termination == kFlightTimeBudget && swapBattery()) {
+      result_.termination.clear();
+      continue;
+    }
     if (!result_.termination.empty()) break;
     checkpointIfDue(checkpoint);
     result_.termination = exploreRound();
   }
   spdlog::info("[{:7.1f} s] exploration ends: {}", flight_.t(), result_.termination);
-  returnAndLand();
+  returnAndLand(result_.termination);
+  finish();
   return std::move(result_);
 }
 
@@ -69,15 +85,22 @@ void ExplorationRun::enter(MissionPhase phase) const {
                100.0 * result_.coverage.last().surface);
 }
 
-void ExplorationRun::takeOffAndScan() {
-  const planning::FlightLimits& lim = config_.planning.limits;
+void ExplorationRun::takeOff() {
+  Sortie sortie;
+  sortie.takeoff_t = flight_.t();
+  result_.sorties.push_back(sortie);
   // The take-off column is clear (the operator chose it; the worlds guarantee it), though the
   // downward scanner sees it only from above: the climb is not re-validated.
   enter(MissionPhase::TakeOff);
-  flight_.fly(straightRoute(flight_.pose(), above_home_, lim), "take-off",
+  flight_.fly(straightRoute(flight_.pose(), above_home_, config_.planning.limits), "take-off",
               /*revalidate=*/false);
   // The downward scanner never sees the space the vehicle climbed into: it stays free.
   flight_.collision().setFreeBubble(above_home_, config_.loop.free_bubble_radius_m);
+}
+
+void ExplorationRun::takeOffAndScan() {
+  const planning::FlightLimits& lim = config_.planning.limits;
+  takeOff();
   enter(MissionPhase::InitialScan);
   planning::Route turn = planning::startRoute(flight_.pose().position, flight_.pose().yaw);
   planning::appendTurnInPlace(turn, 2.0 * M_PI, lim);
@@ -101,12 +124,32 @@ double ExplorationRun::timeHome(const Eigen::Vector3d& p) const {
 }
 
 bool ExplorationRun::onlyTimeToGetHome(const Eigen::Vector3d& p, double t) const {
-  return mp_.flight_time_budget_s - mp_.reserve_s - t <= timeHome(p);
+  const double in_air = t - result_.sorties.back().takeoff_t;
+  return mp_.flight_time_budget_s - mp_.reserve_s - in_air <= timeHome(p);
+}
+
+void ExplorationRun::armTurnBack() {
+  flight_.setTurnBack([this](const Eigen::Vector3d& p, double t) { return onlyTimeToGetHome(p, t); });
+}
+
+bool ExplorationRun::swapBattery() {
+  const int flown = static_cast<int>(result_.sorties.size());
+  if (flown >= mp_.batteries) return false;
+  spdlog::info("[{:7.1f} s] battery {} of {} spent: landing at home to swap it", flight_.t(), flown,
+               mp_.batteries);
+  discardAhead();  // planned from a route's end the vehicle leaves for home
+  returnAndLand(kFlightTimeBudget);
+  if (!result_.landed_home) return false;
+  enter(MissionPhase::BatterySwap);
+  flight_.waitOnGround(mp_.battery_swap_s, "battery swap");
+  takeOff();
+  armTurnBack();
+  return true;
 }
 
 std::string ExplorationRun::stopRule() const {
   if (result_.coverage.last().surface >= mp_.coverage_target) return "coverage target reached";
-  if (onlyTimeToGetHome(flight_.pose().position, flight_.t())) return "flight-time budget";
+  if (onlyTimeToGetHome(flight_.pose().position, flight_.t())) return kFlightTimeBudget;
   if (result_.rounds >= mp_.max_rounds && !ahead_) return "round limit";
   return {};
 }
@@ -116,7 +159,7 @@ void ExplorationRun::checkpointIfDue(const CheckpointSink& checkpoint) {
     return;
   next_checkpoint_t_ = flight_.t() + config_.loop.checkpoint_interval_s;
   MissionSnapshot snapshot{result_, flight_.coverage().coveredSamples(), failures_};
-  snapshot.result.flight_time_s = flight_.t();
+  snapshot.result.flight_time_s = flight_.flightTime();
   if (ahead_) ++snapshot.result.rounds_discarded;  // a resumed run plans that round again
   checkpoint(snapshot);
 }
@@ -198,18 +241,27 @@ std::string ExplorationRun::exploreRound() {
   return {};
 }
 
-void ExplorationRun::returnAndLand() {
+void ExplorationRun::returnAndLand(const std::string& ended_by) {
   enter(MissionPhase::ReturnHome);
   flight_.setTurnBack({});  // the way home is what the reserve is kept for
   flight_.escapeToFreeSpace(config_.loop.escape_radius_m);
-  returnHome(flight_, config_, above_home_, result_);
+  Sortie& sortie = result_.sorties.back();
+  // Retraced, if it comes to that, over this sortie's poses only: they end at home.
+  returnHome(flight_, config_, above_home_, result_.trajectory,
+             firstPoseSince(result_.trajectory, sortie.takeoff_t));
   enter(MissionPhase::Land);
   // The last metre meets the ground within the safety margin: landing is not re-validated
   // (the vehicle descends the column it took off from).
   flight_.fly(straightRoute(flight_.pose(), home_, config_.planning.limits), "landing",
               /*revalidate=*/false);
   result_.landed_home = (flight_.pose().position - home_).norm() < 0.5;
-  result_.flight_time_s = flight_.t();
+  sortie.landing_t = flight_.t();
+  sortie.surface_at_landing = result_.coverage.last().surface;
+  sortie.ended_by = ended_by;
+}
+
+void ExplorationRun::finish() {
+  result_.flight_time_s = flight_.flightTime();
   result_.backend = strategy_->backend();
   enter(MissionPhase::Done);
 }

@@ -40,11 +40,29 @@ void from_json(const nlohmann::json& j, Contact& c) {
        j.at("map_free").get<bool>()};
 }
 
+void to_json(nlohmann::json& j, const Sortie& s) {
+  j = {{"takeoff_t", s.takeoff_t}, {"landing_t", s.landing_t}, {"surface_at_landing", s.surface_at_landing},
+       {"ended_by", s.ended_by}};
+}
+
+void from_json(const nlohmann::json& j, Sortie& s) {
+  s = {j.at("takeoff_t").get<double>(), j.at("landing_t").get<double>(), j.at("surface_at_landing").get<double>(),
+       j.at("ended_by").get<std::string>()};
+}
+
 nlohmann::json summaryJson(const MissionResult& r) {
   nlohmann::json coverage = nlohmann::json::array();
   for (const CoverageSample& s : r.coverage.samples()) {
-    coverage.push_back({{"t", s.t}, {"surface", s.surface}, {"volume", s.volume}});
+    coverage.push_back({{"t", s.t}, {"flight_t", s.flight_t}, {"surface", s.surface}, {"volume", s.volume}});
   }
+  nlohmann::json sorties = nlohmann::json::array();
+  for (const Sortie& s : r.sorties) {
+    sorties.push_back(s);
+    sorties.back()["flight_s"] = s.landing_t - s.takeoff_t;
+  }
+  const auto flightTime = [&](double fraction) {
+    return optionalSeconds(r.coverage.timeToSurface(fraction, &CoverageSample::flight_t));
+  };
   double mean_round = 0.0, max_round = 0.0;
   for (double ms : r.round_ms) {
     mean_round += ms / static_cast<double>(r.round_ms.size());
@@ -59,7 +77,13 @@ nlohmann::json summaryJson(const MissionResult& r) {
           {"t50_s", optionalSeconds(r.coverage.timeToSurface(0.50))},
           {"t80_s", optionalSeconds(r.coverage.timeToSurface(0.80))},
           {"t95_s", optionalSeconds(r.coverage.timeToSurface(0.95))},
+          {"t50_flight_s", flightTime(0.50)},
+          {"t80_flight_s", flightTime(0.80)},
+          {"t95_flight_s", flightTime(0.95)},
           {"flight_time_s", r.flight_time_s},
+          {"mission_duration_s", r.trajectory.empty() ? 0.0 : r.trajectory.back().t},
+          {"sorties", sorties},
+          {"battery_swaps", r.sorties.empty() ? 0 : r.sorties.size() - 1},
           {"path_length_m", r.path_length_m},
           {"rounds", r.rounds},
           {"rounds_by_goal", r.rounds_by_goal},

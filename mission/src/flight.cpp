@@ -71,6 +71,8 @@ void Flight::resume(const MissionSnapshot& snapshot) {
                                                    snapshot.result.rounds));
   batch_start_ = last_coverage_t_ = last_volume_t_ = pose_.t;
   volume_ = snapshot.result.coverage.last().volume;
+  const CoverageSample last = snapshot.result.coverage.last();
+  ground_s_ = last.t - last.flight_t;  // the ground time stands still in the air
   touching_ = false;
 }
 
@@ -170,6 +172,17 @@ void Flight::hover(double seconds, const char* phase) {
   result_.time_s[phase] += seconds;
 }
 
+void Flight::waitOnGround(double seconds, const char* phase) {
+  if (seconds <= 0.0) return;
+  fuse();
+  sim_world::Pose end = pose_;
+  end.t += seconds;
+  moveTo(end);
+  ground_s_ += seconds;
+  result_.time_s[phase] += seconds;
+  sampleCoverage(true);
+}
+
 void Flight::sense(const sim_world::Trajectory& traj, double ts) {
   const sim_world::SensorScan scan = sensor_->scan(world_, traj, ts, rng_);
   for (const sim_world::Return& r : scan.returns) {
@@ -231,7 +244,7 @@ void Flight::sampleCoverage(bool force) {
     last_volume_t_ = pose_.t;
     volume_ = coverage_.volumetric([&](const Eigen::Vector3d& p) { return map_.isKnown(p); });
   }
-  const CoverageSample sample{pose_.t, coverage_.surface(), volume_};
+  const CoverageSample sample{pose_.t, coverage_.surface(), volume_, flightTime()};
   result_.coverage.add(sample);
   if (progress_) progress_(result_);
 }

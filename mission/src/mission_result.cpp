@@ -16,6 +16,8 @@ const char* toString(MissionPhase phase) {
       return "return home";
     case MissionPhase::Land:
       return "land";
+    case MissionPhase::BatterySwap:
+      return "battery swap";
     case MissionPhase::Done:
       return "done";
   }

@@ -105,10 +105,10 @@ std::size_t retrace(Flight& flight, const config::MissionConfig& config,
 }  // namespace
 
 void returnHome(Flight& flight, const config::MissionConfig& config,
-                const Eigen::Vector3d& above_home, const MissionResult& result) {
+                const Eigen::Vector3d& above_home, const std::vector<sim_world::Pose>& poses,
+                std::size_t sortie_begin) {
   if (flyPlannedHome(flight, config, above_home)) return;
-  const std::vector<sim_world::Pose>& poses = result.trajectory;
-  const std::vector<Eigen::Vector3d> way_back = wayBack(poses, 0, poses.size());
+  const std::vector<Eigen::Vector3d> way_back = wayBack(poses, sortie_begin, poses.size());
   const std::size_t used = retrace(flight, config, above_home, way_back, /*until_path_home=*/true);
   const std::size_t retraced = poses.size();
   if (flyPlannedHome(flight, config, above_home)) return;

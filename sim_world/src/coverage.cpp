@@ -139,6 +139,13 @@ void Coverage::markCovered(const std::vector<std::uint32_t>& indices) {
   }
 }
 
+std::size_t Coverage::memoryBytes() const {
+  std::size_t grid = grid_.bucket_count() * sizeof(void*);
+  for (const auto& [key, members] : grid_) grid += sizeof(key) + sizeof(members) + 2 * sizeof(void*) + members.capacity() * sizeof(std::uint32_t);
+  return samples_.capacity() * sizeof(Eigen::Vector3d) + covered_.capacity() + grid +
+         voxels_.capacity() * sizeof(Eigen::Vector3d);
+}
+
 double Coverage::surface() const {
   return samples_.empty() ? 0.0 : static_cast<double>(covered_count_) / samples_.size();
 }

@@ -12,7 +12,8 @@ namespace sim_world {
 void TriangleMesh::append(const TriangleMesh& other) {
   const int offset = static_cast<int>(vertices.size());
   vertices.insert(vertices.end(), other.vertices.begin(), other.vertices.end());
-  triangles.reserve(triangles.size() + other.triangles.size());
+  // No exact reserve: a world appends thousands of parts, and growth by the part alone would
+  // copy the whole mesh on every append.
   for (const auto& t : other.triangles) triangles.push_back(t + Eigen::Vector3i::Constant(offset));
 }
 

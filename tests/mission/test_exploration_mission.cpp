@@ -195,6 +195,73 @@ TEST(Termination, BudgetEndsTheMissionWithTheReserveKept) {
   EXPECT_LE(r.flight_time_s, c.mission.flight_time_budget_s);
 }
 
+// Battery swaps: when only the way home is left, the vehicle lands, waits the swap time on the
+// ground, takes off again and goes on exploring, for every planner; the summary tells the
+// sorties, and the two clocks (mission time with the swaps, flight time without) apart.
+class Batteries : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Batteries, ALandedVehicleSwapsItsBatteryTakesOffAgainAndGoesOnExploring) {
+  config::MissionConfig c = smallConfig();
+  c.mission.flight_time_budget_s = 40.0;
+  c.mission.reserve_s = 5.0;
+  c.mission.batteries = 3;
+  c.mission.battery_swap_s = 30.0;
+  c.mission.max_rounds = 40;
+  mission::ExplorationMission run(c, smallWorld(), GetParam());
+  const mission::MissionResult r = run.run();
+  EXPECT_TRUE(r.collisions.empty());
+  EXPECT_TRUE(r.landed_home) << r.termination;
+  ASSERT_GE(r.sorties.size(), 2u) << r.termination;
+  ASSERT_LE(r.sorties.size(), 3u);
+  double air = 0.0;
+  for (std::size_t k = 0; k < r.sorties.size(); ++k) {
+    const mission::Sortie& s = r.sorties[k];
+    EXPECT_FALSE(s.flying());
+    EXPECT_LE(s.landing_t - s.takeoff_t, c.mission.flight_time_budget_s) << "sortie " << k;
+    air += s.landing_t - s.takeoff_t;
+    if (k + 1 == r.sorties.size()) break;
+    EXPECT_EQ(s.ended_by, "flight-time budget");
+    EXPECT_NEAR(r.sorties[k + 1].takeoff_t - s.landing_t, c.mission.battery_swap_s, 1e-9);
+    // It went on exploring: more was seen by the next landing than by this one.
+    EXPECT_GT(r.sorties[k + 1].surface_at_landing, s.surface_at_landing) << "sortie " << k + 2;
+  }
+  EXPECT_EQ(r.sorties.back().ended_by, r.termination);
+  // On the ground between sorties, where it took off: the swaps are not flown.
+  for (const sim_world::Pose& p : r.trajectory) {
+    for (std::size_t k = 0; k + 1 < r.sorties.size(); ++k) {
+      if (p.t <= r.sorties[k].landing_t || p.t > r.sorties[k + 1].takeoff_t) continue;
+      EXPECT_LT((p.position - r.trajectory.front().position).norm(), 1e-6) << "at " << p.t;
+    }
+  }
+  const double swaps = double(r.sorties.size() - 1);
+  EXPECT_NEAR(r.flight_time_s, air, 1e-6);
+  EXPECT_NEAR(r.time_s.at("battery swap"), swaps * c.mission.battery_swap_s, 1e-9);
+  for (const mission::CoverageSample& s : r.coverage.samples()) EXPECT_LE(s.flight_t, s.t + 1e-9);
+  EXPECT_NEAR(r.coverage.last().t - r.coverage.last().flight_t, swaps * c.mission.battery_swap_s, 1e-6);
+
+  const nlohmann::json summary = mission::summaryJson(r);
+  EXPECT_EQ(summary["battery_swaps"], r.sorties.size() - 1);
+  ASSERT_EQ(summary["sorties"].size(), r.sorties.size());
+  EXPECT_NEAR(summary["sorties"][0]["flight_s"].get<double>(), r.sorties[0].landing_t - r.sorties[0].takeoff_t, 1e-9);
+  EXPECT_NEAR(summary["mission_duration_s"].get<double>(), r.flight_time_s + swaps * c.mission.battery_swap_s, 1e-6);
+  EXPECT_TRUE(summary["coverage"].back().contains("flight_t"));
+  if (!summary["t50_s"].is_null()) EXPECT_LE(summary["t50_flight_s"].get<double>(), summary["t50_s"].get<double>());
+}
+
+INSTANTIATE_TEST_SUITE_P(All, Batteries, ::testing::Values("particle", "frontier", "nbvp"));
+
+TEST(OneBattery, IsOneFlightEndedByTheBudget) {
+  config::MissionConfig c = smallConfig();
+  c.mission.flight_time_budget_s = 40.0;
+  c.mission.reserve_s = 5.0;
+  mission::ExplorationMission run(c, smallWorld(), "frontier");
+  const mission::MissionResult r = run.run();
+  ASSERT_EQ(r.sorties.size(), 1u);
+  EXPECT_EQ(r.sorties[0].ended_by, "flight-time budget");
+  EXPECT_EQ(r.time_s.count("battery swap"), 0u);
+  EXPECT_EQ(mission::summaryJson(r)["battery_swaps"], 0);
+}
+
 TEST(Termination, ASealedPocketEndsWithAReasonNotAHang) {
   // A closed hollow box: its inside stays unknown and unreachable for good.
   const auto world = groundAnd("pocket", AlignedBox3d(Vector3d(-3, -3, 0), Vector3d(3, 3, 4)));

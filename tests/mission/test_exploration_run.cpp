@@ -117,3 +117,48 @@ TEST(ExplorationRun, AResumedRunGoesOnFromItsSnapshotWithoutTakingOffAgain) {
   EXPECT_TRUE(r.landed_home);
   EXPECT_TRUE(r.collisions.empty());
 }
+
+TEST(ExplorationRun, ARunResumedAfterABatterySwapKeepsItsSortiesAndItsBatteryCount) {
+  config::MissionConfig c = runConfig();
+  c.mission.flight_time_budget_s = 40.0;
+  c.mission.reserve_s = 5.0;
+  c.mission.batteries = 3;
+  c.mission.battery_swap_s = 20.0;
+  c.mission.max_rounds = 30;
+  c.loop.checkpoint_interval_s = 5.0;
+  const std::string map_file = (std::filesystem::temp_directory_path() / "nbv_run_resume_swap.bt").string();
+  mission::MissionSnapshot snapshot;
+  std::vector<Eigen::Vector3f> cloud;
+  mission::MissionResult whole;
+  {
+    Loop first(c);
+    bool taken = false;
+    whole = first.run({}, [&](const mission::MissionSnapshot& s) {
+      if (taken || s.result.sorties.size() < 2) return;
+      taken = true;
+      snapshot = s;
+      first.map.save(map_file);
+      cloud = first.cloud.points();
+    });
+    ASSERT_TRUE(taken) << "no checkpoint in the second sortie: " << whole.termination;
+  }
+  // The snapshot is in the air on its second battery, with the swap behind it.
+  ASSERT_EQ(snapshot.result.sorties.size(), 2u);
+  EXPECT_TRUE(snapshot.result.sorties.back().flying());
+  EXPECT_NEAR(snapshot.result.coverage.last().t - snapshot.result.coverage.last().flight_t, c.mission.battery_swap_s, 1e-6);
+  Loop second(c);
+  second.map = mapping::OccupancyMap::load(map_file, second.config.map);
+  second.cloud.insert(cloud);
+  std::filesystem::remove(map_file);
+  const mission::MissionResult r = second.run(snapshot);
+  ASSERT_GE(r.sorties.size(), 2u);
+  EXPECT_LE(r.sorties.size(), 3u);
+  EXPECT_EQ(r.sorties[0].landing_t, snapshot.result.sorties[0].landing_t);
+  EXPECT_EQ(r.sorties[1].takeoff_t, snapshot.result.sorties[1].takeoff_t);
+  for (const mission::Sortie& s : r.sorties) EXPECT_LE(s.landing_t - s.takeoff_t, c.mission.flight_time_budget_s);
+  EXPECT_TRUE(r.landed_home);
+  EXPECT_TRUE(r.collisions.empty());
+  double air = 0.0;
+  for (const mission::Sortie& s : r.sorties) air += s.landing_t - s.takeoff_t;
+  EXPECT_NEAR(r.flight_time_s, air, 1e-6);
+}

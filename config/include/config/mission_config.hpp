@@ -29,6 +29,11 @@ enum class SensorKind {
 struct MissionParams {
   double flight_time_budget_s = 900.0;  ///< battery: take-off to landing, s (15 min, the paper's)
   double reserve_s = 60.0;              ///< kept back beyond the flight home, s; < budget
+  /// Batteries the mission may fly, one sortie each: when the budget rule leaves only the way
+  /// home, the vehicle lands at home, its battery is swapped (battery_swap_s on the ground),
+  /// and it takes off again and goes on exploring, while batteries are left. 1 = one flight.
+  int batteries = 1;
+  double battery_swap_s = 300.0;  ///< on the ground at home between two sorties, s (mission time, not flight time)
   double takeoff_altitude_m = 25.0;     ///< climb above home before the initial scan (capped below the box top), m
   double coverage_target = 0.95;        ///< surface coverage that ends the mission, (0, 1]
   double min_gain_threshold = 10.0;     ///< ends when no NBV gains more, particles

@@ -39,14 +39,25 @@ class ExplorationRun {
 
   void enter(MissionPhase phase) const;
 
+  /// A new sortie: the climb from home to above it.
+  void takeOff();
+
   void takeOffAndScan();
+
+  /// The budget rule cuts routes short from now on (not on the way home).
+  void armTurnBack();
+
+  /// When a battery is left: lands at home, swaps the battery, takes off again; false (and
+  /// nothing done) when this sortie was the last.
+  bool swapBattery();
 
   void resumeFrom(const MissionSnapshot& snapshot);
 
   /// Time to get home from p and land, with the straight line as a lower bound of the path.
   double timeHome(const Eigen::Vector3d& p) const;
 
-  /// The budget rule, between rounds and along every route: only the way home is left.
+  /// The budget rule, between rounds and along every route: only the way home is left of this
+  /// sortie's battery.
   bool onlyTimeToGetHome(const Eigen::Vector3d& p, double t) const;
 
   /// Why exploration ends before the next round; empty while it goes on.
@@ -69,7 +80,11 @@ class ExplorationRun {
   /// One round and the flight of its route; why exploration ends, or empty.
   std::string exploreRound();
 
-  void returnAndLand();
+  /// The way home and the landing; closes the sortie with why it ended.
+  void returnAndLand(const std::string& ended_by);
+
+  /// The result's totals once the vehicle is down for good.
+  void finish();
 
   const config::MissionConfig& config_;
   const config::MissionParams& mp_;

@@ -10,8 +10,14 @@ namespace mission {
 /// A contact as {"t", "position", "phase", "map_free"} (summary.json and checkpoints).
 void to_json(nlohmann::json& j, const Contact& contact);
 void from_json(const nlohmann::json& j, Contact& contact);
+/// A sortie as {"takeoff_t", "landing_t", "surface_at_landing", "ended_by"}.
+void to_json(nlohmann::json& j, const Sortie& sortie);
+void from_json(const nlohmann::json& j, Sortie& sortie);
 
-/// summary.json of a closed-loop run (issue 7's fields, plus where mission time went).
+/// summary.json of a closed-loop run (issue 7's fields, plus where mission time went). Two
+/// clocks: t50_s/t80_s/t95_s and each coverage sample's "t" run on mission time (battery swaps
+/// on the ground included; mission_duration_s in all); t50_flight_s/.../"flight_t" on flight
+/// time (flight_time_s in all, the sorties' air time). With one battery they agree.
 nlohmann::json summaryJson(const MissionResult& result);
 
 /// What the report page shows of a run (the live view shows it while the run goes on).

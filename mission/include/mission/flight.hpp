@@ -38,6 +38,8 @@ class Flight {
   void resume(const MissionSnapshot& snapshot);
 
   double t() const { return pose_.t; }
+  /// Mission time in the air so far: t() less the time on the ground between sorties.
+  double flightTime() const { return pose_.t - ground_s_; }
   const sim_world::Pose& pose() const { return pose_; }
   mapping::CollisionModel& collision() { return collision_; }
   mapping::FrontierTracker& frontiers() { return frontiers_; }
@@ -78,6 +80,10 @@ class Flight {
   /// Hovers for `seconds`, scanning (the vehicle waits for a round's compute).
   void hover(double seconds, const char* phase);
 
+  /// Stands on the ground for `seconds`, its sensor off (a battery swap): the mission clock
+  /// runs on, the flight time does not.
+  void waitOnGround(double seconds, const char* phase);
+
  private:
   /// One sweep of the sensor at `ts` along `traj`: its returns wait for the next fusion.
   void sense(const sim_world::Trajectory& traj, double ts);
@@ -111,6 +117,7 @@ class Flight {
   mapping::Scan batch_;
   double batch_start_ = 0.0;
   double last_coverage_t_ = 0.0, last_volume_t_ = 0.0, volume_ = 0.0;
+  double ground_s_ = 0.0;  ///< mission time spent on the ground between sorties
   bool touching_ = false;
   std::string phase_ = "take-off";
   TurnBack turn_back_;

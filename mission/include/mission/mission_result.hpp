@@ -16,7 +16,7 @@
 namespace mission {
 
 /// The phases of a mission; every transition is logged.
-enum class MissionPhase { TakeOff, InitialScan, Plan, Fly, ReturnHome, Land, Done };
+enum class MissionPhase { TakeOff, InitialScan, Plan, Fly, ReturnHome, Land, BatterySwap, Done };
 const char* toString(MissionPhase phase);
 
 /// A contact of the vehicle's sphere with the ground truth: when, where, in which part of
@@ -29,12 +29,24 @@ struct Contact {
   bool map_free = false;  ///< the collision model called the position free
 };
 
+/// One battery's flight: take-off at home to touch-down there.
+struct Sortie {
+  double takeoff_t = 0.0;  ///< mission time of lift-off, s
+  double landing_t = -1.0;  ///< mission time of touch-down, s; < 0 while it flies
+  double surface_at_landing = 0.0;  ///< surface coverage when it touched down, [0, 1]
+  std::string ended_by;  ///< why it landed: "flight-time budget" (a swap followed) or the termination
+  bool flying() const { return landing_t < 0.0; }
+};
+
 /// What a closed-loop run did (summary.json is written from it).
 struct MissionResult {
   std::string planner, world, backend;
   std::uint64_t seed = 0;
   CoverageLog coverage;
-  double flight_time_s = 0.0;  ///< take-off to touch-down, s of mission time
+  double flight_time_s = 0.0;  ///< in the air, s: take-off to touch-down, summed over the sorties
+  /// The batteries flown (mission.batteries at most), in order; between two, a battery swap
+  /// of mission.battery_swap_s on the ground (time_s["battery swap"]).
+  std::vector<Sortie> sorties;
   double path_length_m = 0.0;
   int rounds = 0;                   ///< planning rounds
   int replans = 0;                  ///< routes cut short because the map blocked them
@@ -43,8 +55,8 @@ struct MissionResult {
   std::vector<Contact> collisions;  ///< contacts of the vehicle's sphere with the ground truth
   std::string termination;          ///< why exploration ended
   bool landed_home = false;
-  /// Where mission time went, s: flying routes, hovering for rounds ("waiting for rounds"), and
-  /// the phases take-off, initial scan, return and landing.
+  /// Where mission time went, s: flying routes, hovering for rounds ("waiting for rounds"), the
+  /// phases take-off, initial scan, return and landing, and on the ground "battery swap".
   std::map<std::string, double> time_s;
   std::map<std::string, double> compute_ms;  ///< wall time by stage, summed over rounds
   /// Map upkeep after each batch of scans, wall ms by part summed over the flight: "map"

@@ -47,6 +47,8 @@ class Coverage {
   /// Centres of the ground-truth voxels volumetric() asks about.
   const std::vector<Eigen::Vector3d>& voxelCentres() const { return voxels_; }
   std::size_t coveredCount() const { return covered_count_; }
+  /// Bytes held: the samples, their lookup grid and the voxel centres.
+  std::size_t memoryBytes() const;
 
  private:
   static std::int64_t cellKey(const Eigen::Vector3i& cell);
