@@ -9,6 +9,8 @@ add_library(nbv_core
   src/gap_ranking.cpp
   src/generator_base.cpp
   src/generator.cpp
+  src/tiling.cpp
+  src/tiled_generator.cpp
   src/cpu_backend.cpp)
 add_library(nbv::core ALIAS nbv_core)
 target_include_directories(nbv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

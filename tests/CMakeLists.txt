@@ -10,7 +10,7 @@ function(nbv_add_test name)
                        PROPERTIES LABELS ${name} TIMEOUT 600)
 endfunction()
 
-nbv_add_test(test_nbv SOURCES nbv/test_grid.cpp nbv/test_cuda_device.cpp nbv/test_generator.cpp
+nbv_add_test(test_nbv SOURCES nbv/test_grid.cpp nbv/test_cuda_device.cpp nbv/test_generator.cpp nbv/test_tiling.cpp
              LIBS nbv::core_internals)
 if(NBV_HAVE_CUDA)
   target_sources(test_nbv PRIVATE nbv/grid_kernel_probe.cu)

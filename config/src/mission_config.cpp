@@ -267,7 +267,13 @@ void bindConfig(ConfigSection& s, nbv::SimulationParams& p) {
            Range::nonNegative())
       .add("view_clearance_m", p.view_clearance, "free radius around a view position", "m",
            Range::nonNegative())
-      .add("cpu_threads", p.cpu_threads, "CPU backend threads; 0 = all hardware threads");
+      .add("tile_size_m", p.tile_size,
+           "a box wider than tile_size_m + 2 tile_overlap_m is simulated in tiles of this core edge, "
+           "each with the paper box's particle density, candidate cells and step/time budget; 0 = one box",
+           "m", Range::nonNegative())
+      .add("tile_overlap_m", p.tile_overlap, "each tile is simulated this much wider than its core on every side",
+           "m", Range::nonNegative())
+      .add("cpu_threads", p.cpu_threads, "CPU backend threads (a tiled box: tiles run at once); 0 = all hardware threads");
   renamedToNameTheirUnits(s, {{"particle_radius", "particle_radius_m"}, {"spawn_speed", "spawn_speed_mps"}, {"collider_radius", "collider_radius_m"}, {"collider_min_distance", "collider_min_distance_m"}, {"spring", "spring_per_s2"}, {"particle_damping", "particle_damping_per_s"}, {"collider_damping", "collider_damping_per_s"}, {"shear", "shear_per_s"}, {"attraction", "attraction_per_s2"}, {"timestep", "timestep_s"}, {"gravity", "gravity_mps2"}, {"global_damping", "global_damping_per_s"}, {"free_fall_clearance", "free_fall_clearance_m"}, {"free_fall_reach", "free_fall_reach_m"}, {"hash_cell_size", "hash_cell_size_m"}, {"gain_cell_horizontal", "gain_cell_horizontal_m"}, {"gain_cell_vertical", "gain_cell_vertical_m"}, {"merge_radius", "merge_radius_m"}, {"view_lift", "view_lift_m"}, {"view_lift_max", "view_lift_max_m"}, {"view_standoff", "view_standoff_m"}, {"view_clearance", "view_clearance_m"}});
 }
 

@@ -1,9 +1,12 @@
 #include "mission/exploration_run.hpp"
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
+
+#include <octomap/OcTree.h>
 
 #include "mission/return_home.hpp"
 #include "mission/strategies.hpp"
@@ -262,6 +265,10 @@ void ExplorationRun::returnAndLand(const std::string& ended_by) {
 
 void ExplorationRun::finish() {
   result_.flight_time_s = flight_.flightTime();
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  result_.memory = {map_.tree().memoryUsage(), map_.tree().getNumLeafNodes(), cloud_.size(),
+                    static_cast<std::size_t>(usage.ru_maxrss) * 1024};
   result_.backend = strategy_->backend();
   enter(MissionPhase::Done);
 }

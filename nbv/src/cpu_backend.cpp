@@ -157,7 +157,8 @@ class CpuGenerator final : public GeneratorBase {
   double stage_ms_[kStages] = {};
 };
 
-/// Memory the host can give without swapping (MemAvailable), bytes; 0 when unknown.
+}  // namespace
+
 std::size_t availableHostMemory() {
   std::ifstream meminfo("/proc/meminfo");
   std::string key;
@@ -169,12 +170,10 @@ std::size_t availableHostMemory() {
   return 0;
 }
 
-}  // namespace
-
-std::unique_ptr<NbvGenerator> makeCpuGenerator(const SimulationParams& params, const Box& box) {
+std::unique_ptr<GeneratorBase> makeCpuGenerator(const SimulationParams& params, const Box& box) {
   // The tables are allocated up front: refuse, with the numbers, what the host cannot hold,
   // rather than be killed for memory (or swap for minutes) midway.
-  const MemoryEstimate need = estimateMemory(params, box, 0);
+  const MemoryEstimate need = estimateBoxMemory(params, box, 0, Backend::Cpu);
   const std::size_t free = availableHostMemory();
   if (free > 0 && need.total() > free) {
     std::ostringstream msg;

@@ -4,12 +4,21 @@
 #include <stdexcept>
 
 #include "generator_base.hpp"
+#include "tiled_generator.hpp"
+#include "tiling.hpp"
 #include "nbv/cuda_device.hpp"
 
 namespace nbv {
 
 MemoryEstimate estimateMemory(const SimulationParams& p, const Box& box, std::size_t colliders, Backend backend) {
-  const detail::Geometry g = detail::makeGeometry(p, box);
+  return detail::isTiled(p, box) ? detail::estimateTiledMemory(p, box, colliders, backend)
+                                 : detail::estimateBoxMemory(p, box, colliders, backend);
+}
+
+namespace detail {
+
+MemoryEstimate estimateBoxMemory(const SimulationParams& p, const Box& box, std::size_t colliders, Backend backend) {
+  const Geometry g = makeGeometry(p, box);
   MemoryEstimate m;
   const std::size_t n = p.particle_count;
   m.particles = n * (2 * 3 * sizeof(Float4) + 4 * sizeof(std::uint32_t));
@@ -20,10 +29,12 @@ MemoryEstimate estimateMemory(const SimulationParams& p, const Box& box, std::si
   m.scratch = n * 2 * sizeof(std::uint32_t) + colliders * 2 * sizeof(std::uint32_t) +
               std::size_t(1 << 16) * sizeof(detail::CellGain) + (1 << 20);
   if (backend == Backend::Cuda && p.particle_count <= p.cell_list_max_particles) {
-    m.cell_lists = detail::kCellListSets * std::size_t(g.hash.keyCount()) * (kCellListCapacity + 1) * sizeof(std::uint32_t);
+    m.cell_lists = kCellListSets * std::size_t(g.hash.keyCount()) * (kCellListCapacity + 1) * sizeof(std::uint32_t);
   }
   return m;
 }
+
+}  // namespace detail
 
 std::unique_ptr<NbvGenerator> NbvGenerator::create(Backend backend, const SimulationParams& params,
                                                    const Box& box) {
@@ -33,10 +44,10 @@ std::unique_ptr<NbvGenerator> NbvGenerator::create(Backend backend, const Simula
     throw std::runtime_error(cudaBackendBuilt() ? "nbv: backend cuda asked for, but no CUDA device answers"
                                                 : "nbv: backend cuda asked for, but this build has no CUDA backend (NBV_CUDA=OFF)");
   }
+  const bool cuda = backend == Backend::Cuda || (backend == Backend::Auto && device);
+  if (detail::isTiled(params, box)) return detail::makeTiledGenerator(cuda ? Backend::Cuda : Backend::Cpu, params, box);
 #ifdef NBV_HAVE_CUDA
-  if (backend == Backend::Cuda || (backend == Backend::Auto && device)) {
-    return detail::makeCudaGenerator(params, box);
-  }
+  if (cuda) return detail::makeCudaGenerator(params, box);
 #endif
   return detail::makeCpuGenerator(params, box);
 }

@@ -25,13 +25,30 @@ void GeneratorBase::addColliders(const std::vector<Eigen::Vector3f>& points) {
 
 NbvResult GeneratorBase::run(const Eigen::Vector3f& vehicle_position) {
   const auto start = std::chrono::steady_clock::now();
+  SimulatedRound round = simulateRound();
+  NbvResult result;
+  // View positions only for the ranking that is returned: each costs collider look-ups at
+  // every height tried, and the convergence rule needs the gaps alone.
+  result.viewpoints = placeViewpoints(round.gaps, params_, box_, colliders_, vehicle_position);
+  result.steps = static_cast<int>(round.steps);
+  result.converged = round.converged;
+  result.gain_events = round.gain_events;
+  result.backend = backendName();
+  result.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result.device_bytes = deviceBytes();
+  result.colliders = colliders_.size();
+  result.cell_list_overflows = cellListOverflows();
+  return result;
+}
+
+SimulatedRound GeneratorBase::simulateRound() {
+  const auto start = std::chrono::steady_clock::now();
   const auto elapsedMs = [&] {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   };
   resetGain();
   ConvergenceTracker tracker(params_);
-  NbvResult result;
-  std::vector<GapCluster> gaps;
+  SimulatedRound round;
   const bool timed = params_.max_time_ms > 0;
   const auto outOfTime = [&] { return timed && elapsedMs() >= params_.max_time_ms; };
   // `queued` steps are on their way; `steps` were simulated when the gain being ranked was
@@ -68,28 +85,20 @@ NbvResult GeneratorBase::run(const Eigen::Vector3f& vehicle_position) {
     snapshotGain();
     const bool ahead = queuesSteps() && queued < params_.max_steps;
     if (ahead) queueInterval();
-    std::vector<CellGain> cells = readGain();
+    round.cells = readGain();
     std::uint64_t events = 0;
-    for (const CellGain& c : cells) events += c.count;
-    result.gain_events = events;
-    gaps = rankGaps(std::move(cells), params_);
-    if (tracker.update(gaps, events)) {
-      result.converged = true;
+    for (const CellGain& c : round.cells) events += c.count;
+    round.gain_events = events;
+    round.gaps = rankGaps(round.cells, params_);
+    if (tracker.update(round.gaps, events)) {
+      round.converged = true;
       break;
     }
     if (outOfTime() || steps >= params_.max_steps) break;
     if (!ahead) queueInterval();
   }
-  // View positions only for the ranking that is returned: each costs collider look-ups at
-  // every height tried, and the convergence rule needs the gaps alone.
-  result.viewpoints = placeViewpoints(gaps, params_, box_, colliders_, vehicle_position);
-  result.steps = static_cast<int>(steps);
-  result.backend = backendName();
-  result.compute_ms = elapsedMs();
-  result.device_bytes = deviceBytes();
-  result.colliders = colliders_.size();
-  result.cell_list_overflows = cellListOverflows();
-  return result;
+  round.steps = steps;
+  return round;
 }
 
 std::vector<GainCell> GeneratorBase::gainCells() const {

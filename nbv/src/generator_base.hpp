@@ -21,6 +21,16 @@ constexpr std::uint32_t kStepBatch = 24;
 /// read before, so that one kernel per step suffices (no insert or clear launches).
 constexpr int kCellListSets = 3;
 
+/// One round of the simulation without view positions: the gain cells as last read, the gaps
+/// ranked from them, and how the round ended.
+struct SimulatedRound {
+  std::vector<CellGain> cells;
+  std::vector<GapCluster> gaps;
+  std::uint32_t steps = 0;
+  bool converged = false;
+  std::uint64_t gain_events = 0;
+};
+
 /// The run() loop, collider bookkeeping and read-back shared by both backends. A backend
 /// implements the steps, the gain read-back and the collider upload.
 class GeneratorBase : public NbvGenerator {
@@ -28,8 +38,12 @@ class GeneratorBase : public NbvGenerator {
   GeneratorBase(const SimulationParams& params, const Box& box);
   void addColliders(const std::vector<Eigen::Vector3f>& points) final;
   NbvResult run(const Eigen::Vector3f& vehicle_position) final;
+  /// run()'s simulation: steps until the ranking converges or the step/time budget ends.
+  SimulatedRound simulateRound();
   std::size_t colliderCount() const final { return colliders_.size(); }
   std::vector<GainCell> gainCells() const final;
+  /// G_IG's geometry (a cell's index in CellGain::cell is linear in it).
+  const GridGeometry& gainGrid() const { return geo_.gain; }
 
  protected:
   virtual void uploadColliders(const std::vector<Float4>& added) = 0;
@@ -61,9 +75,15 @@ class GeneratorBase : public NbvGenerator {
 /// Up to max_count positions of `particles` (P_pos, id in w), strided, in id order.
 std::vector<Eigen::Vector3f> sampleById(std::vector<Float4> particles, std::size_t max_count);
 
-std::unique_ptr<NbvGenerator> makeCpuGenerator(const SimulationParams& params, const Box& box);
+/// Table I's bytes for one simulation over `box` (no tiles).
+MemoryEstimate estimateBoxMemory(const SimulationParams& params, const Box& box, std::size_t colliders, Backend backend);
+
+/// Memory the host can give without swapping (MemAvailable), bytes; 0 when unknown.
+std::size_t availableHostMemory();
+
+std::unique_ptr<GeneratorBase> makeCpuGenerator(const SimulationParams& params, const Box& box);
 #ifdef NBV_HAVE_CUDA
-std::unique_ptr<NbvGenerator> makeCudaGenerator(const SimulationParams& params, const Box& box);
+std::unique_ptr<GeneratorBase> makeCudaGenerator(const SimulationParams& params, const Box& box);
 #endif
 
 }  // namespace nbv::detail

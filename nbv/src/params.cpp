@@ -97,6 +97,11 @@ void validate(const SimulationParams& p, const Box& box) {
   if (!(p.view_lift_max >= p.view_lift)) badField("view_lift_max", p.view_lift_max, "must be >= view_lift");
   requireNonNegative("view_standoff", p.view_standoff);
   requireNonNegative("view_clearance", p.view_clearance);
+  requireNonNegative("tile_size", p.tile_size);
+  requireNonNegative("tile_overlap", p.tile_overlap);
+  if (p.tile_size > 0.f && !(p.tile_overlap < p.tile_size / 2)) {
+    badField("tile_overlap", p.tile_overlap, "must be less than half of tile_size");
+  }
   // Grid sizes: the keys must fit 32 bits (and the tables memory).
   const Eigen::Vector3f ext = box.max - box.min;
   const double cells = std::ceil(ext.x() / hashCellSize(p)) * std::ceil(ext.y() / hashCellSize(p)) *

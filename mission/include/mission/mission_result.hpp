@@ -66,6 +66,11 @@ struct MissionResult {
   /// beside the planner, not in a round.
   std::map<std::string, double> upkeep_ms;
   std::vector<double> round_ms;  ///< wall time of each round
+  /// What the map holds at the end: the OcTree's bytes and leaves, the fused cloud's points;
+  /// and the process's peak resident memory (world, ground truth, map, planner together).
+  struct Memory {
+    std::size_t map_bytes = 0, map_leaves = 0, cloud_points = 0, peak_rss_bytes = 0;
+  } memory;
   /// Rounds by what their route flew to (StrategyPlan::goal; "none": no route).
   std::map<std::string, int> rounds_by_goal;
   std::vector<sim_world::Pose> trajectory;  ///< flown (true) poses

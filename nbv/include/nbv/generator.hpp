@@ -28,6 +28,10 @@ struct NbvResult {
   /// Particles that found their cell list full since the generator was made (GPU cell lists
   /// only): their neighbours missed them for that step. 0 is expected (see kCellListCapacity).
   std::uint64_t cell_list_overflows = 0;
+  /// A tiled box (SimulationParams::tile_size): its tiles, and those simulated this round (the
+  /// others had no new colliders and kept their gain). `steps` is then the fewest any tile
+  /// with colliders took, `converged` whether every one converged. 1 and 1 for one box.
+  std::uint32_t tiles = 1, tiles_run = 1;
 };
 
 /// One cell of G_IG with gain > 0 (read-back for the report page).

@@ -85,6 +85,20 @@ struct SimulationParams {
   float view_lift_max = 15.0f;         ///< highest height tried above the gap, m
   float view_standoff = 2.0f;          ///< horizontal set-back toward the vehicle, m
   float view_clearance = 1.5f;         ///< free radius around the view position, m
+  // --- survey scale: tiles ----------------------------------------------------------------
+  /// A box wider (in x or y) than tile_size + 2 * tile_overlap is simulated in tiles: square
+  /// cores of at most tile_size (the paper's box), each simulated over its core widened by
+  /// tile_overlap on every side (within b), so that a gap at a core's edge lies whole inside one
+  /// simulation. What the paper sets for its box then holds per tile: particle_count per
+  /// tile_size^2 of a tile's area (the density of the paper's 16k over 64 x 64 m),
+  /// candidate_cells per tile, and max_steps and max_time_ms per tile run. A tile runs only
+  /// when new colliders reached its box since its last run (the others keep their gain); the
+  /// CPU runs its tiles on cpu_threads workers at once, the GPU one after another, each with
+  /// fresh particles and tables, so memory stays that of the tiles in flight. Gain cells
+  /// count where their centre lies in a core, and the gaps are ranked over all tiles' cells
+  /// at once, as over one box. m; 0 = one simulation over the whole box.
+  float tile_size = 64.0f;
+  float tile_overlap = 8.0f;           ///< m each side; < tile_size / 2
   // --- runtime ----------------------------------------------------------------------------
   std::uint64_t seed = 1;
   std::uint32_t cpu_threads = 0;       ///< CPU backend threads; 0 = hardware concurrency

@@ -722,7 +722,7 @@ class CudaGenerator final : public GeneratorBase {
 
 }  // namespace
 
-std::unique_ptr<NbvGenerator> makeCudaGenerator(const SimulationParams& params, const Box& box) {
+std::unique_ptr<GeneratorBase> makeCudaGenerator(const SimulationParams& params, const Box& box) {
   return std::make_unique<CudaGenerator>(params, box);
 }
 
