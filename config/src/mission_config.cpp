@@ -122,6 +122,9 @@ void bindConfig(ConfigSection& s, LoopParams& p) {
            "m", Range::positive())
       .add("home_path_factor", p.home_path_factor,
            "the way home is budgeted as this times the straight line", "", Range::atLeast(1.0))
+      .add("way_home_check_m", p.way_home_check_m,
+           "farther than this from home the path home is planned every round, and the budget takes its flight "
+           "time where longer than the straight-line rule's; 0 = never", "m", Range::nonNegative())
       .add("escape_radius_m", p.escape_radius_m,
            "how far the vehicle may move to leave space that scans showed to be blocked", "m",
            Range::nonNegative())

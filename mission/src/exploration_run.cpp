@@ -9,6 +9,7 @@
 #include <octomap/OcTree.h>
 
 #include "mission/return_home.hpp"
+#include "planning/path_planner.hpp"
 #include "mission/strategies.hpp"
 #include "planning/trajectory.hpp"
 #include "stopwatch.hpp"
@@ -59,6 +60,7 @@ MissionResult ExplorationRun::run(const std::optional<MissionSnapshot>& resume,
   armTurnBack();
   next_checkpoint_t_ = flight_.t() + config_.loop.checkpoint_interval_s;
   while (result_.termination.empty()) {
+    measureWayHome();
     result_.termination = stopRule();
     if (result_.termination == kFlightTimeBudget && swapBattery()) {
       result_.termination.clear();
@@ -121,9 +123,27 @@ void ExplorationRun::resumeFrom(const MissionSnapshot& snapshot) {
 
 double ExplorationRun::timeHome(const Eigen::Vector3d& p) const {
   const planning::FlightLimits& lim = config_.planning.limits;
-  return planning::segmentFlightTime((p - above_home_).norm() * config_.loop.home_path_factor,
-                                     lim) +
+  return home_ratio_ * planning::segmentFlightTime((p - above_home_).norm() * config_.loop.home_path_factor, lim) +
          planning::segmentFlightTime(mp_.takeoff_altitude_m, lim);
+}
+
+void ExplorationRun::measureWayHome() {
+  const Eigen::Vector3d p = flight_.pose().position;
+  const planning::FlightLimits& lim = config_.planning.limits;
+  const double rule = planning::segmentFlightTime((p - above_home_).norm() * config_.loop.home_path_factor, lim);
+  if (config_.loop.way_home_check_m <= 0.0 || (p - above_home_).norm() < config_.loop.way_home_check_m) return;
+  Stopwatch watch;
+  const planning::PathPlanner planner(flight_.collision(), config_.planning);
+  if (planner.isValid(p) && planner.isValid(above_home_)) {
+    if (const std::optional<planning::Path> path = planner.plan(p, above_home_)) {
+      const double ratio = std::max(1.0, planning::legFlightTime(*path, flight_.pose().yaw, flight_.pose().yaw, lim) / rule);
+      if (ratio > 1.2 * home_ratio_ || ratio < home_ratio_ / 1.2)
+        spdlog::info("[{:7.1f} s] the way home takes {:.2f} times the straight-line rule's {:.0f} s", flight_.t(), ratio,
+                     rule);
+      home_ratio_ = ratio;
+    }
+  }
+  result_.upkeep_ms["way home"] += watch.lap();
 }
 
 bool ExplorationRun::onlyTimeToGetHome(const Eigen::Vector3d& p, double t) const {

@@ -207,6 +207,7 @@ TEST_P(Batteries, ALandedVehicleSwapsItsBatteryTakesOffAgainAndGoesOnExploring) 
   c.mission.batteries = 3;
   c.mission.battery_swap_s = 30.0;
   c.mission.max_rounds = 40;
+  c.loop.way_home_check_m = 5.0;  // the path home measured at every round, as far from home in a town
   mission::ExplorationMission run(c, smallWorld(), GetParam());
   const mission::MissionResult r = run.run();
   EXPECT_TRUE(r.collisions.empty());
@@ -226,6 +227,7 @@ TEST_P(Batteries, ALandedVehicleSwapsItsBatteryTakesOffAgainAndGoesOnExploring) 
     EXPECT_GT(r.sorties[k + 1].surface_at_landing, s.surface_at_landing) << "sortie " << k + 2;
   }
   EXPECT_EQ(r.sorties.back().ended_by, r.termination);
+  EXPECT_GT(r.upkeep_ms.count("way home"), 0u);
   // On the ground between sorties, where it took off: the swaps are not flown.
   for (const sim_world::Pose& p : r.trajectory) {
     for (std::size_t k = 0; k + 1 < r.sorties.size(); ++k) {
@@ -245,7 +247,9 @@ TEST_P(Batteries, ALandedVehicleSwapsItsBatteryTakesOffAgainAndGoesOnExploring) 
   EXPECT_NEAR(summary["sorties"][0]["flight_s"].get<double>(), r.sorties[0].landing_t - r.sorties[0].takeoff_t, 1e-9);
   EXPECT_NEAR(summary["mission_duration_s"].get<double>(), r.flight_time_s + swaps * c.mission.battery_swap_s, 1e-6);
   EXPECT_TRUE(summary["coverage"].back().contains("flight_t"));
-  if (!summary["t50_s"].is_null()) EXPECT_LE(summary["t50_flight_s"].get<double>(), summary["t50_s"].get<double>());
+  if (!summary["t50_s"].is_null()) {
+    EXPECT_LE(summary["t50_flight_s"].get<double>(), summary["t50_s"].get<double>());
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(All, Batteries, ::testing::Values("particle", "frontier", "nbvp"));

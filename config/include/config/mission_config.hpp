@@ -55,6 +55,12 @@ struct LoopParams {
   double free_bubble_radius_m = 1.5;   ///< unknown space this close to home (then the top of the climb) is free, m
   double retrace_step_m = 5.0;         ///< retracing home, a path is tried this often, m
   double home_path_factor = 1.5;       ///< the way home is taken as this times the straight line
+  /// Farther than this from home, the path home is planned at the top of every round, and the
+  /// budget rule takes its flight time where it exceeds the straight-line rule's (streets
+  /// home in a town are longer than 1.5 times the straight line: a survey-scale flight spent
+  /// its reserve and 13 s more). Beyond the paper's 64 m box, so that its flights are as
+  /// before. m; 0 = never.
+  double way_home_check_m = 100.0;
   double escape_radius_m = 3.0;        ///< how far the vehicle may move to leave space seen late, m
   int max_empty_rounds = 2;            ///< rounds in a row with nowhere to go that end the mission
   double checkpoint_interval_s = 30.0; ///< mission time between checkpoints (`nbv explore --resume`), s; 0 = none

@@ -53,8 +53,15 @@ class ExplorationRun {
 
   void resumeFrom(const MissionSnapshot& snapshot);
 
-  /// Time to get home from p and land, with the straight line as a lower bound of the path.
+  /// Time to get home from p and land: the straight line times loop.home_path_factor, scaled
+  /// by how much longer the last measured way home took than that (measureWayHome).
   double timeHome(const Eigen::Vector3d& p) const;
+
+  /// Plans the path home from where the vehicle is (as the way home would) and keeps how much
+  /// longer it takes to fly than timeHome's straight-line rule says: in a town the streets
+  /// home are longer than 1.5 times the straight line, and the reserve would be spent on them.
+  /// Map upkeep, not charged to a round.
+  void measureWayHome();
 
   /// The budget rule, between rounds and along every route: only the way home is left of this
   /// sortie's battery.
@@ -98,6 +105,7 @@ class ExplorationRun {
   std::optional<Round> ahead_;
   Flight::RoundAhead plan_ahead_;
   int failures_ = 0;  ///< rounds in a row with nowhere to go
+  double home_ratio_ = 1.0;  ///< the last measured way home over the straight-line rule's time, >= 1
   double next_checkpoint_t_ = 0.0;
 };
 

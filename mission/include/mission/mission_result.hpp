@@ -61,7 +61,8 @@ struct MissionResult {
   std::map<std::string, double> compute_ms;  ///< wall time by stage, summed over rounds
   /// Map upkeep after each batch of scans, wall ms by part summed over the flight: "map"
   /// (scan insertion and cloud), "collision" (the collision model), "frontiers" (the frontier
-  /// tracker, kept only for a strategy that reads it). Not charged to mission time: like the
+  /// tracker, kept only for a strategy that reads it), "way home" (the path home measured far
+  /// from home, loop.way_home_check_m). Not charged to mission time: like the
   /// sensor pipeline of a real vehicle (and FUEL's frontier update on each map update) it runs
   /// beside the planner, not in a round.
   std::map<std::string, double> upkeep_ms;
