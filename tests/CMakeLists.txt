@@ -60,6 +60,7 @@ nbv_add_test(test_flight_plan SOURCES
   flight_plan/test_flight_export.cpp
   flight_plan/test_flight_planning.cpp
   flight_plan/test_georeference.cpp
+  flight_plan/test_sorties.cpp
   LIBS nbv::flight_plan nbv::mapping nlohmann_json::nlohmann_json PROJ::proj nbv::geographiclib PkgConfig::LIBZIP
        LibXml2::LibXml2)
 nbv_add_test(test_mission SOURCES

@@ -1,5 +1,6 @@
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -14,6 +15,7 @@ struct PlanOptions {
   std::string cloud;
   std::string bbox;
   std::string start;
+  std::string landing;
   std::string origin;
   std::string crs;
   std::string bbox_crs = "file";
@@ -39,8 +41,12 @@ Command addPlan(CLI::App& app) {
   app.add_option("--start", opt->start,
                  "route start and end x,y,z in the --bbox-crs frame, in the air above home (default: above "
                  "the box's minimum corner at mission.takeoff_altitude_m over the ground)");
+  app.add_option("--landing", opt->landing,
+                 "x,y,z on the ground in the --bbox-crs frame where every sortie takes off and lands (the "
+                 "route starts above it at mission.takeoff_altitude_m); instead of --start")
+      ->excludes("--start");
   app.add_option("--bbox-crs", opt->bbox_crs,
-                 "frame of --bbox and --start: file (the cloud's coordinates, its CRS's where it has one) or "
+                 "frame of --bbox, --start and --landing: file (the cloud's coordinates, its CRS's where it has one) or "
                  "local (the outputs' ENU frame)");
   app.add_option("--origin", opt->origin,
                  "geodetic position lat,lon,alt (WGS-84, alt above mean sea level) of the file's point "
@@ -56,6 +62,7 @@ Command addPlan(CLI::App& app) {
     if (backend->count() > 0) request.config.particle.backend = parseBackend(opt->backend);
     if (!opt->bbox.empty()) request.box = flight_plan::parseBox(opt->bbox);
     if (!opt->start.empty()) request.start = flight_plan::parsePosition(opt->start);
+    if (!opt->landing.empty()) request.landing = flight_plan::parsePosition(opt->landing, "--landing x,y,z");
     if (!opt->origin.empty()) request.origin = flight_plan::parseGeodeticOrigin(opt->origin);
     if (crs->count() > 0) {
       if (opt->crs.empty()) throw std::invalid_argument("--crs: empty (expected a CRS PROJ reads, e.g. EPSG:28992)");
@@ -65,10 +72,11 @@ Command addPlan(CLI::App& app) {
 
     const flight_plan::PlannedFlight flight = flight_plan::planFlight(request);
     flight_plan::writePlanOutputs(opt->out, flight, request);
-    spdlog::info("plan: {} of {} NBVs flown ({} dropped), flight {:.0f} s of a {:.0f} s budget, "
-                 "{:.0f} m; outputs in {}{}",
+    spdlog::info("plan: {} of {} NBVs flown ({} dropped) in {} sorties, flight {:.0f} s of {} x {:.0f} s "
+                 "batteries, {:.0f} m; outputs in {}{}",
                  flight.route.order.size(), flight.nbvs.viewpoints.size(), flight.dropped.size(),
-                 flight.flight_time_s, request.config.mission.flight_time_budget_s,
+                 std::max<std::size_t>(1, flight.sorties.size()), flight.flight_time_s,
+                 request.config.mission.batteries, request.config.mission.flight_time_budget_s,
                  flight.route.route.length_m, opt->out,
                  flight.placed() ? "" : " (not placed on the earth: no flight-controller missions)");
     return 0;

@@ -352,16 +352,23 @@ void writeGeoJson(const std::filesystem::path& path, const FlightPlan& plan,
   file_formats::writeFileAtomically(path, doc.dump(2) + "\n");
 }
 
+std::vector<std::string> flightExportFiles(const std::string& stem) {
+  std::vector<std::string> names;
+  for (const char* file : kFlightExportFiles) names.push_back(stem + std::filesystem::path(file).extension().string());
+  return names;
+}
+
 void writeFlightExports(const std::filesystem::path& folder, const FlightPlan& plan,
-                        const config::ExportOptions& options) {
+                        const config::ExportOptions& options, const std::string& stem) {
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) throw std::runtime_error("cannot create folder " + folder.string() + ": " + ec.message());
-  writeQgcPlan(folder / kQgcPlanFile, plan, options);
-  writeWaypointList(folder / kWaypointListFile, plan, options);
-  writeKml(folder / kKmlFile, plan, options);
-  writeGeoJson(folder / kGeoJsonFile, plan, options);
-  writeDjiKmz(folder / kDjiKmzFile, plan, options);
+  const std::vector<std::string> names = flightExportFiles(stem);  // kFlightExportFiles' order
+  writeQgcPlan(folder / names[0], plan, options);
+  writeWaypointList(folder / names[1], plan, options);
+  writeKml(folder / names[2], plan, options);
+  writeGeoJson(folder / names[3], plan, options);
+  writeDjiKmz(folder / names[4], plan, options);
 }
 
 // ---- checks -----------------------------------------------------------------------------------

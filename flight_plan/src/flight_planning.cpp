@@ -16,6 +16,7 @@
 #include "planning/route_json.hpp"
 #include "planning/route_validator.hpp"
 #include "planning/trajectory.hpp"
+#include "flight_plan/sorties.hpp"
 
 namespace flight_plan {
 
@@ -319,12 +320,21 @@ std::vector<Eigen::Vector3f> boxedCloud(const PlanRequest& request, LocalCloud& 
   return inside;
 }
 
-/// The start (given or the default), checked against the box and the map, and home under it.
-void placeStartAndHome(const std::optional<Eigen::Vector3d>& start, const config::MissionConfig& config,
-                       const mapping::CollisionModel& model, const std::vector<Eigen::Vector3f>& points,
-                       PlannedFlight& out) {
-  out.start = start ? *start : defaultStart(points, out.box, config);
-  const std::string name = start ? "the start" : "the default start (pass --start)";
+/// The start above a landing site: take-off altitude over it, under the ceiling.
+Eigen::Vector3d startAbove(const Eigen::Vector3d& landing, const Eigen::AlignedBox3d& box, const config::MissionConfig& config) {
+  const double top = box.max().z() - config.vehicle.inflatedHalfExtents().z() - 0.1;
+  return {landing.x(), landing.y(), std::min(landing.z() + config.mission.takeoff_altitude_m, top)};
+}
+
+/// The start (given, above the landing site, or the default), checked against the box and the
+/// map, and home under it.
+void placeStartAndHome(const std::optional<Eigen::Vector3d>& start, const std::optional<Eigen::Vector3d>& landing,
+                       const config::MissionConfig& config, const mapping::CollisionModel& model,
+                       const std::vector<Eigen::Vector3f>& points, PlannedFlight& out) {
+  out.start = landing ? startAbove(*landing, out.box, config) : start ? *start : defaultStart(points, out.box, config);
+  const std::string name = landing ? "the start above --landing " + describe(*landing)
+                           : start ? "the start"
+                                   : "the default start (pass --start)";
   if (!out.box.contains(out.start)) {
     throw std::invalid_argument(name + " " + describe(out.start) + " is outside the box " + describe(out.box));
   }
@@ -370,6 +380,50 @@ std::vector<nbv::Viewpoint> findNbvs(const PlanRequest& request, const config::M
   }
   return worth;
 }
+
+/// The NBVs worth flying split over mission.batteries sorties (sorties.hpp); `out.route` gets
+/// them one after another, `out.dropped` what planning and the batteries left out.
+void planSortiesOf(const mapping::CollisionModel& model, const std::vector<nbv::Viewpoint>& worth,
+                   const config::MissionConfig& config, PlannedFlight& out) {
+  std::vector<planning::DroppedNbv> dropped;
+  const SplitLimits limits{out.budget_s, config.mission.batteries, config.mission.battery_swap_s};
+  for (SortieRoute& s : planSorties(model, out.start, worth, config, limits, dropped)) {
+    PlannedSortie sortie;
+    sortie.route = std::move(s.plan);
+    out.sorties.push_back(std::move(sortie));
+  }
+  for (const planning::DroppedNbv& d : dropped) {
+    const auto v = std::find_if(worth.begin(), worth.end(), [&](const nbv::Viewpoint& x) { return x.rank == d.rank; });
+    out.dropped.push_back({d.rank, v == worth.end() ? 0.0 : v->gain, d.reason});
+  }
+  // One after another, for route.json and the report: each sortie's times follow the last's.
+  out.route.route = planning::startRoute(out.start, 0.0);
+  for (const PlannedSortie& sortie : out.sorties) {
+    const double t0 = out.route.route.flight_time_s;
+    for (std::size_t i = 1; i < sortie.route.route.waypoints.size(); ++i) {
+      planning::Waypoint w = sortie.route.route.waypoints[i];
+      w.t += t0;
+      out.route.route.waypoints.push_back(w);
+    }
+    out.route.route.flight_time_s += sortie.route.route.flight_time_s;
+    out.route.route.length_m += sortie.route.route.length_m;
+    out.route.order.insert(out.route.order.end(), sortie.route.order.begin(), sortie.route.order.end());
+  }
+  out.route.ordered = static_cast<int>(out.route.order.size());
+}
+
+/// The exports' file stem of sortie k: mission-1, mission-2, ...; mission when there is one.
+std::string exportStem(const PlannedFlight& f, std::size_t k) {
+  return f.sorties.size() > 1 ? "mission-" + std::to_string(k + 1) : "mission";
+}
+
+/// The routes the vehicle flies: the sorties', or the one route.
+std::vector<const planning::RoutePlan*> flownRoutes(const PlannedFlight& out) {
+  if (out.sorties.empty()) return {&out.route};
+  std::vector<const planning::RoutePlan*> routes;
+  for (const PlannedSortie& s : out.sorties) routes.push_back(&s.route);
+  return routes;
+}
 }  // namespace
 
 std::vector<double> parseNumberList(std::string_view text, std::size_t count, const char* what) {
@@ -404,8 +458,8 @@ Eigen::AlignedBox3d parseBox(std::string_view text) {
   return box;
 }
 
-Eigen::Vector3d parsePosition(std::string_view text) {
-  const std::vector<double> v = parseNumberList(text, 3, "--start x,y,z");
+Eigen::Vector3d parsePosition(std::string_view text, const char* what) {
+  const std::vector<double> v = parseNumberList(text, 3, what);
   return {v[0], v[1], v[2]};
 }
 
@@ -446,7 +500,9 @@ PlannedFlight planFlight(const PlanRequest& request) {
   spdlog::info("plan: unknown space {}", unknownPolicyNote(config.vehicle));
   const std::optional<Eigen::Vector3d> start =
       request.start && request.input_frame == InputFrame::File ? cloud.toLocal(*request.start) : request.start;
-  placeStartAndHome(start, config, model, out.cloud, out);
+  const std::optional<Eigen::Vector3d> landing =
+      request.landing && request.input_frame == InputFrame::File ? cloud.toLocal(*request.landing) : request.landing;
+  placeStartAndHome(start, landing, config, model, out.cloud, out);
 
   // The budget the route may use: take-off climbs straight to the start, landing descends.
   const planning::FlightLimits& limits = config.planning.limits;
@@ -458,27 +514,56 @@ PlannedFlight planFlight(const PlanRequest& request) {
                                 " s is too short to reach any NBV: reserve, take-off and landing take it all");
   }
 
-  // The route, under the budget, back to the start; checked once more against the map.
+  // The route, under the budget, back to the start (with several batteries, the sorties);
+  // checked once more against the map.
   const std::vector<nbv::Viewpoint> worth = findNbvs(request, config, out);
-  out.route = routeUnderBudget(model, out.start, worth, config, out.budget_s, out.dropped);
+  if (config.mission.batteries > 1) {
+    planSortiesOf(model, worth, config, out);
+  } else {
+    out.route = routeUnderBudget(model, out.start, worth, config, out.budget_s, out.dropped);
+  }
   const planning::RouteValidator validator(model, config.planning.motionResolution(map.resolution()));
-  if (const auto blocked = validator.firstBlocked(out.route.route)) {
-    throw std::runtime_error("the planned route collides with the map at segment " + std::to_string(blocked->segment));
+  const std::vector<const planning::RoutePlan*> flown = flownRoutes(out);
+  for (std::size_t k = 0; k < flown.size(); ++k) {
+    if (const auto blocked = validator.firstBlocked(flown[k]->route)) {
+      throw std::runtime_error("the planned route" + (out.sorties.empty() ? std::string() : " of sortie " + std::to_string(k + 1)) +
+                               " collides with the map at segment " + std::to_string(blocked->segment));
+    }
   }
   out.route.dropped.clear();
   for (const DroppedView& d : out.dropped) out.route.dropped.push_back({d.rank, d.reason});
-  out.flight_time_s = out.takeoff_s + out.route.route.flight_time_s +
-                      holdsTime(out.route.route, config.flight_export.nbv_hold_s) + out.landing_s;
 
   // Geofence and altitude limits (the frame only matters for heights over the ellipsoid).
-  out.flight = FlightPlan{out.route.route, out.box, out.home, cloud.earth(), limits, cloud.vertical(),
-                          frameNote(out.frame), {}};
-  for (const nbv::Viewpoint& v : out.nbvs.viewpoints) out.flight->gaps[v.rank] = v.gap.cast<double>();
+  const auto flightPlanOf = [&](const planning::Route& route) {
+    FlightPlan f{route, out.box, out.home, cloud.earth(), limits, cloud.vertical(), frameNote(out.frame), {}};
+    for (const nbv::Viewpoint& v : out.nbvs.viewpoints) f.gaps[v.rank] = v.gap.cast<double>();
+    return f;
+  };
+  const auto flightTimeOf = [&](const planning::Route& route) {
+    return out.takeoff_s + route.flight_time_s + holdsTime(route, config.flight_export.nbv_hold_s) + out.landing_s;
+  };
+  out.flight = flightPlanOf(flown.front()->route);
   // Absolute altitudes need the heights' datum placed: say so now, before any output.
   if (out.placed() && out.flight->heights && config.flight_export.altitude_frame == config::AltitudeFrame::Absolute)
     out.flight->heights->egm96Height(out.flight->frame.toGeodetic(out.home));
-  out.violations = checkFlightPlan(*out.flight, config.flight_export, out.budget_s);
-  requireFlyable(*out.flight, config.flight_export, out.budget_s);
+  if (out.sorties.empty()) {
+    out.flight_time_s = flightTimeOf(out.route.route);
+    out.violations = checkFlightPlan(*out.flight, config.flight_export, out.budget_s);
+    requireFlyable(*out.flight, config.flight_export, out.budget_s);
+    return out;
+  }
+  for (std::size_t k = 0; k < out.sorties.size(); ++k) {
+    PlannedSortie& sortie = out.sorties[k];
+    sortie.flight = flightPlanOf(sortie.route.route);
+    sortie.flight_time_s = flightTimeOf(sortie.route.route);
+    out.flight_time_s += sortie.flight_time_s;
+    sortie.violations = checkFlightPlan(*sortie.flight, config.flight_export, out.budget_s);
+    for (Violation v : sortie.violations) {
+      v.message = "sortie " + std::to_string(k + 1) + ": " + v.message;
+      out.violations.push_back(v);
+    }
+    requireFlyable(*sortie.flight, config.flight_export, out.budget_s);
+  }
   return out;
 }
 
@@ -499,9 +584,23 @@ nlohmann::json planSummaryJson(const PlannedFlight& f, const PlanRequest& reques
   for (const Violation& v : f.violations) violations.push_back(v.message);
   const nlohmann::json frame = cloudFrameJson(f.frame);
   nlohmann::json exports = nlohmann::json::array({"nbvs.json", "route.json", "plan_summary.json", "report.html"});
-  if (f.placed()) {
+  nlohmann::json sorties = nlohmann::json::array();
+  for (std::size_t k = 0; k < f.sorties.size(); ++k) {
+    const PlannedSortie& s = f.sorties[k];
+    nlohmann::json files = nlohmann::json::array();
+    if (f.placed())
+      for (const std::string& name : flightExportFiles(exportStem(f, k))) files.push_back(name), exports.push_back(name);
+    sorties.push_back({{"sortie", k + 1},
+                       {"nbvs_flown", s.route.order},
+                       {"flight_time_s", s.flight_time_s},
+                       {"route_time_s", s.route.route.flight_time_s},
+                       {"length_m", s.route.route.length_m},
+                       {"files", files}});
+  }
+  if (f.placed() && f.sorties.empty()) {
     for (const char* name : kFlightExportFiles) exports.push_back(name);
   }
+  const double swaps = f.sorties.empty() ? 0.0 : double(f.sorties.size() - 1) * c.mission.battery_swap_s;
   return {{"cloud", request.cloud},
           {"cloud_points", f.cloud_points},
           {"box", {{"min", vec(f.box.min())}, {"max", vec(f.box.max())}, {"derived", !request.box.has_value()}}},
@@ -522,7 +621,11 @@ nlohmann::json planSummaryJson(const PlannedFlight& f, const PlanRequest& reques
           {"length_m", f.route.route.length_m},
           {"budget", {{"flight_time_budget_s", c.mission.flight_time_budget_s},
                       {"reserve_s", c.mission.reserve_s},
-                      {"route_budget_s", f.budget_s}}},
+                      {"route_budget_s", f.budget_s},
+                      {"batteries", c.mission.batteries},
+                      {"battery_swap_s", c.mission.battery_swap_s}}},
+          {"sorties", sorties},
+          {"total_time_s", f.flight_time_s + swaps},
           {"violations", violations},
           {"files", exports},
           {"geodetic_exports", f.placed() ? "written" : "not written: the cloud names no CRS and no --origin was given "
@@ -537,11 +640,22 @@ void writePlanOutputs(const std::filesystem::path& dir, const PlannedFlight& fli
   file_formats::writeFileAtomically(dir / "nbvs.json", nbvs.dump(2) + "\n");
   nlohmann::json route = nlohmann::json::parse(planning::routeToJson(flight.route, request.config.vehicle));
   route["frame"] = frame;
+  if (!flight.sorties.empty()) {
+    route["sorties"] = nlohmann::json::array();
+    for (const PlannedSortie& s : flight.sorties) {
+      nlohmann::json one = nlohmann::json::parse(planning::routeToJson(s.route, request.config.vehicle));
+      route["sorties"].push_back({{"waypoints", one["waypoints"]}, {"flight_time_s", s.flight_time_s},
+                                  {"length_m", one["length_m"]}, {"nbvs", s.route.order}});
+    }
+  }
   file_formats::writeFileAtomically(dir / "route.json", route.dump(2) + "\n");
   const nlohmann::json summary = planSummaryJson(flight, request);
   file_formats::writeFileAtomically(dir / "plan_summary.json", summary.dump(2) + "\n");
-  if (flight.placed()) {
+  if (flight.placed() && flight.sorties.empty()) {
     writeFlightExports(dir, flight.flight.value(), request.config.flight_export);
+  } else if (flight.placed()) {
+    for (std::size_t k = 0; k < flight.sorties.size(); ++k)
+      writeFlightExports(dir, *flight.sorties[k].flight, request.config.flight_export, exportStem(flight, k));
   } else {
     spdlog::warn("plan: the cloud names no CRS and no --origin was given: nbvs.json, route.json and the report "
                  "are written, the flight-controller missions (mission.plan, .waypoints, .kml, .geojson, .kmz) are not");

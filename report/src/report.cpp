@@ -64,15 +64,25 @@ json checkedNbvs(const json& in) {
   return list;
 }
 
+void checkWaypoints(const json& wps, const std::string& where) {
+  if (!wps.is_array()) throw std::invalid_argument("report: " + where + " must be an array of waypoints");
+  for (std::size_t i = 0; i < wps.size(); ++i)
+    if (!wps[i].is_object() || !isPoint(wps[i].value("position", json())))
+      throw std::invalid_argument("report: " + where + "[" + std::to_string(i) + "].position must be [x, y, z]");
+}
+
 json checkedRoute(const json& route) {
   if (route.is_null()) return nullptr;
   if (!route.is_object() || !route.value("waypoints", json()).is_array())
     throw std::invalid_argument("report: route must be route.json's object with \"waypoints\"");
-  const json& wps = route["waypoints"];
-  for (std::size_t i = 0; i < wps.size(); ++i)
-    if (!wps[i].is_object() || !isPoint(wps[i].value("position", json())))
-      throw std::invalid_argument("report: route.waypoints[" + std::to_string(i) +
-                                  "].position must be [x, y, z]");
+  checkWaypoints(route["waypoints"], "route.waypoints");
+  if (route.contains("sorties")) {
+    const json& sorties = route["sorties"];
+    if (!sorties.is_array()) throw std::invalid_argument("report: route.sorties must be an array");
+    for (std::size_t k = 0; k < sorties.size(); ++k)
+      checkWaypoints(sorties[k].is_object() ? sorties[k].value("waypoints", json()) : json(),
+                     "route.sorties[" + std::to_string(k) + "].waypoints");
+  }
   return route;
 }
 

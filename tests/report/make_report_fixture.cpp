@@ -1,11 +1,13 @@
 // A small synthetic run (a terrain with a building, three NBVs, a route, a flown trajectory,
 // coverage of three planners, CPU and CUDA timings) for the browser tests:
-//   make_report_fixture DIR            writes DIR/report.html and DIR/fixture.json (its data)
+//   make_report_fixture DIR            writes DIR/report.html and DIR/fixture.json (its data),
+//                                      and the same planned in two sorties in DIR/sorties/
 //   make_report_fixture --serve SEC    serves it on 127.0.0.1 (its URL alone on a line of
 //                                      stdout) with no NBV; after a line on stdin, publishes
 //                                      one more NBV a second; ends after SEC s
 #include <Eigen/Core>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -93,6 +95,22 @@ report::ReportData syntheticRun() {
   return d;
 }
 
+/// The same run planned over two batteries (`nbv plan`'s route.json with "sorties"): NBV 1,
+/// then NBVs 2 and 3, each sortie from the start and back.
+report::ReportData inTwoSorties(report::ReportData d) {
+  const nlohmann::json& w = d.route["waypoints"];
+  d.route["sorties"] = {{{"flight_time_s", 58.0}, {"nbvs", {1}}, {"waypoints", {w[0], w[1], w[0]}}},
+                        {{"flight_time_s", 70.0}, {"nbvs", {2, 3}}, {"waypoints", {w[0], w[2], w[3], w[0]}}}};
+  return d;
+}
+
+/// DIR/report.html and DIR/fixture.json (its data); returns the page's path.
+std::filesystem::path writeFixture(const std::filesystem::path& dir, const report::ReportData& data) {
+  const auto page = report::writeReport(dir, data);
+  std::ofstream(dir / "fixture.json") << report::reportPayload(data).dump();
+  return page;
+}
+
 }  // namespace
 
 /// The live view as a mission would drive it: the NBVs arrive one by one.
@@ -126,10 +144,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     const auto data = syntheticRun();
-    const auto page = report::writeReport(argv[1], data);
-    std::ofstream(std::filesystem::path(argv[1]) / "fixture.json")
-        << report::reportPayload(data).dump();
-    std::cout << page.string() << "\n";
+    std::cout << writeFixture(argv[1], data).string() << "\n";
+    std::cout << writeFixture(std::filesystem::path(argv[1]) / "sorties", inTwoSorties(data)).string() << "\n";
   } catch (const std::exception& e) {
     std::cerr << "make_report_fixture: " << e.what() << "\n";
     return 1;

@@ -194,3 +194,22 @@ for (const [width, height] of [[1280, 800], [1920, 1080]]) {
     await p.close();
   });
 }
+
+test('a plan over two batteries shows each sortie in its own colour, its NBVs numbered in it', async () => {
+  const sortiesUrl = pathToFileURL(resolve(dir, 'sorties', 'report.html')).href;
+  const p = await browser.newPage({ viewport: { width: 1400, height: 900 } });
+  const seen = watch(p);
+  await p.goto(sortiesUrl, { waitUntil: 'load' });
+  await p.waitForFunction(() => window.nbvReport?.ready === true, null, { timeout: 20000 });
+  await p.waitForTimeout(300);
+  await p.screenshot({ path: join(dir, 'report-sorties.png') });
+  assert.deepEqual(seen.errors, []);
+  const layers = await p.locator('#layers input').evaluateAll((xs) => xs.map((x) => x.dataset.layer));
+  assert.deepEqual(layers, ['cloud', 'colliders', 'particles', 'gain', 'nbvs', 'sortie-1', 'sortie-2', 'trajectory', 'truth']);
+  const colours = await p.locator('#layers .layer').evaluateAll((rows) => rows
+    .filter((r) => r.querySelector('input').dataset.layer.startsWith('sortie-'))
+    .map((r) => getComputedStyle(r.querySelector('.swatch')).backgroundColor));
+  assert.equal(new Set(colours).size, 2, `sortie colours ${colours}`);
+  assert.deepEqual(await p.locator('.route-label').allTextContents(), ['start', 'S1·1.', 'S2·1.', 'S2·2.']);
+  await p.close();
+});

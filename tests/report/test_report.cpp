@@ -169,6 +169,9 @@ TEST(ReportWriter, MalformedPartsNameTheField) {
   d = {};
   d.route = {{"waypoints", {{{"position", {0, 0}}}}}};
   EXPECT_NE(message(d).find("route.waypoints[0].position"), std::string::npos) << message(d);
+  d.route = {{"waypoints", json::array()},
+             {"sorties", {{{"waypoints", {{{"position", {0, 0, 0}}}}}}, {{"waypoints", {{{"position", {0}}}}}}}}};
+  EXPECT_NE(message(d).find("route.sorties[1].waypoints[0].position"), std::string::npos) << message(d);
   d = {};
   d.truthVertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   d.truthTriangles = {{0, 1, 3}};

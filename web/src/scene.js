@@ -36,6 +36,23 @@ function label(text, className, position) {
 
 const vec = (a) => new THREE.Vector3(a[0], a[1], a[2]);
 
+/** Sorties' colours, apart from the other layers' and from each other (Okabe-Ito). */
+export const SORTIE_COLOURS = ['#56b4e9', '#cc79a7', '#009e73', '#f0e442', '#d55e00', '#0072b2', '#e69f00', '#b0b0ff'];
+
+/** A route's line and labels: `start` (when given) at its first waypoint, then its NBVs in
+ * visiting order, each `prefix` + its place. */
+function routeGroup(waypoints, colour, prefix, start) {
+  const group = new THREE.Group();
+  const points = waypoints.map((w) => vec(w.position));
+  group.add(polyline(points, new THREE.Color(colour)));
+  if (start) group.add(label(start, 'route-label', points[0]));
+  let visit = 0;
+  waypoints.forEach((w, i) => {
+    if (w.nbv !== null && w.nbv !== undefined) group.add(label(`${prefix}${++visit}.`, 'route-label', points[i]));
+  });
+  return group;
+}
+
 /** Builds every layer from the report data; returns [{key, name, colour, count, object}]. */
 export function buildLayers(data) {
   const layers = [];
@@ -100,18 +117,17 @@ export function buildLayers(data) {
     add('nbvs', 'Next best views', '#ffb020', nbvs.length, group);
   }
 
-  const waypoints = data.route?.waypoints ?? [];
-  if (waypoints.length) {
-    const group = new THREE.Group();
-    const points = waypoints.map((w) => vec(w.position));
-    group.add(polyline(points, 0x36c5f0));
-    // The order: where the route starts, then the NBVs in the order they are visited.
-    group.add(label('start', 'route-label', points[0]));
-    let visit = 0;
-    waypoints.forEach((w, i) => {
-      if (w.nbv !== null && w.nbv !== undefined) group.add(label(`${++visit}.`, 'route-label', points[i]));
+  // A plan over several batteries (route.json's "sorties"): one layer per sortie, each in its
+  // colour, its NBVs numbered `S<sortie>·<visit>.`; else the one route.
+  const sorties = data.route?.sorties ?? [];
+  if (sorties.length > 1) {
+    sorties.forEach((s, k) => {
+      const colour = SORTIE_COLOURS[k % SORTIE_COLOURS.length];
+      add(`sortie-${k + 1}`, `Sortie ${k + 1} (${Math.round(s.flight_time_s ?? 0)} s)`, colour, s.waypoints.length,
+        routeGroup(s.waypoints, colour, `S${k + 1}·`, k === 0 ? 'start' : null));
     });
-    add('route', 'Planned route', '#36c5f0', waypoints.length, group);
+  } else if (data.route?.waypoints?.length) {
+    add('route', 'Planned route', '#36c5f0', data.route.waypoints.length, routeGroup(data.route.waypoints, '#36c5f0', '', 'start'));
   }
 
   const flown = data.trajectory ?? [];

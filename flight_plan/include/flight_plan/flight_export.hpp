@@ -125,9 +125,13 @@ inline constexpr const char* kDjiKmzFile = "mission.kmz";
 inline constexpr const char* kFlightExportFiles[] = {kQgcPlanFile, kWaypointListFile, kKmlFile, kGeoJsonFile,
                                                     kDjiKmzFile};
 
-/// Writes all the exports into `folder` (created if missing), each atomically.
+/// Writes all the exports into `folder` (created if missing), each atomically, named `stem`
+/// with each format's extension (mission.plan, ...; a sortie's mission-2.plan, ...).
 void writeFlightExports(const std::filesystem::path& folder, const FlightPlan& plan,
-                        const config::ExportOptions& options);
+                        const config::ExportOptions& options, const std::string& stem = "mission");
+
+/// The names writeFlightExports() gives its files for `stem`.
+std::vector<std::string> flightExportFiles(const std::string& stem);
 
 /// One reason a route must not be flown as it is.
 struct Violation {

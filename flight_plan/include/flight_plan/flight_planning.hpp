@@ -48,6 +48,10 @@ struct PlanRequest {
   /// highest point in that column (the cloud's lowest point where the column has none),
   /// kept under the ceiling. Home is the ground under the start, found the same way.
   std::optional<Eigen::Vector3d> start;
+  /// Where every sortie takes off and lands, on the ground (in `input_frame`; `nbv plan
+  /// --landing`): the start is then above it at mission.takeoff_altitude_m (under the
+  /// ceiling), instead of `start`; none: home, under the start.
+  std::optional<Eigen::Vector3d> landing;
   /// Where the file's point (0, 0, 0) lies on the earth, for a cloud without a CRS; none and no
   /// CRS: no exports. A georeferenced cloud is placed by its CRS (both is an error).
   std::optional<GeodeticOrigin> origin;
@@ -79,6 +83,15 @@ struct CloudFrame {
 /// "origin": {"lat", "lon", "alt"} or null, "mapping"}.
 nlohmann::json cloudFrameJson(const CloudFrame& frame);
 
+/// One battery's flight of a plan that needs several (mission.batteries > 1): from the start,
+/// over its NBVs and back, within the battery.
+struct PlannedSortie {
+  planning::RoutePlan route;
+  double flight_time_s = 0.0;  ///< take-off + route (with NBV holds) + landing, s
+  std::optional<FlightPlan> flight;  ///< its exports' input (set by planFlight)
+  std::vector<Violation> violations;
+};
+
 /// The planned flight.
 struct PlannedFlight {
   CloudFrame frame;         ///< where the local frame lies
@@ -91,12 +104,17 @@ struct PlannedFlight {
   std::vector<nbv::GainCell> gain_cells;            ///< G_IG's non-zero cells
   float gain_cell_size = 0.0F;                      ///< horizontal gain-cell edge, m
   nbv::NbvResult nbvs;                              ///< every NBV the particles found
-  planning::RoutePlan route;       ///< the flown route, home leg included; `dropped` from planning
+  /// The flown route, home leg included; `dropped` from planning. With several sorties, theirs
+  /// one after another (each back at the start), timed as if flown without a break.
+  planning::RoutePlan route;
+  /// With mission.batteries > 1, the sorties (the NBVs worth flying split over the batteries,
+  /// flown in this order; one when they fit one battery); empty: one flight, `route`.
+  std::vector<PlannedSortie> sorties;
   std::vector<DroppedView> dropped;  ///< NBVs not flown: gain, unreachable, over budget
   double budget_s = 0.0;           ///< route time allowed: budget − reserve − take-off − landing
   double takeoff_s = 0.0;          ///< climb from home to the start, s
   double landing_s = 0.0;          ///< descent from the start to home, s
-  double flight_time_s = 0.0;      ///< take-off + route (with NBV holds) + landing, s
+  double flight_time_s = 0.0;      ///< take-off + route (with NBV holds) + landing, s (summed over sorties)
   std::vector<Violation> violations;  ///< checkFlightPlan's findings (empty: flyable)
   /// The exports' input (always set by planFlight; its frame is the origin, or 0,0,0 for the
   /// altitude checks when the cloud is not placed on the earth).
@@ -115,8 +133,8 @@ PlannedFlight planFlight(const PlanRequest& request);
 std::vector<double> parseNumberList(std::string_view text, std::size_t count, const char* what);
 /// `--bbox xmin,ymin,zmin,xmax,ymax,zmax`: six numbers; inverted or flat: std::invalid_argument.
 Eigen::AlignedBox3d parseBox(std::string_view text);
-/// `--start x,y,z`.
-Eigen::Vector3d parsePosition(std::string_view text);
+/// `--start x,y,z` (and `--landing x,y,z`: `what` names the option).
+Eigen::Vector3d parsePosition(std::string_view text, const char* what = "--start x,y,z");
 /// `--bbox-crs file|local`; std::invalid_argument quoting the text otherwise.
 InputFrame parseInputFrame(std::string_view text);
 
@@ -128,7 +146,9 @@ nlohmann::json planSummaryJson(const PlannedFlight& flight, const PlanRequest& r
 
 /// Writes into `dir` (created), each file atomically: nbvs.json, route.json,
 /// plan_summary.json, report.html and, when the cloud is placed on the earth (a CRS or
-/// `--origin`), mission.plan, mission.waypoints, mission.kml, mission.geojson and mission.kmz.
+/// `--origin`), mission.plan, mission.waypoints, mission.kml, mission.geojson and mission.kmz;
+/// with several sorties mission-1.plan, ..., mission-1.kmz, mission-2.plan, ... instead, and
+/// route.json and the summary list the sorties.
 void writePlanOutputs(const std::filesystem::path& dir, const PlannedFlight& flight,
                       const PlanRequest& request);
 
