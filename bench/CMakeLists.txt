@@ -16,3 +16,6 @@ target_link_libraries(bench_sim_world PRIVATE nbv::sim_world
 
 add_executable(bench_laz bench_laz.cpp)
 target_link_libraries(bench_laz PRIVATE nbv::file_formats nbv::mapping spdlog::spdlog benchmark::benchmark)
+
+# The synthetic survey block of issue 34 (1.03e8 points) for `nbv plan`'s survey-scale figures.
+add_executable(make_survey_block make_survey_block.cpp)

@@ -1,8 +1,10 @@
 #include "flight_plan/flight_planning.hpp"
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -231,6 +233,48 @@ std::string frameNote(const CloudFrame& f) {
   return note + "; heights in the datum: " + f.vertical_datum + ".";
 }
 
+/// The process's CPU time (user and system, all threads), s.
+double cpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) + 1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+/// Logs each stage of a plan with its wall and CPU time as it ends (on a shared machine the
+/// CPU time is the figure that does not depend on the others' load; CPU over wall near the
+/// core count says the stage used them all), and keeps them (PlannedFlight::stage_s, stage_cpu_s).
+class StageClock {
+ public:
+  explicit StageClock(PlannedFlight& out) : out_(out) {}
+  void done(const char* stage) {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count(), cpu = cpuSeconds();
+    out_.stage_s.emplace_back(stage, s);
+    out_.stage_cpu_s.emplace_back(stage, cpu - last_cpu_);
+    spdlog::info("plan: stage {} took {:.1f} s (CPU {:.1f} s)", stage, s, cpu - last_cpu_);
+    last_ = now;
+    last_cpu_ = cpu;
+  }
+
+ private:
+  PlannedFlight& out_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  double last_cpu_ = cpuSeconds();
+};
+
+/// Refuses, before reading it, a cloud whose points would not fit the host's memory.
+void requireMemoryForCloud(const std::string& path) {
+  const std::uint64_t points = mapping::cloudPointBound(path);
+  const double need = double(points) * double(kPlanBytesPerPoint);
+  const std::size_t free = nbv::availableHostMemory();
+  if (free == 0 || need <= double(free)) return;
+  throw std::runtime_error(path + ": its " + std::to_string(points) + " points need about " +
+                           std::to_string(std::llround(need / 1048576.0)) + " MiB to plan (" +
+                           std::to_string(kPlanBytesPerPoint) + " bytes a point: the cloud while it is read, the map, "
+                           "the collider cloud) but the host has " + std::to_string(free / 1048576) +
+                           " MiB available: split or thin the cloud (--bbox crops only after reading it all)");
+}
+
 /// The cloud in the plan's local ENU frame, and how file coordinates map to it.
 class LocalCloud {
  public:
@@ -350,14 +394,17 @@ void placeStartAndHome(const std::optional<Eigen::Vector3d>& start, const std::o
 
 /// Pours the particles over the cloud's colliders from the start; returns the NBVs worth a
 /// flight (gain >= mission.min_gain_threshold), the others go to `out.dropped`.
-std::vector<nbv::Viewpoint> findNbvs(const PlanRequest& request, const config::MissionConfig& config, PlannedFlight& out) {
-  mapping::FusedCloud fused(config.map);
-  fused.insert(out.cloud);
+std::vector<nbv::Viewpoint> findNbvs(const PlanRequest& request, const config::MissionConfig& config, PlannedFlight& out,
+                                     StageClock& clock) {
+  out.colliders = mapping::colliderCloud(out.cloud, config.map, config.particle.simulation.cpu_threads);
   auto generator = nbv::NbvGenerator::create(config.particle.backend, config.particle.simulation,
                                              nbv::Box{out.box.min().cast<float>(), out.box.max().cast<float>()});
-  generator->addColliders(fused.takeNewColliderPoints());
+  generator->addColliders(out.colliders);
+  spdlog::info("plan: {} collider points ({} kept by the particles' simulation)", out.colliders.size(),
+               generator->colliderCount());
+  clock.done("colliders");
   out.nbvs = generator->run(out.start.cast<float>());
-  out.colliders = fused.colliderPoints();
+  clock.done("particles");
   out.gain_cells = generator->gainCells();
   out.gain_cell_size = config.particle.simulation.gain_cell_horizontal;
   spdlog::info("plan: {} NBVs after {} steps on {} ({:.0f} ms)", out.nbvs.viewpoints.size(), out.nbvs.steps,
@@ -410,6 +457,20 @@ void planSortiesOf(const mapping::CollisionModel& model, const std::vector<nbv::
     out.route.order.insert(out.route.order.end(), sortie.route.order.begin(), sortie.route.order.end());
   }
   out.route.ordered = static_cast<int>(out.route.order.size());
+}
+
+/// plan_summary.json's stage_s: {"load": s, ...}.
+nlohmann::json stageSeconds(const std::vector<std::pair<std::string, double>>& stages) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [stage, s] : stages) out[stage] = std::round(s * 1000.0) / 1000.0;
+  return out;
+}
+
+/// The process's peak resident memory, bytes.
+std::size_t peakResidentBytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return std::size_t(usage.ru_maxrss) * 1024;  // kB on Linux
 }
 
 /// The exports' file stem of sortie k: mission-1, mission-2, ...; mission when there is one.
@@ -485,19 +546,24 @@ nlohmann::json cloudFrameJson(const CloudFrame& f) {
 PlannedFlight planFlight(const PlanRequest& request) {
   config::MissionConfig config = config::withRunSeed(request.config);
   PlannedFlight out;
+  StageClock clock(out);
+  requireMemoryForCloud(request.cloud);
   LocalCloud cloud(request);
   out.frame = cloud.frame();
   out.cloud = boxedCloud(request, cloud, out.box);
   out.cloud_points = out.cloud.size();
   spdlog::info("plan: {} points of {} in the box {}", out.cloud.size(), request.cloud, describe(out.box));
+  clock.done("load");
   config.planning.box_min = config.map.box_min = out.box.min();
   config.planning.box_max = config.map.box_max = out.box.max();
 
   // The map: occupied cells only (see unknownPolicyNote).
   mapping::OccupancyMap map(config.map);
   map.insertOccupiedOnly(out.cloud);
+  clock.done("map");
   const mapping::CollisionModel model(map, config.vehicle, mapping::UnknownPolicy::Optimistic);
   spdlog::info("plan: unknown space {}", unknownPolicyNote(config.vehicle));
+  clock.done("collision model");
   const std::optional<Eigen::Vector3d> start =
       request.start && request.input_frame == InputFrame::File ? cloud.toLocal(*request.start) : request.start;
   const std::optional<Eigen::Vector3d> landing =
@@ -516,12 +582,13 @@ PlannedFlight planFlight(const PlanRequest& request) {
 
   // The route, under the budget, back to the start (with several batteries, the sorties);
   // checked once more against the map.
-  const std::vector<nbv::Viewpoint> worth = findNbvs(request, config, out);
+  const std::vector<nbv::Viewpoint> worth = findNbvs(request, config, out, clock);
   if (config.mission.batteries > 1) {
     planSortiesOf(model, worth, config, out);
   } else {
     out.route = routeUnderBudget(model, out.start, worth, config, out.budget_s, out.dropped);
   }
+  clock.done("route");
   const planning::RouteValidator validator(model, config.planning.motionResolution(map.resolution()));
   const std::vector<const planning::RoutePlan*> flown = flownRoutes(out);
   for (std::size_t k = 0; k < flown.size(); ++k) {
@@ -550,6 +617,7 @@ PlannedFlight planFlight(const PlanRequest& request) {
     out.flight_time_s = flightTimeOf(out.route.route);
     out.violations = checkFlightPlan(*out.flight, config.flight_export, out.budget_s);
     requireFlyable(*out.flight, config.flight_export, out.budget_s);
+    clock.done("checks");
     return out;
   }
   for (std::size_t k = 0; k < out.sorties.size(); ++k) {
@@ -564,6 +632,7 @@ PlannedFlight planFlight(const PlanRequest& request) {
     }
     requireFlyable(*sortie.flight, config.flight_export, out.budget_s);
   }
+  clock.done("checks");
   return out;
 }
 
@@ -625,6 +694,9 @@ nlohmann::json planSummaryJson(const PlannedFlight& f, const PlanRequest& reques
                       {"batteries", c.mission.batteries},
                       {"battery_swap_s", c.mission.battery_swap_s}}},
           {"sorties", sorties},
+          {"stage_s", stageSeconds(f.stage_s)},
+          {"stage_cpu_s", stageSeconds(f.stage_cpu_s)},
+          {"peak_rss_bytes", peakResidentBytes()},
           {"total_time_s", f.flight_time_s + swaps},
           {"violations", violations},
           {"files", exports},

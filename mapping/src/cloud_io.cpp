@@ -2,10 +2,17 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <string_view>
 
 #include "cloud_readers.hpp"
 #include "file_formats/atomic_file.hpp"
@@ -86,7 +93,80 @@ LoadedCloud logged(const std::string& path, LoadedCloud cloud) {
                  describe(cloud.file_box.min()), describe(cloud.file_box.max()), describe(cloud.shift));
   return cloud;
 }
+/// The words of a text header's lines up to (and with) the line starting with `last`.
+std::vector<std::vector<std::string>> headerLines(std::istream& in, const std::string& last) {
+  std::vector<std::vector<std::string>> lines;
+  std::string line;
+  for (int n = 0; n < 256 && std::getline(in, line); ++n) {
+    std::istringstream words(line);
+    lines.emplace_back(std::istream_iterator<std::string>(words), std::istream_iterator<std::string>());
+    if (!lines.back().empty() && lines.back()[0] == last) break;
+  }
+  return lines;
+}
+
+std::uint64_t number(const std::string& text) {
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  return ec == std::errc() && end == text.data() + text.size() ? v : 0;
+}
+
+/// The file's bytes after the header just read.
+std::uint64_t bodyBytes(std::istream& in, std::uint64_t size) {
+  const std::streamoff at = in.tellg();
+  return at < 0 || std::uint64_t(at) > size ? 0 : size - std::uint64_t(at);
+}
+
+/// PCD: POINTS, at most one per point's bytes in the file (binary) or per "0 " field (ASCII).
+std::uint64_t pcdPoints(std::istream& in, std::uint64_t size) {
+  std::uint64_t points = 0, point_bytes = 0, fields = 0;
+  for (const auto& w : headerLines(in, "DATA")) {
+    if (w.size() >= 2 && w[0] == "POINTS") points = number(w[1]);
+    if (w.size() >= 2 && w[0] == "SIZE")
+      for (std::size_t i = 1; i < w.size(); ++i) point_bytes += number(w[i]), ++fields;
+    if (w.size() >= 2 && w[0] == "DATA" && w[1] != "binary") point_bytes = 2 * fields;
+  }
+  return std::min(points, bodyBytes(in, size) / std::max<std::uint64_t>(1, point_bytes));
+}
+
+/// PLY: the vertex element's count, at most one per 3 bytes (three floats' shortest text).
+std::uint64_t plyVertices(std::istream& in, std::uint64_t size) {
+  std::uint64_t vertices = 0;
+  for (const auto& w : headerLines(in, "end_header"))
+    if (w.size() == 3 && w[0] == "element" && w[1] == "vertex") vertices = number(w[2]);
+  return std::min(vertices, bodyBytes(in, size) / 3);
+}
+
+/// LAS/LAZ: the header's point count (LAS 1.4's 64-bit one where set), at most one per
+/// record (LAS) or per byte (LAZ).
+std::uint64_t lasPoints(std::istream& in, std::uint64_t size) {
+  char h[255] = {};
+  in.read(h, sizeof h);
+  if (in.gcount() < 227 || std::string_view(h, 4) != "LASF") return 0;
+  const auto le = [&](std::size_t offset, std::size_t bytes) {
+    std::uint64_t v = 0;
+    std::memcpy(&v, h + offset, bytes);  // LAS is little-endian, as is x86/ARM here
+    return v;
+  };
+  std::uint64_t points = le(107, 4);
+  if (std::uint8_t(h[25]) >= 4 && in.gcount() >= 255 && le(247, 8) > 0) points = le(247, 8);
+  const bool compressed = std::uint8_t(h[104]) & 0x80;
+  const std::uint64_t record = compressed ? 1 : std::max<std::uint64_t>(1, le(105, 2));
+  return std::min(points, size / record);
+}
 }  // namespace
+
+std::uint64_t cloudPointBound(const std::string& path) {
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  std::ifstream in(path, std::ios::binary);
+  if (ec || !in) return 0;
+  const std::string ext = detail::extensionOf(path);
+  if (ext == ".pcd") return pcdPoints(in, size);
+  if (ext == ".ply") return plyVertices(in, size);
+  if (ext == ".las" || ext == ".laz") return lasPoints(in, size);
+  return size / 6;
+}
 
 LoadedCloud loadCloud(const std::string& path, FileFrame frame) { return logged(path, shifted(readRaw(path), frame)); }
 

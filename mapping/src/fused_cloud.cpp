@@ -3,10 +3,13 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <exception>
+#include <utility>
 #include <sstream>
 #include <stdexcept>
 
 #include "key_set.hpp"
+#include "parallel/parallel_for.hpp"
 
 namespace mapping {
 
@@ -71,6 +74,42 @@ std::vector<Eigen::Vector3f> FusedCloud::takeNewColliderPoints() {
   std::vector<Eigen::Vector3f> fresh(collider_.begin() + std::ptrdiff_t(taken_), collider_.end());
   taken_ = collider_.size();
   return fresh;
+}
+
+std::vector<Eigen::Vector3f> colliderCloud(const std::vector<Eigen::Vector3f>& points, const MapParams& params,
+                                           int threads) {
+  params.validate();
+  const double voxel = params.collider_voxel;
+  // Each chunk's first point per voxel (with its code), then the chunks merged in order.
+  const std::size_t chunks = parallel::workerCount(threads, points.size(), 1 << 20);
+  std::vector<std::vector<std::pair<std::uint64_t, Eigen::Vector3f>>> firsts(chunks);
+  std::vector<std::exception_ptr> failed(chunks);
+  parallel::parallelFor(chunks, int(chunks), [&](std::size_t k) {
+    try {
+      const std::size_t begin = points.size() * k / chunks, end = points.size() * (k + 1) / chunks;
+      detail::FlatCodeSet seen((end - begin) / 8);
+      for (std::size_t i = begin; i < end; ++i) {
+        if (!points[i].allFinite()) continue;
+        const std::uint64_t code = voxelCode(points[i].cast<double>(), voxel);
+        if (seen.insert(code)) firsts[k].emplace_back(code, points[i]);
+      }
+    } catch (...) {
+      failed[k] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
+  std::size_t candidates = 0;
+  for (const auto& f : firsts) candidates += f.size();
+  detail::FlatCodeSet seen(chunks == 1 ? 0 : candidates);
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(chunks == 1 ? candidates : candidates / 2);
+  for (auto& f : firsts) {
+    for (const auto& [code, p] : f)
+      if (chunks == 1 || seen.insert(code)) out.push_back(p);
+    f = {};
+  }
+  return out;
 }
 
 }  // namespace mapping

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <exception>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -402,29 +403,52 @@ InsertStats OccupancyMap::insertScan(const Scan& scan) {
 }
 
 InsertStats OccupancyMap::insertOccupiedOnly(const std::vector<Eigen::Vector3f>& points) {
-  std::vector<Eigen::Vector3d> d;
-  d.reserve(points.size());
-  for (const Eigen::Vector3f& p : points) d.push_back(p.cast<double>());
-  return insertOccupiedOnly(d);
+  return insertOccupied(points);
 }
 
 InsertStats OccupancyMap::insertOccupiedOnly(const std::vector<Eigen::Vector3d>& points) {
+  return insertOccupied(points);
+}
+
+template <class P>
+InsertStats OccupancyMap::insertOccupied(const std::vector<P>& points) {
   InsertStats stats;
   const KeyBox box = keyBoxOf(*tree_, params_);
-  FlatCodeSet cells(points.size());
-  for (const Eigen::Vector3d& p : points) {
-    if (!p.allFinite()) {
-      ++stats.dropped_non_finite;
-      continue;
+  // Each contiguous chunk's cells on a core of its own, then merged: a recorded cloud at
+  // survey scale is 10^8 points in 10^7 cells.
+  const std::size_t chunks = parallel::workerCount(0, points.size(), 1 << 20);
+  std::vector<FlatCodeSet> found(chunks);
+  std::vector<std::size_t> dropped(chunks, 0);
+  std::vector<std::exception_ptr> failed(chunks);
+  parallel::parallelFor(chunks, int(chunks), [&](std::size_t c) {
+    try {
+      const std::size_t begin = points.size() * c / chunks, end = points.size() * (c + 1) / chunks;
+      for (std::size_t i = begin; i < end; ++i) {
+        const Eigen::Vector3d p = points[i].template cast<double>();
+        if (!p.allFinite()) {
+          ++dropped[c];
+          continue;
+        }
+        octomap::OcTreeKey k;
+        if (!tree_->coordToKeyChecked(p.x(), p.y(), p.z(), k)) {
+          throw std::invalid_argument("point " + str(p) + " lies beyond the map's key range (+-" +
+                                      std::to_string(32768.0 * resolution()) + " m at " +
+                                      std::to_string(resolution()) + " m resolution)");
+        }
+        if (box.contains(k)) found[c].insert(mortonOf(k));
+      }
+    } catch (...) {
+      failed[c] = std::current_exception();
     }
-    octomap::OcTreeKey k;
-    if (!tree_->coordToKeyChecked(p.x(), p.y(), p.z(), k)) {
-      throw std::invalid_argument("point " + str(p) + " lies beyond the map's key range (+-" +
-                                  std::to_string(32768.0 * resolution()) + " m at " +
-                                  std::to_string(resolution()) + " m resolution)");
-    }
-    if (box.contains(k)) cells.insert(mortonOf(k));
+  });
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
+  for (std::size_t c = 1; c < chunks; ++c) {
+    found[c].forEach([&](std::uint64_t code) { found[0].insert(code); });
+    found[c] = FlatCodeSet();
   }
+  for (std::size_t d : dropped) stats.dropped_non_finite += d;
+  const FlatCodeSet& cells = found[0];
   if (stats.dropped_non_finite > 0)
     spdlog::warn("mapping: dropped {} non-finite points", stats.dropped_non_finite);
   spdlog::info("mapping: {} points without sensor origins inserted occupied-only ({} cells, no "

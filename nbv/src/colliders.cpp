@@ -13,12 +13,21 @@ std::vector<Float4> ColliderSet::add(const std::vector<Eigen::Vector3f>& points)
     const std::uint32_t cell = grid_.geom.linearIndex(grid_.geom.cellOf(q.x(), q.y(), q.z()));
     if (cell == GridGeometry::kOutside) continue;
     const Float3 p{q.x(), q.y(), q.z()};
-    if (anyWithin(p, min_distance_)) continue;
+    const std::uint64_t voxel = voxelOf(p);
+    if (taken_.count(voxel) > 0 || anyWithin(p, min_distance_)) continue;
+    taken_.insert(voxel);
     cells_[cell].push_back(static_cast<std::uint32_t>(points_.size()));
     points_.push_back(Float4{p.x, p.y, p.z, 0.f});
     added.push_back(points_.back());
   }
   return added;
+}
+
+std::uint64_t ColliderSet::voxelOf(const Float3& p) const {
+  // p lies in the grid (add() checked): its voxel indices from the grid's corner are >= 0.
+  const float* o = grid_.geom.origin;
+  const auto index = [&](float v, float lo) { return std::uint64_t(std::max(0.f, std::floor((v - lo) / voxel_))); };
+  return index(p.x, o[0]) | index(p.y, o[1]) << 21 | index(p.z, o[2]) << 42;
 }
 
 bool ColliderSet::anyWithin(const Float3& p, float radius) const {

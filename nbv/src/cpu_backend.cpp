@@ -159,17 +159,6 @@ class CpuGenerator final : public GeneratorBase {
 
 }  // namespace
 
-std::size_t availableHostMemory() {
-  std::ifstream meminfo("/proc/meminfo");
-  std::string key;
-  std::size_t kib = 0;
-  while (meminfo >> key >> kib) {
-    if (key == "MemAvailable:") return kib * 1024;
-    meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
-  }
-  return 0;
-}
-
 std::unique_ptr<GeneratorBase> makeCpuGenerator(const SimulationParams& params, const Box& box) {
   // The tables are allocated up front: refuse, with the numbers, what the host cannot hold,
   // rather than be killed for memory (or swap for minutes) midway.
@@ -187,3 +176,18 @@ std::unique_ptr<GeneratorBase> makeCpuGenerator(const SimulationParams& params, 
 }
 
 }  // namespace nbv::detail
+
+namespace nbv {
+
+std::size_t availableHostMemory() {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  std::size_t kib = 0;
+  while (meminfo >> key >> kib) {
+    if (key == "MemAvailable:") return kib * 1024;
+    meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return 0;
+}
+
+}  // namespace nbv

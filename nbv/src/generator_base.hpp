@@ -78,9 +78,6 @@ std::vector<Eigen::Vector3f> sampleById(std::vector<Float4> particles, std::size
 /// Table I's bytes for one simulation over `box` (no tiles).
 MemoryEstimate estimateBoxMemory(const SimulationParams& params, const Box& box, std::size_t colliders, Backend backend);
 
-/// Memory the host can give without swapping (MemAvailable), bytes; 0 when unknown.
-std::size_t availableHostMemory();
-
 std::unique_ptr<GeneratorBase> makeCpuGenerator(const SimulationParams& params, const Box& box);
 #ifdef NBV_HAVE_CUDA
 std::unique_ptr<GeneratorBase> makeCudaGenerator(const SimulationParams& params, const Box& box);

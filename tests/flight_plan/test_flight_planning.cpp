@@ -458,3 +458,27 @@ TEST_F(FlightPlanning, EveryNbvIsSweptInPlaceAsTheClosedLoopSweepsIt) {
   }
   EXPECT_EQ(nbvs, int(f.route.order.size()));
 }
+
+TEST(PlanMemory, ACloudLargerThanMemoryAllowsIsRefusedBeforeItIsReadWithTheFigures) {
+  // Four billion points in a sparse file (no disk used): 48 GB on disk, 256 GB to plan.
+  const std::uint64_t points = 4000000000ULL;
+  if (nbv::availableHostMemory() >= points * flight_plan::kPlanBytesPerPoint) GTEST_SKIP() << "this host has the memory";
+  const fs::path dir = fs::temp_directory_path() / "nbv_plan_memory";
+  fs::create_directories(dir);
+  const fs::path file = dir / "huge.pcd";
+  const std::string header = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " +
+                             std::to_string(points) + "\nHEIGHT 1\nPOINTS " + std::to_string(points) + "\nDATA binary\n";
+  std::ofstream(file, std::ios::binary) << header;
+  fs::resize_file(file, header.size() + 12 * points);
+  flight_plan::PlanRequest request;
+  request.cloud = file.string();
+  try {
+    flight_plan::planFlight(request);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(file.string() + ": its 4000000000 points need about 244141 MiB"), std::string::npos) << m;
+    EXPECT_NE(m.find("MiB available"), std::string::npos) << m;
+  }
+  fs::remove_all(dir);
+}

@@ -400,3 +400,20 @@ TEST(CloudIo, GeoreferencedCloudsMoveToTheirCentreWhateverTheirSize) {
   EXPECT_EQ(c.shift.z(), 0.0);
   for (int k = 0; k < 10; ++k) EXPECT_NEAR(c.points[k].x() + c.shift.x(), 5.387 + 1e-5 * k, 1e-9);
 }
+
+TEST(CloudIo, PointBoundComesFromTheHeaderCappedByTheFilesSize) {
+  const std::vector<float> three = {0, 0, 0, 1, 1, 1, 2, 2, 2};
+  EXPECT_EQ(mapping::cloudPointBound(write("bound.pcd", pcdHeader(3, "binary") + floats(three))), 3u);
+  // A header that promises more than its body holds is bounded by the body (the loader then
+  // names the lie).
+  EXPECT_EQ(mapping::cloudPointBound(write("bound_lying.pcd", pcdHeader(1000000, "binary") + floats(three))), 3u);
+  EXPECT_EQ(mapping::cloudPointBound(write("bound_ascii.pcd", pcdHeader(2, "ascii") + "0 0 0\n1 1 1\n")), 2u);
+  EXPECT_EQ(mapping::cloudPointBound(write("bound.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+                                                        "property float y\nproperty float z\nend_header\n0 0 0\n1 1 1\n")),
+            2u);
+  const std::vector<Eigen::Vector3d> pts = {{100, -200, 10}, {101, -200, 10}, {102, -199, 11}};
+  EXPECT_EQ(mapping::cloudPointBound(write("bound12.las", lasBytes(2, 1, pts))), 3u);
+  EXPECT_EQ(mapping::cloudPointBound(write("bound14.las", lasBytes(4, 6, pts))), 3u);  // the 64-bit count
+  EXPECT_EQ(mapping::cloudPointBound(write("bound.xyz", std::string(600, ' '))), 100u);  // "0 0 0\n" a point at most
+  EXPECT_EQ(mapping::cloudPointBound(tempPath("no_such_file.pcd")), 0u);
+}

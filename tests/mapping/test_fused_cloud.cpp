@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <random>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "mapping/fused_cloud.hpp"
 #include "scan_fixtures.hpp"
@@ -60,4 +64,33 @@ TEST(FusedCloud, DropsNonFiniteAndRejectsFarPoints) {
   EXPECT_EQ(cloud.droppedNonFinite(), 2u);
   EXPECT_THROW(cloud.insert(std::vector<Eigen::Vector3d>{{1e6, 0, 0}}), std::invalid_argument);
   EXPECT_EQ(cloud.size(), 1u);
+}
+
+TEST(ColliderCloud, IsTheFusedCloudsColliderCloudOnAnyNumberOfThreads) {
+  // Three million points over 20 x 20 x 3 m, many in shared voxels, a few not finite.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-10.0F, 10.0F);
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < 3000000; ++i) points.emplace_back(u(rng), u(rng), 0.15F * u(rng));
+  for (int i = 0; i < 5; ++i) points[std::size_t(i) * 500000].x() = std::numeric_limits<float>::quiet_NaN();
+  mapping::MapParams params;
+  mapping::FusedCloud fused(params);
+  fused.insert(points);
+  for (int threads : {1, 2, 3}) {
+    const std::vector<Eigen::Vector3f> colliders = mapping::colliderCloud(points, params, threads);
+    ASSERT_EQ(colliders.size(), fused.colliderPoints().size()) << threads << " threads";
+    EXPECT_TRUE(colliders == fused.colliderPoints()) << threads << " threads: not the same points in the same order";
+  }
+  EXPECT_LT(fused.colliderPoints().size(), points.size() / 2);  // the voxels did merge points
+}
+
+TEST(ColliderCloud, RejectsAPointBeyondTheGridsRangeNamingIt) {
+  std::vector<Eigen::Vector3f> points(2000000, Eigen::Vector3f(1, 2, 3));
+  points[1500000] = Eigen::Vector3f(5e5F, 0, 0);
+  try {
+    mapping::colliderCloud(points, mapping::MapParams{}, 2);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("(500000, 0, 0)"), std::string::npos) << e.what();
+  }
 }

@@ -539,3 +539,28 @@ TEST(Backends, CpuAndGpuTopTenOverlapAtLeast80Percent) {
 }
 
 }  // namespace
+
+TEST(ColliderSet, KeepsExactlyThePointsFartherThanTheMinimumDistanceFromEveryKeptOne) {
+  // Dense points over 6 x 6 x 2 m, kept against a brute-force greedy thinning in the same order.
+  nbv::SimulationParams p;
+  const nbv::Box b = box(6, 6, 2);
+  const nbv::detail::Geometry g = nbv::detail::makeGeometry(p, b);
+  const float d = 0.4f;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < 40000; ++i) points.emplace_back(6.f * u(rng), 6.f * u(rng), 2.f * u(rng));
+  std::vector<Eigen::Vector3f> want;
+  for (const Eigen::Vector3f& q : points) {
+    const bool near = std::any_of(want.begin(), want.end(), [&](const Eigen::Vector3f& k) { return (k - q).norm() < d; });
+    if (!near) want.push_back(q);
+  }
+  nbv::detail::ColliderSet set(g.hash, d);
+  set.add(std::vector<Eigen::Vector3f>(points.begin(), points.begin() + 20000));  // in two batches, as rounds add
+  set.add(std::vector<Eigen::Vector3f>(points.begin() + 20000, points.end()));
+  ASSERT_EQ(set.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    const nbv::Float4& k = set.points()[i];
+    EXPECT_EQ(Eigen::Vector3f(k.x, k.y, k.z), want[i]) << i;
+  }
+}

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "flight_plan/flight_export.hpp"
@@ -119,13 +120,23 @@ struct PlannedFlight {
   /// The exports' input (always set by planFlight; its frame is the origin, or 0,0,0 for the
   /// altitude checks when the cloud is not placed on the earth).
   std::optional<FlightPlan> flight;
+  /// Wall time of each stage in the order run ("load", "map", "collision model",
+  /// "colliders", "particles", "route", "checks"), s; logged as each ends.
+  std::vector<std::pair<std::string, double>> stage_s;
+  std::vector<std::pair<std::string, double>> stage_cpu_s;  ///< the same stages' CPU time (all threads), s
   bool placed() const { return frame.origin.has_value(); }
 };
+
+/// Memory `nbv plan` takes per point of its cloud, bytes (measured on the survey block, peak
+/// resident over points; docs/benchmarks.md): a cloud whose header promises more points than
+/// the host's available memory holds at this rate is refused before it is read.
+inline constexpr std::size_t kPlanBytesPerPoint = 64;
 
 /// Runs the pipeline. Throws std::invalid_argument naming the value for a bad request: a box
 /// inverted or flat, a start outside the box or in an obstacle, a budget too short for any
 /// NBV, a route outside the altitude limits or the geofence; std::runtime_error for the cloud
-/// file (unreadable, no point in the box) and when no NBV is worth a flight.
+/// file (unreadable, no point in the box, more points than memory allows at
+/// kPlanBytesPerPoint) and when no NBV is worth a flight.
 PlannedFlight planFlight(const PlanRequest& request);
 
 /// "a,b,c[,...]" with exactly `count` finite numbers; std::invalid_argument quoting `what`

@@ -2,6 +2,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,13 @@ LoadedCloud loadCloud(const std::string& path, FileFrame frame = FileFrame::Auto
 
 /// Same, keeping only the points inside `box` (file coordinates); no point inside is an error.
 LoadedCloud loadCloud(const std::string& path, const Eigen::AlignedBox3d& box);
+
+/// How many points reading `path` may give, from its header alone (no point is read), so a
+/// caller can refuse a cloud larger than memory allows before loading it: PCD POINTS, PLY
+/// vertices, LAS/LAZ point count, each capped by what the file's size can hold; a text file's
+/// size over the shortest line ("0 0 0"). 0 when the header cannot tell (the loader then
+/// names the problem).
+std::uint64_t cloudPointBound(const std::string& path);
 
 /// Writes points to .pcd or .ply (binary, PCL) or .xyz (text), atomically (temp file +
 /// rename). std::runtime_error naming the path for another extension, no points, or a

@@ -48,4 +48,13 @@ class FusedCloud {
   std::size_t dropped_non_finite_ = 0;
 };
 
+/// The collider cloud of a whole recorded cloud at once (`nbv plan`): what a FusedCloud's
+/// colliderPoints() holds after insert(points) — the first point of each
+/// MapParams::collider_voxel voxel, in the points' order — without the dense cloud, which a
+/// plan does not use (at survey scale it held nearly every point, and its voxel set 2 GB).
+/// Contiguous chunks are de-duplicated on `threads` workers (0: all), then merged in order.
+/// Non-finite points are dropped; one beyond the grid's range throws std::invalid_argument.
+std::vector<Eigen::Vector3f> colliderCloud(const std::vector<Eigen::Vector3f>& points, const MapParams& params,
+                                           int threads = 0);
+
 }  // namespace mapping

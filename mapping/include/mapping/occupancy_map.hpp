@@ -121,6 +121,9 @@ class OccupancyMap {
   class Tree;
   struct Scratch;
   InsertStats apply(InsertStats stats);
+  /// insertOccupiedOnly for either point type, the cells found on every core.
+  template <class P>
+  InsertStats insertOccupied(const std::vector<P>& points);
 
   MapParams params_;
   std::shared_ptr<Tree> tree_;

@@ -54,6 +54,10 @@ struct MemoryEstimate {
 MemoryEstimate estimateMemory(const SimulationParams& params, const Box& box,
                               std::size_t colliders, Backend backend = Backend::Cpu);
 
+/// Memory the host can give without swapping (MemAvailable), bytes; 0 when unknown: what the
+/// CPU tables are checked against up front (and `nbv plan`'s cloud).
+std::size_t availableHostMemory();
+
 class NbvGenerator {
  public:
   /// Throws std::invalid_argument naming the field on bad params or box, std::runtime_error
