@@ -432,3 +432,14 @@ TEST(MissionConfig, TheRunSeedSeedsTheSimulationAndThePlanner) {
   EXPECT_EQ(run.planning.seed, 7u);
   EXPECT_EQ(run.coverage.seed, c.coverage.seed);  // every seed measured alike
 }
+
+TEST(BenchConfigs, TheSurveyPlansHaveAStepBudgetAndTheDenseOneTenMillionColliders) {
+  const fs::path dir = NBV_BENCH_CONFIG_DIR;
+  for (const char* name : {"plan_survey.yaml", "plan_survey_dense.yaml"}) {
+    const config::MissionConfig c = config::loadMissionConfig(dir / name);
+    EXPECT_EQ(c.particle.simulation.max_steps, 200u) << name;
+    EXPECT_DOUBLE_EQ(c.particle.simulation.max_time_ms, 0.0) << name;
+    EXPECT_EQ(c.mission.batteries, 4) << name;
+  }
+  EXPECT_FLOAT_EQ(config::loadMissionConfig(dir / "plan_survey_dense.yaml").particle.simulation.collider_min_distance, 0.12F);
+}

@@ -14,6 +14,7 @@
 
 #include "../support/las_file.hpp"
 #include "flight_plan/flight_planning.hpp"
+#include "plan_fixtures.hpp"
 
 namespace {
 
@@ -26,44 +27,13 @@ struct Hole {
 
 /// A 6 m x 6 m ground plane at z = 1 m, 0.3 m spacing, with square holes, as an .xyz file.
 fs::path writeGround(const fs::path& dir, const std::vector<Hole>& holes) {
-  fs::create_directories(dir);
-  const fs::path file = dir / "ground.xyz";
-  std::ofstream out(file);
-  out << "# test ground\n";
-  for (int i = 0; i <= 20; ++i) {
-    for (int j = 0; j <= 20; ++j) {
-      const double x = 0.3 * i, y = 0.3 * j;
-      bool in_hole = false;
-      for (const Hole& h : holes) in_hole |= std::abs(x - h.cx) < h.half && std::abs(y - h.cy) < h.half;
-      if (!in_hole) out << x << ' ' << y << " 1\n";
-    }
-  }
-  return file;
+  return plan_fixtures::writeGround(dir / "ground.xyz", 20, 20, [&](double x, double y) {
+    return std::any_of(holes.begin(), holes.end(),
+                       [&](const Hole& h) { return std::abs(x - h.cx) < h.half && std::abs(y - h.cy) < h.half; });
+  });
 }
 
-/// The parameters of tests/mission/data/plan_small.yaml: a small CPU simulation.
-config::MissionConfig smallConfig() {
-  config::MissionConfig c;
-  c.mission.flight_time_budget_s = 300.0;
-  c.mission.reserve_s = 30.0;
-  c.mission.min_gain_threshold = 3.0;
-  c.mission.takeoff_altitude_m = 5.0;
-  c.vehicle.size = {0.3, 0.3, 0.3};
-  c.vehicle.safety_margin = 0.2;
-  c.flight_export.min_altitude_m = 1.0;
-  c.particle.backend = nbv::Backend::Cpu;
-  nbv::SimulationParams& s = c.particle.simulation;
-  s.particle_count = 400;
-  s.max_steps = 1500;
-  s.view_lift = 2.5F;
-  s.view_lift_max = 4.5F;
-  s.view_clearance = 0.5F;
-  s.view_standoff = 0.5F;
-  s.merge_radius = 1.0F;
-  s.min_gain_events = 5;
-  s.check_interval = 50;
-  return c;
-}
+using plan_fixtures::smallConfig;
 
 class FlightPlanning : public ::testing::Test {
  protected:
@@ -460,7 +430,7 @@ TEST_F(FlightPlanning, EveryNbvIsSweptInPlaceAsTheClosedLoopSweepsIt) {
 }
 
 TEST(PlanMemory, ACloudLargerThanMemoryAllowsIsRefusedBeforeItIsReadWithTheFigures) {
-  // Four billion points in a sparse file (no disk used): 48 GB on disk, 256 GB to plan.
+  // Four billion points in a sparse file (no disk used): 48 GB on disk, 192 GB to plan.
   const std::uint64_t points = 4000000000ULL;
   if (nbv::availableHostMemory() >= points * flight_plan::kPlanBytesPerPoint) GTEST_SKIP() << "this host has the memory";
   const fs::path dir = fs::temp_directory_path() / "nbv_plan_memory";
@@ -477,7 +447,7 @@ TEST(PlanMemory, ACloudLargerThanMemoryAllowsIsRefusedBeforeItIsReadWithTheFigur
     ADD_FAILURE() << "no error";
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find(file.string() + ": its 4000000000 points need about 244141 MiB"), std::string::npos) << m;
+    EXPECT_NE(m.find(file.string() + ": its 4000000000 points need about 183105 MiB"), std::string::npos) << m;
     EXPECT_NE(m.find("MiB available"), std::string::npos) << m;
   }
   fs::remove_all(dir);

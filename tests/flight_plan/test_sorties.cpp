@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 
 #include "flight_plan/flight_planning.hpp"
 #include "flight_plan/sorties.hpp"
+#include "plan_fixtures.hpp"
 
 namespace {
 
@@ -113,53 +115,41 @@ namespace {
 
 /// A strip of ground 60 x 6 m at z = 1 m, 0.3 m spacing, with square holes 1.5 m wide at these x.
 fs::path writeStrip(const fs::path& dir, const std::vector<double>& holes_x) {
-  fs::create_directories(dir);
-  const fs::path file = dir / "strip.xyz";
-  std::ofstream out(file);
-  for (int i = 0; i <= 200; ++i) {
-    for (int j = 0; j <= 20; ++j) {
-      const double x = 0.3 * i, y = 0.3 * j;
-      bool hole = false;
-      for (double h : holes_x) hole |= std::abs(x - h) < 0.75 && std::abs(y - 3.0) < 0.75;
-      if (!hole) out << x << ' ' << y << " 1\n";
-    }
-  }
-  return file;
+  return plan_fixtures::writeGround(dir / "strip.xyz", 200, 20, [&](double x, double y) {
+    return std::any_of(holes_x.begin(), holes_x.end(),
+                       [&](double h) { return std::abs(x - h) < 0.75 && std::abs(y - 3.0) < 0.75; });
+  });
 }
 
+/// plan_small.yaml's mission with more particles, a short reserve and a step budget (not a
+/// wall-time one: both plans of a test find the same NBVs).
 config::MissionConfig stripConfig() {
-  config::MissionConfig c;
+  config::MissionConfig c = plan_fixtures::smallConfig();
   c.mission.reserve_s = 10.0;
-  c.mission.min_gain_threshold = 3.0;
-  c.mission.takeoff_altitude_m = 5.0;
-  c.vehicle.size = {0.3, 0.3, 0.3};
-  c.vehicle.safety_margin = 0.2;
-  c.flight_export.min_altitude_m = 1.0;
-  c.particle.backend = nbv::Backend::Cpu;
-  nbv::SimulationParams& s = c.particle.simulation;
-  s.particle_count = 4000;
-  s.max_steps = 1500;
-  s.view_lift = 2.5F;
-  s.view_lift_max = 4.5F;
-  s.view_clearance = 0.5F;
-  s.view_standoff = 0.5F;
-  s.merge_radius = 1.0F;
-  s.min_gain_events = 5;
-  s.check_interval = 50;
+  c.particle.simulation.particle_count = 4000;
+  c.particle.simulation.max_steps = 200;
+  c.particle.simulation.max_time_ms = 0.0;
   return c;
+}
+
+/// A plan over the strip with gaps at x = 8, 30 and 52 m, the strip written into a fresh `dir`;
+/// from (1, 1, 5), unless the test sets a landing site.
+flight_plan::PlanRequest stripRequest(const fs::path& dir) {
+  fs::remove_all(dir);
+  flight_plan::PlanRequest request;
+  request.cloud = writeStrip(dir, {8.0, 30.0, 52.0}).string();
+  request.box = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(60, 6, 7));
+  request.start = Eigen::Vector3d(1, 1, 5);
+  request.config = stripConfig();
+  return request;
 }
 
 }  // namespace
 
 TEST(PlanSorties, GapsTooFarApartForOneBatteryAreFlownInSortiesEachWithinItsBattery) {
   const fs::path dir = fs::temp_directory_path() / "nbv_plan_sorties";
-  fs::remove_all(dir);
-  flight_plan::PlanRequest request;
-  request.cloud = writeStrip(dir, {8.0, 30.0, 52.0}).string();
-  request.box = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(60, 6, 7));
-  request.start = Eigen::Vector3d(1, 1, 5);
+  flight_plan::PlanRequest request = stripRequest(dir);
   request.origin = flight_plan::GeodeticOrigin{52.0, 5.0, 10.0};
-  request.config = stripConfig();
   // One battery that holds the whole tour first: its time, and the NBVs worth flying.
   request.config.mission.flight_time_budget_s = 2000.0;
   const flight_plan::PlannedFlight whole = flight_plan::planFlight(request);
@@ -200,12 +190,7 @@ TEST(PlanSorties, GapsTooFarApartForOneBatteryAreFlownInSortiesEachWithinItsBatt
 
 TEST(PlanSorties, TooFewBatteriesLeaveTheLeastValuableOutWithTheReason) {
   const fs::path dir = fs::temp_directory_path() / "nbv_plan_sorties_few";
-  fs::remove_all(dir);
-  flight_plan::PlanRequest request;
-  request.cloud = writeStrip(dir, {8.0, 30.0, 52.0}).string();
-  request.box = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(60, 6, 7));
-  request.start = Eigen::Vector3d(1, 1, 5);
-  request.config = stripConfig();
+  flight_plan::PlanRequest request = stripRequest(dir);
   request.config.mission.flight_time_budget_s = 2000.0;
   const flight_plan::PlannedFlight whole = flight_plan::planFlight(request);
   request.config.mission.flight_time_budget_s = 0.6 * whole.flight_time_s + request.config.mission.reserve_s;
@@ -214,7 +199,8 @@ TEST(PlanSorties, TooFewBatteriesLeaveTheLeastValuableOutWithTheReason) {
   EXPECT_LE(split.sorties.size(), 2u);
   std::size_t flown = 0;
   for (const flight_plan::PlannedSortie& s : split.sorties) flown += s.route.order.size();
-  EXPECT_EQ(flown + split.dropped.size(), whole.route.order.size() + whole.dropped.size());
+  EXPECT_EQ(flown + split.dropped.size(), split.nbvs.viewpoints.size()) << "each NBV flown or dropped";
+  EXPECT_EQ(split.nbvs.viewpoints.size(), whole.nbvs.viewpoints.size());
   for (const flight_plan::DroppedView& d : split.dropped) {
     if (d.reason.find("mission.batteries") != std::string::npos) {
       fs::remove_all(dir);
@@ -227,12 +213,9 @@ TEST(PlanSorties, TooFewBatteriesLeaveTheLeastValuableOutWithTheReason) {
 
 TEST(PlanSorties, EverySortieTakesOffAndLandsAtTheLandingSite) {
   const fs::path dir = fs::temp_directory_path() / "nbv_plan_sorties_landing";
-  fs::remove_all(dir);
-  flight_plan::PlanRequest request;
-  request.cloud = writeStrip(dir, {8.0, 30.0, 52.0}).string();
-  request.box = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(60, 6, 7));
+  flight_plan::PlanRequest request = stripRequest(dir);
+  request.start.reset();
   request.landing = Eigen::Vector3d(45, 1, 1);  // on the ground, far from the box's corner
-  request.config = stripConfig();
   request.config.mission.flight_time_budget_s = 90.0;  // the whole tour takes 120 s
   request.config.mission.batteries = 4;
   const flight_plan::PlannedFlight f = flight_plan::planFlight(request);
