@@ -130,7 +130,7 @@ struct PlannedFlight {
 /// Memory `nbv plan` takes per point of its cloud, bytes (measured on the survey block, peak
 /// resident over points; docs/benchmarks.md): a cloud whose header promises more points than
 /// the host's available memory holds at this rate is refused before it is read.
-inline constexpr std::size_t kPlanBytesPerPoint = 64;
+inline constexpr std::size_t kPlanBytesPerPoint = 48;
 
 /// Runs the pipeline. Throws std::invalid_argument naming the value for a bad request: a box
 /// inverted or flat, a start outside the box or in an obstacle, a budget too short for any
