@@ -6,6 +6,8 @@ add_library(nbv_sim_world
   src/world_io.cpp
   src/procedural.cpp
   src/procedural_town.cpp
+  src/fuel_scenes.cpp
+  src/maze.cpp
   src/trajectory.cpp
   src/vehicle.cpp
   src/sensor.cpp

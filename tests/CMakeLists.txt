@@ -22,6 +22,7 @@ nbv_add_test(test_sim_world SOURCES
   sim_world/test_catalog.cpp
   sim_world/test_world.cpp
   sim_world/test_worlds.cpp
+  sim_world/test_fuel_scenes.cpp
   sim_world/test_sensor.cpp
   sim_world/test_vehicle.cpp
   sim_world/test_coverage.cpp
@@ -34,6 +35,7 @@ nbv_add_test(test_mapping SOURCES
   mapping/test_collision_model.cpp
   mapping/test_cloud_io.cpp
   mapping/test_frontiers.cpp
+  mapping/test_frontier_structure.cpp
   LIBS nbv::mapping nbv::octomap)
 # LAZ decoding against an independent decoder: laz-perf (tests/file_formats/laz, a test-time
 # tool that scripts/install-deps.sh installs) decodes the committed LAZ fixtures to LAS first.
@@ -71,7 +73,9 @@ nbv_add_test(test_mission SOURCES
   mission/test_exploration_mission.cpp
   mission/test_nbvp_strategy.cpp
   mission/test_particle_strategy.cpp
+  mission/test_fuel_strategy.cpp
   LIBS nbv::mission nlohmann_json::nlohmann_json)
+target_compile_definitions(test_mission PRIVATE NBV_BENCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/bench")
 nbv_add_test(test_crash_safety SOURCES mission/test_crash_safety.cpp
              LIBS nbv::mapping nlohmann_json::nlohmann_json)
 target_compile_definitions(test_crash_safety PRIVATE NBV_EXECUTABLE="$<TARGET_FILE:nbv>"

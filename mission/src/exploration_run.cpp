@@ -70,6 +70,7 @@ MissionResult ExplorationRun::run(const std::optional<MissionSnapshot>& resume,
     checkpointIfDue(checkpoint);
     result_.termination = exploreRound();
   }
+  result_.exploration_time_s = flight_.t();
   spdlog::info("[{:7.1f} s] exploration ends: {}", flight_.t(), result_.termination);
   returnAndLand(result_.termination);
   finish();
@@ -153,6 +154,10 @@ bool ExplorationRun::onlyTimeToGetHome(const Eigen::Vector3d& p, double t) const
 
 void ExplorationRun::armTurnBack() {
   flight_.setTurnBack([this](const Eigen::Vector3d& p, double t) { return onlyTimeToGetHome(p, t); });
+  flight_.setReplanDue([this](const VehicleState& now, double flown_s) {
+    MapState state{map_, flight_.collision(), cloud_, box_, flight_.frontiers()};
+    return strategy_->replanDue(state, now, flown_s);
+  });
 }
 
 bool ExplorationRun::swapBattery() {
@@ -267,6 +272,7 @@ std::string ExplorationRun::exploreRound() {
 void ExplorationRun::returnAndLand(const std::string& ended_by) {
   enter(MissionPhase::ReturnHome);
   flight_.setTurnBack({});  // the way home is what the reserve is kept for
+  flight_.setReplanDue({});
   flight_.escapeToFreeSpace(config_.loop.escape_radius_m);
   Sortie& sortie = result_.sorties.back();
   // Retraced, if it comes to that, over this sortie's poses only: they end at home.

@@ -91,11 +91,33 @@ bool Flight::fly(const planning::Route& route, const char* phase, bool revalidat
   const double period = 1.0 / sensor_->rateHz();
   // The first check is at the start: a round planned ahead saw the map as it was before the
   // end of the last route.
-  double next_check = t0;
+  double next_check = t0, next_replan_check = t0;
   bool completed = true;
+  // Where the route ends: its last waypoint, or an earlier one where the strategy asked to
+  // plan again.
+  std::size_t stop = route.waypoints.size() - 1;
+  double t_stop = traj.endTime();
+  const bool plans_ahead = ahead != nullptr;
   double ts = t0;
-  for (; ts < traj.endTime(); ts += period) {
+  for (; ts < t_stop; ts += period) {
     sense(traj, ts);
+    const bool planning_ahead = plans_ahead && !ahead;
+    if (revalidate && replan_due_ && !planning_ahead && stop + 1 == route.waypoints.size() && ts >= next_replan_check) {
+      next_replan_check += config_.loop.scan_batch_s;
+      const sim_world::Pose now = traj.estimatedPose(ts);
+      if (replan_due_({now.position, now.yaw, ts}, ts - t0)) {
+        std::size_t next = 1;
+        while (next < stop && t0 + route.waypoints[next].t <= ts) ++next;
+        if (next < stop) {
+          stop = next;
+          t_stop = t0 + route.waypoints[next].t;
+          ++result_.replans_asked;
+          spdlog::info("[{:7.1f} s] the strategy plans again: route ends at waypoint {}", ts, next);
+        } else {
+          next_replan_check = t_stop;  // the route ends at its next waypoint anyway
+        }
+      }
+    }
     if (revalidate && ts >= next_check) {
       next_check += config_.loop.revalidate_interval_s;
       if (turn_back_ && turn_back_(traj.estimatedPose(ts).position, ts)) {
@@ -112,14 +134,14 @@ bool Flight::fly(const planning::Route& route, const char* phase, bool revalidat
       }
     }
     // At the last scan at the latest: a lead shorter than the scan period would pass between two.
-    if (ahead && (traj.endTime() - ts <= ahead->lead_s || ts + period >= traj.endTime())) {
+    if (ahead && (t_stop - ts <= ahead->lead_s || ts + period >= t_stop)) {
       fuse();
-      const planning::Waypoint& end = route.waypoints.back();
-      ahead->start({end.position, end.yaw, traj.endTime()});
+      const planning::Waypoint& end = route.waypoints[stop];
+      ahead->start({end.position, end.yaw, t_stop});
       ahead = nullptr;
     }
   }
-  const double t_end = completed ? traj.endTime() : ts;
+  const double t_end = completed ? t_stop : ts;
   moveTo(traj.pose(t_end));
   fuse();
   result_.time_s[phase] += pose_.t - t0;

@@ -13,6 +13,8 @@ const std::vector<WorldEntry>& catalog() {
        "survey scale, 512 x 512 x 48 m: a town of 36 m blocks (courtyards, towers, arcades, canopies, "
        "parks) at a forest edge",
        true},
+      {"fuel_bridge", "FUEL's Bridge scene, 10 x 20 x 5 m: a deck on piers over crates (bench/explore_fuel.yaml)"},
+      {"fuel_maze", "FUEL's Large Maze, 20 x 80 x 3 m: corridors 4 m wide, walls to the top (bench/explore_fuel.yaml)"},
   };
   return entries;
 }

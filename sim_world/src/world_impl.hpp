@@ -39,5 +39,8 @@ struct ProceduralScene {
 ProceduralScene buildProceduralScene(const std::string& name, unsigned seed);
 /// The survey-scale town at a forest edge (procedural_town.cpp).
 ProceduralScene townScene(unsigned seed);
+/// FUEL's benchmark scenes at their boxes' size (fuel_scenes.cpp).
+ProceduralScene fuelBridge(unsigned seed);
+ProceduralScene fuelMaze(unsigned seed);
 
 }  // namespace sim_world

@@ -44,7 +44,8 @@ class ExplorationRun {
 
   void takeOffAndScan();
 
-  /// The budget rule cuts routes short from now on (not on the way home).
+  /// The budget rule cuts routes short from now on (not on the way home), and the strategy may
+  /// ask to plan again along them: at take-off and after every battery swap.
   void armTurnBack();
 
   /// When a battery is left: lands at home, swaps the battery, takes off again; false (and
