@@ -8,6 +8,7 @@ add_library(nbv_sim_world
   src/start.cpp
   src/procedural.cpp
   src/indoor_scenes.cpp
+  src/procedural_town.cpp
   src/fuel_scenes.cpp
   src/maze.cpp
   src/trajectory.cpp

@@ -11,7 +11,7 @@ function(nbv_add_test name)
                        PROPERTIES LABELS ${name} TIMEOUT 600 ${T_PROPERTIES})
 endfunction()
 
-nbv_add_test(test_nbv SOURCES nbv/test_grid.cpp nbv/test_cuda_device.cpp nbv/test_generator.cpp
+nbv_add_test(test_nbv SOURCES nbv/test_grid.cpp nbv/test_cuda_device.cpp nbv/test_generator.cpp nbv/test_tiling.cpp
              LIBS nbv::core_internals)
 if(NBV_HAVE_CUDA)
   target_sources(test_nbv PRIVATE nbv/grid_kernel_probe.cu)
@@ -65,6 +65,7 @@ nbv_add_test(test_flight_plan SOURCES
   flight_plan/test_flight_export.cpp
   flight_plan/test_flight_planning.cpp
   flight_plan/test_georeference.cpp
+  flight_plan/test_sorties.cpp
   LIBS nbv::flight_plan nbv::mapping nlohmann_json::nlohmann_json PROJ::proj nbv::geographiclib PkgConfig::LIBZIP
        LibXml2::LibXml2)
 nbv_add_test(test_mission SOURCES

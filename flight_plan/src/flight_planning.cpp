@@ -1,8 +1,10 @@
 #include "flight_plan/flight_planning.hpp"
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -17,6 +19,7 @@
 #include "planning/route_planner.hpp"
 #include "planning/route_validator.hpp"
 #include "planning/trajectory.hpp"
+#include "flight_plan/sorties.hpp"
 
 namespace flight_plan {
 
@@ -231,6 +234,48 @@ std::string frameNote(const CloudFrame& f) {
   return note + "; heights in the datum: " + f.vertical_datum + ".";
 }
 
+/// The process's CPU time (user and system, all threads), s.
+double cpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) + 1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+/// Logs each stage of a plan with its wall and CPU time as it ends (on a shared machine the
+/// CPU time is the figure that does not depend on the others' load; CPU over wall near the
+/// core count says the stage used them all), and keeps them (PlannedFlight::stage_s, stage_cpu_s).
+class StageClock {
+ public:
+  explicit StageClock(PlannedFlight& out) : out_(out) {}
+  void done(const char* stage) {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count(), cpu = cpuSeconds();
+    out_.stage_s.emplace_back(stage, s);
+    out_.stage_cpu_s.emplace_back(stage, cpu - last_cpu_);
+    spdlog::info("plan: stage {} took {:.1f} s (CPU {:.1f} s)", stage, s, cpu - last_cpu_);
+    last_ = now;
+    last_cpu_ = cpu;
+  }
+
+ private:
+  PlannedFlight& out_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  double last_cpu_ = cpuSeconds();
+};
+
+/// Refuses, before reading it, a cloud whose points would not fit the host's memory.
+void requireMemoryForCloud(const std::string& path) {
+  const std::uint64_t points = mapping::cloudPointBound(path);
+  const double need = double(points) * double(kPlanBytesPerPoint);
+  const std::size_t free = nbv::availableHostMemory();
+  if (free == 0 || need <= double(free)) return;
+  throw std::runtime_error(path + ": its " + std::to_string(points) + " points need about " +
+                           std::to_string(std::llround(need / 1048576.0)) + " MiB to plan (" +
+                           std::to_string(kPlanBytesPerPoint) + " bytes a point: the cloud while it is read, the map, "
+                           "the collider cloud) but the host has " + std::to_string(free / 1048576) +
+                           " MiB available: split or thin the cloud (--bbox crops only after reading it all)");
+}
+
 /// The cloud in the plan's local ENU frame, and how file coordinates map to it.
 class LocalCloud {
  public:
@@ -320,12 +365,21 @@ std::vector<Eigen::Vector3f> boxedCloud(const PlanRequest& request, LocalCloud& 
   return inside;
 }
 
-/// The start (given or the default), checked against the box and the map, and home under it.
-void placeStartAndHome(const std::optional<Eigen::Vector3d>& start, const config::MissionConfig& config,
-                       const mapping::CollisionModel& model, const std::vector<Eigen::Vector3f>& points,
-                       PlannedFlight& out) {
-  out.start = start ? *start : defaultStart(points, out.box, config);
-  const std::string name = start ? "the start" : "the default start (pass --start)";
+/// The start above a landing site: take-off altitude over it, under the ceiling.
+Eigen::Vector3d startAbove(const Eigen::Vector3d& landing, const Eigen::AlignedBox3d& box, const config::MissionConfig& config) {
+  const double top = box.max().z() - config.vehicle.inflatedHalfExtents().z() - 0.1;
+  return {landing.x(), landing.y(), std::min(landing.z() + config.mission.takeoff_altitude_m, top)};
+}
+
+/// The start (given, above the landing site, or the default), checked against the box and the
+/// map, and home under it.
+void placeStartAndHome(const std::optional<Eigen::Vector3d>& start, const std::optional<Eigen::Vector3d>& landing,
+                       const config::MissionConfig& config, const mapping::CollisionModel& model,
+                       const std::vector<Eigen::Vector3f>& points, PlannedFlight& out) {
+  out.start = landing ? startAbove(*landing, out.box, config) : start ? *start : defaultStart(points, out.box, config);
+  const std::string name = landing ? "the start above --landing " + describe(*landing)
+                           : start ? "the start"
+                                   : "the default start (pass --start)";
   if (!out.box.contains(out.start)) {
     throw std::invalid_argument(name + " " + describe(out.start) + " is outside the box " + describe(out.box));
   }
@@ -358,14 +412,17 @@ void placeStartAndHome(const std::optional<Eigen::Vector3d>& start, const config
 
 /// Pours the particles over the cloud's colliders from the start; returns the NBVs worth a
 /// flight (gain >= mission.min_gain_threshold), the others go to `out.dropped`.
-std::vector<nbv::Viewpoint> findNbvs(const PlanRequest& request, const config::MissionConfig& config, PlannedFlight& out) {
-  mapping::FusedCloud fused(config.map);
-  fused.insert(out.cloud);
+std::vector<nbv::Viewpoint> findNbvs(const PlanRequest& request, const config::MissionConfig& config, PlannedFlight& out,
+                                     StageClock& clock) {
+  out.colliders = mapping::colliderCloud(out.cloud, config.map, config.particle.simulation.cpu_threads);
   auto generator = nbv::NbvGenerator::create(config.particle.backend, config.particle.simulation,
                                              nbv::Box{out.box.min().cast<float>(), out.box.max().cast<float>()});
-  generator->addColliders(fused.takeNewColliderPoints());
+  generator->addColliders(out.colliders);
+  spdlog::info("plan: {} collider points ({} kept by the particles' simulation)", out.colliders.size(),
+               generator->colliderCount());
+  clock.done("colliders");
   out.nbvs = generator->run(out.start.cast<float>());
-  out.colliders = fused.colliderPoints();
+  clock.done("particles");
   out.gain_cells = generator->gainCells();
   out.gain_cell_size = config.particle.simulation.gain_cell_horizontal;
   spdlog::info("plan: {} NBVs after {} steps on {} ({:.0f} ms)", out.nbvs.viewpoints.size(), out.nbvs.steps,
@@ -387,6 +444,64 @@ std::vector<nbv::Viewpoint> findNbvs(const PlanRequest& request, const config::M
                              " particles, below mission.min_gain_threshold " + formatNumber(threshold));
   }
   return worth;
+}
+
+/// The NBVs worth flying split over mission.batteries sorties (sorties.hpp); `out.route` gets
+/// them one after another, `out.dropped` what planning and the batteries left out.
+void planSortiesOf(const mapping::CollisionModel& model, const std::vector<nbv::Viewpoint>& worth,
+                   const config::MissionConfig& config, PlannedFlight& out) {
+  std::vector<planning::DroppedNbv> dropped;
+  const SplitLimits limits{out.budget_s, config.mission.batteries, config.mission.battery_swap_s};
+  for (SortieRoute& s : planSorties(model, out.start, worth, config, limits, dropped)) {
+    PlannedSortie sortie;
+    sortie.route = std::move(s.plan);
+    out.sorties.push_back(std::move(sortie));
+  }
+  for (const planning::DroppedNbv& d : dropped) {
+    const auto v = std::find_if(worth.begin(), worth.end(), [&](const nbv::Viewpoint& x) { return x.rank == d.rank; });
+    out.dropped.push_back({d.rank, v == worth.end() ? 0.0 : v->gain, d.reason});
+  }
+  // One after another, for route.json and the report: each sortie's times follow the last's.
+  out.route.route = planning::startRoute(out.start, 0.0);
+  for (const PlannedSortie& sortie : out.sorties) {
+    const double t0 = out.route.route.flight_time_s;
+    for (std::size_t i = 1; i < sortie.route.route.waypoints.size(); ++i) {
+      planning::Waypoint w = sortie.route.route.waypoints[i];
+      w.t += t0;
+      out.route.route.waypoints.push_back(w);
+    }
+    out.route.route.flight_time_s += sortie.route.route.flight_time_s;
+    out.route.route.length_m += sortie.route.route.length_m;
+    out.route.order.insert(out.route.order.end(), sortie.route.order.begin(), sortie.route.order.end());
+  }
+  out.route.ordered = static_cast<int>(out.route.order.size());
+}
+
+/// plan_summary.json's stage_s: {"load": s, ...}.
+nlohmann::json stageSeconds(const std::vector<std::pair<std::string, double>>& stages) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [stage, s] : stages) out[stage] = std::round(s * 1000.0) / 1000.0;
+  return out;
+}
+
+/// The process's peak resident memory, bytes.
+std::size_t peakResidentBytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return std::size_t(usage.ru_maxrss) * 1024;  // kB on Linux
+}
+
+/// The exports' file stem of sortie k: mission-1, mission-2, ...; mission when there is one.
+std::string exportStem(const PlannedFlight& f, std::size_t k) {
+  return f.sorties.size() > 1 ? "mission-" + std::to_string(k + 1) : "mission";
+}
+
+/// The routes the vehicle flies: the sorties', or the one route.
+std::vector<const planning::RoutePlan*> flownRoutes(const PlannedFlight& out) {
+  if (out.sorties.empty()) return {&out.route};
+  std::vector<const planning::RoutePlan*> routes;
+  for (const PlannedSortie& s : out.sorties) routes.push_back(&s.route);
+  return routes;
 }
 }  // namespace
 
@@ -422,8 +537,8 @@ Eigen::AlignedBox3d parseBox(std::string_view text) {
   return box;
 }
 
-Eigen::Vector3d parsePosition(std::string_view text) {
-  const std::vector<double> v = parseNumberList(text, 3, "--start x,y,z");
+Eigen::Vector3d parsePosition(std::string_view text, const char* what) {
+  const std::vector<double> v = parseNumberList(text, 3, what);
   return {v[0], v[1], v[2]};
 }
 
@@ -449,11 +564,14 @@ nlohmann::json cloudFrameJson(const CloudFrame& f) {
 PlannedFlight planFlight(const PlanRequest& request) {
   config::MissionConfig config = config::withRunSeed(request.config);
   PlannedFlight out;
+  StageClock clock(out);
+  requireMemoryForCloud(request.cloud);
   LocalCloud cloud(request);
   out.frame = cloud.frame();
   out.cloud = boxedCloud(request, cloud, out.box);
   out.cloud_points = out.cloud.size();
   spdlog::info("plan: {} points of {} in the box {}", out.cloud.size(), request.cloud, describe(out.box));
+  clock.done("load");
   config.planning.box_min = config.map.box_min = out.box.min();
   config.planning.box_max = config.map.box_max = out.box.max();
 
@@ -461,11 +579,15 @@ PlannedFlight planFlight(const PlanRequest& request) {
   out.map = std::make_shared<mapping::OccupancyMap>(config.map);
   const mapping::OccupancyMap& map = *out.map;
   out.map->insertOccupiedOnly(out.cloud);
+  clock.done("map");
   const mapping::CollisionModel model(map, config.vehicle, mapping::UnknownPolicy::Optimistic);
   spdlog::info("plan: unknown space {}", unknownPolicyNote(config.vehicle));
+  clock.done("collision model");
   const std::optional<Eigen::Vector3d> start =
       request.start && request.input_frame == InputFrame::File ? cloud.toLocal(*request.start) : request.start;
-  placeStartAndHome(start, config, model, out.cloud, out);
+  const std::optional<Eigen::Vector3d> landing =
+      request.landing && request.input_frame == InputFrame::File ? cloud.toLocal(*request.landing) : request.landing;
+  placeStartAndHome(start, landing, config, model, out.cloud, out);
 
   // The budget the route may use: take-off climbs straight to the start, landing descends.
   const planning::FlightLimits& limits = config.planning.limits;
@@ -477,27 +599,59 @@ PlannedFlight planFlight(const PlanRequest& request) {
                                 " s is too short to reach any NBV: reserve, take-off and landing take it all");
   }
 
-  // The route, under the budget, back to the start; checked once more against the map.
-  const std::vector<nbv::Viewpoint> worth = findNbvs(request, config, out);
-  out.route = routeUnderBudget(model, out.start, worth, config, out.budget_s, out.dropped);
+  // The route, under the budget, back to the start (with several batteries, the sorties);
+  // checked once more against the map.
+  const std::vector<nbv::Viewpoint> worth = findNbvs(request, config, out, clock);
+  if (config.mission.batteries > 1) {
+    planSortiesOf(model, worth, config, out);
+  } else {
+    out.route = routeUnderBudget(model, out.start, worth, config, out.budget_s, out.dropped);
+  }
+  clock.done("route");
   const planning::RouteValidator validator(model, config.planning.motionResolution(map.resolution()));
-  if (const auto blocked = validator.firstBlocked(out.route.route)) {
-    throw std::runtime_error("the planned route collides with the map at segment " + std::to_string(blocked->segment));
+  const std::vector<const planning::RoutePlan*> flown = flownRoutes(out);
+  for (std::size_t k = 0; k < flown.size(); ++k) {
+    if (const auto blocked = validator.firstBlocked(flown[k]->route)) {
+      throw std::runtime_error("the planned route" + (out.sorties.empty() ? std::string() : " of sortie " + std::to_string(k + 1)) +
+                               " collides with the map at segment " + std::to_string(blocked->segment));
+    }
   }
   out.route.dropped.clear();
   for (const DroppedView& d : out.dropped) out.route.dropped.push_back({d.rank, d.reason});
-  out.flight_time_s = out.takeoff_s + out.route.route.flight_time_s +
-                      holdsTime(out.route.route, config.flight_export.nbv_hold_s) + out.landing_s;
 
   // Geofence and altitude limits (the frame only matters for heights over the ellipsoid).
-  out.flight = FlightPlan{out.route.route, out.box, out.home, cloud.earth(), limits, cloud.vertical(),
-                          frameNote(out.frame), {}};
-  for (const nbv::Viewpoint& v : out.nbvs.viewpoints) out.flight->gaps[v.rank] = v.gap.cast<double>();
+  const auto flightPlanOf = [&](const planning::Route& route) {
+    FlightPlan f{route, out.box, out.home, cloud.earth(), limits, cloud.vertical(), frameNote(out.frame), {}};
+    for (const nbv::Viewpoint& v : out.nbvs.viewpoints) f.gaps[v.rank] = v.gap.cast<double>();
+    return f;
+  };
+  const auto flightTimeOf = [&](const planning::Route& route) {
+    return out.takeoff_s + route.flight_time_s + holdsTime(route, config.flight_export.nbv_hold_s) + out.landing_s;
+  };
+  out.flight = flightPlanOf(flown.front()->route);
   // Absolute altitudes need the heights' datum placed: say so now, before any output.
   if (out.placed() && out.flight->heights && config.flight_export.altitude_frame == config::AltitudeFrame::Absolute)
     out.flight->heights->egm96Height(out.flight->frame.toGeodetic(out.home));
-  out.violations = checkFlightPlan(*out.flight, config.flight_export, out.budget_s);
-  requireFlyable(*out.flight, config.flight_export, out.budget_s);
+  if (out.sorties.empty()) {
+    out.flight_time_s = flightTimeOf(out.route.route);
+    out.violations = checkFlightPlan(*out.flight, config.flight_export, out.budget_s);
+    requireFlyable(*out.flight, config.flight_export, out.budget_s);
+    clock.done("checks");
+    return out;
+  }
+  for (std::size_t k = 0; k < out.sorties.size(); ++k) {
+    PlannedSortie& sortie = out.sorties[k];
+    sortie.flight = flightPlanOf(sortie.route.route);
+    sortie.flight_time_s = flightTimeOf(sortie.route.route);
+    out.flight_time_s += sortie.flight_time_s;
+    sortie.violations = checkFlightPlan(*sortie.flight, config.flight_export, out.budget_s);
+    for (Violation v : sortie.violations) {
+      v.message = "sortie " + std::to_string(k + 1) + ": " + v.message;
+      out.violations.push_back(v);
+    }
+    requireFlyable(*sortie.flight, config.flight_export, out.budget_s);
+  }
+  clock.done("checks");
   return out;
 }
 
@@ -518,9 +672,23 @@ nlohmann::json planSummaryJson(const PlannedFlight& f, const PlanRequest& reques
   for (const Violation& v : f.violations) violations.push_back(v.message);
   const nlohmann::json frame = cloudFrameJson(f.frame);
   nlohmann::json exports = nlohmann::json::array({"nbvs.json", "route.json", "plan_summary.json", "map.bt", "report.html"});
-  if (f.placed()) {
+  nlohmann::json sorties = nlohmann::json::array();
+  for (std::size_t k = 0; k < f.sorties.size(); ++k) {
+    const PlannedSortie& s = f.sorties[k];
+    nlohmann::json files = nlohmann::json::array();
+    if (f.placed())
+      for (const std::string& name : flightExportFiles(exportStem(f, k))) files.push_back(name), exports.push_back(name);
+    sorties.push_back({{"sortie", k + 1},
+                       {"nbvs_flown", s.route.order},
+                       {"flight_time_s", s.flight_time_s},
+                       {"route_time_s", s.route.route.flight_time_s},
+                       {"length_m", s.route.route.length_m},
+                       {"files", files}});
+  }
+  if (f.placed() && f.sorties.empty()) {
     for (const char* name : kFlightExportFiles) exports.push_back(name);
   }
+  const double swaps = f.sorties.empty() ? 0.0 : double(f.sorties.size() - 1) * c.mission.battery_swap_s;
   return {{"cloud", request.cloud},
           {"cloud_points", f.cloud_points},
           {"box", {{"min", vec(f.box.min())}, {"max", vec(f.box.max())}, {"derived", !request.box.has_value()}}},
@@ -541,7 +709,14 @@ nlohmann::json planSummaryJson(const PlannedFlight& f, const PlanRequest& reques
           {"length_m", f.route.route.length_m},
           {"budget", {{"flight_time_budget_s", c.mission.flight_time_budget_s},
                       {"reserve_s", c.mission.reserve_s},
-                      {"route_budget_s", f.budget_s}}},
+                      {"route_budget_s", f.budget_s},
+                      {"batteries", c.mission.batteries},
+                      {"battery_swap_s", c.mission.battery_swap_s}}},
+          {"sorties", sorties},
+          {"stage_s", stageSeconds(f.stage_s)},
+          {"stage_cpu_s", stageSeconds(f.stage_cpu_s)},
+          {"peak_rss_bytes", peakResidentBytes()},
+          {"total_time_s", f.flight_time_s + swaps},
           {"violations", violations},
           {"files", exports},
           {"geodetic_exports", f.placed() ? "written" : "not written: the cloud names no CRS and no --origin was given "
@@ -556,12 +731,23 @@ void writePlanOutputs(const std::filesystem::path& dir, const PlannedFlight& fli
   file_formats::writeFileAtomically(dir / "nbvs.json", nbvs.dump(2) + "\n");
   nlohmann::json route = nlohmann::json::parse(planning::routeToJson(flight.route, request.config.vehicle));
   route["frame"] = frame;
+  if (!flight.sorties.empty()) {
+    route["sorties"] = nlohmann::json::array();
+    for (const PlannedSortie& s : flight.sorties) {
+      nlohmann::json one = nlohmann::json::parse(planning::routeToJson(s.route, request.config.vehicle));
+      route["sorties"].push_back({{"waypoints", one["waypoints"]}, {"flight_time_s", s.flight_time_s},
+                                  {"length_m", one["length_m"]}, {"nbvs", s.route.order}});
+    }
+  }
   file_formats::writeFileAtomically(dir / "route.json", route.dump(2) + "\n");
   const nlohmann::json summary = planSummaryJson(flight, request);
   file_formats::writeFileAtomically(dir / "plan_summary.json", summary.dump(2) + "\n");
   flight.map->save((dir / "map.bt").string());
-  if (flight.placed()) {
+  if (flight.placed() && flight.sorties.empty()) {
     writeFlightExports(dir, flight.flight.value(), request.config.flight_export);
+  } else if (flight.placed()) {
+    for (std::size_t k = 0; k < flight.sorties.size(); ++k)
+      writeFlightExports(dir, *flight.sorties[k].flight, request.config.flight_export, exportStem(flight, k));
   } else {
     spdlog::warn("plan: the cloud names no CRS and no --origin was given: nbvs.json, route.json and the report "
                  "are written, the flight-controller missions (mission.plan, .waypoints, .kml, .geojson, .kmz) are not");

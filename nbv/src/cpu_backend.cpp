@@ -157,24 +157,12 @@ class CpuGenerator final : public GeneratorBase {
   double stage_ms_[kStages] = {};
 };
 
-/// Memory the host can give without swapping (MemAvailable), bytes; 0 when unknown.
-std::size_t availableHostMemory() {
-  std::ifstream meminfo("/proc/meminfo");
-  std::string key;
-  std::size_t kib = 0;
-  while (meminfo >> key >> kib) {
-    if (key == "MemAvailable:") return kib * 1024;
-    meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
-  }
-  return 0;
-}
-
 }  // namespace
 
-std::unique_ptr<NbvGenerator> makeCpuGenerator(const SimulationParams& params, const Box& box) {
+std::unique_ptr<GeneratorBase> makeCpuGenerator(const SimulationParams& params, const Box& box) {
   // The tables are allocated up front: refuse, with the numbers, what the host cannot hold,
   // rather than be killed for memory (or swap for minutes) midway.
-  const MemoryEstimate need = estimateMemory(params, box, 0);
+  const MemoryEstimate need = estimateBoxMemory(params, box, 0, Backend::Cpu);
   const std::size_t free = availableHostMemory();
   if (free > 0 && need.total() > free) {
     std::ostringstream msg;
@@ -188,3 +176,18 @@ std::unique_ptr<NbvGenerator> makeCpuGenerator(const SimulationParams& params, c
 }
 
 }  // namespace nbv::detail
+
+namespace nbv {
+
+std::size_t availableHostMemory() {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  std::size_t kib = 0;
+  while (meminfo >> key >> kib) {
+    if (key == "MemAvailable:") return kib * 1024;
+    meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return 0;
+}
+
+}  // namespace nbv

@@ -332,6 +332,7 @@ ProceduralScene buildProceduralScene(const std::string& name, unsigned seed) {
   if (name == "quarry") return quarry(seed);
   if (name == "office") return indoorOffice(seed);
   if (name == "duplex") return indoorDuplex(seed);
+  if (name == "town") return townScene(seed);
   if (name == "fuel_bridge") return fuelBridge(seed);
   if (name == "fuel_maze") return fuelMaze(seed);
   std::ostringstream msg;

@@ -30,6 +30,11 @@ enum class SensorKind {
 struct MissionParams {
   double flight_time_budget_s = 900.0;  ///< battery: take-off to landing, s (15 min, the paper's)
   double reserve_s = 60.0;              ///< kept back beyond the flight home, s; < budget
+  /// Batteries the mission may fly, one sortie each: when the budget rule leaves only the way
+  /// home, the vehicle lands at home, its battery is swapped (battery_swap_s on the ground),
+  /// and it takes off again and goes on exploring, while batteries are left. 1 = one flight.
+  int batteries = 1;
+  double battery_swap_s = 300.0;  ///< on the ground at home between two sorties, s (mission time, not flight time)
   double takeoff_altitude_m = 25.0;     ///< climb above home before the initial scan (capped below the box top), m
   double coverage_target = 0.95;        ///< surface coverage that ends the mission, (0, 1]
   double min_gain_threshold = 10.0;     ///< ends when no NBV gains more, particles
@@ -51,6 +56,12 @@ struct LoopParams {
   double free_bubble_radius_m = 1.5;   ///< unknown space this close to home (then the top of the climb) is free, m
   double retrace_step_m = 5.0;         ///< retracing home, a path is tried this often, m
   double home_path_factor = 1.5;       ///< the way home is taken as this times the straight line
+  /// Farther than this from home, the path home is planned at the top of every round, and the
+  /// budget rule takes its flight time where it exceeds the straight-line rule's (streets
+  /// home in a town are longer than 1.5 times the straight line: a survey-scale flight spent
+  /// its reserve and 13 s more). Beyond the paper's 64 m box, so that its flights are as
+  /// before. m; 0 = never.
+  double way_home_check_m = 100.0;
   double escape_radius_m = 3.0;        ///< how far the vehicle may move to leave space seen late, m
   int max_empty_rounds = 2;            ///< rounds in a row with nowhere to go that end the mission
   double checkpoint_interval_s = 30.0; ///< mission time between checkpoints (`nbv explore --resume`), s; 0 = none

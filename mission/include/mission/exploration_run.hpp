@@ -40,14 +40,33 @@ class ExplorationRun {
 
   void enter(MissionPhase phase) const;
 
+  /// A new sortie: the climb from home to above it.
+  void takeOff();
+
   void takeOffAndScan();
+
+  /// The budget rule cuts routes short from now on (not on the way home), and the strategy may
+  /// ask to plan again along them: at take-off and after every battery swap.
+  void armTurnBack();
+
+  /// When a battery is left: lands at home, swaps the battery, takes off again; false (and
+  /// nothing done) when this sortie was the last.
+  bool swapBattery();
 
   void resumeFrom(const MissionSnapshot& snapshot);
 
-  /// Time to get home from p and land, with the straight line as a lower bound of the path.
+  /// Time to get home from p and land: the straight line times loop.home_path_factor, scaled
+  /// by how much longer the last measured way home took than that (measureWayHome).
   double timeHome(const Eigen::Vector3d& p) const;
 
-  /// The budget rule, between rounds and along every route: only the way home is left.
+  /// Plans the path home from where the vehicle is (as the way home would) and keeps how much
+  /// longer it takes to fly than timeHome's straight-line rule says: in a town the streets
+  /// home are longer than 1.5 times the straight line, and the reserve would be spent on them.
+  /// Map upkeep, not charged to a round.
+  void measureWayHome();
+
+  /// The budget rule, between rounds and along every route: only the way home is left of this
+  /// sortie's battery.
   bool onlyTimeToGetHome(const Eigen::Vector3d& p, double t) const;
 
   /// Why exploration ends before the next round; empty while it goes on.
@@ -70,7 +89,11 @@ class ExplorationRun {
   /// One round and the flight of its route; why exploration ends, or empty.
   std::string exploreRound();
 
-  void returnAndLand();
+  /// The way home and the landing; closes the sortie with why it ended.
+  void returnAndLand(const std::string& ended_by);
+
+  /// The result's totals once the vehicle is down for good.
+  void finish();
 
   const config::MissionConfig& config_;
   const config::MissionParams& mp_;
@@ -85,6 +108,7 @@ class ExplorationRun {
   std::optional<Round> ahead_;
   Flight::RoundAhead plan_ahead_;
   int failures_ = 0;  ///< rounds in a row with nowhere to go
+  double home_ratio_ = 1.0;  ///< the last measured way home over the straight-line rule's time, >= 1
   double next_checkpoint_t_ = 0.0;
 };
 
