@@ -5,6 +5,7 @@
     scripts/bench-rows.py --table rows.jsonl [rows.jsonl ...]   # the markdown table of the rows
     scripts/bench-rows.py --ratios particle rows.jsonl...   # its T95 against the best other planner's, by world
     scripts/bench-rows.py --bench [--tag K=V ...] BENCH.json... > rows.jsonl   # `nbv bench --json` files
+    scripts/bench-rows.py --variants rows.jsonl...   # scripts/ablation.sh's tables: rows by their variant tag
 
 A DIR argument stands for every */summary.json and *.json summary below it. Each row keeps
 what a table of docs/benchmarks.md reads: world, planner, seed, backend, final coverage,
@@ -105,6 +106,54 @@ def ratios(planner, files):
                   f"{', '.join(m + f'{r:.2f}' for r, m in rs)} | **{mean:.2f}** |")
 
 
+BASELINES = ("frontier", "nbvp")
+
+
+def variants(files):
+    """scripts/ablation.sh's tables from rows tagged variant=...: T95 by world and seed (a flight
+    that did not reach 95 % counts with its flight time, marked >), the mean against the
+    default variant's and, where baseline planners were flown, against the best baseline's of
+    each seed; then rounds by goal and compute per round by stage, over every flight."""
+    rows = load(files)
+    names = list(dict.fromkeys(r.get("variant", r["planner"]) for r in rows))
+    by = {(r.get("variant", r["planner"]), r["world"], r["seed"]): r for r in rows}
+    t95 = lambda r: (r["t95_s"], "") if r["t95_s"] is not None else (r["flight_time_s"], ">")
+    baselines = [n for n in names if n in BASELINES]
+    print("| world | variant | T95 s by seed | mean T95 s | / default's | / best baseline's (mean by seed) |")
+    print("|---|---|---|---|---|---|")
+    for world in sorted({r["world"] for r in rows}):
+        seeds = sorted({r["seed"] for r in rows if r["world"] == world})
+        means = {}
+        for n in names:
+            got = [(s, t95(by[(n, world, s)])) for s in seeds if (n, world, s) in by]
+            if not got:
+                continue
+            means[n] = sum(t for _, (t, _) in got) / len(got)
+            ratios = []
+            for s, (t, _) in got:
+                best = [t95(by[(b, world, s)])[0] for b in baselines if (b, world, s) in by and b != n]
+                if best:
+                    ratios.append(t / min(best))
+            vs_default = f"{means[n] / means['default']:.2f}" if "default" in means and n != "default" else ""
+            vs_best = f"{sum(ratios) / len(ratios):.2f}" if ratios and n not in BASELINES else ""
+            cells = ", ".join(f"{m}{t:.0f}" for _, (t, m) in got)
+            print(f"| {world} | {n} | {cells} | {means[n]:.0f} | {vs_default} | {vs_best} |")
+    stages = sorted({k for r in rows if r.get("variant", r["planner"]) not in BASELINES for k in r["compute_ms"]})
+    goals = sorted({k for r in rows for k in r["rounds_by_goal"]})
+    print()
+    print("| variant | flights | rounds | " + " | ".join(f"rounds to {g} %" for g in goals) +
+          " | round ms, mean | " + " | ".join(f"{k} ms" for k in stages) + " |")
+    print("|---|" + "---|" * (3 + len(goals) + len(stages)))
+    for n in names:
+        mine = [r for r in rows if r.get("variant", r["planner"]) == n]
+        rounds = sum(r["rounds"] for r in mine)
+        share = [100 * sum(r["rounds_by_goal"].get(g, 0) for r in mine) / max(rounds, 1) for g in goals]
+        mean_ms = sum(r["round_ms_mean"] * r["rounds"] for r in mine) / max(rounds, 1)
+        per_stage = [sum(r["compute_ms"].get(k, 0.0) for r in mine) / max(rounds, 1) for k in stages]
+        print(f"| {n} | {len(mine)} | {rounds} | " + " | ".join(f"{v:.0f}" for v in share) +
+              f" | {mean_ms:.0f} | " + " | ".join(f"{v:.1f}" for v in per_stage) + " |")
+
+
 def table(files):
     fmt = lambda v: "-" if v is None else f"{v:.0f}"
     print("| world | planner | seed | surface % | T50 s | T80 s | T95 s | flight s | path m | rounds | ms/round | collisions |")
@@ -123,12 +172,15 @@ def main():
     ap.add_argument("--table", action="store_true", help="print the markdown table of JSONL files")
     ap.add_argument("--ratios", metavar="PLANNER", help="PLANNER's T95 against the best other planner's")
     ap.add_argument("--bench", action="store_true", help="rows of `nbv bench --json` files")
+    ap.add_argument("--variants", action="store_true", help="scripts/ablation.sh's tables of JSONL files")
     ap.add_argument("paths", nargs="+")
     a = ap.parse_args()
     if a.table:
         return table(a.paths)
     if a.ratios:
         return ratios(a.ratios, a.paths)
+    if a.variants:
+        return variants(a.paths)
     tags = dict(t.split("=", 1) for t in a.tag)
     if a.bench:
         return bench_rows(a.paths, tags)

@@ -271,6 +271,9 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
   s.addChoice("backend", p.backend,
               {{"auto", nbv::Backend::Auto}, {"cpu", nbv::Backend::Cpu}, {"cuda", nbv::Backend::Cuda}},
               "where particles run: auto picks CUDA when a device answers")
+      .add("nbv_goals", p.nbv_goals,
+           "the particle NBVs are goals; false: the simulation is not run and the frontier goals and "
+           "fallback fly alone (an ablation)")
       .add("frontier_fallback", p.frontier_fallback,
            "fly to the nearest frontier when no NBV is worth it (regions without points)")
       .add("route_nbvs", p.route_nbvs,
@@ -312,6 +315,11 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
            "rays that count a view's unknown rise no higher above the horizontal; 90 = the whole sphere",
            "deg", Range::between(-90.0, 90.0))
       .check([&p] {
+        if (!p.nbv_goals && p.frontier_goals == 0 && !p.frontier_fallback) {
+          throw std::invalid_argument(
+              "nbv_goals: false, frontier_goals: 0 and frontier_fallback: false leave the particle strategy "
+              "no goal to fly to");
+        }
         if (p.frontier_goals > 0 && !p.route_by_unknown_in_view) {
           throw std::invalid_argument("frontier_goals (" + std::to_string(p.frontier_goals) +
                                       ") needs route_by_unknown_in_view: true (NBVs and frontiers are "

@@ -36,10 +36,13 @@ class ParticleStrategy : public ExplorationStrategy {
         fallback_(config.frontier, planning_),
         unknown_in_view_(params_.view_gain_rays, params_.view_gain_range_m, box, params_.view_gain_max_elevation_deg),
         box_{box.min().cast<float>(), box.max().cast<float>()},
-        generator_(nbv::NbvGenerator::create(params_.backend, params_.simulation, box_)) {}
+        generator_(params_.nbv_goals ? nbv::NbvGenerator::create(params_.backend, params_.simulation, box_)
+                                     : nullptr) {}
 
   std::string name() const override { return "particle"; }
-  std::string backend() const override { return generator_->backendName() + fell_back_; }
+  std::string backend() const override {
+    return generator_ ? generator_->backendName() + fell_back_ : "none (particle.nbv_goals: false)";
+  }
   bool readsFrontiers() const override { return params_.frontier_goals > 0 || params_.frontier_fallback; }
   double viewSweepDeg() const override { return params_.view_sweep_deg; }
   bool sweepsOnArrival() const override { return params_.view_sweep_on_arrival; }
@@ -60,19 +63,7 @@ class ParticleStrategy : public ExplorationStrategy {
     if (params_.frontier_goals > 0) {
       frontiers = std::async(std::launch::async, [&] { frontier_goals = frontierGoals(state, vehicle); });
     }
-    nbv::NbvResult result;
-    try {
-      if (round_ == params_.inject_backend_failure_round) {
-        throw std::runtime_error("injected backend failure (particle.inject_backend_failure_round)");
-      }
-      generator_->addColliders(state.cloud.takeNewColliderPoints());
-      out.compute_ms["colliders"] = watch.lap();
-      result = generator_->run(vehicle.position.cast<float>());
-    } catch (const std::runtime_error& e) {
-      fallBackToCpu(state, e.what());
-      result = generator_->run(vehicle.position.cast<float>());
-    }
-    out.compute_ms["nbv"] = watch.lap();
+    const nbv::NbvResult result = particleNbvs(state, vehicle, watch, out);
     if (frontiers.valid()) {
       frontiers.get();
       out.compute_ms["frontiers"] = watch.lap();
@@ -108,8 +99,8 @@ class ParticleStrategy : public ExplorationStrategy {
       out.goal = !route.order.empty() && route.order.front() >= first_frontier_rank ? "frontier" : "nbvs";
       remember(route, worth);
       out.note = std::to_string(route.ordered) + " of " + std::to_string(worth.size()) + " NBVs ordered, " +
-                 std::to_string(route.order.size()) + " flown to (" + result.backend + ", " +
-                 std::to_string(result.steps) + " steps)";
+                 std::to_string(route.order.size()) + " flown to (" +
+                 (generator_ ? result.backend + ", " + std::to_string(result.steps) + " steps" : "no particles") + ")";
     }
     if (!out.empty()) return out;
     if (!params_.frontier_fallback) {
@@ -119,13 +110,34 @@ class ParticleStrategy : public ExplorationStrategy {
     fell_back_this_plan_ = true;
     StrategyPlan frontier = fallback_.plan(state, vehicle);
     for (const auto& [stage, ms] : frontier.compute_ms) out.compute_ms[stage] += ms;
+    out.note = (frontier.empty() ? "no NBV worth flying to, and " : "no NBV worth flying to: ") + frontier.note;
     out.route = std::move(frontier.route);
     out.goal = frontier.goal;
-    out.note = (frontier.empty() ? "no NBV worth flying to, and " : "no NBV worth flying to: ") + frontier.note;
     return out;
   }
 
  private:
+
+  /// This round's particle NBVs (none with nbv_goals off: no simulation runs), the round's
+  /// colliders and simulation timed into `out`. A backend that fails is replaced by the CPU's.
+  nbv::NbvResult particleNbvs(MapState& state, const VehicleState& vehicle, Stopwatch& watch, StrategyPlan& out) {
+    if (!generator_) return {};
+    nbv::NbvResult result;
+    try {
+      if (round_ == params_.inject_backend_failure_round) {
+        throw std::runtime_error("injected backend failure (particle.inject_backend_failure_round)");
+      }
+      generator_->addColliders(state.cloud.takeNewColliderPoints());
+      out.compute_ms["colliders"] = watch.lap();
+      result = generator_->run(vehicle.position.cast<float>());
+    } catch (const std::runtime_error& e) {
+      fallBackToCpu(state, e.what());
+      result = generator_->run(vehicle.position.cast<float>());
+    }
+    out.compute_ms["nbv"] = watch.lap();
+    return result;
+  }
+
   /// The views that still show min_unknown_in_view unknown cells (with route_by_unknown_in_view
   /// their gain becomes that count), in order. One task per view: each casts hundreds of rays.
   std::vector<nbv::Viewpoint> seeingUnknown(const mapping::OccupancyMap& map, std::vector<nbv::Viewpoint> views) const {

@@ -190,6 +190,10 @@ TEST_F(ConfigFile, OutOfRangeValuesAreRejectedWithTheKeyPath) {
                 .find("particle: frontier_goals (24) needs route_by_unknown_in_view"),
             std::string::npos);
   EXPECT_EQ(rejection("particle:\n  route_by_unknown_in_view: false\n  frontier_goals: 0\n"), "");
+  EXPECT_NE(rejection("particle:\n  nbv_goals: false\n  frontier_goals: 0\n  frontier_fallback: false\n")
+                .find("particle: nbv_goals: false, frontier_goals: 0 and frontier_fallback: false leave"),
+            std::string::npos);
+  EXPECT_EQ(rejection("particle:\n  nbv_goals: false\n  frontier_goals: 0\n"), "") << "the frontier fallback alone";
   EXPECT_NE(rejection("export:\n  min_altitude_m: 50\n  max_altitude_m: 30\n")
                 .find("export: min_altitude_m (50) must be below max_altitude_m (30)"),
             std::string::npos);

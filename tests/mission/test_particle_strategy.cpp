@@ -154,4 +154,45 @@ TEST_F(HoleInTheGround, AViewShowingTooLittleUnknownIsNotFlownTo) {
   EXPECT_NE(too_little.note.find("unknown in view"), std::string::npos) << too_little.note;
 }
 
+// The ablation switch (particle.nbv_goals: false): the simulation does not run, so no round
+// has an NBV, a colliders or a simulation stage, and what the round flies to is a frontier
+// goal; with frontier_goals 0 too, the frontier fallback's. Run beside it, the default's
+// round on the same map simulates and finds the hole.
+TEST_F(HoleInTheGround, WithoutNbvGoalsNoSimulationRunsAndFrontiersAreFlown) {
+  mapping::Scan scan;  // free space around the vehicle, so that the map has frontiers
+  scan.origin = vehicle.position;
+  for (double x = 1.0; x <= 6.0; x += 0.5)
+    for (double y = 1.0; y <= 6.0; y += 0.5)
+      for (double z = 3.0; z <= 8.0; z += 0.5) scan.misses.emplace_back(x, y, z);
+  map.insertScan(scan);
+  collision.sync();
+  frontiers.update(map);
+  const auto planWith = [&](bool nbv_goals, int frontier_goals) {
+    c.particle.nbv_goals = nbv_goals;
+    c.particle.frontier_goals = frontier_goals;
+    c.particle.frontier_fallback = true;
+    particle = mission::makeStrategy("particle", c, box);
+    cloud = mapping::FusedCloud();  // the new strategy's particles are given every collider
+    cloud.insert(groundWithHole(nbv::colliderMinDistance(c.particle.simulation)));
+    return particle->plan(state, vehicle);
+  };
+  const mission::StrategyPlan with_nbvs = planWith(true, 24);
+  EXPECT_EQ(with_nbvs.compute_ms.count("nbv"), 1u);
+  ASSERT_FALSE(with_nbvs.viewpoints.empty()) << with_nbvs.note;
+  EXPECT_LT((with_nbvs.viewpoints.front().gap.head<2>() - Eigen::Vector2f(8, 8)).norm(), 1.5f) << "the hole";
+
+  for (const int frontier_goals : {24, 0}) {
+    const mission::StrategyPlan off = planWith(false, frontier_goals);
+    EXPECT_NE(particle->backend().find("none"), std::string::npos) << particle->backend();
+    ASSERT_GE(off.route.waypoints.size(), 2u) << off.note;
+    EXPECT_EQ(off.goal, "frontier") << off.note;
+    for (const char* stage : {"nbv", "colliders"}) EXPECT_EQ(off.compute_ms.count(stage), 0u) << stage;
+    EXPECT_EQ(off.best_gain, 0.0) << "no particle gain";
+    EXPECT_TRUE(off.viewpoints.empty()) << "no particle NBVs";
+    const bool fell_back = off.note.find("no NBV worth flying to: frontier cell") != std::string::npos;
+    EXPECT_EQ(fell_back, frontier_goals == 0) << off.note;
+    EXPECT_FALSE(cloud.takeNewColliderPoints().empty()) << "no simulation took the colliders";
+  }
+}
+
 }  // namespace

@@ -76,6 +76,13 @@ struct ParticleStrategyParams {
     p.max_steps = 1000;
     return p;
   }();
+  /// The particle NBVs as goals. false: no round flies to one and the simulation is not run
+  /// (nothing would read it: its compute is what the NBVs cost, so an ablation without them
+  /// saves it too); the frontier goals and the fallback fly alone. With frontier_goals 0 as
+  /// well, every round is the frontier fallback's (the frontier baseline's rule, with this
+  /// strategy's turn on arrival). An ablation switch (scripts/ablation.sh); to keep the
+  /// simulation running without its goals, raise mission.min_gain_threshold instead.
+  bool nbv_goals = true;
   bool frontier_fallback = true;  ///< fly to frontiers when no NBV is worth it
   /// A receding horizon: the route is flown up to its route_nbvs-th NBV, then the next round
   /// plans from there with what was seen on the way (gaps seen in passing are not flown to
