@@ -314,6 +314,12 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
       .add("frontier_goals", p.frontier_goals,
            "frontier cells spread over the map that join the NBVs as goals each round (needs "
            "route_by_unknown_in_view); 0 = frontiers only as the fallback", "", Range::atLeast(0))
+      .add("gap_weight", p.gap_weight,
+           "a goal's unknown in view is weighed by 1 + this x the share of the round's particle gain through gaps "
+           "its view sees (needs route_by_unknown_in_view); 0 = the unknown alone", "", Range::nonNegative())
+      .add("gap_weight_max_unknown", p.gap_weight_max_unknown,
+           "gap_weight applies only in rounds whose frontier goals all see fewer unknown cells (the late phase); "
+           "0 = every round", "cells", Range::nonNegative())
       .add("frontier_goal_spacing_m", p.frontier_goal_spacing_m, "frontier goals: one per cube of this edge",
            "m", Range::positive())
       .add("frontier_goal_standoff_m", p.frontier_goal_standoff_m,
@@ -336,6 +342,11 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
           throw std::invalid_argument("frontier_goals (" + std::to_string(p.frontier_goals) +
                                       ") needs route_by_unknown_in_view: true (NBVs and frontiers are "
                                       "weighed alike only by the unknown their views see)");
+        }
+        if (p.gap_weight > 0.0 && (!p.nbv_goals || !p.route_by_unknown_in_view)) {
+          throw std::invalid_argument("gap_weight (" + file_formats::formatNumber(p.gap_weight) +
+                                      ") needs nbv_goals: true (the particles' gaps) and route_by_unknown_in_view: "
+                                      "true (it weighs the unknown in view)");
         }
       });
   bindConfig(s.section("simulation", "the particle simulation (Adler et al.)"), p.simulation);

@@ -83,6 +83,8 @@ class ParticleStrategy : public ExplorationStrategy {
       frontier_goals[k].rank = first_frontier_rank + static_cast<int>(k);
       worth.push_back(frontier_goals[k]);
     }
+    const bool weighed = params_.gap_weight > 0.0 && lateRound(frontier_goals);
+    if (weighed) weighByGaps(state.map, result.viewpoints, worth);
     out.compute_ms["view gain"] = watch.lap();
     out.best_gain = result.viewpoints.empty() ? 0.0 : result.viewpoints.front().gain;
     out.viewpoints = result.viewpoints;
@@ -100,7 +102,8 @@ class ParticleStrategy : public ExplorationStrategy {
       remember(route, worth);
       out.note = std::to_string(route.ordered) + " of " + std::to_string(worth.size()) + " NBVs ordered, " +
                  std::to_string(route.order.size()) + " flown to (" +
-                 (generator_ ? result.backend + ", " + std::to_string(result.steps) + " steps" : "no particles") + ")";
+                 (generator_ ? result.backend + ", " + std::to_string(result.steps) + " steps" : "no particles") +
+                 (weighed ? ", goals weighed by the gaps" : "") + ")";
     }
     if (!out.empty()) return out;
     if (!params_.frontier_fallback) {
@@ -136,6 +139,39 @@ class ParticleStrategy : public ExplorationStrategy {
     }
     out.compute_ms["nbv"] = watch.lap();
     return result;
+  }
+
+  /// Whether gap_weight applies this round: every frontier goal sees fewer unknown cells than
+  /// gap_weight_max_unknown (their gains are that count), or that limit is 0.
+  bool lateRound(const std::vector<nbv::Viewpoint>& frontier_goals) const {
+    const double limit = params_.gap_weight_max_unknown;
+    return limit <= 0.0 || std::all_of(frontier_goals.begin(), frontier_goals.end(),
+                                       [&](const nbv::Viewpoint& g) { return g.gain < limit; });
+  }
+
+  /// Each goal's gain (the unknown its view shows) times 1 + gap_weight x the share of this
+  /// round's particle gain through gaps its view sees (within view_gain_range_m, in line of
+  /// sight). Gaps left out (flown to, unreachable) do not count.
+  void weighByGaps(const mapping::OccupancyMap& map, const std::vector<nbv::Viewpoint>& nbvs,
+                   std::vector<nbv::Viewpoint>& goals) const {
+    std::vector<const nbv::Viewpoint*> gaps;
+    double total = 0.0;
+    for (const nbv::Viewpoint& v : nbvs) {
+      if (leftOut(v.gap)) continue;
+      gaps.push_back(&v);
+      total += v.gain;
+    }
+    if (total <= 0.0) return;
+    const double range2 = params_.view_gain_range_m * params_.view_gain_range_m;
+    for (nbv::Viewpoint& g : goals) {
+      const Eigen::Vector3d view = g.view_position.cast<double>();
+      double seen = 0.0;
+      for (const nbv::Viewpoint* v : gaps) {
+        const Eigen::Vector3d gap = v->gap.cast<double>();
+        if ((gap - view).squaredNorm() < range2 && planning::seesGap(map, view, gap)) seen += v->gain;
+      }
+      g.gain *= 1.0 + params_.gap_weight * seen / total;
+    }
   }
 
   /// The views that still show min_unknown_in_view unknown cells (with route_by_unknown_in_view

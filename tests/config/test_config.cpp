@@ -194,6 +194,14 @@ TEST_F(ConfigFile, OutOfRangeValuesAreRejectedWithTheKeyPath) {
                 .find("particle: nbv_goals: false, frontier_goals: 0 and frontier_fallback: false leave"),
             std::string::npos);
   EXPECT_EQ(rejection("particle:\n  nbv_goals: false\n  frontier_goals: 0\n"), "") << "the frontier fallback alone";
+  EXPECT_NE(rejection("particle:\n  nbv_goals: false\n  gap_weight: 2\n")
+                .find("particle: gap_weight (2) needs nbv_goals: true"),
+            std::string::npos);
+  EXPECT_NE(rejection("particle:\n  route_by_unknown_in_view: false\n  frontier_goals: 0\n  gap_weight: 0.5\n")
+                .find("particle: gap_weight (0.5) needs nbv_goals: true"),
+            std::string::npos);
+  EXPECT_EQ(rejection("particle:\n  gap_weight: 2\n  gap_weight_max_unknown: 400\n"), "");
+  EXPECT_NE(rejection("particle:\n  gap_weight: -1\n").find("particle.gap_weight: must be >= 0"), std::string::npos);
   EXPECT_NE(rejection("export:\n  min_altitude_m: 50\n  max_altitude_m: 30\n")
                 .find("export: min_altitude_m (50) must be below max_altitude_m (30)"),
             std::string::npos);

@@ -11,6 +11,7 @@
 #include "mapping/occupancy_map.hpp"
 #include "mission/strategies.hpp"
 #include "mission/unknown_in_view.hpp"
+#include "planning/route_planner.hpp"
 
 namespace {
 
@@ -193,6 +194,60 @@ TEST_F(HoleInTheGround, WithoutNbvGoalsNoSimulationRunsAndFrontiersAreFlown) {
     EXPECT_EQ(fell_back, frontier_goals == 0) << off.note;
     EXPECT_FALSE(cloud.takeNewColliderPoints().empty()) << "no simulation took the colliders";
   }
+}
+
+// particle.gap_weight: the particles weigh the goals by the share of their gain through gaps
+// each goal's view sees. The NBVs themselves are not flown to here (min_gain_threshold above
+// any gain), so that the frontier goals of a corridor scanned far from the hole compete
+// alone: without the weight the route's first goal is one near the vehicle, out of the
+// hole's range; weighed, it is one whose view sees the hole. With gap_weight_max_unknown
+// below what the frontier goals see, the round is not weighed.
+TEST_F(HoleInTheGround, GapWeightDrawsTheRouteToAGoalThatSeesTheGap) {
+  mapping::Scan scan;  // a corridor along the box's y = 0 wall, above the ground
+  scan.origin = Vector3d(2, 2, 6);
+  for (double x = 0.5; x <= 15.5; x += 0.5)
+    for (double y = 0.5; y <= 3.0; y += 0.5)
+      for (double z = 4.0; z <= 8.0; z += 0.5) scan.misses.emplace_back(x, y, z);
+  map.insertScan(scan);
+  collision.sync();
+  frontiers.update(map);
+  const mission::VehicleState start{Vector3d(2, 2, 6), 0.0, 0.0};
+  const Vector3d hole(8, 8, 1);
+  c.particle.view_gain_range_m = 7.0;  // the corridor's near end is out of the hole's range
+  c.particle.frontier_goal_spacing_m = 2.0;  // goals all along the corridor
+  c.particle.frontier_goals = 12;
+  c.particle.simulation.max_steps = 800;
+  const auto planWith = [&](double weight, double max_unknown) {
+    c.mission.min_gain_threshold = 1e9;  // no NBV is a goal; the particles only weigh
+    c.particle.gap_weight = weight;
+    c.particle.gap_weight_max_unknown = max_unknown;
+    particle = mission::makeStrategy("particle", c, box);
+    cloud = mapping::FusedCloud();  // the new strategy's particles are given every collider
+    cloud.insert(groundWithHole(nbv::colliderMinDistance(c.particle.simulation)));
+    return particle->plan(state, start);
+  };
+  const auto seesHole = [&](const mission::StrategyPlan& p) {
+    const Vector3d end = p.route.waypoints.back().position;
+    return (end - hole).norm() < c.particle.view_gain_range_m && planning::seesGap(map, end, hole);
+  };
+
+  const mission::StrategyPlan plain = planWith(0.0, 0.0);
+  ASSERT_GE(plain.route.waypoints.size(), 2u) << plain.note;
+  EXPECT_EQ(plain.goal, "frontier") << plain.note;
+  EXPECT_FALSE(seesHole(plain)) << "ends at " << plain.route.waypoints.back().position.transpose();
+  EXPECT_EQ(plain.note.find("weighed by the gaps"), std::string::npos) << plain.note;
+
+  const mission::StrategyPlan weighed = planWith(1000.0, 0.0);
+  ASSERT_FALSE(weighed.viewpoints.empty()) << weighed.note;
+  ASSERT_LT((weighed.viewpoints.front().gap.head<2>() - Eigen::Vector2f(8, 8)).norm(), 1.5f) << "the hole";
+  ASSERT_GE(weighed.route.waypoints.size(), 2u) << weighed.note;
+  EXPECT_EQ(weighed.goal, "frontier") << weighed.note;
+  EXPECT_TRUE(seesHole(weighed)) << "ends at " << weighed.route.waypoints.back().position.transpose();
+  EXPECT_NE(weighed.note.find("weighed by the gaps"), std::string::npos) << weighed.note;
+
+  const mission::StrategyPlan early = planWith(1000.0, 1.0);  // every frontier goal sees more than 1 cell
+  EXPECT_EQ(early.note.find("weighed by the gaps"), std::string::npos) << early.note;
+  EXPECT_FALSE(seesHole(early)) << "ends at " << early.route.waypoints.back().position.transpose();
 }
 
 }  // namespace

@@ -136,6 +136,18 @@ struct ParticleStrategyParams {
   /// get a goal near them; on the GPU the particle planner's T95 fell to 0.64x the best
   /// baseline's on forest and 0.56x on urban, from 0.74x and 0.70x (docs/history.md).
   int frontier_goals = 24;
+  /// The particles weigh the goals (needs route_by_unknown_in_view): each goal's unknown in
+  /// view times 1 + gap_weight x the share of the round's particle gain (gaps not left out)
+  /// through gaps its view sees (within view_gain_range_m, in line of sight). The unknown
+  /// count weighs unknown air and unseen surface alike; the particles fall where the cloud's
+  /// surface is missing. Late in a flight (issue 35's digest) the surface a round showed rose
+  /// with the particle share near its goal, early it fell: see gap_weight_max_unknown. 0 = the
+  /// unknown alone.
+  double gap_weight = 0.0;
+  /// gap_weight applies only in rounds whose frontier goals all see fewer unknown cells than
+  /// this: the late phase, when the frontier's remnants are small and many and the particles
+  /// rank the gaps by what is missing (the paper's strength). cells; 0 = every round.
+  double gap_weight_max_unknown = 0.0;
   double frontier_goal_spacing_m = 8.0;  ///< edge of the cubes frontier goals are spread over, m
   /// A frontier goal is seen from this far out on its cell's free side (away from the unknown
   /// it borders), where there is room: the position nearest the cell hugs the unseen wall,
