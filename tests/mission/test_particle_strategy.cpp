@@ -50,6 +50,27 @@ class HoleInTheGround : public ::testing::Test {
     cloud.insert(ground);
   }
 
+  /// Free space scanned from `origin` over the box [lo, hi] on a half-metre lattice, so that
+  /// the map has frontiers.
+  void scanFreeSpace(const Vector3d& origin, const Vector3d& lo, const Vector3d& hi) {
+    mapping::Scan scan;
+    scan.origin = origin;
+    for (double x = lo.x(); x <= hi.x(); x += 0.5)
+      for (double y = lo.y(); y <= hi.y(); y += 0.5)
+        for (double z = lo.z(); z <= hi.z(); z += 0.5) scan.misses.emplace_back(x, y, z);
+    map.insertScan(scan);
+    collision.sync();
+    frontiers.update(map);
+  }
+
+  /// A new strategy of `c`, its particles given every collider of the ground (the cloud
+  /// hands a new strategy only the points it has not handed out yet).
+  void restart() {
+    particle = mission::makeStrategy("particle", c, box);
+    cloud = mapping::FusedCloud();
+    cloud.insert(groundWithHole(nbv::colliderMinDistance(c.particle.simulation)));
+  }
+
   const Eigen::AlignedBox3d box{Vector3d(0, 0, 0), Vector3d(16, 16, 10)};
   config::MissionConfig c = config();
   mapping::OccupancyMap map;
@@ -131,9 +152,7 @@ TEST_F(HoleInTheGround, AViewShowingTooLittleUnknownIsNotFlownTo) {
   c.particle.frontier_goals = 0;  // the hole's NBV alone
   const auto planWithThreshold = [&](double min_unknown) {
     c.particle.min_unknown_in_view = min_unknown;
-    particle = mission::makeStrategy("particle", c, box);
-    cloud = mapping::FusedCloud();  // the new strategy's particles are given every collider
-    cloud.insert(groundWithHole(nbv::colliderMinDistance(c.particle.simulation)));
+    restart();
     return particle->plan(state, vehicle);
   };
   const mission::StrategyPlan flown = planWithThreshold(0.0);
@@ -160,21 +179,12 @@ TEST_F(HoleInTheGround, AViewShowingTooLittleUnknownIsNotFlownTo) {
 // goal; with frontier_goals 0 too, the frontier fallback's. Run beside it, the default's
 // round on the same map simulates and finds the hole.
 TEST_F(HoleInTheGround, WithoutNbvGoalsNoSimulationRunsAndFrontiersAreFlown) {
-  mapping::Scan scan;  // free space around the vehicle, so that the map has frontiers
-  scan.origin = vehicle.position;
-  for (double x = 1.0; x <= 6.0; x += 0.5)
-    for (double y = 1.0; y <= 6.0; y += 0.5)
-      for (double z = 3.0; z <= 8.0; z += 0.5) scan.misses.emplace_back(x, y, z);
-  map.insertScan(scan);
-  collision.sync();
-  frontiers.update(map);
+  scanFreeSpace(vehicle.position, Vector3d(1, 1, 3), Vector3d(6, 6, 8));  // around the vehicle
   const auto planWith = [&](bool nbv_goals, int frontier_goals) {
     c.particle.nbv_goals = nbv_goals;
     c.particle.frontier_goals = frontier_goals;
     c.particle.frontier_fallback = true;
-    particle = mission::makeStrategy("particle", c, box);
-    cloud = mapping::FusedCloud();  // the new strategy's particles are given every collider
-    cloud.insert(groundWithHole(nbv::colliderMinDistance(c.particle.simulation)));
+    restart();
     return particle->plan(state, vehicle);
   };
   const mission::StrategyPlan with_nbvs = planWith(true, 24);
@@ -203,14 +213,7 @@ TEST_F(HoleInTheGround, WithoutNbvGoalsNoSimulationRunsAndFrontiersAreFlown) {
 // hole's range; weighed, it is one whose view sees the hole. With gap_weight_max_unknown
 // below what the frontier goals see, the round is not weighed.
 TEST_F(HoleInTheGround, GapWeightDrawsTheRouteToAGoalThatSeesTheGap) {
-  mapping::Scan scan;  // a corridor along the box's y = 0 wall, above the ground
-  scan.origin = Vector3d(2, 2, 6);
-  for (double x = 0.5; x <= 15.5; x += 0.5)
-    for (double y = 0.5; y <= 3.0; y += 0.5)
-      for (double z = 4.0; z <= 8.0; z += 0.5) scan.misses.emplace_back(x, y, z);
-  map.insertScan(scan);
-  collision.sync();
-  frontiers.update(map);
+  scanFreeSpace(Vector3d(2, 2, 6), Vector3d(0.5, 0.5, 4), Vector3d(15.5, 3, 8));  // a corridor along y = 0
   const mission::VehicleState start{Vector3d(2, 2, 6), 0.0, 0.0};
   const Vector3d hole(8, 8, 1);
   c.particle.view_gain_range_m = 7.0;  // the corridor's near end is out of the hole's range
@@ -221,9 +224,7 @@ TEST_F(HoleInTheGround, GapWeightDrawsTheRouteToAGoalThatSeesTheGap) {
     c.mission.min_gain_threshold = 1e9;  // no NBV is a goal; the particles only weigh
     c.particle.gap_weight = weight;
     c.particle.gap_weight_max_unknown = max_unknown;
-    particle = mission::makeStrategy("particle", c, box);
-    cloud = mapping::FusedCloud();  // the new strategy's particles are given every collider
-    cloud.insert(groundWithHole(nbv::colliderMinDistance(c.particle.simulation)));
+    restart();
     return particle->plan(state, start);
   };
   const auto seesHole = [&](const mission::StrategyPlan& p) {
