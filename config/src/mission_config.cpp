@@ -299,6 +299,9 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
   s.addChoice("backend", p.backend,
               {{"auto", nbv::Backend::Auto}, {"cpu", nbv::Backend::Cpu}, {"cuda", nbv::Backend::Cuda}},
               "where particles run: auto picks CUDA when a device answers")
+      .add("nbv_goals", p.nbv_goals,
+           "the particle NBVs are goals; false: the simulation is not run and the frontier goals and "
+           "fallback fly alone (an ablation)")
       .add("frontier_fallback", p.frontier_fallback,
            "fly to the nearest frontier when no NBV is worth it (regions without points)")
       .add("route_nbvs", p.route_nbvs,
@@ -327,6 +330,12 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
       .add("frontier_goals", p.frontier_goals,
            "frontier cells spread over the map that join the NBVs as goals each round (needs "
            "route_by_unknown_in_view); 0 = frontiers only as the fallback", "", Range::atLeast(0))
+      .add("gap_weight", p.gap_weight,
+           "a goal's unknown in view is weighed by 1 + this x the share of the round's particle gain through gaps "
+           "its view sees (needs route_by_unknown_in_view); 0 = the unknown alone", "", Range::nonNegative())
+      .add("gap_weight_max_unknown", p.gap_weight_max_unknown,
+           "gap_weight applies only in rounds whose frontier goals all see fewer unknown cells (the late phase); "
+           "0 = every round", "cells", Range::nonNegative())
       .add("frontier_goal_spacing_m", p.frontier_goal_spacing_m, "frontier goals: one per cube of this edge",
            "m", Range::positive())
       .add("frontier_goal_standoff_m", p.frontier_goal_standoff_m,
@@ -340,10 +349,20 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
            "rays that count a view's unknown rise no higher above the horizontal; 90 = the whole sphere",
            "deg", Range::between(-90.0, 90.0))
       .check([&p] {
+        if (!p.nbv_goals && p.frontier_goals == 0 && !p.frontier_fallback) {
+          throw std::invalid_argument(
+              "nbv_goals: false, frontier_goals: 0 and frontier_fallback: false leave the particle strategy "
+              "no goal to fly to");
+        }
         if (p.frontier_goals > 0 && !p.route_by_unknown_in_view) {
           throw std::invalid_argument("frontier_goals (" + std::to_string(p.frontier_goals) +
                                       ") needs route_by_unknown_in_view: true (NBVs and frontiers are "
                                       "weighed alike only by the unknown their views see)");
+        }
+        if (p.gap_weight > 0.0 && (!p.nbv_goals || !p.route_by_unknown_in_view)) {
+          throw std::invalid_argument("gap_weight (" + file_formats::formatNumber(p.gap_weight) +
+                                      ") needs nbv_goals: true (the particles' gaps) and route_by_unknown_in_view: "
+                                      "true (it weighs the unknown in view)");
         }
       });
   bindConfig(s.section("simulation", "the particle simulation (Adler et al.)"), p.simulation);

@@ -36,9 +36,10 @@ class ParticleStrategy : public ExplorationStrategy {
         fallback_(config.frontier, planning_),
         unknown_in_view_(params_.view_gain_rays, params_.view_gain_range_m, box, params_.view_gain_max_elevation_deg),
         box_{box.min().cast<float>(), box.max().cast<float>()},
-        generator_(nbv::NbvGenerator::create(params_.backend, params_.simulation, box_)) {
+        generator_(params_.nbv_goals ? nbv::NbvGenerator::create(params_.backend, params_.simulation, box_)
+                                     : nullptr) {
     const double height = box.sizes().z(), lift = params_.simulation.view_lift;
-    if (height < lift) {
+    if (params_.nbv_goals && height < lift) {
       spdlog::warn("particle: the box is {:.1f} m tall, less than particle.simulation.view_lift_m ({:.1f} m) above a gap "
                    "on its floor: no NBV view fits in it, so the routes fly frontier goals only{}; for a low box (a "
                    "storey) lower view_lift_m and view_lift_max_m (bench/explore_indoor.yaml)",
@@ -47,7 +48,9 @@ class ParticleStrategy : public ExplorationStrategy {
   }
 
   std::string name() const override { return "particle"; }
-  std::string backend() const override { return generator_->backendName() + fell_back_; }
+  std::string backend() const override {
+    return generator_ ? generator_->backendName() + fell_back_ : "none (particle.nbv_goals: false)";
+  }
   bool readsFrontiers() const override { return params_.frontier_goals > 0 || params_.frontier_fallback; }
   double viewSweepDeg() const override { return params_.view_sweep_deg; }
   bool sweepsOnArrival() const override { return params_.view_sweep_on_arrival; }
@@ -68,19 +71,7 @@ class ParticleStrategy : public ExplorationStrategy {
     if (params_.frontier_goals > 0) {
       frontiers = std::async(std::launch::async, [&] { frontier_goals = frontierGoals(state, vehicle); });
     }
-    nbv::NbvResult result;
-    try {
-      if (round_ == params_.inject_backend_failure_round) {
-        throw std::runtime_error("injected backend failure (particle.inject_backend_failure_round)");
-      }
-      generator_->addColliders(state.cloud.takeNewColliderPoints());
-      out.compute_ms["colliders"] = watch.lap();
-      result = generator_->run(vehicle.position.cast<float>());
-    } catch (const std::runtime_error& e) {
-      fallBackToCpu(state, e.what());
-      result = generator_->run(vehicle.position.cast<float>());
-    }
-    out.compute_ms["nbv"] = watch.lap();
+    const nbv::NbvResult result = particleNbvs(state, vehicle, watch, out);
     if (frontiers.valid()) {
       frontiers.get();
       out.compute_ms["frontiers"] = watch.lap();
@@ -100,6 +91,8 @@ class ParticleStrategy : public ExplorationStrategy {
       frontier_goals[k].rank = first_frontier_rank + static_cast<int>(k);
       worth.push_back(frontier_goals[k]);
     }
+    const bool weighed = params_.gap_weight > 0.0 && lateRound(frontier_goals);
+    if (weighed) weighByGaps(state.map, result.viewpoints, worth);
     out.compute_ms["view gain"] = watch.lap();
     out.best_gain = result.viewpoints.empty() ? 0.0 : result.viewpoints.front().gain;
     out.viewpoints = result.viewpoints;
@@ -116,8 +109,9 @@ class ParticleStrategy : public ExplorationStrategy {
       out.goal = !route.order.empty() && route.order.front() >= first_frontier_rank ? "frontier" : "nbvs";
       remember(route, worth);
       out.note = std::to_string(route.ordered) + " of " + std::to_string(worth.size()) + " NBVs ordered, " +
-                 std::to_string(route.order.size()) + " flown to (" + result.backend + ", " +
-                 std::to_string(result.steps) + " steps)";
+                 std::to_string(route.order.size()) + " flown to (" +
+                 (generator_ ? result.backend + ", " + std::to_string(result.steps) + " steps" : "no particles") +
+                 (weighed ? ", goals weighed by the gaps" : "") + ")";
     }
     if (!out.empty()) return out;
     if (!params_.frontier_fallback) {
@@ -127,13 +121,67 @@ class ParticleStrategy : public ExplorationStrategy {
     fell_back_this_plan_ = true;
     StrategyPlan frontier = fallback_.plan(state, vehicle);
     for (const auto& [stage, ms] : frontier.compute_ms) out.compute_ms[stage] += ms;
+    out.note = (frontier.empty() ? "no NBV worth flying to, and " : "no NBV worth flying to: ") + frontier.note;
     out.route = std::move(frontier.route);
     out.goal = frontier.goal;
-    out.note = (frontier.empty() ? "no NBV worth flying to, and " : "no NBV worth flying to: ") + frontier.note;
     return out;
   }
 
  private:
+
+  /// This round's particle NBVs (none with nbv_goals off: no simulation runs), the round's
+  /// colliders and simulation timed into `out`. A backend that fails is replaced by the CPU's.
+  nbv::NbvResult particleNbvs(MapState& state, const VehicleState& vehicle, Stopwatch& watch, StrategyPlan& out) {
+    if (!generator_) return {};
+    nbv::NbvResult result;
+    try {
+      if (round_ == params_.inject_backend_failure_round) {
+        throw std::runtime_error("injected backend failure (particle.inject_backend_failure_round)");
+      }
+      generator_->addColliders(state.cloud.takeNewColliderPoints());
+      out.compute_ms["colliders"] = watch.lap();
+      result = generator_->run(vehicle.position.cast<float>());
+    } catch (const std::runtime_error& e) {
+      fallBackToCpu(state, e.what());
+      result = generator_->run(vehicle.position.cast<float>());
+    }
+    out.compute_ms["nbv"] = watch.lap();
+    return result;
+  }
+
+  /// Whether gap_weight applies this round: every frontier goal sees fewer unknown cells than
+  /// gap_weight_max_unknown (their gains are that count), or that limit is 0.
+  bool lateRound(const std::vector<nbv::Viewpoint>& frontier_goals) const {
+    const double limit = params_.gap_weight_max_unknown;
+    return limit <= 0.0 || std::all_of(frontier_goals.begin(), frontier_goals.end(),
+                                       [&](const nbv::Viewpoint& g) { return g.gain < limit; });
+  }
+
+  /// Each goal's gain (the unknown its view shows) times 1 + gap_weight x the share of this
+  /// round's particle gain through gaps its view sees (within view_gain_range_m, in line of
+  /// sight). Gaps left out (flown to, unreachable) do not count.
+  void weighByGaps(const mapping::OccupancyMap& map, const std::vector<nbv::Viewpoint>& nbvs,
+                   std::vector<nbv::Viewpoint>& goals) const {
+    std::vector<const nbv::Viewpoint*> gaps;
+    double total = 0.0;
+    for (const nbv::Viewpoint& v : nbvs) {
+      if (leftOut(v.gap)) continue;
+      gaps.push_back(&v);
+      total += v.gain;
+    }
+    if (total <= 0.0) return;
+    const double range2 = params_.view_gain_range_m * params_.view_gain_range_m;
+    for (nbv::Viewpoint& g : goals) {
+      const Eigen::Vector3d view = g.view_position.cast<double>();
+      double seen = 0.0;
+      for (const nbv::Viewpoint* v : gaps) {
+        const Eigen::Vector3d gap = v->gap.cast<double>();
+        if ((gap - view).squaredNorm() < range2 && planning::seesGap(map, view, gap)) seen += v->gain;
+      }
+      g.gain *= 1.0 + params_.gap_weight * seen / total;
+    }
+  }
+
   /// The views that still show min_unknown_in_view unknown cells (with route_by_unknown_in_view
   /// their gain becomes that count), in order. One task per view: each casts hundreds of rays.
   std::vector<nbv::Viewpoint> seeingUnknown(const mapping::OccupancyMap& map, std::vector<nbv::Viewpoint> views) const {

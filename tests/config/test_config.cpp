@@ -192,6 +192,18 @@ TEST_F(ConfigFile, OutOfRangeValuesAreRejectedWithTheKeyPath) {
                 .find("particle: frontier_goals (24) needs route_by_unknown_in_view"),
             std::string::npos);
   EXPECT_EQ(rejection("particle:\n  route_by_unknown_in_view: false\n  frontier_goals: 0\n"), "");
+  EXPECT_NE(rejection("particle:\n  nbv_goals: false\n  frontier_goals: 0\n  frontier_fallback: false\n")
+                .find("particle: nbv_goals: false, frontier_goals: 0 and frontier_fallback: false leave"),
+            std::string::npos);
+  EXPECT_EQ(rejection("particle:\n  nbv_goals: false\n  frontier_goals: 0\n"), "") << "the frontier fallback alone";
+  EXPECT_NE(rejection("particle:\n  nbv_goals: false\n  gap_weight: 2\n")
+                .find("particle: gap_weight (2) needs nbv_goals: true"),
+            std::string::npos);
+  EXPECT_NE(rejection("particle:\n  route_by_unknown_in_view: false\n  frontier_goals: 0\n  gap_weight: 0.5\n")
+                .find("particle: gap_weight (0.5) needs nbv_goals: true"),
+            std::string::npos);
+  EXPECT_EQ(rejection("particle:\n  gap_weight: 2\n  gap_weight_max_unknown: 400\n"), "");
+  EXPECT_NE(rejection("particle:\n  gap_weight: -1\n").find("particle.gap_weight: must be >= 0"), std::string::npos);
   EXPECT_NE(rejection("fuel:\n  cluster_size_xy_m: 0\n").find("fuel.cluster_size_xy_m: must be > 0, got 0"),
             std::string::npos);
   EXPECT_NE(rejection("fuel:\n  max_decay: 1.5\n").find("fuel.max_decay: must be in [0, 1], got 1.5"),

@@ -11,6 +11,7 @@
 #include "mapping/occupancy_map.hpp"
 #include "mission/strategies.hpp"
 #include "mission/unknown_in_view.hpp"
+#include "planning/route_planner.hpp"
 
 namespace {
 
@@ -47,6 +48,27 @@ class HoleInTheGround : public ::testing::Test {
     const std::vector<Eigen::Vector3f> ground = groundWithHole(nbv::colliderMinDistance(c.particle.simulation));
     map.insertOccupiedOnly(ground);
     cloud.insert(ground);
+  }
+
+  /// Free space scanned from `origin` over the box [lo, hi] on a half-metre lattice, so that
+  /// the map has frontiers.
+  void scanFreeSpace(const Vector3d& origin, const Vector3d& lo, const Vector3d& hi) {
+    mapping::Scan scan;
+    scan.origin = origin;
+    for (double x = lo.x(); x <= hi.x(); x += 0.5)
+      for (double y = lo.y(); y <= hi.y(); y += 0.5)
+        for (double z = lo.z(); z <= hi.z(); z += 0.5) scan.misses.emplace_back(x, y, z);
+    map.insertScan(scan);
+    collision.sync();
+    frontiers.update(map);
+  }
+
+  /// A new strategy of `c`, its particles given every collider of the ground (the cloud
+  /// hands a new strategy only the points it has not handed out yet).
+  void restart() {
+    particle = mission::makeStrategy("particle", c, box);
+    cloud = mapping::FusedCloud();
+    cloud.insert(groundWithHole(nbv::colliderMinDistance(c.particle.simulation)));
   }
 
   const Eigen::AlignedBox3d box{Vector3d(0, 0, 0), Vector3d(16, 16, 10)};
@@ -130,9 +152,7 @@ TEST_F(HoleInTheGround, AViewShowingTooLittleUnknownIsNotFlownTo) {
   c.particle.frontier_goals = 0;  // the hole's NBV alone
   const auto planWithThreshold = [&](double min_unknown) {
     c.particle.min_unknown_in_view = min_unknown;
-    particle = mission::makeStrategy("particle", c, box);
-    cloud = mapping::FusedCloud();  // the new strategy's particles are given every collider
-    cloud.insert(groundWithHole(nbv::colliderMinDistance(c.particle.simulation)));
+    restart();
     return particle->plan(state, vehicle);
   };
   const mission::StrategyPlan flown = planWithThreshold(0.0);
@@ -152,6 +172,83 @@ TEST_F(HoleInTheGround, AViewShowingTooLittleUnknownIsNotFlownTo) {
   const mission::StrategyPlan too_little = planWithThreshold(2 * shown);
   EXPECT_LT(too_little.route.waypoints.size(), 2u) << too_little.note;
   EXPECT_NE(too_little.note.find("unknown in view"), std::string::npos) << too_little.note;
+}
+
+// The ablation switch (particle.nbv_goals: false): the simulation does not run, so no round
+// has an NBV, a colliders or a simulation stage, and what the round flies to is a frontier
+// goal; with frontier_goals 0 too, the frontier fallback's. Run beside it, the default's
+// round on the same map simulates and finds the hole.
+TEST_F(HoleInTheGround, WithoutNbvGoalsNoSimulationRunsAndFrontiersAreFlown) {
+  scanFreeSpace(vehicle.position, Vector3d(1, 1, 3), Vector3d(6, 6, 8));  // around the vehicle
+  const auto planWith = [&](bool nbv_goals, int frontier_goals) {
+    c.particle.nbv_goals = nbv_goals;
+    c.particle.frontier_goals = frontier_goals;
+    c.particle.frontier_fallback = true;
+    restart();
+    return particle->plan(state, vehicle);
+  };
+  const mission::StrategyPlan with_nbvs = planWith(true, 24);
+  EXPECT_EQ(with_nbvs.compute_ms.count("nbv"), 1u);
+  ASSERT_FALSE(with_nbvs.viewpoints.empty()) << with_nbvs.note;
+  EXPECT_LT((with_nbvs.viewpoints.front().gap.head<2>() - Eigen::Vector2f(8, 8)).norm(), 1.5f) << "the hole";
+
+  for (const int frontier_goals : {24, 0}) {
+    const mission::StrategyPlan off = planWith(false, frontier_goals);
+    EXPECT_NE(particle->backend().find("none"), std::string::npos) << particle->backend();
+    ASSERT_GE(off.route.waypoints.size(), 2u) << off.note;
+    EXPECT_EQ(off.goal, "frontier") << off.note;
+    for (const char* stage : {"nbv", "colliders"}) EXPECT_EQ(off.compute_ms.count(stage), 0u) << stage;
+    EXPECT_EQ(off.best_gain, 0.0) << "no particle gain";
+    EXPECT_TRUE(off.viewpoints.empty()) << "no particle NBVs";
+    const bool fell_back = off.note.find("no NBV worth flying to: frontier cell") != std::string::npos;
+    EXPECT_EQ(fell_back, frontier_goals == 0) << off.note;
+    EXPECT_FALSE(cloud.takeNewColliderPoints().empty()) << "no simulation took the colliders";
+  }
+}
+
+// particle.gap_weight: the particles weigh the goals by the share of their gain through gaps
+// each goal's view sees. The NBVs themselves are not flown to here (min_gain_threshold above
+// any gain), so that the frontier goals of a corridor scanned far from the hole compete
+// alone: without the weight the route's first goal is one near the vehicle, out of the
+// hole's range; weighed, it is one whose view sees the hole. With gap_weight_max_unknown
+// below what the frontier goals see, the round is not weighed.
+TEST_F(HoleInTheGround, GapWeightDrawsTheRouteToAGoalThatSeesTheGap) {
+  scanFreeSpace(Vector3d(2, 2, 6), Vector3d(0.5, 0.5, 4), Vector3d(15.5, 3, 8));  // a corridor along y = 0
+  const mission::VehicleState start{Vector3d(2, 2, 6), 0.0, 0.0};
+  const Vector3d hole(8, 8, 1);
+  c.particle.view_gain_range_m = 7.0;  // the corridor's near end is out of the hole's range
+  c.particle.frontier_goal_spacing_m = 2.0;  // goals all along the corridor
+  c.particle.frontier_goals = 12;
+  c.particle.simulation.max_steps = 800;
+  const auto planWith = [&](double weight, double max_unknown) {
+    c.mission.min_gain_threshold = 1e9;  // no NBV is a goal; the particles only weigh
+    c.particle.gap_weight = weight;
+    c.particle.gap_weight_max_unknown = max_unknown;
+    restart();
+    return particle->plan(state, start);
+  };
+  const auto seesHole = [&](const mission::StrategyPlan& p) {
+    const Vector3d end = p.route.waypoints.back().position;
+    return (end - hole).norm() < c.particle.view_gain_range_m && planning::seesGap(map, end, hole);
+  };
+
+  const mission::StrategyPlan plain = planWith(0.0, 0.0);
+  ASSERT_GE(plain.route.waypoints.size(), 2u) << plain.note;
+  EXPECT_EQ(plain.goal, "frontier") << plain.note;
+  EXPECT_FALSE(seesHole(plain)) << "ends at " << plain.route.waypoints.back().position.transpose();
+  EXPECT_EQ(plain.note.find("weighed by the gaps"), std::string::npos) << plain.note;
+
+  const mission::StrategyPlan weighed = planWith(1000.0, 0.0);
+  ASSERT_FALSE(weighed.viewpoints.empty()) << weighed.note;
+  ASSERT_LT((weighed.viewpoints.front().gap.head<2>() - Eigen::Vector2f(8, 8)).norm(), 1.5f) << "the hole";
+  ASSERT_GE(weighed.route.waypoints.size(), 2u) << weighed.note;
+  EXPECT_EQ(weighed.goal, "frontier") << weighed.note;
+  EXPECT_TRUE(seesHole(weighed)) << "ends at " << weighed.route.waypoints.back().position.transpose();
+  EXPECT_NE(weighed.note.find("weighed by the gaps"), std::string::npos) << weighed.note;
+
+  const mission::StrategyPlan early = planWith(1000.0, 1.0);  // every frontier goal sees more than 1 cell
+  EXPECT_EQ(early.note.find("weighed by the gaps"), std::string::npos) << early.note;
+  EXPECT_FALSE(seesHole(early)) << "ends at " << early.route.waypoints.back().position.transpose();
 }
 
 }  // namespace
