@@ -50,6 +50,13 @@ void from_json(const nlohmann::json& j, Sortie& s) {
        j.at("ended_by").get<std::string>()};
 }
 
+nlohmann::json summaryJson(const MissionResult& r, const sim_world::World& world) {
+  nlohmann::json j = summaryJson(r);
+  const Eigen::Vector3d& o = world.fileOrigin();
+  j["world_file_origin"] = {o.x(), o.y(), o.z()};
+  return j;
+}
+
 nlohmann::json summaryJson(const MissionResult& r) {
   nlohmann::json coverage = nlohmann::json::array();
   for (const CoverageSample& s : r.coverage.samples()) {
@@ -107,7 +114,7 @@ nlohmann::json summaryJson(const MissionResult& r) {
 void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& result,
                          const ExplorationMission& mission, const sim_world::World& world, bool png) {
   std::filesystem::create_directories(dir);
-  const nlohmann::json summary = summaryJson(result);
+  const nlohmann::json summary = summaryJson(result, world);
   file_formats::writeFileAtomically(dir / "summary.json", summary.dump(2) + "\n");
   mission.map().save((dir / "map.bt").string());
   mapping::saveCloud((dir / "cloud.pcd").string(), mission.cloud().points());
@@ -119,7 +126,7 @@ void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& 
 
 report::ReportData exploreReportData(const MissionResult& result, const ExplorationMission& mission,
                              const sim_world::World& world) {
-  const nlohmann::json summary = summaryJson(result);
+  const nlohmann::json summary = summaryJson(result, world);
   report::ReportData report;
   report.title = "explore · " + result.world + " · " + result.planner + " · seed " +
                  std::to_string(result.seed);

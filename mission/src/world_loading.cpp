@@ -112,7 +112,7 @@ sim_world::World loadMissionWorld(const std::string& name_or_file, const config:
   std::vector<Eigen::Vector3d> points;
   points.reserve(cloud.points.size());
   for (const Eigen::Vector3f& p : cloud.points) points.push_back(p.cast<double>());
-  return sim_world::World::fromCloud(name, std::move(points), config.world);
+  return sim_world::World::fromCloud(name, std::move(points), config.world, cloud.shift);
 }
 
 sim_world::StartParams startParams(const config::MissionConfig& config) {

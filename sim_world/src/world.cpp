@@ -215,6 +215,7 @@ const std::string& World::name() const { return impl_->name; }
 const Eigen::AlignedBox3d& World::box() const { return impl_->box; }
 const TriangleMesh& World::mesh() const { return impl_->mesh; }
 const Eigen::Vector3d& World::homePosition() const { return impl_->home; }
+const Eigen::Vector3d& World::fileOrigin() const { return file_origin_; }
 
 std::optional<double> World::raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir,
                                      double max_range) const {

@@ -276,11 +276,14 @@ World World::fromFile(const fs::path& file, const WorldSettings& settings) {
   return placedWorld(file, std::move(loaded), settings);
 }
 
-World World::fromCloud(const fs::path& source, std::vector<Eigen::Vector3d> points, const WorldSettings& settings) {
+World World::fromCloud(const fs::path& source, std::vector<Eigen::Vector3d> points, const WorldSettings& settings,
+                       const Eigen::Vector3d& file_origin) {
   settings.validate();
   Loaded loaded;
   loaded.points = std::move(points);
-  return placedWorld(source, std::move(loaded), settings);
+  World world = placedWorld(source, std::move(loaded), settings);
+  world.file_origin_ = file_origin;
+  return world;
 }
 
 void World::exportMesh(const fs::path& file) const {

@@ -7,9 +7,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/las_file.hpp"
 #include "../support/stl_fixtures.hpp"
 #include "../support/temp_dir.hpp"
+#include "mapping/cloud_io.hpp"
 #include "mission/exploration_mission.hpp"
+#include "mission/explore_outputs.hpp"
 #include "mission/world_loading.hpp"
 
 namespace fs = std::filesystem;
@@ -180,4 +183,37 @@ TEST_F(WorldFiles, TheSidecarTheMissionYamlAndTheCommandLineSetTheWorldInTurn) {
     EXPECT_NE(std::string(e.what()).find("world.up_axis applies to world files; 'urban' is an embedded world"),
               std::string::npos);
   }
+}
+
+TEST_F(WorldFiles, AGeoreferencedCloudWorldKeepsItsShiftForTheOutputs) {
+  // A ground of RD New coordinates (EPSG:28992, 121 900 m east, 487 400 m north), as a LAS 1.2
+  // survey tile: read shifted to its centre, and the shift is what summary.json carries.
+  std::vector<Vector3d> pts;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j) pts.emplace_back(121900.0 + 0.5 * i, 487400.0 + 0.5 * j, 11.0);
+  nbv_test::LasLayout las;
+  las.offset = Vector3d(121900, 487400, 0);
+  las.vlrs = {{"LASF_Projection", 34735, nbv_test::geoKeyDirectory({{3072, 28992}})}};
+  const fs::path tile = dir_ / "tile.las";
+  std::ofstream(tile, std::ios::binary) << nbv_test::lasFile(las, pts);
+
+  const sim_world::World world = mission::loadMissionWorld(tile.string(), config::MissionConfig{});
+  const Vector3d shift = mapping::loadCloud(tile.string()).shift;
+  ASSERT_GT(shift.head<2>().norm(), 1e5);  // the file's centre, not zero
+  EXPECT_EQ(world.fileOrigin(), shift);
+  // The world lies near the origin, and its box plus the origin is the file's (each point a
+  // voxel cube of cloud_voxel_m, the box box_margin_m wider).
+  const sim_world::WorldSettings settings;
+  EXPECT_LT(world.box().center().head<2>().norm(), 50.0);
+  EXPECT_NEAR(world.box().min().x() + world.fileOrigin().x(), 121900.0 - settings.box_margin_m,
+              settings.cloud_voxel_m);
+
+  mission::MissionResult result;
+  result.planner = "frontier";
+  result.world = "tile";
+  const nlohmann::json summary = mission::summaryJson(result, world);
+  ASSERT_TRUE(summary.contains("world_file_origin"));
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(summary["world_file_origin"][a].get<double>(), shift[a]);
+  const sim_world::World embedded = sim_world::World::procedural("bridge", 1);
+  EXPECT_EQ(embedded.fileOrigin(), Vector3d::Zero());
 }

@@ -19,6 +19,11 @@ void from_json(const nlohmann::json& j, Sortie& sortie);
 /// on the ground included; mission_duration_s in all); t50_flight_s/.../"flight_t" on flight
 /// time (flight_time_s in all, the sorties' air time). With one battery they agree.
 nlohmann::json summaryJson(const MissionResult& result);
+/// The same with the world's frame: "world_file_origin", the file coordinates of the outputs'
+/// origin (sim_world::World::fileOrigin: a georeferenced world file's shift, else zero), so
+/// that file coordinates = world_file_origin + the outputs' positions turned and scaled back by
+/// the world settings (up_axis, units, scale: none unless given).
+nlohmann::json summaryJson(const MissionResult& result, const sim_world::World& world);
 
 /// What the report page shows of a run (the live view shows it while the run goes on).
 report::ReportData exploreReportData(const MissionResult& result, const ExplorationMission& mission,

@@ -49,8 +49,11 @@ class World {
   /// A point-cloud map already read (by a reader of a format this module does not parse,
   /// such as mapping's LAS/LAZ reader) from `source`, which names the world and its errors:
   /// every occupied voxel becomes a small solid cube, placed by `settings`, as in fromFile.
+  /// `file_origin` is where the points' origin lies in the file's coordinates (a georeferenced
+  /// cloud is read shifted to its centre: mapping::LoadedCloud::shift); fileOrigin() keeps it.
   static World fromCloud(const std::filesystem::path& source, std::vector<Eigen::Vector3d> points,
-                         const WorldSettings& settings = {});
+                         const WorldSettings& settings = {},
+                         const Eigen::Vector3d& file_origin = Eigen::Vector3d::Zero());
 
   /// A world of the given triangles. Without `box`: the mesh bounds. A `home` outside the box
   /// is refused (std::invalid_argument). `solid_interiors` says
@@ -72,6 +75,10 @@ class World {
   /// (start.hpp), else (no spot fits it) that corner on the box floor. A mission checks it
   /// against its own vehicle (freeStart) before it flies.
   const Eigen::Vector3d& homePosition() const;
+  /// The file coordinates of the points' origin before the settings turned and scaled them
+  /// (fromCloud's file_origin); zero for every other world. The outputs carry it, so that a
+  /// georeferenced world's positions can be put back into its CRS.
+  const Eigen::Vector3d& fileOrigin() const;
 
   /// Range to the first surface along `unit_dir` within `max_range`, if any.
   std::optional<double> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir,
@@ -107,6 +114,7 @@ class World {
  private:
   explicit World(std::shared_ptr<const Impl> impl);
   std::shared_ptr<const Impl> impl_;
+  Eigen::Vector3d file_origin_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace sim_world
