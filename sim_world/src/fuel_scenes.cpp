@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "sim_world/maze.hpp"
+#include "scene_parts.hpp"
 #include "world_impl.hpp"
 
 namespace sim_world {
@@ -15,21 +16,16 @@ namespace {
 using Box = Eigen::AlignedBox3d;
 using V3 = Eigen::Vector3d;
 
-Box box(double x0, double y0, double z0, double x1, double y1, double z1) {
-  return Box(V3(x0, y0, z0), V3(x1, y1, z1));
-}
-
 }  // namespace
 
 ProceduralScene fuelBridge(unsigned seed) {
-  std::mt19937 rng(seed);
-  const auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  SeededDraws draws(seed);
   ProceduralScene s;
   s.box = box(-5, -10, 0, 5, 10, 5);
   s.home = V3(-3.5, -8.5, 0.0);
   s.mesh.append(makeHeightfield(-5, -10, 5, 10, 4, 4, [](double, double) { return 0.0; }));
   // The deck runs along y past both box ends, on a parapet each side.
-  const double xc = uniform(-0.8, 0.8), half = uniform(1.25, 1.75), deck_z = uniform(2.3, 2.8);
+  const double xc = draws.uniform(-0.8, 0.8), half = draws.uniform(1.25, 1.75), deck_z = draws.uniform(2.3, 2.8);
   const double y_out = 10.5;
   s.mesh.append(makeBox(box(xc - half, -y_out, deck_z, xc + half, y_out, deck_z + 0.3)));
   for (double side : {-1.0, 1.0}) {
@@ -38,11 +34,11 @@ ProceduralScene fuelBridge(unsigned seed) {
   }
   // Piers: two columns under the deck's edges and a cap beam between them, so that the
   // vehicle can fly between the columns below the beam.
-  const int piers = std::uniform_int_distribution<int>(2, 3)(rng);
+  const int piers = draws.uniformInt(2, 3);
   std::vector<Eigen::Vector2d> taken{s.home.head<2>()};  // footprints kept apart, with their radii
   std::vector<double> radius{2.5};
   for (int i = 0; i < piers; ++i) {
-    const double y = -10.0 + 20.0 * (i + 0.5) / piers + uniform(-1.0, 1.0);
+    const double y = -10.0 + 20.0 * (i + 0.5) / piers + draws.uniform(-1.0, 1.0);
     for (double side : {-1.0, 1.0}) {
       const V3 base(xc + side * (half - 0.35), y, 0.0);
       s.mesh.append(makeCylinder(base, V3::UnitZ(), 0.25, deck_z - 0.5, 12));
@@ -53,8 +49,8 @@ ProceduralScene fuelBridge(unsigned seed) {
   }
   // Crates on the ground beside and under the bridge, apart from each other, the columns and home.
   for (int placed = 0, attempt = 0; placed < 6 && attempt < 200; ++attempt) {
-    const V3 size(uniform(0.5, 1.4), uniform(0.5, 1.4), uniform(0.4, 1.5));
-    const Eigen::Vector2d c(uniform(-4.3, 4.3), uniform(-9.3, 9.3));
+    const V3 size(draws.uniform(0.5, 1.4), draws.uniform(0.5, 1.4), draws.uniform(0.4, 1.5));
+    const Eigen::Vector2d c(draws.uniform(-4.3, 4.3), draws.uniform(-9.3, 9.3));
     const double r = size.head<2>().norm() / 2;
     bool clear = true;
     for (std::size_t k = 0; k < taken.size() && clear; ++k) clear = (c - taken[k]).norm() > r + radius[k] + 0.5;

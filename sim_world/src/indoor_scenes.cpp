@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "scene_parts.hpp"
 #include "world_impl.hpp"
 
 namespace sim_world {
@@ -23,12 +24,10 @@ constexpr double kDoorHeight = 1.8;  // m, under the lintel (per storey, from it
 constexpr double kHomeClear = 1.5;   // m, nothing stands this close to home
 constexpr double kDoorClear = 0.6;   // m, no partition meets a wall this close to its door
 
-Box box(double x0, double y0, double z0, double x1, double y1, double z1) { return Box(V3(x0, y0, z0), V3(x1, y1, z1)); }
-
 /// The seeded random source and the growing mesh of one building.
-class Building {
+class Building : public SeededDraws {
  public:
-  Building(unsigned seed, const Box& inside, const Eigen::Vector2d& home) : rng_(seed), inside_(inside), home_(home) {
+  Building(unsigned seed, const Box& inside, const Eigen::Vector2d& home) : SeededDraws(seed), inside_(inside), home_(home) {
     const double x0 = inside.min().x(), y0 = inside.min().y(), x1 = inside.max().x(), y1 = inside.max().y();
     const double z0 = inside.min().z(), z1 = inside.max().z(), s = kShell;
     add(box(x0 - s, y0 - s, z0 - s, x1 + s, y1 + s, z0));  // floor
@@ -39,8 +38,6 @@ class Building {
     add(box(x0, y1, z0, x1, y1 + s, z1));
   }
 
-  double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
-  int uniformInt(int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng_); }
   void add(const Box& b) { mesh_.append(makeBox(b)); }
 
   /// A partition along x (at y = `at`) or along y (at x = `at`) from `from` to `to`, storey
@@ -132,7 +129,6 @@ class Building {
 
  private:
 
-  std::mt19937 rng_;
   Box inside_;
   Eigen::Vector2d home_;
   std::vector<Box> doors_;     ///< the space in front of each door, both sides

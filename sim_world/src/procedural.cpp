@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "sim_world/catalog.hpp"
+#include "scene_parts.hpp"
 #include "world_impl.hpp"
 
 namespace sim_world {
@@ -26,10 +27,6 @@ const Eigen::Vector2d kHomeXY(-kHalf + 4.0, -kHalf + 4.0);
 using Box = Eigen::AlignedBox3d;
 using V3 = Eigen::Vector3d;
 
-Box box(double x0, double y0, double z0, double x1, double y1, double z1) {
-  return Box(V3(x0, y0, z0), V3(x1, y1, z1));
-}
-
 /// Horizontal distance from home to a footprint (the xy part of a box).
 double homeDistance(const Box& b) {
   const double dx = std::max({b.min().x() - kHomeXY.x(), 0.0, kHomeXY.x() - b.max().x()});
@@ -38,13 +35,9 @@ double homeDistance(const Box& b) {
 }
 
 /// The seeded random source and the growing mesh of one world.
-class Builder {
+class Builder : public SeededDraws {
  public:
-  explicit Builder(unsigned seed) : rng_(seed) {}
-  double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
-  int uniformInt(int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng_); }
-  bool chance(double p) { return uniform(0.0, 1.0) < p; }
-  std::mt19937& rng() { return rng_; }
+  explicit Builder(unsigned seed) : SeededDraws(seed) {}
 
   void add(const TriangleMesh& m) { mesh_.append(m); }
   void addBox(const Box& b) { add(makeBox(b)); }
@@ -61,22 +54,10 @@ class Builder {
   }
 
  private:
-  std::mt19937 rng_;
   TriangleMesh mesh_;
 };
 
 double flat(double, double) { return 0.0; }
-
-/// A box of a block's local layout, turned by quarter turns about the block centre.
-Box placeInBlock(const Box& local, const Eigen::Vector2d& centre, int quarter_turns) {
-  Box out;
-  for (const V3& c : {local.min(), local.max()}) {
-    Eigen::Vector2d p(c.x(), c.y());
-    for (int k = 0; k < quarter_turns; ++k) p = Eigen::Vector2d(-p.y(), p.x());
-    out.extend(V3(centre.x() + p.x(), centre.y() + p.y(), c.z()));
-  }
-  return out;
-}
 
 // ---- urban block --------------------------------------------------------------------------
 

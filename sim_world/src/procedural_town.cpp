@@ -11,6 +11,7 @@
 #include <cmath>
 #include <random>
 
+#include "scene_parts.hpp"
 #include "world_impl.hpp"
 
 namespace sim_world {
@@ -28,17 +29,10 @@ using Box = Eigen::AlignedBox3d;
 using V2 = Eigen::Vector2d;
 using V3 = Eigen::Vector3d;
 
-Box box(double x0, double y0, double z0, double x1, double y1, double z1) {
-  return Box(V3(x0, y0, z0), V3(x1, y1, z1));
-}
-
 /// The seeded random source and the growing mesh.
-class TownBuilder {
+class TownBuilder : public SeededDraws {
  public:
-  explicit TownBuilder(unsigned seed) : rng_(seed) {}
-  double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
-  int uniformInt(int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng_); }
-  bool chance(double p) { return uniform(0.0, 1.0) < p; }
+  explicit TownBuilder(unsigned seed) : SeededDraws(seed) {}
 
   void add(const TriangleMesh& m) { mesh_.append(m); }
 
@@ -56,21 +50,8 @@ class TownBuilder {
   TriangleMesh take() { return std::move(mesh_); }
 
  private:
-  std::mt19937 rng_;
   TriangleMesh mesh_;
 };
-
-/// A box of a block's local layout (footprint [-18, 18]^2), turned by quarter turns about
-/// the block centre.
-Box placeInBlock(const Box& local, const V2& centre, int quarter_turns) {
-  Box out;
-  for (const V3& c : {local.min(), local.max()}) {
-    V2 p(c.x(), c.y());
-    for (int k = 0; k < quarter_turns; ++k) p = V2(-p.y(), p.x());
-    out.extend(V3(centre.x() + p.x(), centre.y() + p.y(), c.z()));
-  }
-  return out;
-}
 
 /// Posts of `side` m square under a roof at `z`, every `spacing` m along x from x0 to x1 at y.
 void addPosts(std::vector<Box>& out, double x0, double x1, double y, double spacing, double z, double side) {
