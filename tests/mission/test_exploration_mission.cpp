@@ -195,6 +195,11 @@ TEST(Termination, BudgetEndsTheMissionWithTheReserveKept) {
   EXPECT_TRUE(r.landed_home);
   // Checked along the route, not only between rounds: the battery is never overdrawn.
   EXPECT_LE(r.flight_time_s, c.mission.flight_time_budget_s);
+  // One battery: one sortie, ended by the budget, and no swap.
+  ASSERT_EQ(r.sorties.size(), 1u);
+  EXPECT_EQ(r.sorties[0].ended_by, "flight-time budget");
+  EXPECT_EQ(r.time_s.count("battery swap"), 0u);
+  EXPECT_EQ(mission::summaryJson(r)["battery_swaps"], 0);
 }
 
 // Battery swaps: when only the way home is left, the vehicle lands, waits the swap time on the
@@ -255,18 +260,6 @@ TEST_P(Batteries, ALandedVehicleSwapsItsBatteryTakesOffAgainAndGoesOnExploring) 
 }
 
 INSTANTIATE_TEST_SUITE_P(All, Batteries, ::testing::Values("particle", "frontier", "nbvp"));
-
-TEST(OneBattery, IsOneFlightEndedByTheBudget) {
-  config::MissionConfig c = smallConfig();
-  c.mission.flight_time_budget_s = 40.0;
-  c.mission.reserve_s = 5.0;
-  mission::ExplorationMission run(c, smallWorld(), "frontier");
-  const mission::MissionResult r = run.run();
-  ASSERT_EQ(r.sorties.size(), 1u);
-  EXPECT_EQ(r.sorties[0].ended_by, "flight-time budget");
-  EXPECT_EQ(r.time_s.count("battery swap"), 0u);
-  EXPECT_EQ(mission::summaryJson(r)["battery_swaps"], 0);
-}
 
 TEST(Termination, ASealedPocketEndsWithAReasonNotAHang) {
   // A closed hollow box: its inside stays unknown and unreachable for good.
