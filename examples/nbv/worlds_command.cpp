@@ -3,7 +3,11 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <string>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include "commands.hpp"
 #include "config/mission_config.hpp"
@@ -53,7 +57,7 @@ sim_world::ObservabilityParams observabilityOf(const config::MissionConfig& c, i
 }
 
 /// One world's line: how much of its coverage samples the vehicle could ever see.
-void printObservable(const std::string& name, const config::MissionConfig& config, int rays) {
+void printObservable(const std::string& name, const config::MissionConfig& config, int rays, bool has_config) {
   const auto began = std::chrono::steady_clock::now();
   const sim_world::World world = mission::loadMissionWorld(name, config);
   const sim_world::ObservabilityParams params = observabilityOf(config, rays);
@@ -62,7 +66,18 @@ void printObservable(const std::string& name, const config::MissionConfig& confi
   const double top = world.box().max().z() - params.clearance_m - params.voxel_size_m;
   const Eigen::Vector3d start(climb_top.x(), climb_top.y(), std::min(climb_top.z(), top));
   const sim_world::Coverage coverage(world, config.coverage);
-  const auto seen = sim_world::observableSamples(world, coverage.samples(), start, params);
+  std::vector<std::uint32_t> seen;
+  try {
+    seen = sim_world::observableSamples(world, coverage.samples(), start, params);
+  } catch (const std::invalid_argument& e) {
+    // An indoor world with the outdoor vehicle, say: name the world and the preset that fits it.
+    const sim_world::WorldEntry* entry = sim_world::findWorld(name);
+    const std::string hint = entry && !entry->preset.empty() && !has_config
+                                 ? "; its benchmark flies --config " + entry->preset
+                                 : "";
+    throw std::invalid_argument(fmt::format("world '{}' with a vehicle of clearance {:.2f} m: {}{}", name,
+                                            params.clearance_m, e.what(), hint));
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
   std::printf("%-12s seed %-3llu %8zu samples  %5.1f%% observable  (%.0f s)\n", world.name().c_str(),
               static_cast<unsigned long long>(config.mission.seed), coverage.samples().size(),
@@ -87,18 +102,30 @@ Command addWorlds(CLI::App& app) {
     app.get_option(needs)->needs("--observable");
   return [opt, seed] {
     if (!opt->observable) {
-      for (const auto& w : sim_world::catalog()) std::printf("%-12s %s\n", w.name.c_str(), w.description.c_str());
+      for (const auto& w : sim_world::catalog()) {
+        const std::string preset = w.preset.empty() ? "" : " (" + w.preset + ")";
+        std::printf("%-12s %s%s\n", w.name.c_str(), w.description.c_str(), preset.c_str());
+      }
       return 0;
     }
     config::MissionConfig config = mission::loadRunConfig(opt->world, opt->config);
     mission::applyWorldOptions(opt->world_options, config.world);
     if (seed->count() > 0) config.mission.seed = opt->seed;
     if (!opt->world.empty()) {
-      printObservable(opt->world, config, opt->rays);
+      printObservable(opt->world, config, opt->rays, !opt->config.empty());
       return 0;
     }
-    for (const auto& w : sim_world::catalog()) printObservable(w.name, config, opt->rays);
-    return 0;
+    // Every world gets its line: one that does not fit this mission's vehicle is named, not the end.
+    int failed = 0;
+    for (const auto& w : sim_world::catalog()) {
+      try {
+        printObservable(w.name, config, opt->rays, !opt->config.empty());
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "nbv worlds: %s\n", e.what());
+        ++failed;
+      }
+    }
+    return failed == 0 ? 0 : 1;
   };
 }
 

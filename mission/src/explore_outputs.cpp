@@ -111,22 +111,10 @@ nlohmann::json summaryJson(const MissionResult& r) {
           {"termination", r.termination}};
 }
 
-void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& result,
-                         const ExplorationMission& mission, const sim_world::World& world, bool png) {
-  std::filesystem::create_directories(dir);
-  const nlohmann::json summary = summaryJson(result, world);
-  file_formats::writeFileAtomically(dir / "summary.json", summary.dump(2) + "\n");
-  mission.map().save((dir / "map.bt").string());
-  mapping::saveCloud((dir / "cloud.pcd").string(), mission.cloud().points());
-  file_formats::writeFileAtomically(dir / "trajectory.csv", trajectoryCsv(result.trajectory));
+namespace {
 
-  const std::filesystem::path page = report::writeReport(dir, exploreReportData(result, mission, world));
-  if (png) report::writeReportPng(page, dir / "report.png");
-}
-
-report::ReportData exploreReportData(const MissionResult& result, const ExplorationMission& mission,
-                             const sim_world::World& world) {
-  const nlohmann::json summary = summaryJson(result, world);
+report::ReportData reportData(const nlohmann::json& summary, const MissionResult& result,
+                              const ExplorationMission& mission, const sim_world::World& world) {
   report::ReportData report;
   report.title = "explore · " + result.world + " · " + result.planner + " · seed " +
                  std::to_string(result.seed);
@@ -146,6 +134,26 @@ report::ReportData exploreReportData(const MissionResult& result, const Explorat
   for (const Eigen::Vector3i& t : world.mesh().triangles) report.truthTriangles.push_back(t);
   report.coverage = nlohmann::json::array({{{"planner", result.planner}, {"points", summary["coverage"]}}});
   return report;
+}
+
+}  // namespace
+
+void writeExploreOutputs(const std::filesystem::path& dir, const MissionResult& result,
+                         const ExplorationMission& mission, const sim_world::World& world, bool png) {
+  std::filesystem::create_directories(dir);
+  const nlohmann::json summary = summaryJson(result, world);
+  file_formats::writeFileAtomically(dir / "summary.json", summary.dump(2) + "\n");
+  mission.map().save((dir / "map.bt").string());
+  mapping::saveCloud((dir / "cloud.pcd").string(), mission.cloud().points());
+  file_formats::writeFileAtomically(dir / "trajectory.csv", trajectoryCsv(result.trajectory));
+
+  const std::filesystem::path page = report::writeReport(dir, reportData(summary, result, mission, world));
+  if (png) report::writeReportPng(page, dir / "report.png");
+}
+
+report::ReportData exploreReportData(const MissionResult& result, const ExplorationMission& mission,
+                             const sim_world::World& world) {
+  return reportData(summaryJson(result, world), result, mission, world);
 }
 
 }  // namespace mission

@@ -51,10 +51,7 @@ std::string fileOnlySettingGiven(const sim_world::WorldSettings& s) {
 }  // namespace
 
 bool isEmbeddedWorld(const std::string& name) {
-  if (name.empty()) return true;
-  for (const auto& entry : sim_world::catalog())
-    if (entry.name == name) return true;
-  return false;
+  return name.empty() || sim_world::findWorld(name) != nullptr;
 }
 
 bool applySidecar(const std::filesystem::path& world_file, sim_world::WorldSettings& settings) {

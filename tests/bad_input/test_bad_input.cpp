@@ -436,6 +436,8 @@ std::vector<Case> cases() {
        {"--world 'atlantis' is neither an embedded world (urban", "nor a world file"}},
       {"ObservableWorldFileUnknownUpAxis", {"worlds", "--observable", "--world", "{dir}/cube.stl", "--up-axis", "q"},
        {"--up-axis:1: up_axis: expected one of"}, {{"cube.stl", asciiStlCube()}}},
+      {"ObservableIndoorWorldWithTheOutdoorVehicle", {"worlds", "--observable", "--world", "office"},
+       {"world 'office' with a vehicle of clearance ", "--config bench/explore_indoor.yaml"}},
       {"ObservableSeedWithoutFlag", {"worlds", "--seed", "2"}, {"--seed requires --observable"}},
       {"ObservableBadConfig", {"worlds", "--observable", "--world", "urban", "--config", "{dir}/mission.yaml"},
        {"{dir}/mission.yaml", "coverage.tau_m: must be > 0"}, {{"mission.yaml", "coverage: {tau_m: -1}\n"}}},

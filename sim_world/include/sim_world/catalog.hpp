@@ -11,7 +11,13 @@ struct WorldEntry {
   /// Larger than the paper's 64 x 64 x 32 m box (a survey of several batteries): left out of
   /// the planner tables' default world list (scripts/explore-bench.sh).
   bool survey_scale = false;
+  /// The mission preset the world's benchmark flies (a vehicle and sensor that fit it, e.g.
+  /// indoors); empty: the default mission.
+  std::string preset;
 };
+
+/// The embedded world of that name, or none.
+const WorldEntry* findWorld(const std::string& name);
 
 /// The embedded worlds, the default of `nbv explore` first.
 const std::vector<WorldEntry>& catalog();
