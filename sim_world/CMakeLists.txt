@@ -18,5 +18,5 @@ add_library(nbv_sim_world
   src/observability.cpp)
 add_library(nbv::sim_world ALIAS nbv_sim_world)
 target_include_directories(nbv_sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(nbv_sim_world PUBLIC Eigen3::Eigen PRIVATE nbv::file_formats embree assimp::assimp nbv::pcl Threads::Threads)
+target_link_libraries(nbv_sim_world PUBLIC Eigen3::Eigen nbv::kinematics PRIVATE nbv::file_formats embree assimp::assimp nbv::pcl Threads::Threads)
 nbv_target_warnings(nbv_sim_world)

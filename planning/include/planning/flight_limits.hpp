@@ -7,6 +7,13 @@ struct FlightLimits {
   double vmax = 2.0;       ///< maximum speed, m/s
   double amax = 2.0;       ///< maximum acceleration, m/s^2
   double yaw_rate = 1.05;  ///< maximum yaw rate, rad/s (60 deg/s)
+  /// Whether the vehicle flies through a route's corners at the speed they allow (true) or
+  /// stops at every waypoint (false: the rest-to-rest model, trajectory.hpp).
+  bool fly_through = true;
+  /// How far from a corner's vertex the arc that rounds it may pass, m (the junction
+  /// deviation): the corner's speed limit. Within the vehicle's safety margin (0.1 m in the
+  /// FUEL benchmark, 0.3 m by default), so a real vehicle rounding the corner keeps clear.
+  double corner_deviation_m = 0.1;
 };
 
 /// Lower bound of the time to fly `length` metres while turning `yaw_change` radians:

@@ -14,6 +14,8 @@ struct Waypoint {
   /// Signed turn, rad, swept in the last |sweep| / yaw_rate seconds before arriving here, after
   /// the turn towards yaw - sweep (appendSweepOnArrival); 0 for an ordinary waypoint.
   double sweep = 0.0;
+  /// Speed the vehicle passes here at, m/s (trajectory.hpp); 0: it stops here.
+  double speed = 0.0;
 };
 
 /// The path vertices in flying order, the vehicle's position first.

@@ -21,6 +21,8 @@ struct TimedWaypoint {
   /// Signed turn, rad, swept in the leg's last |sweep| / yaw_rate seconds: the vehicle first
   /// turns towards yaw - sweep, then sweeps round to yaw as it arrives.
   double sweep = 0.0;
+  /// Speed it passes the point at, m/s (0: it stops there; the last point of a route is a stop).
+  double speed = 0.0;
 };
 
 /// Poses over time, interpolated between knots: linear in position, along the shorter arc in
