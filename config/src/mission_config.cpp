@@ -64,7 +64,14 @@ void bindConfig(ConfigSection& s, MissionParams& p) {
 void bindConfig(ConfigSection& s, planning::FlightLimits& l) {
   s.add("vmax_mps", l.vmax, "maximum speed", "m/s", Range::positive())
       .add("amax_mps2", l.amax, "maximum acceleration", "m/s^2", Range::positive())
-      .add("yaw_rate_radps", l.yaw_rate, "maximum yaw rate", "rad/s", Range::positive());
+      .add("yaw_rate_radps", l.yaw_rate, "maximum yaw rate", "rad/s", Range::positive())
+      .add("fly_through", l.fly_through,
+           "fly through a route's corners at the speed each allows, and on into the next route where it is "
+           "planned in time; false: stop at every waypoint (the rest-to-rest model)")
+      .add("corner_deviation_m", l.corner_deviation_m,
+           "a corner is flown as the arc within this distance of its vertex at amax (its speed limit); keep it "
+           "within the safety margin",
+           "m", Range::nonNegative());
   renamedToNameTheirUnits(s, {{"vmax", "vmax_mps"}, {"amax", "amax_mps2"}, {"yaw_rate", "yaw_rate_radps"}});
 }
 

@@ -32,6 +32,7 @@ json snapshotJson(const MissionSnapshot& s) {
   return {{"planner", r.planner}, {"world", r.world}, {"seed", r.seed},
           {"path_length_m", r.path_length_m}, {"rounds", r.rounds}, {"replans", r.replans},
           {"replans_asked", r.replans_asked},
+          {"route_joins", r.route_joins},
           {"rounds_planned_ahead", r.rounds_planned_ahead}, {"rounds_discarded", r.rounds_discarded},
           {"collisions", r.collisions}, {"time_s", r.time_s}, {"compute_ms", r.compute_ms},
           {"upkeep_ms", r.upkeep_ms}, {"round_ms", r.round_ms}, {"rounds_by_goal", r.rounds_by_goal}, {"coverage", coverage}, {"trajectory", trajectory},
@@ -49,6 +50,7 @@ MissionSnapshot snapshotFromJson(const json& j) {
   r.rounds = j.at("rounds").get<int>();
   r.replans = j.at("replans").get<int>();
   r.replans_asked = j.value("replans_asked", 0);  // checkpoints before FUEL's replanning have none
+  r.route_joins = j.value("route_joins", 0);      // nor those before fly-through
   r.rounds_planned_ahead = j.at("rounds_planned_ahead").get<int>();
   r.rounds_discarded = j.at("rounds_discarded").get<int>();
   r.collisions = j.at("collisions").get<std::vector<Contact>>();

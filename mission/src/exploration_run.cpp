@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <octomap/OcTree.h>
 
@@ -46,6 +47,7 @@ ExplorationRun::ExplorationRun(const config::MissionConfig& config, const std::s
   plan_ahead_.start = [this](const VehicleState& route_end) {
     ahead_ = planRound(route_end, " (planned ahead)");
     ++result_.rounds_planned_ahead;
+    return ahead_->plan.empty() ? std::numeric_limits<double>::infinity() : ahead_->started_t + ahead_->ms / 1000.0;
   };
 }
 
@@ -226,6 +228,7 @@ Round ExplorationRun::planRound(const VehicleState& from, const char* when) {
 }
 
 void ExplorationRun::discardAhead() {
+  flight_.settle();  // it flew on only to join the route planned ahead
   if (!ahead_) return;
   strategy_->forgetLatestPlan();  // no round is planned between it and its discard
   ++result_.rounds_discarded;
@@ -233,7 +236,10 @@ void ExplorationRun::discardAhead() {
 }
 
 Round ExplorationRun::nextRound() {
-  if (!ahead_) return planRound({flight_.pose().position, flight_.pose().yaw, flight_.t()}, "");
+  if (!ahead_) {
+    flight_.settle();
+    return planRound({flight_.pose().position, flight_.pose().yaw, flight_.t()}, "");
+  }
   Round round = std::move(*ahead_);
   ahead_.reset();
   return round;
@@ -270,6 +276,7 @@ std::string ExplorationRun::exploreRound() {
 }
 
 void ExplorationRun::returnAndLand(const std::string& ended_by) {
+  flight_.settle();
   enter(MissionPhase::ReturnHome);
   flight_.setTurnBack({});  // the way home is what the reserve is kept for
   flight_.setReplanDue({});

@@ -97,6 +97,7 @@ nlohmann::json summaryJson(const MissionResult& r) {
           {"rounds_by_goal", r.rounds_by_goal},
           {"replans", r.replans},
           {"replans_asked", r.replans_asked},
+          {"route_joins", r.route_joins},
           {"rounds_planned_ahead", r.rounds_planned_ahead},
           {"rounds_discarded", r.rounds_discarded},
           {"compute_ms", r.compute_ms},

@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <array>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -26,6 +28,20 @@ std::unique_ptr<sim_world::Sensor> makeSensor(const config::MissionConfig& c) {
       return std::make_unique<sim_world::DepthCamera>(c.camera);
   }
   throw std::invalid_argument("unknown sensor kind");
+}
+
+/// The state at the end of `route` (waypoint `stop`, at t_stop): with fly-through, its velocity
+/// is along the last segment at the speed the vehicle reaches it with, flying straight on.
+VehicleState endState(const planning::Route& route, std::size_t stop, double t_stop, const planning::FlightLimits& lim) {
+  const planning::Waypoint& end = route.waypoints[stop];
+  VehicleState state{end.position, end.yaw, t_stop};
+  if (!lim.fly_through || stop == 0) return state;  // it stops there
+  const Eigen::Vector3d arrival = end.position - route.waypoints[stop - 1].position;
+  if (!arrival.isZero() && end.sweep == 0.0) {
+    const double reach = std::sqrt(std::pow(route.waypoints[stop - 1].speed, 2) + 2.0 * lim.amax * arrival.norm());
+    state.velocity = arrival.normalized() * std::min(lim.vmax, reach);
+  }
+  return state;
 }
 
 sim_world::VehicleParams vehicleParams(const config::MissionConfig& c) {
@@ -75,43 +91,97 @@ void Flight::resume(const MissionSnapshot& snapshot) {
   touching_ = false;
 }
 
-bool Flight::fly(const planning::Route& route, const char* phase, bool revalidate,
-                 const RoundAhead* ahead) {
+sim_world::Trajectory Flight::trajectoryOf(const planning::Route& route) {
   std::vector<sim_world::TimedWaypoint> legs;
   for (std::size_t i = 1; i < route.waypoints.size(); ++i) {
     const planning::Waypoint& w = route.waypoints[i];
-    legs.push_back({w.position, w.yaw, w.t, w.sweep});
+    legs.push_back({w.position, w.yaw, w.t, w.sweep, w.speed});
   }
-  if (legs.empty()) return true;
+  return vehicle_.fly(pose_, legs, rng_(), route.waypoints.front().speed);
+}
+
+planning::Route Flight::flyingOnInto(const planning::Route& route) {
+  if (!carried_) return route;
+  const Carried carried = std::move(*carried_);
+  carried_.reset();
+  constexpr double kSamePoint = 1e-9;  // m
+  const Eigen::Vector3d& end = carried.route.waypoints[carried.last].position;
+  if (route.waypoints.size() >= 2 && (route.waypoints.front().position - end).norm() < kSamePoint) {
+    if (std::optional<planning::Route> joined =
+            planning::continueRoute(carried.route, carried.t, carried.last, &route, config_.planning.limits)) {
+      ++result_.route_joins;
+      return *std::move(joined);
+    }
+  }
+  carried_ = carried;
+  settle();
+  return route;
+}
+
+void Flight::settle() {
+  if (!carried_) return;
+  const Carried carried = std::move(*carried_);
+  carried_.reset();
+  // It could stop there before it flew on (its route ended there), so it still can.
+  const std::optional<planning::Route> rest =
+      planning::continueRoute(carried.route, carried.t, carried.last, nullptr, config_.planning.limits);
+  if (!rest) throw std::logic_error("mission::Flight: the vehicle cannot stop where its route ended");
+  fly(*rest, "flying");
+}
+
+bool Flight::fly(const planning::Route& planned, const char* phase, bool revalidate,
+                 const RoundAhead* ahead) {
+  const planning::FlightLimits& lim = config_.planning.limits;
+  planning::Route route = flyingOnInto(planned);
+  if (route.waypoints.size() < 2) return true;
   phase_ = phase;
-  const double t0 = pose_.t;
-  const sim_world::Trajectory traj = vehicle_.fly(pose_, legs, rng_());
+  const double t_start = pose_.t;
+  double t0 = t_start;  // where `route`'s times count from
+  sim_world::Trajectory traj = trajectoryOf(route);
   const planning::RouteValidator validator(collision_, collision_.resolution() / 2);
   const double period = 1.0 / sensor_->rateHz();
   // The first check is at the start: a round planned ahead saw the map as it was before the
   // end of the last route.
   double next_check = t0, next_replan_check = t0;
-  bool completed = true;
-  // Where the route ends: its last waypoint, or an earlier one where the strategy asked to
-  // plan again.
+  bool completed = true, cut = false;
+  // Where the route ends: its last waypoint, or (rest to rest) an earlier one where the
+  // strategy asked to plan again; with fly-through, a cut route is re-timed to end there.
   std::size_t stop = route.waypoints.size() - 1;
   double t_stop = traj.endTime();
+  // When the round planned ahead has a route to fly on into (fly-through).
+  double ready_t = std::numeric_limits<double>::infinity();
   const bool plans_ahead = ahead != nullptr;
   double ts = t0;
   for (; ts < t_stop; ts += period) {
     sense(traj, ts);
     const bool planning_ahead = plans_ahead && !ahead;
-    if (revalidate && replan_due_ && !planning_ahead && stop + 1 == route.waypoints.size() && ts >= next_replan_check) {
+    if (revalidate && replan_due_ && !planning_ahead && !cut && ts >= next_replan_check) {
       next_replan_check += config_.loop.scan_batch_s;
       const sim_world::Pose now = traj.estimatedPose(ts);
-      if (replan_due_({now.position, now.yaw, ts}, ts - t0)) {
+      const Eigen::Vector3d velocity = planning::sampleRoute(route, ts - t0, lim).velocity;
+      if (replan_due_({now.position, now.yaw, ts, velocity}, ts - t_start)) {
         std::size_t next = 1;
         while (next < stop && t0 + route.waypoints[next].t <= ts) ++next;
-        if (next < stop) {
-          stop = next;
-          t_stop = t0 + route.waypoints[next].t;
+        // The first waypoint ahead it can stop at: at rest there anyway, or braking in time.
+        std::optional<planning::Route> cut_route;
+        for (std::size_t at = next; lim.fly_through && at < stop && !cut_route; ++at)
+          cut_route = planning::continueRoute(route, ts - t0, at, nullptr, lim);
+        if (lim.fly_through ? cut_route.has_value() : next < stop) {
+          cut = true;
+          if (cut_route) {
+            route = *std::move(cut_route);
+            t0 = ts;
+            traj = trajectoryOf(route);
+            stop = route.waypoints.size() - 1;
+            t_stop = traj.endTime();
+          } else {
+            stop = next;
+            t_stop = t0 + route.waypoints[next].t;
+          }
           ++result_.replans_asked;
-          spdlog::info("[{:7.1f} s] the strategy plans again: route ends at waypoint {}", ts, next);
+          spdlog::info("[{:7.1f} s] the strategy plans again: route ends at ({:.1f}, {:.1f}, {:.1f})", ts,
+                       route.waypoints[stop].position.x(), route.waypoints[stop].position.y(),
+                       route.waypoints[stop].position.z());
         } else {
           next_replan_check = t_stop;  // the route ends at its next waypoint anyway
         }
@@ -135,19 +205,24 @@ bool Flight::fly(const planning::Route& route, const char* phase, bool revalidat
     // At the last scan at the latest: a lead shorter than the scan period would pass between two.
     if (ahead && (t_stop - ts <= ahead->lead_s || ts + period >= t_stop)) {
       fuse();
-      const planning::Waypoint& end = route.waypoints[stop];
-      ahead->start({end.position, end.yaw, t_stop});
+      ready_t = ahead->start(endState(route, stop, t_stop, lim));
       ahead = nullptr;
     }
+    if (lim.fly_through && ts >= ready_t && ts + period < t_stop) {
+      carried_ = Carried{route, ts - t0, stop};
+      break;
+    }
   }
-  const double t_end = completed ? t_stop : ts;
+  const double t_end = completed && !carried_ ? t_stop : ts;
   moveTo(traj.pose(t_end));
   fuse();
-  result_.time_s[phase] += pose_.t - t0;
+  result_.time_s[phase] += pose_.t - t_start;
   return completed;
 }
 
 bool Flight::escapeToFreeSpace(double radius) {
+  if (collision_.isFree(pose_.position)) return true;
+  settle();
   constexpr int kMoves = 4;
   for (int move = 0; move < kMoves && !collision_.isFree(pose_.position); ++move) {
     if (!moveToNearestFree(radius)) return false;
@@ -183,6 +258,7 @@ bool Flight::moveToNearestFree(double radius) {
 
 void Flight::hover(double seconds, const char* phase) {
   if (seconds <= 0.0) return;
+  settle();
   phase_ = phase;
   sim_world::Pose end = pose_;
   end.t += seconds;
@@ -195,6 +271,7 @@ void Flight::hover(double seconds, const char* phase) {
 
 void Flight::waitOnGround(double seconds, const char* phase) {
   if (seconds <= 0.0) return;
+  settle();
   fuse();
   sim_world::Pose end = pose_;
   end.t += seconds;

@@ -81,7 +81,10 @@ class FuelStrategy : public ExplorationStrategy {
                            std::to_string(unreachable_.size()) + " have viewpoints no path reaches, the others none";
       return out;
     }
-    const Eigen::Vector3d motion = arrivalMotion(vehicle.position);
+    // Flying through, the vehicle's own heading of motion; stopping at every waypoint, the way
+    // it arrived, as FUEL's vehicle would fly on.
+    const Eigen::Vector3d motion = planning_.limits.fly_through ? Eigen::Vector3d(vehicle.velocity.normalized())
+                                                                : arrivalMotion(vehicle.position);
     FreeSpaceLengths& grid = freeSpace(state);
     const Tour tour = globalTour(active, vehicle, motion, grid, out.compute_ms);
     watch.lap();  // globalTour timed its own stages
@@ -338,8 +341,8 @@ class FuelStrategy : public ExplorationStrategy {
   }
 
   /// The direction the vehicle arrived in at `position` along the route planned last (zero
-  /// when it is not at one of that route's waypoints): our vehicle stops at every waypoint,
-  /// FUEL's flies on, and its velocity would point this way.
+  /// when it is not at one of that route's waypoints): in the rest-to-rest model our vehicle
+  /// stops at every waypoint, FUEL's flies on, and its velocity would point this way.
   Eigen::Vector3d arrivalMotion(const Eigen::Vector3d& position) const {
     const std::vector<planning::Waypoint>& w = flown_.route.waypoints;
     for (std::size_t i = 1; i < w.size(); ++i) {

@@ -25,11 +25,14 @@ struct MapState {
   mapping::FrontierTracker& frontiers;
 };
 
-/// Where the vehicle is.
+/// Where the vehicle is, and how it moves.
 struct VehicleState {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double yaw = 0.0;  ///< rad
   double t = 0.0;    ///< mission time, s
+  /// m/s; zero at rest. A round planned ahead gets the heading of motion at the route's end,
+  /// where the vehicle flies on into the next route if it is ready in time (fly-through).
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
 };
 
 /// One round's decision: the route to fly next, or none and why.

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -58,18 +59,34 @@ class Flight {
 
   /// The next round, computed while a route is flown: `start` is called once, when what is
   /// left of the route takes no longer than `lead_s`, with the map as it then stands and the
-  /// vehicle's state where the route ends.
+  /// vehicle's state where the route ends (its velocity the heading of motion there, with
+  /// fly-through). It returns the mission time at which the round's route is ready to fly,
+  /// +infinity when it has none.
   struct RoundAhead {
     double lead_s = 0.0;
-    std::function<void(const VehicleState& route_end)> start;
+    std::function<double(const VehicleState& route_end)> start;
   };
 
   /// Flies `route` (its first waypoint is where the vehicle is) while scanning, to its end or
   /// to the waypoint where the strategy asked to plan again (setReplanDue). Returns false when
   /// re-validation found the rest of the route blocked, or the turn-back rule fired, and the
   /// vehicle stopped.
+  ///
+  /// Fly-through (planning::FlightLimits::fly_through): where the round planned ahead has its
+  /// route ready before the vehicle reaches the end, fly() returns then, the vehicle still in
+  /// motion (moving()); the next fly() of a route that starts at that end flies on into it,
+  /// the old end a corner of the joined route, re-timed from the vehicle's position and speed
+  /// (planning::continueRoute). Anything else the vehicle is asked first flies it to the end,
+  /// where it stops, as it would have. A replan asked mid-route ends the route at the first
+  /// waypoint ahead that the vehicle can still stop at.
   bool fly(const planning::Route& route, const char* phase, bool revalidate = true,
            const RoundAhead* ahead = nullptr);
+
+  /// Whether the vehicle left the last route in motion, to fly on into the next.
+  bool moving() const { return carried_.has_value(); }
+  /// Flies the route the vehicle left in motion to its end, where it stops (nothing when at
+  /// rest): before a round is planned from where the vehicle is, or it turns for home.
+  void settle();
 
   /// When new scans put the vehicle's own position in collision (an obstacle seen late, within
   /// the safety margin), moves it to the nearest position that is free, along a segment on
@@ -107,6 +124,20 @@ class Flight {
   /// A coverage sample every loop.coverage_interval_s (volumetric every volume_interval_s).
   void sampleCoverage(bool force);
 
+  /// The vehicle's flight of a route from where it is (the route's start speed its speed).
+  sim_world::Trajectory trajectoryOf(const planning::Route& route);
+
+  /// `route` joined to the route the vehicle left in motion (or that one flown to its end
+  /// first, where they do not join); `route` itself when the vehicle is at rest.
+  planning::Route flyingOnInto(const planning::Route& route);
+
+  /// A route the vehicle is still flying on: `t` s into it, towards its waypoint `last`.
+  struct Carried {
+    planning::Route route;
+    double t = 0.0;
+    std::size_t last = 0;
+  };
+
   const config::MissionConfig& config_;
   const sim_world::World& world_;
   mapping::OccupancyMap& map_;
@@ -129,6 +160,7 @@ class Flight {
   std::string phase_ = "take-off";
   TurnBack turn_back_;
   ReplanDue replan_due_;
+  std::optional<Carried> carried_;
 };
 
 /// A route of one straight leg (take-off, landing).

@@ -51,6 +51,8 @@ struct MissionResult {
   int rounds = 0;                   ///< planning rounds
   int replans = 0;                  ///< routes cut short because the map blocked them
   int replans_asked = 0;            ///< routes the strategy ended at an earlier waypoint to plan again
+  /// Routes flown on into the next one without stopping (planning::FlightLimits::fly_through).
+  int route_joins = 0;
   /// Mission time at which exploration ended (take-off included; the return home and landing
   /// not): what FUEL reports as its exploration time, s.
   double exploration_time_s = 0.0;
