@@ -219,7 +219,12 @@ Route withTurnsAtViews(const Route& route, double turn, const FlightLimits& lim)
 RouteState sampleRoute(const Route& route, double t, const FlightLimits& lim) {
   const auto& w = route.waypoints;
   if (w.empty()) return {};
-  if (t <= w.front().t) return {w.front().position, Eigen::Vector3d::Zero(), w.front().yaw};
+  if (t <= w.front().t) {
+    // A route continued in flight starts at speed, along its first segment.
+    const Eigen::Vector3d heading =
+        w.size() > 1 ? Eigen::Vector3d((w[1].position - w[0].position).normalized()) : Eigen::Vector3d::Zero();
+    return {w.front().position, heading * w.front().speed, w.front().yaw};
+  }
   if (t >= w.back().t) return {w.back().position, Eigen::Vector3d::Zero(), w.back().yaw};
   const auto next = std::upper_bound(w.begin(), w.end(), t,
                                      [](double v, const Waypoint& p) { return v < p.t; });

@@ -15,8 +15,11 @@ TEST(Trajectory, TrapezoidAndTriangleTimes) {
   EXPECT_DOUBLE_EQ(segmentDistanceAt(10.0, 99.0, lim), 10.0);
 }
 
+// The rest-to-rest model (fly_through false): the vehicle stops at every waypoint, so even the
+// velocity vector changes within amax (the fly-through model's corners are checked below).
 TEST(Trajectory, RespectsSpeedAccelerationAndYawRate) {
-  const FlightLimits lim{3.0, 1.5, 0.8};
+  FlightLimits lim{3.0, 1.5, 0.8};
+  lim.fly_through = false;
   Route r = startRoute({0, 0, 1}, 0.0);
   appendLeg(r, {{0, 0, 1}, {8, 0, 1}, {8, 0.4, 3}, {2, 6, 3}}, 2.5, 1, lim);
   appendLeg(r, {{2, 6, 3}, {2.2, 6, 3}}, -2.5, 2, lim);  // short hop, long turn: hovers to turn
@@ -109,4 +112,186 @@ TEST(Trajectory, SweepsOnArrivalWhatTheLastSegmentHasTimeFor) {
     EXPECT_NEAR(swept, c.turn, 1e-6) << c.to.x();
     EXPECT_NEAR(sampleRoute(r, 0.5 * from, lim).yaw, 0.0, 1e-9) << "the course is held before the sweep";
   }
+}
+
+namespace {
+
+FlightLimits flyThrough() {
+  FlightLimits lim{2.0, 2.0, 1.0};
+  lim.fly_through = true;
+  lim.corner_deviation_m = 0.1;
+  return lim;
+}
+
+Route legRoute(const Path& path, const FlightLimits& lim, double yaw = 0.0) {
+  Route r = startRoute(path.front(), yaw);
+  appendLeg(r, path, yaw, std::nullopt, lim);
+  return r;
+}
+
+double restToRestTime(const Path& path, const FlightLimits& lim) {
+  double t = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) t += segmentFlightTime((path[i] - path[i - 1]).norm(), lim);
+  return t;
+}
+
+/// Along a sampled route: speed within vmax, the speed's change within amax (the direction
+/// turns at the vertices: the corner limit stands for that), the yaw rate within its limit, and
+/// the position moving by the velocity.
+void expectWithinLimits(const Route& r, const FlightLimits& lim) {
+  const double dt = 1e-3;
+  RouteState prev = sampleRoute(r, 0.0, lim);
+  for (double t = dt; t <= r.flight_time_s + dt; t += dt) {
+    const RouteState s = sampleRoute(r, t, lim);
+    ASSERT_LE(s.velocity.norm(), lim.vmax + 1e-9) << "t = " << t;
+    ASSERT_LE(std::abs(s.velocity.norm() - prev.velocity.norm()) / dt, lim.amax + 1e-6) << "t = " << t;
+    ASSERT_LE(std::abs(std::remainder(s.yaw - prev.yaw, 2 * M_PI)) / dt, lim.yaw_rate + 1e-6) << "t = " << t;
+    ASSERT_LE((s.position - prev.position).norm(), lim.vmax * dt + 1e-9) << "t = " << t;
+    prev = s;
+  }
+  EXPECT_NEAR(sampleRoute(r, r.flight_time_s, lim).velocity.norm(), 0.0, 1e-12) << "ends at rest";
+  EXPECT_EQ(r.waypoints.back().speed, 0.0);
+}
+
+}  // namespace
+
+TEST(FlyThrough, CollinearWaypointsFlyAsOneSegment) {
+  const FlightLimits lim = flyThrough();
+  const Route r = legRoute({{0, 0, 1}, {3, 0, 1}, {4, 0, 1}, {10, 0, 1}}, lim);
+  EXPECT_NEAR(r.flight_time_s, segmentFlightTime(10.0, lim), 1e-9);
+  EXPECT_NEAR(r.waypoints[2].speed, lim.vmax, 1e-12) << "straight on: no corner limit";
+  EXPECT_NEAR(legFlightTime({{0, 0, 1}, {3, 0, 1}, {4, 0, 1}, {10, 0, 1}}, 0.0, 0.0, lim), r.flight_time_s, 1e-12);
+  expectWithinLimits(r, lim);
+}
+
+TEST(FlyThrough, ACornerIsSlowerThanStraightOnAndFasterThanStopping) {
+  const FlightLimits lim = flyThrough();
+  const Path corner{{0, 0, 1}, {5, 0, 1}, {5, 5, 1}};
+  const Route r = legRoute(corner, lim);
+  // 90 deg: sin(theta / 2) = sqrt(1/2), r = d sin / (1 - sin), v = sqrt(amax r).
+  const double sin_half = std::sqrt(0.5);
+  const double v = std::sqrt(lim.amax * lim.corner_deviation_m * sin_half / (1.0 - sin_half));
+  EXPECT_NEAR(v, 0.695, 1e-3);
+  EXPECT_NEAR(r.waypoints[1].speed, v, 1e-12);
+  EXPECT_NEAR(cornerSpeed(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), lim), v, 1e-12);
+  EXPECT_GT(r.flight_time_s, segmentFlightTime(10.0, lim));
+  EXPECT_LT(r.flight_time_s, restToRestTime(corner, lim) - 0.3);
+  // Each half: from rest up to vmax, down to v at the corner (and back): 1 s + 1.5 m, then
+  // (vmax^2 - v^2) / 2 amax of braking.
+  const double brake_m = (lim.vmax * lim.vmax - v * v) / (2 * lim.amax), brake_s = (lim.vmax - v) / lim.amax;
+  EXPECT_NEAR(r.waypoints[1].t, 1.0 + (5.0 - 1.0 - brake_m) / lim.vmax + brake_s, 1e-9);
+  expectWithinLimits(r, lim);
+  // A sharper corner allows less; a wider deviation more.
+  EXPECT_LT(cornerSpeed({1, 0, 0}, {-1, 1, 0}, lim), v);
+  FlightLimits wide = lim;
+  wide.corner_deviation_m = 0.3;
+  EXPECT_GT(cornerSpeed({1, 0, 0}, {0, 1, 0}, wide), v);
+}
+
+TEST(FlyThrough, AReversalAndATurnInPlaceStop) {
+  const FlightLimits lim = flyThrough();
+  const Path back{{0, 0, 1}, {5, 0, 1}, {0, 0, 1}};
+  const Route r = legRoute(back, lim);
+  EXPECT_EQ(cornerSpeed({1, 0, 0}, {-1, 0, 0}, lim), 0.0);
+  EXPECT_EQ(r.waypoints[1].speed, 0.0);
+  EXPECT_NEAR(r.flight_time_s, restToRestTime(back, lim), 1e-9);
+  // A view turned in place at the end of one leg: the vehicle stops there before the next.
+  Route views = legRoute({{0, 0, 1}, {5, 0, 1}}, lim);
+  views.waypoints.back().nbv_rank = 1;
+  appendTurnInPlace(views, M_PI, lim);
+  appendLeg(views, {{5, 0, 1}, {10, 0, 1}}, 0.0, 2, lim);
+  for (const Waypoint& w : views.waypoints)
+    if (w.position.x() == 5.0) EXPECT_EQ(w.speed, 0.0);
+  EXPECT_NEAR(views.flight_time_s, 2 * segmentFlightTime(5.0, lim) + M_PI / lim.yaw_rate, 1e-9);
+  // Two legs straight on without a turn between: the NBV between them is flown through.
+  Route through = legRoute({{0, 0, 1}, {5, 0, 1}}, lim);
+  through.waypoints.back().nbv_rank = 1;
+  appendLeg(through, {{5, 0, 1}, {10, 0, 1}}, 0.0, 2, lim);
+  EXPECT_NEAR(through.flight_time_s, segmentFlightTime(10.0, lim), 1e-9);
+  EXPECT_EQ(through.waypoints[1].nbv_rank, 1);
+}
+
+TEST(FlyThrough, AZigzagWithTurnsStaysWithinTheLimits) {
+  FlightLimits lim = flyThrough();
+  lim.vmax = 3.0;
+  lim.amax = 1.5;
+  lim.yaw_rate = 0.8;
+  Route r = startRoute({0, 0, 1}, 0.0);
+  appendLeg(r, {{0, 0, 1}, {8, 0, 1}, {8, 0.4, 3}, {2, 6, 3}, {3, 7, 3}}, 2.5, 1, lim);
+  appendLeg(r, {{3, 7, 3}, {3.2, 7, 3}}, -2.5, 2, lim);  // short hop, long turn: turns in place
+  appendSweepOnArrival(r, M_PI, lim);
+  for (std::size_t i = 1; i < r.waypoints.size(); ++i) {
+    const Waypoint &a = r.waypoints[i - 1], &b = r.waypoints[i];
+    EXPECT_GE(b.t - a.t, (std::abs(std::remainder(b.yaw - b.sweep - a.yaw, 2 * M_PI)) + std::abs(b.sweep)) /
+                             lim.yaw_rate - 1e-9)
+        << "segment " << i << ": the turn fits its time";
+  }
+  EXPECT_GT(r.waypoints[1].speed, 0.0);
+  expectWithinLimits(r, lim);
+  FlightLimits stop = lim;
+  stop.fly_through = false;
+  Route old = startRoute({0, 0, 1}, 0.0);
+  appendLeg(old, {{0, 0, 1}, {8, 0, 1}, {8, 0.4, 3}, {2, 6, 3}, {3, 7, 3}}, 2.5, 1, stop);
+  EXPECT_LT(r.waypoints[4].t, old.flight_time_s) << "the first leg flown through is quicker";
+}
+
+// A segment whose turn takes longer than its translation is slowed to last as long.
+TEST(FlyThrough, ASegmentIsSlowedToTurnAtTheYawRate) {
+  const FlightLimits lim = flyThrough();
+  Route r = startRoute({0, 0, 1}, 0.0);
+  r.waypoints.push_back({{10, 0, 1}, 0.0, 0.0, std::nullopt});
+  r.waypoints.push_back({{12, 0, 1}, 3.0, 0.0, std::nullopt});  // 3 rad over 2 m, 1 s at vmax
+  r.waypoints.push_back({{22, 0, 1}, 3.0, 0.0, std::nullopt});
+  ASSERT_TRUE(timeRoute(r, lim));
+  EXPECT_NEAR(r.waypoints[2].t - r.waypoints[1].t, 3.0 / lim.yaw_rate, 1e-6);
+  EXPECT_GT(r.waypoints[1].speed, 0.0) << "slowed, not stopped";
+  expectWithinLimits(r, lim);
+}
+
+// fly_through false is the model before it, time for time.
+TEST(FlyThrough, OffReproducesTheRestToRestTimes) {
+  FlightLimits lim = flyThrough();
+  lim.fly_through = false;
+  const Path path{{0, 0, 1}, {8, 0, 1}, {8, 0.4, 3}, {2, 6, 3}};
+  Route r = startRoute(path.front(), 0.0);
+  appendLeg(r, path, 0.3, 1, lim);
+  double t = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    t += segmentFlightTime((path[i] - path[i - 1]).norm(), lim);
+    EXPECT_EQ(r.waypoints[i].t, t) << i;
+    EXPECT_EQ(r.waypoints[i].speed, 0.0);
+  }
+  EXPECT_EQ(r.flight_time_s, t);
+  EXPECT_EQ(legFlightTime(path, 0.0, 0.3, lim), t);
+  EXPECT_EQ(legFlightTime({{0, 0, 0}, {0.1, 0, 0}}, 0.0, 3.0, lim), 3.0 / lim.yaw_rate) << "the turn outlasts the hop";
+}
+
+// The rest of a route flown on from mid-segment, joined to the next route at its end.
+TEST(FlyThrough, ARouteContinuedFromMidFlightJoinsTheNext) {
+  const FlightLimits lim = flyThrough();
+  const Route first = legRoute({{0, 0, 1}, {10, 0, 1}}, lim);
+  const Route next = legRoute({{10, 0, 1}, {20, 0, 1}, {20, 5, 1}}, lim);
+  const double t = 3.0;  // cruising at vmax
+  const RouteState now = sampleRoute(first, t, lim);
+  ASSERT_NEAR(now.velocity.norm(), lim.vmax, 1e-9);
+  const std::optional<Route> joined = continueRoute(first, t, 1, &next, lim);
+  ASSERT_TRUE(joined);
+  EXPECT_TRUE(joined->waypoints.front().position.isApprox(now.position, 1e-12));
+  EXPECT_EQ(joined->waypoints.front().t, 0.0);
+  EXPECT_NEAR(joined->waypoints.front().speed, lim.vmax, 1e-9);
+  ASSERT_EQ(joined->waypoints.size(), 4u);
+  EXPECT_NEAR(joined->waypoints[1].speed, lim.vmax, 1e-9) << "the old end, straight on, is flown through";
+  EXPECT_NEAR(joined->length_m, 5.0 + 10.0 + 5.0, 1e-9);
+  // The same as the one route from the start, less the 3 s flown.
+  const Route whole = legRoute({{0, 0, 1}, {20, 0, 1}, {20, 5, 1}}, lim);
+  EXPECT_NEAR(joined->flight_time_s, whole.flight_time_s - t, 1e-9);
+  expectWithinLimits(*joined, lim);
+  // Cut short: at full speed 0.5 m before a waypoint it cannot stop there (it needs 1 m).
+  const Route long_one = legRoute({{0, 0, 1}, {10, 0, 1}, {20, 0, 1}}, lim);
+  const double near_mid = 1.0 + (10.0 - 1.0 - 0.5) / lim.vmax;
+  EXPECT_FALSE(continueRoute(long_one, near_mid, 1, nullptr, lim));
+  const std::optional<Route> stop_early = continueRoute(long_one, 2.0, 1, nullptr, lim);
+  ASSERT_TRUE(stop_early);
+  EXPECT_EQ(stop_early->waypoints.back().speed, 0.0);
+  EXPECT_TRUE(stop_early->waypoints.back().position.isApprox(Eigen::Vector3d(10, 0, 1)));
 }
