@@ -10,6 +10,14 @@ namespace {
 /// Bisection steps of lasting(): the cruise speed to well below a micrometre per second.
 constexpr int kBisections = 60;
 
+/// sqrt(x) for a difference of squared speeds, 0 where x is within rounding of 0 against
+/// `scale` (their size): a speed that rounding alone keeps from 0 is 0, so that a vehicle
+/// braking exactly within a length stops there (amax exceeded by no more than that rounding).
+double speedOfSlack(double x, double scale) {
+  constexpr double kRounding = 1e-9;
+  return x <= kRounding * scale ? 0.0 : std::sqrt(x);
+}
+
 /// Peak speed that covers `length` rest to rest in exactly `duration` at acceleration a.
 double restToRestPeak(double length, double duration, double a) {
   const double disc = a * a * duration * duration - 4.0 * a * length;
@@ -24,14 +32,16 @@ SpeedProfile::SpeedProfile(double length, double v0, double v1, double vc, doubl
   t1_ = std::abs(v1 - vc) / amax;
   d0_ = v0 * t0_ + 0.5 * (vc >= v0 ? 1.0 : -1.0) * amax * t0_ * t0_;
   const double d1 = vc * t1_ + 0.5 * (v1 >= vc ? 1.0 : -1.0) * amax * t1_ * t1_;
-  const double cruise = std::max(0.0, length - d0_ - d1);
-  tc_ = vc > 0.0 ? cruise / vc : 0.0;
+  // A cruise of rounding size is none (at a cruise speed near 0 it would last for ever).
+  constexpr double kRounding = 1e-9;
+  const double cruise = length - d0_ - d1;
+  tc_ = vc > 0.0 && cruise > kRounding * length ? cruise / vc : 0.0;
   duration_ = t0_ + tc_ + t1_;
   end_ = length;
 }
 
 double SpeedProfile::slowestReachable(double length, double v0, const AxisLimits& lim) {
-  return std::sqrt(std::max(0.0, v0 * v0 - 2.0 * lim.amax * length));
+  return speedOfSlack(v0 * v0 - 2.0 * lim.amax * length, v0 * v0);
 }
 
 double SpeedProfile::fastestReachable(double length, double v0, const AxisLimits& lim) {
@@ -64,7 +74,7 @@ SpeedProfile SpeedProfile::lasting(double length, double v0, double v1, double d
   }
   if (!(duration > quickest.duration())) return quickest;
   // The lowest cruise speed at which the two changes still fit in the length.
-  const double lowest = std::sqrt(std::max(0.0, 0.5 * (v0 * v0 + v1 * v1) - a * quickest.length_));
+  const double lowest = speedOfSlack(0.5 * (v0 * v0 + v1 * v1) - a * quickest.length_, v0 * v0 + v1 * v1);
   const SpeedProfile slowest(quickest.length_, v0, v1, lowest, a);
   if (lowest > 0.0 && duration >= slowest.duration()) return slowest;
   double lo = lowest, hi = quickest.vc_;

@@ -112,7 +112,8 @@ bool timeRoute(Route& route, const FlightLimits& lim, double start_speed) {
       const double length = (w[i].position - w[i - 1].position).norm();
       const double turn = turnTime(w[i - 1], w[i], lim);
       profiles.push_back(kinematics::SpeedProfile::lasting(length, v[i - 1], v[i], turn, axis(lim)));
-      if (profiles.back().duration() >= turn - 1e-12) continue;
+      constexpr double kTimeTolerance = 1e-9;  // s: the bisection's rounding
+      if (profiles.back().duration() >= turn - kTimeTolerance) continue;
       const double slow = std::sqrt(0.5 * lim.amax * length);
       if (i == 1 && start_speed > slow) return false;
       for (const std::size_t j : {i - 1, i}) {
@@ -259,6 +260,12 @@ std::optional<Route> continueRoute(const Route& route, double t, std::size_t las
   for (auto it = ahead; it <= w.begin() + static_cast<std::ptrdiff_t>(last) && it != w.end(); ++it) {
     out.length_m += (it->position - out.waypoints.back().position).norm();
     out.waypoints.push_back(*it);
+  }
+  if (out.waypoints.size() > 1 && ahead != w.end()) {
+    // Part of the sweep into the waypoint ahead may be swept already: what is left of it.
+    Waypoint& into = out.waypoints[1];
+    const double left_s = into.t - t, sweep_s = std::abs(into.sweep) / lim.yaw_rate;
+    if (left_s < sweep_s) into.sweep *= left_s / sweep_s;
   }
   if (next) {
     for (std::size_t i = 1; i < next->waypoints.size(); ++i) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "kinematics/speed_profile.hpp"
 #include "sim_world/vehicle.hpp"
 
 using namespace sim_world;
@@ -14,6 +15,7 @@ namespace {
 /// Largest speed, acceleration and yaw rate along the knots (finite differences).
 struct Peaks {
   double v = 0, a = 0, yaw_rate = 0;
+  double a_along = 0;  ///< of the speed alone: at a corner flown through the direction turns at once
 };
 Peaks peaks(const Trajectory& t) {
   Peaks p;
@@ -25,6 +27,7 @@ Peaks peaks(const Trajectory& t) {
     p.v = std::max(p.v, vel.back().norm());
     p.yaw_rate = std::max(p.yaw_rate, std::abs(std::remainder(k[i].yaw - k[i - 1].yaw, 2 * M_PI)) / dt);
     if (vel.size() > 1) p.a = std::max(p.a, (vel.back() - vel[vel.size() - 2]).norm() / dt);
+    if (vel.size() > 1) p.a_along = std::max(p.a_along, std::abs(vel.back().norm() - vel[vel.size() - 2].norm()) / dt);
   }
   return p;
 }
@@ -135,4 +138,69 @@ TEST(Vehicle, RepeatedWaypointsAtRoundedTimesAddNoLeg) {
   const Trajectory t = v.fly({p, 0.0, 13.5}, route);
   EXPECT_NEAR(t.endTime(), 13.5 + 3 * t_turn, 1e-6);
   EXPECT_NEAR(t.pose(13.5 + t_turn).yaw, turn, 1e-6);
+}
+
+namespace {
+
+/// Speed along the trajectory at time t (finite difference over one knot spacing).
+double speedAt(const Trajectory& t, double at, double dt) {
+  return (t.pose(at + 0.5 * dt).position - t.pose(at - 0.5 * dt).position).norm() / dt;
+}
+
+}  // namespace
+
+// Legs from a start speed to an end speed: a waypoint of speed > 0 is flown through at that
+// speed on time; a straight line through one flies as one leg.
+TEST(Vehicle, FliesThroughAWaypointAtItsSpeed) {
+  const Vehicle v({2.0, 2.0, 1.0, 0.01});
+  const kinematics::AxisLimits axis{2.0, 2.0};
+  const double t1 = kinematics::SpeedProfile::fastest(10.0, 0.0, 2.0, axis).duration();
+  const double t2 = t1 + kinematics::SpeedProfile::fastest(10.0, 2.0, 0.0, axis).duration();
+  EXPECT_NEAR(t2, 20.0 / 2.0 + 2.0 / 2.0, 1e-9) << "as one leg of 20 m";
+  const Trajectory t = v.fly({Vector3d::Zero(), 0.0, 0.0},
+                             {{Vector3d(10, 0, 0), 0.0, t1, 0.0, 2.0}, {Vector3d(20, 0, 0), 0.0, t2, 0.0, 0.0}});
+  EXPECT_NEAR(t.endTime(), t2, 1e-9);
+  EXPECT_TRUE(t.pose(t1).position.isApprox(Vector3d(10, 0, 0), 1e-6));
+  EXPECT_NEAR(speedAt(t, t1, 0.02), 2.0, 1e-3);
+  const Peaks p = peaks(t);
+  EXPECT_LE(p.v, 2.0 + 1e-6);
+  EXPECT_LE(p.a, 2.0 * 1.05);
+}
+
+// At a corner flown through, the speed is the waypoint's and changes within amax; only the
+// direction turns at once (the route's corner limit stands for the arc a real vehicle flies).
+TEST(Vehicle, RoundsACornerAtItsSpeedWithinTheLimits) {
+  const Vehicle v({2.0, 2.0, 1.0, 0.01});
+  const kinematics::AxisLimits axis{2.0, 2.0};
+  const double corner = 0.7;
+  const double t1 = kinematics::SpeedProfile::fastest(5.0, 0.0, corner, axis).duration();
+  const double t2 = t1 + std::max(kinematics::SpeedProfile::fastest(5.0, corner, 0.0, axis).duration(), M_PI / 2);
+  const Trajectory t = v.fly({Vector3d::Zero(), 0.0, 0.0}, {{Vector3d(5, 0, 0), 0.0, t1, 0.0, corner},
+                                                           {Vector3d(5, 5, 0), M_PI / 2, t2, 0.0, 0.0}});
+  EXPECT_NEAR(t.endTime(), t2, 1e-9);
+  EXPECT_NEAR(speedAt(t, t1 - 0.01, 0.02), corner, 0.03);
+  EXPECT_NEAR(speedAt(t, t1 + 0.01, 0.02), corner, 0.03);
+  const Peaks p = peaks(t);
+  EXPECT_LE(p.v, 2.0 + 1e-6);
+  EXPECT_LE(p.a_along, 2.0 * 1.05);
+  EXPECT_LE(p.yaw_rate, 1.0 + 1e-6);
+}
+
+TEST(Vehicle, StartsAtTheSpeedItAlreadyHas) {
+  const Vehicle v({2.0, 2.0, 1.0, 0.01});
+  const Trajectory t = v.fly({Vector3d::Zero(), 0.0, 0.0}, {{Vector3d(10, 0, 0), 0.0, 0.0}}, 0, 2.0);
+  EXPECT_NEAR(t.endTime(), 9.0 / 2.0 + 1.0, 1e-9) << "cruise 9 m, brake 1 m";
+  EXPECT_NEAR(speedAt(t, 0.01, 0.02), 2.0, 1e-6);
+  EXPECT_LE(peaks(t).a, 2.0 * 1.05);
+}
+
+TEST(Vehicle, RefusesSpeedsItCannotKeepTo) {
+  const Vehicle v({2.0, 2.0, 1.0, 0.01});
+  const Pose start{Vector3d::Zero(), 0.0, 0.0};
+  // 0.5 m ahead at 2 m/s: braking takes 1 m.
+  EXPECT_THROW(v.fly(start, {{Vector3d(0.5, 0, 0), 0.0, 0.0}}, 0, 2.0), std::invalid_argument);
+  EXPECT_THROW(v.fly(start, {{Vector3d(5, 0, 0), 0.0, 0.0, 0.0, 3.0}, {Vector3d(9, 0, 0), 0.0, 9.0}}),
+               std::invalid_argument) << "above vmax";
+  EXPECT_THROW(v.fly(start, {{Vector3d(5, 0, 0), 0.0, 9.0, 0.0, 1.0}}), std::invalid_argument) << "ends in motion";
+  EXPECT_THROW(v.fly(start, {{Vector3d(5, 0, 0), 0.0, 9.0}}, 0, -1.0), std::invalid_argument);
 }
