@@ -125,12 +125,7 @@ void Flight::settle() {
   // It could stop there before it flew on (its route ended there), so it still can.
   const std::optional<planning::Route> rest =
       planning::continueRoute(carried.route, carried.t, carried.last, nullptr, config_.planning.limits);
-  if (!rest) {
-    const auto& w = carried.route.waypoints;
-    for (std::size_t i = 0; i < w.size(); ++i) spdlog::error("wp {} {{{:.17g},{:.17g},{:.17g}}}, {:.17g}, {:.17g}, std::nullopt, {:.17g}, {:.17g}", i, w[i].position.x(), w[i].position.y(), w[i].position.z(), w[i].yaw, w[i].t, w[i].sweep, w[i].speed);
-    spdlog::error("t {:.17g} last {} lim {} {} {} {} {}", carried.t, carried.last, config_.planning.limits.vmax, config_.planning.limits.amax, config_.planning.limits.yaw_rate, config_.planning.limits.fly_through, config_.planning.limits.corner_deviation_m);
-    throw std::logic_error("mission::Flight: the vehicle cannot stop where its route ended");
-  }
+  if (!rest) throw std::logic_error("mission::Flight: the vehicle cannot stop where its route ended");
   fly(*rest, "flying");
 }
 

@@ -117,6 +117,7 @@ TEST_F(ConfigFile, ValuesOverrideOnlyTheirKeys) {
   EXPECT_EQ(c.vehicle.size, Eigen::Vector3d(1.5, 2.0, 0.5));
   EXPECT_EQ(c.planning.limits.vmax, 3.5);
   EXPECT_EQ(c.planning.limits.amax, config::MissionConfig{}.planning.limits.amax);  // untouched
+  EXPECT_TRUE(c.planning.limits.fly_through);  // the default
   EXPECT_EQ(c.mission.coverage_target, 0.95);
 }
 
@@ -158,7 +159,7 @@ TEST_F(ConfigFile, WrongTypesAreRejectedWithTheKeyPath) {
 
 TEST_F(ConfigFile, UnknownKeysAreRejectedWithTheKeyPath) {
   EXPECT_NE(rejection("planning:\n  flight:\n    vmaxx: 3\n")
-                .find("planning.flight.vmaxx: unknown key (known here: vmax_mps, amax_mps2, yaw_rate_radps)"),
+                .find("planning.flight.vmaxx: unknown key (known here: vmax_mps, amax_mps2, yaw_rate_radps, fly_through, corner_deviation_m)"),
             std::string::npos);
   EXPECT_NE(rejection("nbvv:\n  particles: 3\n").find("nbvv: unknown key"), std::string::npos);
   EXPECT_NE(rejection("fuel:\n  cluster_size_m: 2\n").find("fuel.cluster_size_m: unknown key"), std::string::npos);
@@ -171,6 +172,11 @@ TEST_F(ConfigFile, OutOfRangeValuesAreRejectedWithTheKeyPath) {
                 .find("planning.flight.vmax_mps: must be > 0, got -1"),
             std::string::npos);
   EXPECT_NE(rejection("planning:\n  flight:\n    vmax_mps: 0\n").find("must be > 0, got 0"),
+            std::string::npos);
+  EXPECT_NE(rejection("planning:\n  flight:\n    corner_deviation_m: -0.1\n")
+                .find("planning.flight.corner_deviation_m: must be >= 0, got -0.1"),
+            std::string::npos);
+  EXPECT_NE(rejection("planning:\n  flight:\n    fly_through: sometimes\n").find("planning.flight.fly_through"),
             std::string::npos);
   EXPECT_NE(rejection("mission:\n  coverage_target: 1.5\n")
                 .find("mission.coverage_target: must be in (0, 1], got 1.5"),
@@ -398,6 +404,22 @@ TEST(BenchConfigs, LoadAndSetTheirScanner) {
   EXPECT_DOUBLE_EQ(fuel.planning.limits.vmax, 2.0);
   EXPECT_DOUBLE_EQ(fuel.planning.limits.amax, 2.0);
   EXPECT_DOUBLE_EQ(fuel.planning.limits.yaw_rate, 0.9);
+  EXPECT_TRUE(fuel.planning.limits.fly_through);
+  // Its rest-to-rest variant: the same mission but for the vehicle model.
+  const config::MissionConfig rest = config::loadMissionConfig(dir / "explore_fuel_rest.yaml");
+  EXPECT_FALSE(rest.planning.limits.fly_through);
+  EXPECT_EQ(rest.mission.sensor, fuel.mission.sensor);
+  EXPECT_EQ(rest.mission.flight_time_budget_s, fuel.mission.flight_time_budget_s);
+  EXPECT_EQ(rest.mission.coverage_target, fuel.mission.coverage_target);
+  EXPECT_EQ(rest.planning.limits.vmax, fuel.planning.limits.vmax);
+  EXPECT_EQ(rest.planning.limits.amax, fuel.planning.limits.amax);
+  EXPECT_EQ(rest.planning.limits.yaw_rate, fuel.planning.limits.yaw_rate);
+  EXPECT_EQ(rest.planning.limits.corner_deviation_m, fuel.planning.limits.corner_deviation_m);
+  EXPECT_EQ(rest.map.resolution, fuel.map.resolution);
+  EXPECT_EQ(rest.vehicle.safety_margin, fuel.vehicle.safety_margin);
+  EXPECT_EQ(rest.camera.width, fuel.camera.width);
+  EXPECT_EQ(rest.frontier.goal_radius_m, fuel.frontier.goal_radius_m);
+  EXPECT_EQ(rest.coverage.samples_per_m2, fuel.coverage.samples_per_m2);
 }
 
 // --print-config shows the fuel section with FUEL's defaults.

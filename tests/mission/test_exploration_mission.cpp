@@ -367,3 +367,38 @@ TEST(Termination, UnknownPlannerIsAClearError) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The fastest the vehicle moved between two recorded poses, m/s.
+double peakSpeed(const mission::MissionResult& r) {
+  double peak = 0.0;
+  for (std::size_t i = 1; i < r.trajectory.size(); ++i) {
+    const double dt = r.trajectory[i].t - r.trajectory[i - 1].t;
+    if (dt > 0.0) peak = std::max(peak, (r.trajectory[i].position - r.trajectory[i - 1].position).norm() / dt);
+  }
+  return peak;
+}
+
+}  // namespace
+
+// Flying through (the default), a route planned ahead and ready before the vehicle reaches the
+// end of the one it flies is joined to it in flight: the vehicle keeps its speed, never above
+// vmax, and touches nothing. Rest to rest, no route is joined.
+TEST(FlyThrough, RoutesPlannedAheadAreJoinedInFlight) {
+  config::MissionConfig c = smallConfig();
+  c.loop.plan_ahead_factor = 1.5;
+  ASSERT_TRUE(c.planning.limits.fly_through);
+  const mission::MissionResult joined = mission::ExplorationMission(c, smallWorld(), "particle").run();
+  expectSafeAndHome(joined);
+  EXPECT_GT(joined.route_joins, 0) << joined.rounds;
+  EXPECT_LE(joined.route_joins, joined.rounds_planned_ahead);
+  EXPECT_EQ(mission::summaryJson(joined)["route_joins"], joined.route_joins);
+  EXPECT_LE(peakSpeed(joined), c.planning.limits.vmax + 1e-6);
+
+  c.planning.limits.fly_through = false;
+  const mission::MissionResult stopping = mission::ExplorationMission(c, smallWorld(), "particle").run();
+  expectSafeAndHome(stopping);
+  EXPECT_EQ(stopping.route_joins, 0);
+  EXPECT_LE(peakSpeed(stopping), c.planning.limits.vmax + 1e-6);
+}
