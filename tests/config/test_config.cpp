@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "config/config_section.hpp"
 #include "config/mission_config.hpp"
@@ -408,18 +409,13 @@ TEST(BenchConfigs, LoadAndSetTheirScanner) {
   // Its rest-to-rest variant: the same mission but for the vehicle model.
   const config::MissionConfig rest = config::loadMissionConfig(dir / "explore_fuel_rest.yaml");
   EXPECT_FALSE(rest.planning.limits.fly_through);
-  EXPECT_EQ(rest.mission.sensor, fuel.mission.sensor);
-  EXPECT_EQ(rest.mission.flight_time_budget_s, fuel.mission.flight_time_budget_s);
-  EXPECT_EQ(rest.mission.coverage_target, fuel.mission.coverage_target);
-  EXPECT_EQ(rest.planning.limits.vmax, fuel.planning.limits.vmax);
-  EXPECT_EQ(rest.planning.limits.amax, fuel.planning.limits.amax);
-  EXPECT_EQ(rest.planning.limits.yaw_rate, fuel.planning.limits.yaw_rate);
-  EXPECT_EQ(rest.planning.limits.corner_deviation_m, fuel.planning.limits.corner_deviation_m);
-  EXPECT_EQ(rest.map.resolution, fuel.map.resolution);
-  EXPECT_EQ(rest.vehicle.safety_margin, fuel.vehicle.safety_margin);
-  EXPECT_EQ(rest.camera.width, fuel.camera.width);
-  EXPECT_EQ(rest.frontier.goal_radius_m, fuel.frontier.goal_radius_m);
-  EXPECT_EQ(rest.coverage.samples_per_m2, fuel.coverage.samples_per_m2);
+  const auto setup = [](const config::MissionConfig& c) {
+    const planning::FlightLimits& l = c.planning.limits;
+    return std::tie(c.mission.sensor, c.mission.flight_time_budget_s, c.mission.coverage_target, l.vmax, l.amax,
+                    l.yaw_rate, l.corner_deviation_m, c.map.resolution, c.vehicle.safety_margin, c.camera.width,
+                    c.frontier.goal_radius_m, c.coverage.samples_per_m2);
+  };
+  EXPECT_TRUE(setup(rest) == setup(fuel));
 }
 
 // --print-config shows the fuel section with FUEL's defaults.
