@@ -42,6 +42,8 @@ def row(summary, tags):
         "rounds": s["rounds"], "rounds_by_goal": s.get("rounds_by_goal", {}),
         "round_ms_mean": s["round_ms"]["mean"], "round_ms_max": s["round_ms"]["max"],
         "compute_ms": s.get("compute_ms", {}),
+        # Routes flown on into the next without a stop (fly-through); older summaries lack it.
+        "route_joins": s.get("route_joins"),
         "collisions": s["collisions"], "landed_home": s.get("landed_home"),
         "termination": s["termination"],
     }

@@ -44,6 +44,12 @@ VehicleState endState(const planning::Route& route, std::size_t stop, double t_s
   return state;
 }
 
+/// Seconds the vehicle takes to stop from its speed `t` s into `route`, with fly-through; 0
+/// without (the round ahead is then planned as before, `lead_s` before the end).
+double brakingTime(const planning::Route& route, double t, const planning::FlightLimits& lim) {
+  return lim.fly_through ? planning::sampleRoute(route, t, lim).velocity.norm() / lim.amax : 0.0;
+}
+
 sim_world::VehicleParams vehicleParams(const config::MissionConfig& c) {
   sim_world::VehicleParams v = c.localisation;
   v.vmax = c.planning.limits.vmax;
@@ -203,7 +209,9 @@ bool Flight::fly(const planning::Route& planned, const char* phase, bool revalid
       }
     }
     // At the last scan at the latest: a lead shorter than the scan period would pass between two.
-    if (ahead && (t_stop - ts <= ahead->lead_s || ts + period >= t_stop)) {
+    // Flying through, the lead runs to where the vehicle must start braking for the end, so
+    // that the next route can be joined while it still has its speed.
+    if (ahead && (t_stop - ts <= ahead->lead_s + brakingTime(route, ts - t0, lim) || ts + period >= t_stop)) {
       fuse();
       ready_t = ahead->start(endState(route, stop, t_stop, lim));
       ahead = nullptr;

@@ -58,7 +58,8 @@ class Flight {
   void setReplanDue(ReplanDue replan_due) { replan_due_ = std::move(replan_due); }
 
   /// The next round, computed while a route is flown: `start` is called once, when what is
-  /// left of the route takes no longer than `lead_s`, with the map as it then stands and the
+  /// left of the route takes no longer than `lead_s` (with fly-through, `lead_s` more than the
+  /// vehicle needs to stop from its speed then), with the map as it then stands and the
   /// vehicle's state where the route ends (its velocity the heading of motion there, with
   /// fly-through). It returns the mission time at which the round's route is ready to fly,
   /// +infinity when it has none.
