@@ -500,8 +500,14 @@ TEST(ViewTurn, TheRouteCarriesTheHalfTurnAtEveryNbv) {
     EXPECT_NEAR(w[k - 1].t - w[i].t, M_PI / turned.limits.yaw_rate, 1e-9);
   }
   EXPECT_EQ(nbvs, 2);
+  // The turns add their time; flying through, the stops they make at the NBVs add more.
   const planning::Route unturned = planning::withTurnsAtViews(plain.route, 0.0, plain.limits);
-  EXPECT_NEAR(turned.route.flight_time_s, unturned.flight_time_s + 2 * M_PI / plain.limits.yaw_rate, 1e-9);
+  EXPECT_GE(turned.route.flight_time_s, unturned.flight_time_s + 2 * M_PI / plain.limits.yaw_rate - 1e-9);
+  planning::FlightLimits rest = plain.limits;
+  rest.fly_through = false;
+  EXPECT_NEAR(planning::withTurnsAtViews(plain.route, M_PI, rest).flight_time_s,
+              planning::withTurnsAtViews(plain.route, 0.0, rest).flight_time_s + 2 * M_PI / rest.yaw_rate, 1e-9)
+      << "rest to rest, the turns' time exactly";
   EXPECT_EQ(w.back().position, plain.route.waypoints.back().position);
 }
 
