@@ -66,8 +66,9 @@ class ExplorationStrategy {
   /// to spare, rather than all in place.
   virtual bool sweepsOnArrival() const { return false; }
   /// Asked while a route of its is flown, after map updates, with the vehicle's state and the
-  /// seconds flown on the route: true ends the route at its next waypoint (where our vehicle
-  /// stops anyway) and plans the next round from there, as FUEL replans when the frontier
+  /// seconds flown on the route: true ends the route at its next waypoint (flying through, the
+  /// first one ahead that the vehicle can still brake for) and plans the next round from
+  /// there, as FUEL replans when the frontier
   /// changes and at a fixed interval. Not asked once the next round is being planned ahead.
   virtual bool replanDue(MapState& /*state*/, const VehicleState& /*now*/, double /*flown_s*/) { return false; }
   /// The loop will not fly the latest plan (the route it was planned to follow was cut short):
