@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "kinematics/speed_profile.hpp"
 #include "planning/trajectory.hpp"
 
 using namespace planning;
@@ -294,4 +295,34 @@ TEST(FlyThrough, ARouteContinuedFromMidFlightJoinsTheNext) {
   ASSERT_TRUE(stop_early);
   EXPECT_EQ(stop_early->waypoints.back().speed, 0.0);
   EXPECT_TRUE(stop_early->waypoints.back().position.isApprox(Eigen::Vector3d(10, 0, 1)));
+}
+
+// The speed profile both the planner and the simulated vehicle fly: a dip below both end speeds
+// when given more time, the ends and the length kept, never above the limits.
+TEST(SpeedProfile, LastsTheTimeAskedWithinTheLimits) {
+  const kinematics::AxisLimits lim{2.0, 2.0};
+  const kinematics::SpeedProfile fast = kinematics::SpeedProfile::fastest(10.0, 2.0, 2.0, lim);
+  EXPECT_NEAR(fast.duration(), 5.0, 1e-12) << "cruising at vmax";
+  for (const double asked : {5.0, 6.0, 8.0, 30.0}) {
+    const kinematics::SpeedProfile p = kinematics::SpeedProfile::lasting(10.0, 2.0, 2.0, asked, lim);
+    EXPECT_NEAR(p.duration(), asked, 1e-6) << asked;
+    EXPECT_NEAR(p.at(asked).distance, 10.0, 1e-9);
+    EXPECT_NEAR(p.at(asked).speed, 2.0, 1e-9);
+    double last = 0.0, last_speed = 2.0;
+    for (int i = 1; i <= 1000; ++i) {
+      const kinematics::ProfileState s = p.at(asked * i / 1000);
+      ASSERT_GE(s.distance, last - 1e-12);
+      ASSERT_LE(s.speed, lim.vmax + 1e-12);
+      ASSERT_LE(std::abs(s.speed - last_speed) / (asked / 1000), lim.amax + 1e-6);
+      last = s.distance;
+      last_speed = s.speed;
+    }
+  }
+  // 1 m at 2 m/s at both ends: the slowest dip there is (braking and speeding up fill the metre)
+  // is quicker than 3 s, so that is what comes back.
+  const kinematics::SpeedProfile dip = kinematics::SpeedProfile::lasting(1.0, 2.0, 2.0, 3.0, lim);
+  EXPECT_LT(dip.duration(), 3.0);
+  EXPECT_NEAR(dip.cruiseSpeed(), std::sqrt(4.0 - 2.0), 1e-12);
+  EXPECT_NEAR(kinematics::SpeedProfile::slowestReachable(1.0, 2.0, lim), 0.0, 1e-12) << "brakes to rest in 1 m";
+  EXPECT_NEAR(kinematics::SpeedProfile::fastestReachable(1.0, 0.0, lim), 2.0, 1e-12);
 }
