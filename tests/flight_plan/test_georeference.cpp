@@ -122,7 +122,7 @@ TEST(Georeference, UtmAgainstSnydersPublishedExample) {
 
 TEST(Georeference, UtmAgreesWithGeographicLibsIndependentProjection) {
   const Georeference g("EPSG:32632", {500000.0, 5500000.0, 0.0});
-  for (const Eigen::Vector3d p : {Eigen::Vector3d(500000, 5500000, 0), Eigen::Vector3d(520345.67, 5489012.34, 123.4),
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(500000, 5500000, 0), Eigen::Vector3d(520345.67, 5489012.34, 123.4),
                                   Eigen::Vector3d(699999.0, 5600000.0, 5.0)}) {
     double lat = 0, lon = 0;
     GeographicLib::UTMUPS::Reverse(32, true, p.x(), p.y(), lat, lon);
@@ -142,7 +142,7 @@ TEST(Georeference, StatePlaneInUsSurveyFeetAgreesWithGeographicLib) {
   const GeographicLib::TransverseMercator tm(6378137.0, 1 / 298.257222101, 0.9999);
   double x0 = 0, y0 = 0;
   tm.Forward(-74.5, 38.0 + 50.0 / 60, -74.5, x0, y0);
-  for (const Eigen::Vector3d p : {Eigen::Vector3d(637000, 849000, 0), Eigen::Vector3d(640280.0, 845720.0, 328.0)}) {
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(637000, 849000, 0), Eigen::Vector3d(640280.0, 845720.0, 328.0)}) {
     double lat = 0, lon = 0;
     tm.Reverse(-74.5, p.x() * ft - 150000.0, p.y() * ft + y0, lat, lon);
     const GeodeticPosition ours = g.frame().toGeodetic(g.toLocal(p));

@@ -201,8 +201,9 @@ TEST(FlyThrough, AReversalAndATurnInPlaceStop) {
   views.waypoints.back().nbv_rank = 1;
   appendTurnInPlace(views, M_PI, lim);
   appendLeg(views, {{5, 0, 1}, {10, 0, 1}}, 0.0, 2, lim);
-  for (const Waypoint& w : views.waypoints)
+  for (const Waypoint& w : views.waypoints) {
     if (w.position.x() == 5.0) EXPECT_EQ(w.speed, 0.0);
+  }
   EXPECT_NEAR(views.flight_time_s, 2 * segmentFlightTime(5.0, lim) + M_PI / lim.yaw_rate, 1e-9);
   // Two legs straight on without a turn between: the NBV between them is flown through.
   Route through = legRoute({{0, 0, 1}, {5, 0, 1}}, lim);
