@@ -336,6 +336,15 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
       .add("gap_weight_max_unknown", p.gap_weight_max_unknown,
            "gap_weight applies only in rounds whose frontier goals all see fewer unknown cells (the late phase); "
            "0 = every round", "cells", Range::nonNegative())
+      .add("simulate_below_unknown", p.simulate_below_unknown,
+           "the late phase: the simulation runs (and NBVs join the goals) only in rounds after one whose frontier "
+           "goals all saw fewer unknown cells, or none; needs frontier_goals > 0 to apply; 0 = every round",
+           "cells", Range::nonNegative())
+      .add("pour_margin_m", p.pour_margin_m,
+           "the particles are poured only over the previous round's frontier goals in x and y widened by this, at the "
+           "box's particle density; 0 = over the whole box", "m", Range::nonNegative())
+      .add("pour_min_particles", p.pour_min_particles, "fewest particles poured over a sub-box (pour_margin_m)", "",
+           Range::atLeast(1))
       .add("frontier_goal_spacing_m", p.frontier_goal_spacing_m, "frontier goals: one per cube of this edge",
            "m", Range::positive())
       .add("frontier_goal_standoff_m", p.frontier_goal_standoff_m,

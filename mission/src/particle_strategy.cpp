@@ -1,6 +1,8 @@
 #include <spdlog/spdlog.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <future>
 #include <optional>
 #include <stdexcept>
@@ -23,6 +25,11 @@ planning::PlanningParams forRoutes(planning::PlanningParams p, const config::Par
   return p;
 }
 
+/// The backend as the configuration names it (before a generator has chosen).
+std::string askedFor(nbv::Backend b) {
+  return b == nbv::Backend::Cpu ? "cpu" : b == nbv::Backend::Cuda ? "cuda" : "auto";
+}
+
 /// Particle NBVs first; frontiers where the particles find nothing worth the flight. The
 /// route is flown up to its first route_nbvs NBVs (a receding horizon), and a gap is not flown
 /// to twice, nor when its view shows no unknown space any more, nor for a few rounds after
@@ -36,8 +43,10 @@ class ParticleStrategy : public ExplorationStrategy {
         fallback_(config.frontier, planning_),
         unknown_in_view_(params_.view_gain_rays, params_.view_gain_range_m, box, params_.view_gain_max_elevation_deg),
         box_{box.min().cast<float>(), box.max().cast<float>()},
-        generator_(params_.nbv_goals ? nbv::NbvGenerator::create(params_.backend, params_.simulation, box_)
-                                     : nullptr) {
+        pour_box_(box_),
+        generator_(params_.nbv_goals && params_.pour_margin_m <= 0.0
+                       ? nbv::NbvGenerator::create(params_.backend, params_.simulation, box_)
+                       : nullptr) {
     const double height = box.sizes().z(), lift = params_.simulation.view_lift;
     if (params_.nbv_goals && height < lift) {
       spdlog::warn("particle: the box is {:.1f} m tall, less than particle.simulation.view_lift_m ({:.1f} m) above a gap "
@@ -49,7 +58,8 @@ class ParticleStrategy : public ExplorationStrategy {
 
   std::string name() const override { return "particle"; }
   std::string backend() const override {
-    return generator_ ? generator_->backendName() + fell_back_ : "none (particle.nbv_goals: false)";
+    if (!params_.nbv_goals) return "none (particle.nbv_goals: false)";
+    return (generator_ ? generator_->backendName() : askedFor(params_.backend) + " (no pour yet)") + fell_back_;
   }
   bool readsFrontiers() const override { return params_.frontier_goals > 0 || params_.frontier_fallback; }
   double viewSweepDeg() const override { return params_.view_sweep_deg; }
@@ -71,10 +81,12 @@ class ParticleStrategy : public ExplorationStrategy {
     if (params_.frontier_goals > 0) {
       frontiers = std::async(std::launch::async, [&] { frontier_goals = frontierGoals(state, vehicle); });
     }
-    const nbv::NbvResult result = particleNbvs(state, vehicle, watch, out);
+    const bool simulated = params_.nbv_goals && latePhase();
+    const nbv::NbvResult result = simulated ? particleNbvs(state, vehicle, watch, out) : keepColliders(state, watch, out);
     if (frontiers.valid()) {
       frontiers.get();
       out.compute_ms["frontiers"] = watch.lap();
+      notePhase(frontier_goals);
     }
 
     // Worth flying to: enough particles, a gap not flown to before, a view that still shows
@@ -110,7 +122,8 @@ class ParticleStrategy : public ExplorationStrategy {
       remember(route, worth);
       out.note = std::to_string(route.ordered) + " of " + std::to_string(worth.size()) + " NBVs ordered, " +
                  std::to_string(route.order.size()) + " flown to (" +
-                 (generator_ ? result.backend + ", " + std::to_string(result.steps) + " steps" : "no particles") +
+                 (simulated ? result.backend + ", " + std::to_string(result.steps) + " steps" + pourNote()
+                            : params_.nbv_goals ? "no particles: early phase" : "no particles") +
                  (weighed ? ", goals weighed by the gaps" : "") + ")";
     }
     if (!out.empty()) return out;
@@ -129,16 +142,19 @@ class ParticleStrategy : public ExplorationStrategy {
 
  private:
 
-  /// This round's particle NBVs (none with nbv_goals off: no simulation runs), the round's
-  /// colliders and simulation timed into `out`. A backend that fails is replaced by the CPU's.
+  /// This round's particle NBVs, the round's colliders (and a fresh pour over a new sub-box)
+  /// and simulation timed into `out`. A backend that fails is replaced by the CPU's.
   nbv::NbvResult particleNbvs(MapState& state, const VehicleState& vehicle, Stopwatch& watch, StrategyPlan& out) {
-    if (!generator_) return {};
     nbv::NbvResult result;
     try {
       if (round_ == params_.inject_backend_failure_round) {
         throw std::runtime_error("injected backend failure (particle.inject_backend_failure_round)");
       }
-      generator_->addColliders(state.cloud.takeNewColliderPoints());
+      if (const std::optional<nbv::Box> pour = newPourBox()) {
+        pourOver(state, params_.backend, *pour);
+      } else {
+        generator_->addColliders(state.cloud.takeNewColliderPoints());
+      }
       out.compute_ms["colliders"] = watch.lap();
       result = generator_->run(vehicle.position.cast<float>());
     } catch (const std::runtime_error& e) {
@@ -147,6 +163,80 @@ class ParticleStrategy : public ExplorationStrategy {
     }
     out.compute_ms["nbv"] = watch.lap();
     return result;
+  }
+
+  /// An early round's colliders: the generator of the whole box takes them now (the cost of a
+  /// round stays even), one over a sub-box gets every collider when it pours; no simulation.
+  nbv::NbvResult keepColliders(MapState& state, Stopwatch& watch, StrategyPlan& out) {
+    if (!params_.nbv_goals) return {};
+    const std::vector<Eigen::Vector3f> fresh = state.cloud.takeNewColliderPoints();
+    if (generator_ && params_.pour_margin_m <= 0.0) generator_->addColliders(fresh);
+    out.compute_ms["colliders"] = watch.lap();
+    return {};
+  }
+
+  /// Whether this round simulates (simulate_below_unknown): the previous round's frontier goals
+  /// all saw fewer unknown cells than the limit, or there was none; never in the first round.
+  bool latePhase() const {
+    const double limit = params_.simulate_below_unknown;
+    if (limit <= 0.0 || params_.frontier_goals == 0) return true;
+    return round_ > 1 && last_frontier_unknown_ < limit;
+  }
+
+  /// Notes what this round's frontier goals tell the next: the most unknown one of them saw
+  /// (0 with none), and the region they cover in x and y (pour_margin_m).
+  void notePhase(const std::vector<nbv::Viewpoint>& goals) {
+    last_frontier_unknown_ = 0.0;
+    frontier_extent_.setEmpty();
+    for (const nbv::Viewpoint& g : goals) {
+      last_frontier_unknown_ = std::max(last_frontier_unknown_, static_cast<double>(g.gain));
+      frontier_extent_.extend(g.gap.head<2>());
+      frontier_extent_.extend(g.view_position.head<2>());
+    }
+  }
+
+  /// The sub-box to pour the particles over afresh this round, if any: the previous round's
+  /// frontier goals widened by pour_margin_m, within the box, its whole height; nullopt while
+  /// the one poured over still holds it and is no more than twice its area. Without frontier
+  /// goals to go by, the whole box.
+  std::optional<nbv::Box> newPourBox() const {
+    if (params_.pour_margin_m <= 0.0) return std::nullopt;
+    nbv::Box wanted = box_;
+    if (!frontier_extent_.isEmpty()) {
+      const Eigen::Vector2f margin = Eigen::Vector2f::Constant(static_cast<float>(params_.pour_margin_m));
+      wanted.min.head<2>() = (frontier_extent_.min() - margin).cwiseMax(box_.min.head<2>());
+      wanted.max.head<2>() = (frontier_extent_.max() + margin).cwiseMin(box_.max.head<2>());
+    }
+    if (!generator_) return wanted;
+    const Eigen::AlignedBox2f held(pour_box_.min.head<2>(), pour_box_.max.head<2>());
+    const Eigen::AlignedBox2f next(wanted.min.head<2>(), wanted.max.head<2>());
+    if (held.contains(next) && 2.0f * next.volume() >= held.volume()) return std::nullopt;
+    return wanted;
+  }
+
+  /// A new generator over `pour` (fresh particles at the box's density) given every collider
+  /// the cloud holds (those outside `pour` are dropped).
+  void pourOver(MapState& state, nbv::Backend backend, const nbv::Box& pour) {
+    nbv::SimulationParams sim = params_.simulation;
+    if (params_.pour_margin_m > 0.0) {
+      const float share = (pour.max - pour.min).head<2>().prod() / (box_.max - box_.min).head<2>().prod();
+      sim.particle_count = std::max(params_.pour_min_particles,
+                                    static_cast<std::uint32_t>(std::lround(share * sim.particle_count)));
+    }
+    generator_.reset();
+    generator_ = nbv::NbvGenerator::create(backend, sim, pour);
+    pour_box_ = pour;
+    pour_particles_ = sim.particle_count;
+    state.cloud.takeNewColliderPoints();
+    generator_->addColliders(state.cloud.colliderPoints());
+  }
+
+  /// ", 3120 particles over 28 x 36 m" where the particles pour over a sub-box.
+  std::string pourNote() const {
+    if (params_.pour_margin_m <= 0.0) return "";
+    const Eigen::Vector3f size = pour_box_.max - pour_box_.min;
+    return ", " + std::to_string(pour_particles_) + " particles over " + std::to_string(std::lround(size.x())) +
+           " x " + std::to_string(std::lround(size.y())) + " m";
   }
 
   /// Whether gap_weight applies this round: every frontier goal sees fewer unknown cells than
@@ -260,14 +350,14 @@ class ParticleStrategy : public ExplorationStrategy {
     return away.norm() > 1e-9 ? away.normalized() : Eigen::Vector3d::Zero();
   }
 
-  /// A backend that failed (a GPU lost mid-run) is replaced by the CPU backend, given every
-  /// collider point the cloud holds; the particles start afresh.
+  /// A backend that failed (a GPU lost mid-run) is replaced by the CPU backend over the same
+  /// box, given every collider point the cloud holds; the particles start afresh, and later
+  /// pours run on the CPU.
   void fallBackToCpu(MapState& state, const std::string& why) {
-    const std::string failed = generator_->backendName();
+    const std::string failed = generator_ ? generator_->backendName() : askedFor(params_.backend);
     spdlog::error("round {}: backend {} failed ({}); carrying on with the CPU backend", round_, failed, why);
-    generator_ = nbv::NbvGenerator::create(nbv::Backend::Cpu, params_.simulation, box_);
-    state.cloud.takeNewColliderPoints();
-    generator_->addColliders(state.cloud.colliderPoints());
+    params_.backend = nbv::Backend::Cpu;
+    pourOver(state, nbv::Backend::Cpu, pour_box_);
     fell_back_ = " (after " + failed + " failed at round " + std::to_string(round_) + ")";
   }
 
@@ -320,8 +410,12 @@ class ParticleStrategy : public ExplorationStrategy {
   FrontierStrategy fallback_;
   UnknownInView unknown_in_view_;
   nbv::Box box_;
+  nbv::Box pour_box_;  ///< the box the particles are poured over (box_ unless pour_margin_m)
+  std::uint32_t pour_particles_ = 0;  ///< particles poured over pour_box_ (pour_margin_m)
   std::unique_ptr<nbv::NbvGenerator> generator_;
   int round_ = 0;
+  double last_frontier_unknown_ = 0.0;  ///< the most unknown the latest round's frontier goals saw
+  Eigen::AlignedBox2f frontier_extent_;  ///< the latest round's frontier goals in x and y (empty: none)
   std::vector<Eigen::Vector3f> visited_;  ///< gaps of the NBVs flown to
   struct RestingGap {
     Eigen::Vector3f gap;

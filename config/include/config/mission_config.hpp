@@ -160,6 +160,25 @@ struct ParticleStrategyParams {
   /// this: the late phase, when the frontier's remnants are small and many and the particles
   /// rank the gaps by what is missing (the paper's strength). cells; 0 = every round.
   double gap_weight_max_unknown = 0.0;
+  /// The late phase (issue 35): the simulation runs, and its NBVs join the goals, only in rounds
+  /// after one whose frontier goals all saw fewer unknown cells than this (or gave none). Early
+  /// on a frontier goal's view sees over 1000 unknown cells, an NBV's a quarter to three fifths
+  /// of that, and the route flew to an NBV in 1 % of rounds: the simulation's 0.8 s of CPU
+  /// (40-54 ms on an H100) bought nothing there. Late (>= 90 % of the surface seen, the best
+  /// frontier goal's view showing 233 cells, median) goals near the particles' gaps showed 1.4x
+  /// the surface of others. The decision is the previous round's, so that the frontier goals are
+  /// still made beside the simulation; the first round flies the frontier goals alone. Applies
+  /// only with frontier_goals > 0 (without them nothing tells the phase: every round simulates).
+  /// cells; 0 = every round (the paper's loop).
+  double simulate_below_unknown = 400.0;
+  /// In those rounds the particles are poured only over the frontier's remnants: the previous
+  /// round's frontier goals (cells and view positions) in x and y, widened by this on every
+  /// side, within the box and its whole height, at the box's particle density (simulation.
+  /// particle_count per the box's floor area, at least pour_min_particles): fewer particles,
+  /// so more steps a round, where the unknown is. The particles pour afresh when that region
+  /// leaves the one poured over or shrinks below half its area. m; 0 = over the whole box.
+  double pour_margin_m = 0.0;
+  std::uint32_t pour_min_particles = 1024;  ///< fewest particles poured over a sub-box (pour_margin_m)
   double frontier_goal_spacing_m = 8.0;  ///< edge of the cubes frontier goals are spread over, m
   /// A frontier goal is seen from this far out on its cell's free side (away from the unknown
   /// it borders), where there is room: the position nearest the cell hugs the unseen wall,
