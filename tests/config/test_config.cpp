@@ -204,6 +204,11 @@ TEST_F(ConfigFile, OutOfRangeValuesAreRejectedWithTheKeyPath) {
             std::string::npos);
   EXPECT_EQ(rejection("particle:\n  gap_weight: 2\n  gap_weight_max_unknown: 400\n"), "");
   EXPECT_NE(rejection("particle:\n  gap_weight: -1\n").find("particle.gap_weight: must be >= 0"), std::string::npos);
+  EXPECT_NE(rejection("particle:\n  simulate_below_unknown: -5\n").find("particle.simulate_below_unknown: must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(rejection("particle:\n  pour_margin_m: -1\n").find("particle.pour_margin_m: must be >= 0"), std::string::npos);
+  EXPECT_NE(rejection("particle:\n  pour_min_particles: 0\n").find("particle.pour_min_particles: must be >= 1"),
+            std::string::npos);
   EXPECT_NE(rejection("fuel:\n  cluster_size_xy_m: 0\n").find("fuel.cluster_size_xy_m: must be > 0, got 0"),
             std::string::npos);
   EXPECT_NE(rejection("fuel:\n  max_decay: 1.5\n").find("fuel.max_decay: must be in [0, 1], got 1.5"),

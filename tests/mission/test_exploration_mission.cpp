@@ -284,6 +284,7 @@ TEST(Faults, NoisySensingAndABackendLostMidRunStillExploreSafely) {
   c.localisation.position_noise = 0.05;       // 5 cm
   c.localisation.yaw_noise = M_PI / 180.0;    // 1 degree
   c.particle.inject_backend_failure_round = 2;
+  c.particle.simulate_below_unknown = 0.0;  // every round simulates: round 2's backend must run to fail
   mission::ExplorationMission run(c, smallWorld(), "particle");
   const mission::MissionResult r = run.run();
   expectSafeAndHome(r);

@@ -36,6 +36,9 @@ config::MissionConfig config() {
   c.particle.simulation.max_steps = 2000;
   c.particle.simulation.max_time_ms = 0.0;  // deterministic: steps, not wall time, end a round
   c.particle.simulation.merge_radius = 3.0f;
+  // Every round simulates (not only the late phase): these tests are of what a round's
+  // particles give; the late phase has its own below.
+  c.particle.simulate_below_unknown = 0.0;
   return c;
 }
 
@@ -249,6 +252,78 @@ TEST_F(HoleInTheGround, GapWeightDrawsTheRouteToAGoalThatSeesTheGap) {
   const mission::StrategyPlan early = planWith(1000.0, 1.0);  // every frontier goal sees more than 1 cell
   EXPECT_EQ(early.note.find("weighed by the gaps"), std::string::npos) << early.note;
   EXPECT_FALSE(seesHole(early)) << "ends at " << early.route.waypoints.back().position.transpose();
+}
+
+// particle.simulate_below_unknown: the simulation waits for the late phase. Over a corridor
+// scanned far from the hole, whose frontier goals each see more than a cell, a limit of one
+// cell keeps every round early: no colliders go to the particles' simulation, no simulation
+// stage, no NBV. With a limit above anything a view sees, the first round (no frontier goals
+// seen yet) flies the frontier goals alone and the second simulates and finds the hole.
+TEST_F(HoleInTheGround, TheSimulationWaitsForTheLatePhase) {
+  scanFreeSpace(Vector3d(2, 2, 6), Vector3d(0.5, 0.5, 4), Vector3d(15.5, 3, 8));  // a corridor along y = 0
+  const mission::VehicleState start{Vector3d(2, 2, 6), 0.0, 0.0};
+  c.particle.frontier_goals = 12;
+  c.particle.frontier_goal_spacing_m = 2.0;
+  c.particle.frontier_fallback = true;
+  const auto twoRounds = [&](double limit) {
+    c.particle.simulate_below_unknown = limit;
+    restart();
+    const mission::StrategyPlan first = particle->plan(state, start);
+    return std::make_pair(first, particle->plan(state, start));
+  };
+  const auto simulated = [](const mission::StrategyPlan& p) { return p.compute_ms.count("nbv") == 1; };
+
+  const auto [early1, early2] = twoRounds(1.0);
+  for (const mission::StrategyPlan* p : {&early1, &early2}) {
+    EXPECT_FALSE(simulated(*p)) << p->note;
+    EXPECT_TRUE(p->viewpoints.empty()) << p->note;
+    EXPECT_NE(p->note.find("early phase"), std::string::npos) << p->note;
+    ASSERT_GE(p->route.waypoints.size(), 2u) << p->note;
+    EXPECT_EQ(p->goal, "frontier") << p->note;
+  }
+
+  const auto [first, late] = twoRounds(1e9);
+  EXPECT_FALSE(simulated(first)) << "the first round has no frontier goals to go by: " << first.note;
+  EXPECT_TRUE(simulated(late)) << late.note;
+  ASSERT_FALSE(late.viewpoints.empty()) << late.note;
+  EXPECT_LT((late.viewpoints.front().gap.head<2>() - Eigen::Vector2f(8, 8)).norm(), 1.5f) << "the hole";
+}
+
+// particle.pour_margin_m: late rounds pour the particles over the previous round's frontier
+// goals (the corridor along y = 0-3) widened by the margin, at the box's density. A margin that
+// reaches the hole (y = 7-9) finds it with fewer particles than the box's; one that stops
+// short of it finds no gap there: the particles fell only where the frontier is.
+TEST_F(HoleInTheGround, TheParticlesPourOverTheFrontiersRemnants) {
+  scanFreeSpace(Vector3d(2, 2, 6), Vector3d(0.5, 0.5, 4), Vector3d(15.5, 3, 8));
+  const mission::VehicleState start{Vector3d(2, 2, 6), 0.0, 0.0};
+  c.particle.frontier_goals = 12;
+  c.particle.frontier_goal_spacing_m = 2.0;
+  c.particle.frontier_fallback = true;
+  c.particle.simulate_below_unknown = 1e9;  // the second round simulates
+  c.particle.pour_min_particles = 256;
+  const auto secondRound = [&](double margin) {
+    c.particle.pour_margin_m = margin;
+    restart();
+    particle->plan(state, start);
+    return particle->plan(state, start);
+  };
+  const auto nearHole = [](const nbv::Viewpoint& v) { return (v.gap.head<2>() - Eigen::Vector2f(8, 8)).norm() < 1.5f; };
+
+  const mission::StrategyPlan wide = secondRound(6.0);
+  ASSERT_EQ(wide.compute_ms.count("nbv"), 1u) << wide.note;
+  ASSERT_FALSE(wide.viewpoints.empty()) << wide.note;
+  EXPECT_TRUE(nearHole(wide.viewpoints.front())) << wide.viewpoints.front().gap.transpose();
+  const std::size_t at = wide.note.find(" particles over ");
+  ASSERT_NE(at, std::string::npos) << wide.note;
+  const std::size_t count_at = wide.note.rfind(' ', at - 1) + 1;
+  const int poured = std::stoi(wide.note.substr(count_at, at - count_at));
+  EXPECT_LT(poured, static_cast<int>(c.particle.simulation.particle_count)) << wide.note;
+  EXPECT_GE(poured, 256) << wide.note;
+
+  const mission::StrategyPlan narrow = secondRound(1.0);
+  ASSERT_EQ(narrow.compute_ms.count("nbv"), 1u) << narrow.note;
+  EXPECT_TRUE(std::none_of(narrow.viewpoints.begin(), narrow.viewpoints.end(), nearHole)) << narrow.note;
+  for (const nbv::Viewpoint& v : narrow.viewpoints) EXPECT_LT(v.gap.y(), 3.5f + 1.0f + 0.5f) << v.gap.transpose();
 }
 
 }  // namespace
