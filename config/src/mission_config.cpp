@@ -343,6 +343,9 @@ void bindConfig(ConfigSection& s, ParticleStrategyParams& p) {
       .add("pour_margin_m", p.pour_margin_m,
            "the particles are poured only over the previous round's frontier goals in x and y widened by this, at the "
            "box's particle density; 0 = over the whole box", "m", Range::nonNegative())
+      .addChoice("nbv_view", p.nbv_view, {{"above", NbvView::Above}, {"beside", NbvView::Beside}},
+                 "where an NBV's view stands: above (view_lift_m over the gap) or beside (as a frontier goal's, "
+                 "frontier_goal_standoff_m out on the gap's free side, facing it)")
       .add("pour_min_particles", p.pour_min_particles, "fewest particles poured over a sub-box (pour_margin_m)", "",
            Range::atLeast(1))
       .add("frontier_goal_spacing_m", p.frontier_goal_spacing_m, "frontier goals: one per cube of this edge",

@@ -95,6 +95,7 @@ class ParticleStrategy : public ExplorationStrategy {
     for (const nbv::Viewpoint& v : result.viewpoints) {
       if (v.gain >= min_gain_ && !leftOut(v.gap)) worth.push_back(v);
     }
+    if (params_.nbv_view == config::NbvView::Beside) placeBeside(state, worth);
     if (params_.min_unknown_in_view > 0.0 || params_.route_by_unknown_in_view) {
       worth = seeingUnknown(state.map, std::move(worth));
     }
@@ -269,6 +270,24 @@ class ParticleStrategy : public ExplorationStrategy {
         if ((gap - view).squaredNorm() < range2 && planning::seesGap(map, view, gap)) seen += v->gain;
       }
       g.gain *= 1.0 + params_.gap_weight * seen / total;
+    }
+  }
+
+  /// nbv_view beside: each NBV's view moved to where a frontier goal at its gap would stand,
+  /// facing the gap; kept above the gap where there is no such position.
+  void placeBeside(MapState& state, std::vector<nbv::Viewpoint>& nbvs) const {
+    const planning::PathPlanner planner(state.collision, planning_);
+    std::vector<std::future<std::optional<nbv::Viewpoint>>> placing;
+    for (const nbv::Viewpoint& v : nbvs) {
+      placing.push_back(std::async(std::launch::async, [this, &state, &planner, gap = v.gap.cast<double>()] {
+        return frontierGoal(state.map, planner, gap);
+      }));
+    }
+    for (std::size_t k = 0; k < nbvs.size(); ++k) {
+      if (const std::optional<nbv::Viewpoint> beside = placing[k].get()) {
+        nbvs[k].view_position = beside->view_position;
+        nbvs[k].yaw = beside->yaw;
+      }
     }
   }
 

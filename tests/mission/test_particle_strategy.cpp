@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "mapping/collision_model.hpp"
@@ -324,6 +325,46 @@ TEST_F(HoleInTheGround, TheParticlesPourOverTheFrontiersRemnants) {
   ASSERT_EQ(narrow.compute_ms.count("nbv"), 1u) << narrow.note;
   EXPECT_TRUE(std::none_of(narrow.viewpoints.begin(), narrow.viewpoints.end(), nearHole)) << narrow.note;
   for (const nbv::Viewpoint& v : narrow.viewpoints) EXPECT_LT(v.gap.y(), 3.5f + 1.0f + 0.5f) << v.gap.transpose();
+}
+
+// particle.nbv_view: the generator's view stands view_lift_m above the hole; beside, the hole
+// is viewed as a frontier cell is, from the free position nearest frontier_goal_standoff_m
+// out on its free side, which sees it; the route flies there and faces the hole.
+TEST_F(HoleInTheGround, BesideViewsStandAtTheGapsFreeSideFacingIt) {
+  scanFreeSpace(vehicle.position, Vector3d(0.5, 0.5, 1.5), Vector3d(15.5, 15.5, 8));  // all above the ground
+  c.particle.frontier_goals = 0;
+  c.particle.min_unknown_in_view = 0.0;
+  struct Flown {
+    Vector3d gap, end;
+    double yaw = 0.0;
+  };
+  const auto toFirstNbv = [&](config::NbvView view) {
+    c.particle.nbv_view = view;
+    restart();
+    const mission::StrategyPlan p = particle->plan(state, vehicle);
+    Flown f;
+    if (p.viewpoints.empty() || p.route.waypoints.size() < 2) {
+      ADD_FAILURE() << "no route to an NBV: " << p.note;
+      return f;
+    }
+    const planning::Waypoint& end = p.route.waypoints.back();
+    const auto goal = std::find_if(p.viewpoints.begin(), p.viewpoints.end(),
+                                   [&](const nbv::Viewpoint& v) { return v.rank == end.nbv_rank.value_or(0); });
+    EXPECT_NE(goal, p.viewpoints.end()) << "the route ends at an NBV: " << p.note;
+    if (goal != p.viewpoints.end()) f.gap = goal->gap.cast<double>();
+    f.end = end.position;
+    f.yaw = end.yaw;
+    return f;
+  };
+  const Flown above = toFirstNbv(config::NbvView::Above);
+  EXPECT_NEAR(above.end.z() - above.gap.z(), c.particle.simulation.view_lift, c.planning.goal_search_radius_m);
+
+  const Flown beside = toFirstNbv(config::NbvView::Beside);
+  ASSERT_LT((beside.gap.head<2>() - Eigen::Vector2d(8, 8)).norm(), 1.5) << "the hole";
+  EXPECT_LT((beside.end - beside.gap).norm(), c.particle.frontier_goal_standoff_m + c.planning.goal_search_radius_m + 0.5);
+  EXPECT_LT(beside.end.z() - beside.gap.z(), above.end.z() - above.gap.z() - 0.5) << "lower than the lift";
+  EXPECT_TRUE(planning::seesGap(map, beside.end, beside.gap)) << beside.end.transpose();
+  EXPECT_NEAR(std::remainder(beside.yaw - planning::yawFacing(beside.end, beside.gap, beside.yaw), 2 * M_PI), 0.0, 0.05);
 }
 
 }  // namespace

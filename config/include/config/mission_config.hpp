@@ -72,6 +72,12 @@ struct LoopParams {
   double plan_ahead_factor = 1.5;
 };
 
+/// Where an NBV's view position stands (ParticleStrategyParams::nbv_view).
+enum class NbvView {
+  Above,   ///< the generator's: view_lift_m above the gap, set back toward the vehicle
+  Beside,  ///< as a frontier goal's: frontier_goal_standoff_m out on the gap's free side, facing it
+};
+
 /// The particle NBVs of Adler et al., with the frontier strategy as a fallback for regions
 /// the cloud has no points of yet (particles can only find gaps in what was scanned).
 struct ParticleStrategyParams {
@@ -178,6 +184,13 @@ struct ParticleStrategyParams {
   /// so more steps a round, where the unknown is. The particles pour afresh when that region
   /// leaves the one poured over or shrinks below half its area. m; 0 = over the whole box.
   double pour_margin_m = 0.0;
+  /// Where an NBV's view stands. The generator's (above) is view_lift_m over the gap: the
+  /// fan, turning there, sees the gap from above at 4 m, and an NBV's view showed a quarter to
+  /// three fifths of the unknown a frontier goal's does (issue 35). Beside: the gap is viewed
+  /// as a frontier cell is, from frontier_goal_standoff_m out on its free side (away from the
+  /// unknown it borders), the free position nearest there that sees it, facing it, so that the
+  /// sweep crosses the gap's unseen side at working range; where there is none, from above.
+  NbvView nbv_view = NbvView::Above;
   std::uint32_t pour_min_particles = 1024;  ///< fewest particles poured over a sub-box (pour_margin_m)
   double frontier_goal_spacing_m = 8.0;  ///< edge of the cubes frontier goals are spread over, m
   /// A frontier goal is seen from this far out on its cell's free side (away from the unknown
