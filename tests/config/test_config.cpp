@@ -387,7 +387,14 @@ TEST(BenchConfigs, LoadAndSetTheirScanner) {
   EXPECT_EQ(indoor.camera_preset, sim_world::DepthCameraPreset::Indoor80x60);
   EXPECT_EQ(indoor.camera.max_range, 4.5);
   EXPECT_DOUBLE_EQ(full.hokuyo.rate_hz, defaults.hokuyo.rate_hz);
-  for (const auto* c : {&light, &full}) {
+  // The ablation's switches as files (device lists take a config, not a key): explore_full with one key changed.
+  const config::MissionConfig nbvs_off = config::loadMissionConfig(dir / "explore_full_nbvs_off.yaml");
+  const config::MissionConfig goals_off = config::loadMissionConfig(dir / "explore_full_frontier_goals_off.yaml");
+  EXPECT_FALSE(nbvs_off.particle.nbv_goals);
+  EXPECT_EQ(nbvs_off.particle.frontier_goals, defaults.particle.frontier_goals);
+  EXPECT_TRUE(goals_off.particle.nbv_goals);
+  EXPECT_EQ(goals_off.particle.frontier_goals, 0);
+  for (const auto* c : {&light, &full, &nbvs_off, &goals_off}) {
     EXPECT_DOUBLE_EQ(c->coverage.samples_per_m2, 2.0);
     EXPECT_DOUBLE_EQ(c->coverage.voxel_size, 1.0);  // coverage.voxel_size_m
     EXPECT_EQ(c->particle.simulation.cpu_threads, 1u);
