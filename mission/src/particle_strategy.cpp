@@ -82,7 +82,9 @@ class ParticleStrategy : public ExplorationStrategy {
       frontiers = std::async(std::launch::async, [&] { frontier_goals = frontierGoals(state, vehicle); });
     }
     const bool simulated = params_.nbv_goals && latePhase();
-    const nbv::NbvResult result = simulated ? particleNbvs(state, vehicle, watch, out) : keepColliders(state, watch, out);
+    // An early round leaves the new colliders in the cloud: the first late round hands them all
+    // over at once (the generator's column spans are then recomputed once, not every round).
+    const nbv::NbvResult result = simulated ? particleNbvs(state, vehicle, watch, out) : nbv::NbvResult{};
     if (frontiers.valid()) {
       frontiers.get();
       out.compute_ms["frontiers"] = watch.lap();
@@ -164,16 +166,6 @@ class ParticleStrategy : public ExplorationStrategy {
     }
     out.compute_ms["nbv"] = watch.lap();
     return result;
-  }
-
-  /// An early round's colliders: the generator of the whole box takes them now (the cost of a
-  /// round stays even), one over a sub-box gets every collider when it pours; no simulation.
-  nbv::NbvResult keepColliders(MapState& state, Stopwatch& watch, StrategyPlan& out) {
-    if (!params_.nbv_goals) return {};
-    const std::vector<Eigen::Vector3f> fresh = state.cloud.takeNewColliderPoints();
-    if (generator_ && params_.pour_margin_m <= 0.0) generator_->addColliders(fresh);
-    out.compute_ms["colliders"] = watch.lap();
-    return {};
   }
 
   /// Whether this round simulates (simulate_below_unknown): the previous round's frontier goals

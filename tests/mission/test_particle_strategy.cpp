@@ -277,11 +277,14 @@ TEST_F(HoleInTheGround, TheSimulationWaitsForTheLatePhase) {
   const auto [early1, early2] = twoRounds(1.0);
   for (const mission::StrategyPlan* p : {&early1, &early2}) {
     EXPECT_FALSE(simulated(*p)) << p->note;
+    EXPECT_EQ(p->compute_ms.count("colliders"), 0u) << "the colliders wait in the cloud";
     EXPECT_TRUE(p->viewpoints.empty()) << p->note;
     EXPECT_NE(p->note.find("early phase"), std::string::npos) << p->note;
     ASSERT_GE(p->route.waypoints.size(), 2u) << p->note;
     EXPECT_EQ(p->goal, "frontier") << p->note;
   }
+
+  EXPECT_FALSE(cloud.takeNewColliderPoints().empty()) << "no early round took the colliders";
 
   const auto [first, late] = twoRounds(1e9);
   EXPECT_FALSE(simulated(first)) << "the first round has no frontier goals to go by: " << first.note;
