@@ -46,7 +46,11 @@ void expectSafeAndHome(const mission::MissionResult& r) {
 class Planners : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(Planners, ExploresSafelyAndLandsHome) {
-  mission::ExplorationMission run(smallConfig(), smallWorld(), GetParam());
+  config::MissionConfig c = smallConfig();
+  // Every round simulates: the small world's rounds end before its frontier goals see fewer
+  // than simulate_below_unknown cells (the late phase), and the NBVs are to be flown here.
+  c.particle.simulate_below_unknown = 0.0;
+  mission::ExplorationMission run(c, smallWorld(), GetParam());
   const mission::MissionResult r = run.run();
   expectSafeAndHome(r);
   EXPECT_GE(r.rounds, 1);
