@@ -756,8 +756,11 @@ void writePlanOutputs(const std::filesystem::path& dir, const PlannedFlight& fli
   report::ReportData report;
   report.title = "plan · " + std::filesystem::path(request.cloud).filename().string();
   report.run = summary;
-  report.cloud = flight.cloud;
-  report.colliders = flight.colliders;
+  const report::ReportOptions page;
+  report.cloud = report::evenSampleOf(flight.cloud, page.maxCloudPoints);
+  report.colliders = report::evenSampleOf(flight.colliders, page.maxColliders);
+  report.cloudPoints = flight.cloud.size();
+  report.colliderPoints = flight.colliders.size();
   report.gainCellSize = flight.gain_cell_size;
   for (const nbv::GainCell& g : flight.gain_cells) report.gain.push_back({g.centre, static_cast<float>(g.count)});
   report.nbvs = nbvs["nbvs"];

@@ -17,6 +17,7 @@
 #include "cloud_readers.hpp"
 #include "file_formats/atomic_file.hpp"
 #include "file_util.hpp"
+#include "parallel/parallel_for.hpp"
 
 namespace mapping {
 
@@ -36,6 +37,23 @@ double axisShift(double lo, double hi, bool georeferenced) {
   return std::round(0.5 * (lo + hi));
 }
 
+/// The packed points less the shift, in float, in file order: each chunk on a core of its
+/// own, written where the finite points before it end.
+std::vector<Eigen::Vector3f> shiftedPacked(const detail::PackedXyz& packed, const Eigen::Vector3d& shift) {
+  std::vector<std::size_t> first(packed.chunks() + 1, 0);
+  for (std::size_t k = 0; k < packed.chunks(); ++k) first[k + 1] = first[k] + packed.finite[k];
+  std::vector<Eigen::Vector3f> out(first.back());
+  parallel::parallelFor(packed.chunks(), 0, [&](std::size_t k) {
+    std::size_t at = first[k];
+    const std::size_t end = std::min(packed.count, (k + 1) * detail::PackedXyz::kChunk);
+    for (std::size_t i = k * detail::PackedXyz::kChunk; i < end; ++i) {
+      const Eigen::Vector3d p = packed.point(i);
+      if (p.allFinite()) out[at++] = (p - shift).cast<float>();
+    }
+  });
+  return out;
+}
+
 /// The file's points, shifted in double, then stored in float.
 LoadedCloud shifted(detail::RawCloud raw, FileFrame frame) {
   const bool georeferenced = frame == FileFrame::Georeferenced || !raw.crs.empty();
@@ -43,10 +61,18 @@ LoadedCloud shifted(detail::RawCloud raw, FileFrame frame) {
   cloud.format = std::move(raw.format);
   cloud.crs = std::move(raw.crs);
   cloud.dropped_non_finite = raw.dropped_non_finite;
-  for (const Eigen::Vector3d& p : raw.points) cloud.file_box.extend(p);
+  if (raw.packed) {
+    cloud.file_box = raw.packed->box;
+  } else {
+    for (const Eigen::Vector3d& p : raw.points) cloud.file_box.extend(p);
+  }
   if (cloud.file_box.isEmpty()) return cloud;
   for (int a = 0; a < 3; ++a)
     cloud.shift[a] = axisShift(cloud.file_box.min()[a], cloud.file_box.max()[a], georeferenced && a < 2);
+  if (raw.packed) {
+    cloud.points = shiftedPacked(*raw.packed, cloud.shift);
+    return cloud;
+  }
   cloud.points.reserve(raw.points.size());
   for (const Eigen::Vector3d& p : raw.points) cloud.points.push_back((p - cloud.shift).cast<float>());
   return cloud;
@@ -76,7 +102,7 @@ detail::RawCloud readRaw(const std::string& path) {
   }
   if (cloud.dropped_non_finite > 0)
     spdlog::warn("mapping: {}: dropped {} non-finite points", path, cloud.dropped_non_finite);
-  if (cloud.points.empty()) {
+  if (cloud.size() == 0) {
     throw std::runtime_error(path + (cloud.dropped_non_finite > 0 ? ": no finite point (all " +
                                                                         std::to_string(cloud.dropped_non_finite) +
                                                                         " are NaN/Inf)"
@@ -172,6 +198,7 @@ LoadedCloud loadCloud(const std::string& path, FileFrame frame) { return logged(
 
 LoadedCloud loadCloud(const std::string& path, const Eigen::AlignedBox3d& box) {
   detail::RawCloud cloud = readRaw(path);
+  cloud.unpack();
   const std::size_t all = cloud.points.size();
   std::size_t kept = 0;
   for (const Eigen::Vector3d& p : cloud.points)

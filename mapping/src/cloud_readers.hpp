@@ -3,7 +3,11 @@
 // std::runtime_error starting with the path, and returns the file's coordinates in double:
 // cloud_io.cpp shifts them before anything is stored in float.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
+#include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,12 +16,38 @@
 
 namespace mapping::detail {
 
-/// A cloud as its file holds it: coordinates in double, in the file's units and frame.
+/// Points still in a reader's buffer: x, y, z fields of a fixed numeric type at fixed offsets
+/// in records of `step` bytes (PCL's PCLPointCloud2). cloud_io.cpp shifts them straight into
+/// the float cloud on every core: at survey scale (10^8 points) a copy in double is 2.8 GB.
+struct PackedXyz {
+  /// Points per chunk of the parallel passes (fixed, so the order kept is the file's).
+  static constexpr std::size_t kChunk = std::size_t(1) << 20;
+  std::shared_ptr<const std::vector<std::uint8_t>> data;
+  std::size_t count = 0, step = 0;
+  std::size_t offset[3] = {0, 0, 0};
+  std::uint8_t type[3] = {0, 0, 0};  ///< pcl::PCLPointField datatype codes, checked
+  /// Filled by scan(): the finite points of each chunk and their bounds.
+  std::vector<std::size_t> finite;
+  Eigen::AlignedBox3d box;
+
+  Eigen::Vector3d point(std::size_t i) const;  ///< may be non-finite
+  std::size_t chunks() const { return (count + kChunk - 1) / kChunk; }
+  /// Counts each chunk's finite points and bounds them, on every core.
+  void scan();
+  std::size_t finiteCount() const;
+};
+
+/// A cloud as its file holds it: coordinates in double, in the file's units and frame (or,
+/// from PCL's readers, still packed).
 struct RawCloud {
   std::vector<Eigen::Vector3d> points;  ///< finite
+  std::optional<PackedXyz> packed;      ///< instead of points, scanned
   std::size_t dropped_non_finite = 0;
   std::string format;
   CloudCrs crs;
+  std::size_t size() const { return packed ? packed->finiteCount() : points.size(); }
+  /// The packed points into `points` (for the callers that filter them in double).
+  void unpack();
 };
 
 /// Appends a point if finite, else counts it.

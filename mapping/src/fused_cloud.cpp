@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <utility>
@@ -80,34 +81,46 @@ std::vector<Eigen::Vector3f> colliderCloud(const std::vector<Eigen::Vector3f>& p
                                            int threads) {
   params.validate();
   const double voxel = params.collider_voxel;
-  // Each chunk's first point per voxel (with its code), then the chunks merged in order.
+  const auto codeOf = [&](std::size_t i) { return voxelCode(points[i].cast<double>(), voxel); };
+  // The first point of each voxel in the cloud's order: each chunk's first per voxel (its
+  // voxels in a set of its own), then those whose voxel no earlier chunk holds, both on
+  // every core, gathered in order. The same points whatever the thread count.
   const std::size_t chunks = parallel::workerCount(threads, points.size(), 1 << 20);
-  std::vector<std::vector<std::pair<std::uint64_t, Eigen::Vector3f>>> firsts(chunks);
+  std::vector<detail::FlatCodeSet> seen(chunks, detail::FlatCodeSet(0));
+  std::vector<std::vector<std::size_t>> firsts(chunks);
   std::vector<std::exception_ptr> failed(chunks);
   parallel::parallelFor(chunks, int(chunks), [&](std::size_t k) {
     try {
       const std::size_t begin = points.size() * k / chunks, end = points.size() * (k + 1) / chunks;
-      detail::FlatCodeSet seen((end - begin) / 8);
-      for (std::size_t i = begin; i < end; ++i) {
-        if (!points[i].allFinite()) continue;
-        const std::uint64_t code = voxelCode(points[i].cast<double>(), voxel);
-        if (seen.insert(code)) firsts[k].emplace_back(code, points[i]);
-      }
+      seen[k] = detail::FlatCodeSet((end - begin) / 2);
+      for (std::size_t i = begin; i < end; ++i)
+        if (points[i].allFinite() && seen[k].insert(codeOf(i))) firsts[k].push_back(i);
     } catch (...) {
       failed[k] = std::current_exception();
     }
   });
   for (const std::exception_ptr& e : failed)
     if (e) std::rethrow_exception(e);
-  std::size_t candidates = 0;
-  for (const auto& f : firsts) candidates += f.size();
-  detail::FlatCodeSet seen(chunks == 1 ? 0 : candidates);
+  std::vector<std::vector<std::uint8_t>> earlier(chunks);  // 1: an earlier chunk holds the voxel
+  for (std::size_t k = 1; k < chunks; ++k) {
+    earlier[k].assign(firsts[k].size(), 0);
+    parallel::parallelForChunks(firsts[k].size(), threads, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        const std::uint64_t code = codeOf(firsts[k][i]);
+        for (std::size_t j = 0; j < k && !earlier[k][i]; ++j) earlier[k][i] = seen[j].contains(code);
+      }
+    });
+  }
+  seen.clear();
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < chunks; ++k)
+    kept += firsts[k].size() - (k == 0 ? 0 : std::size_t(std::count(earlier[k].begin(), earlier[k].end(), 1)));
   std::vector<Eigen::Vector3f> out;
-  out.reserve(chunks == 1 ? candidates : candidates / 2);
-  for (auto& f : firsts) {
-    for (const auto& [code, p] : f)
-      if (chunks == 1 || seen.insert(code)) out.push_back(p);
-    f = {};
+  out.reserve(kept);
+  for (std::size_t k = 0; k < chunks; ++k) {
+    for (std::size_t i = 0; i < firsts[k].size(); ++i)
+      if (k == 0 || !earlier[k][i]) out.push_back(points[firsts[k][i]]);
+    firsts[k] = {};
   }
   return out;
 }

@@ -443,21 +443,26 @@ InsertStats OccupancyMap::insertOccupied(const std::vector<P>& points) {
   });
   for (const std::exception_ptr& e : failed)
     if (e) std::rethrow_exception(e);
-  for (std::size_t c = 1; c < chunks; ++c) {
-    found[c].forEach([&](std::uint64_t code) { found[0].insert(code); });
-    found[c] = FlatCodeSet();
-  }
   for (std::size_t d : dropped) stats.dropped_non_finite += d;
-  const FlatCodeSet& cells = found[0];
   if (stats.dropped_non_finite > 0)
     spdlog::warn("mapping: dropped {} non-finite points", stats.dropped_non_finite);
-  spdlog::info("mapping: {} points without sensor origins inserted occupied-only ({} cells, no "
-               "free space cleared)",
-               points.size() - stats.dropped_non_finite, cells.size());
   std::vector<Update>& updates = scratch_->updates;
   updates.clear();
   const float hit = tree_->getProbHitLog();
-  cells.forEach([&](std::uint64_t c) { updates.push_back({c, hit}); });
+  for (FlatCodeSet& cells : found) {
+    cells.forEach([&](std::uint64_t c) { updates.push_back({c, hit}); });
+    cells = FlatCodeSet();
+  }
+  // A cell found by several chunks is there once per chunk: sorted, its copies lie side by side.
+  if (chunks > 1) {
+    detail::radixSortByMorton(updates, scratch_->sort_buffer);
+    updates.erase(std::unique(updates.begin(), updates.end(),
+                              [](const Update& a, const Update& b) { return a.morton == b.morton; }),
+                  updates.end());
+  }
+  spdlog::info("mapping: {} points without sensor origins inserted occupied-only ({} cells, no "
+               "free space cleared)",
+               points.size() - stats.dropped_non_finite, updates.size());
   stats.occupied_cells = updates.size();
   return apply(stats);
 }

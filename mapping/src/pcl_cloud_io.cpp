@@ -23,6 +23,7 @@
 #include "file_formats/atomic_file.hpp"
 #include "file_util.hpp"
 #include "mapped_file.hpp"
+#include "parallel/parallel_for.hpp"
 
 namespace mapping::detail {
 
@@ -32,8 +33,9 @@ namespace {
   throw std::runtime_error(path + ": " + what);
 }
 
-/// x, y, z of every point of a PCLPointCloud2, whatever their numeric type.
-RawCloud extractXyz(const std::string& path, const pcl::PCLPointCloud2& c, const char* format) {
+/// x, y, z of every point of a PCLPointCloud2, whatever their numeric type, left in PCL's
+/// buffer (see PackedXyz).
+RawCloud extractXyz(const std::string& path, pcl::PCLPointCloud2& c, const char* format) {
   const pcl::PCLPointField* f[3] = {nullptr, nullptr, nullptr};
   for (const pcl::PCLPointField& field : c.fields)
     for (int a = 0; a < 3; ++a)
@@ -41,41 +43,86 @@ RawCloud extractXyz(const std::string& path, const pcl::PCLPointCloud2& c, const
   if (!f[0] || !f[1] || !f[2]) fail(path, "no x/y/z fields");
   const std::size_t n = std::size_t(c.width) * c.height;
   if (c.data.size() < n * c.point_step) fail(path, "PCL read fewer bytes than the points need");
+  PackedXyz packed;
   for (int a = 0; a < 3; ++a) {
     static const std::size_t width[] = {0, 1, 1, 2, 2, 4, 4, 4, 8};
     if (f[a]->datatype < 1 || f[a]->datatype > 8 || f[a]->offset + width[f[a]->datatype] > c.point_step)
       fail(path, "field " + f[a]->name + " has a bad type or offset");
+    packed.offset[a] = f[a]->offset;
+    packed.type[a] = f[a]->datatype;
   }
+  packed.count = n;
+  packed.step = c.point_step;
+  packed.data = std::make_shared<const std::vector<std::uint8_t>>(std::move(c.data));
+  packed.scan();
   RawCloud cloud;
   cloud.format = format;
-  cloud.points.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    double v[3] = {0.0, 0.0, 0.0};  // every datatype is handled: checked above
-    for (int a = 0; a < 3; ++a) {
-      const std::uint8_t* p = c.data.data() + i * c.point_step + f[a]->offset;
-      switch (f[a]->datatype) {
-#define NBV_FIELD(CODE, T) \
-  case CODE: {             \
-    T t;                   \
-    std::memcpy(&t, p, sizeof t); \
-    v[a] = double(t);      \
-    break;                 \
-  }
-        NBV_FIELD(pcl::PCLPointField::INT8, std::int8_t)
-        NBV_FIELD(pcl::PCLPointField::UINT8, std::uint8_t)
-        NBV_FIELD(pcl::PCLPointField::INT16, std::int16_t)
-        NBV_FIELD(pcl::PCLPointField::UINT16, std::uint16_t)
-        NBV_FIELD(pcl::PCLPointField::INT32, std::int32_t)
-        NBV_FIELD(pcl::PCLPointField::UINT32, std::uint32_t)
-        NBV_FIELD(pcl::PCLPointField::FLOAT32, float)
-        NBV_FIELD(pcl::PCLPointField::FLOAT64, double)
-#undef NBV_FIELD
-      }
-    }
-    addPoint(cloud, v[0], v[1], v[2]);
-  }
+  cloud.dropped_non_finite = n - packed.finiteCount();
+  cloud.packed = std::move(packed);
   return cloud;
 }
+
+}  // namespace
+
+Eigen::Vector3d PackedXyz::point(std::size_t i) const {
+  double v[3] = {0.0, 0.0, 0.0};  // every datatype is handled: checked by extractXyz
+  for (int a = 0; a < 3; ++a) {
+    const std::uint8_t* p = data->data() + i * step + offset[a];
+    switch (type[a]) {
+#define NBV_FIELD(CODE, T)        \
+  case CODE: {                    \
+    T t;                          \
+    std::memcpy(&t, p, sizeof t); \
+    v[a] = double(t);             \
+    break;                        \
+  }
+      NBV_FIELD(pcl::PCLPointField::INT8, std::int8_t)
+      NBV_FIELD(pcl::PCLPointField::UINT8, std::uint8_t)
+      NBV_FIELD(pcl::PCLPointField::INT16, std::int16_t)
+      NBV_FIELD(pcl::PCLPointField::UINT16, std::uint16_t)
+      NBV_FIELD(pcl::PCLPointField::INT32, std::int32_t)
+      NBV_FIELD(pcl::PCLPointField::UINT32, std::uint32_t)
+      NBV_FIELD(pcl::PCLPointField::FLOAT32, float)
+      NBV_FIELD(pcl::PCLPointField::FLOAT64, double)
+#undef NBV_FIELD
+    }
+  }
+  return {v[0], v[1], v[2]};
+}
+
+void PackedXyz::scan() {
+  finite.assign(chunks(), 0);
+  std::vector<Eigen::AlignedBox3d> boxes(chunks());
+  parallel::parallelFor(chunks(), 0, [&](std::size_t k) {
+    for (std::size_t i = k * kChunk, end = std::min(count, i + kChunk); i < end; ++i) {
+      const Eigen::Vector3d p = point(i);
+      if (!p.allFinite()) continue;
+      ++finite[k];
+      boxes[k].extend(p);
+    }
+  });
+  box.setEmpty();
+  for (const Eigen::AlignedBox3d& b : boxes)
+    if (!b.isEmpty()) box.extend(b);
+}
+
+std::size_t PackedXyz::finiteCount() const {
+  std::size_t n = 0;
+  for (std::size_t f : finite) n += f;
+  return n;
+}
+
+void RawCloud::unpack() {
+  if (!packed) return;
+  points.reserve(packed->finiteCount());
+  for (std::size_t i = 0; i < packed->count; ++i) {
+    const Eigen::Vector3d p = packed->point(i);
+    if (p.allFinite()) points.push_back(p);
+  }
+  packed.reset();
+}
+
+namespace {
 
 /// Runs a PCL reader, turning its error codes and exceptions into our error.
 template <class Read>

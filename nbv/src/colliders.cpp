@@ -4,34 +4,81 @@
 #include <cmath>
 #include <limits>
 
+#include "parallel/parallel_for.hpp"
+
 namespace nbv::detail {
 
+std::uint32_t ColliderSet::cellOf(const Eigen::Vector3f& q) const {
+  if (!q.allFinite()) return GridGeometry::kOutside;
+  return grid_.geom.linearIndex(grid_.geom.cellOf(q.x(), q.y(), q.z()));
+}
+
 std::vector<Float4> ColliderSet::add(const std::vector<Eigen::Vector3f>& points) {
+  if (points.size() >= kSlabbedBatch) return addInSlabs(points);
   std::vector<Float4> added;
   for (const Eigen::Vector3f& q : points) {
-    if (!q.allFinite()) continue;
-    const std::uint32_t cell = grid_.geom.linearIndex(grid_.geom.cellOf(q.x(), q.y(), q.z()));
-    if (cell == GridGeometry::kOutside) continue;
+    if (cellOf(q) == GridGeometry::kOutside) continue;
     const Float3 p{q.x(), q.y(), q.z()};
-    const std::uint64_t voxel = voxelOf(p);
-    if (taken_.count(voxel) > 0 || anyWithin(p, min_distance_)) continue;
-    taken_.insert(voxel);
-    cells_[cell].push_back(static_cast<std::uint32_t>(points_.size()));
-    points_.push_back(Float4{p.x, p.y, p.z, 0.f});
-    added.push_back(points_.back());
+    if (kept_.voxelTaken(p) || kept_.anyWithin(p, min_distance_)) continue;
+    kept_.insert(p);
+    added.push_back(kept_.points.back());
   }
   return added;
 }
 
-std::uint64_t ColliderSet::voxelOf(const Float3& p) const {
+std::vector<Float4> ColliderSet::addInSlabs(const std::vector<Eigen::Vector3f>& points) {
+  const float width = std::max(kSlabWidth, min_distance_);
+  const float x0 = grid_.geom.origin[0];
+  const float extent = grid_.geom.cell[0] * float(grid_.geom.dims[0]);
+  const std::size_t slabs = std::max<std::size_t>(1, std::size_t(std::ceil(extent / width)));
+  // Each slab's points, in the batch's order.
+  std::vector<std::vector<std::uint32_t>> members(slabs);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (cellOf(points[i]) == GridGeometry::kOutside) continue;
+    const std::size_t s = std::min(slabs - 1, std::size_t(std::max(0.f, (points[i].x() - x0) / width)));
+    members[s].push_back(std::uint32_t(i));
+  }
+  std::vector<Store> kept(slabs, Store(grid_, min_distance_));
+  const auto refused = [&](const Float3& p, std::size_t s) {
+    const auto near = [&](const Store& store) { return store.anyWithin(p, min_distance_); };
+    if (kept[s].voxelTaken(p) || kept_.voxelTaken(p) || near(kept[s]) || near(kept_)) return true;
+    return (s > 0 && near(kept[s - 1])) || (s + 1 < slabs && near(kept[s + 1]));
+  };
+  for (std::size_t parity : {0, 1}) {
+    parallel::parallelFor((slabs + 1 - parity) / 2, int(threads_), [&](std::size_t k) {
+      const std::size_t s = 2 * k + parity;
+      for (std::uint32_t i : members[s]) {
+        const Float3 p{points[i].x(), points[i].y(), points[i].z()};
+        if (!refused(p, s)) kept[s].insert(p);
+      }
+    });
+  }
+  std::vector<Float4> added;
+  for (const Store& slab : kept) {
+    for (const Float4& c : slab.points) {
+      kept_.insert(xyz(c));
+      added.push_back(c);
+    }
+  }
+  return added;
+}
+
+std::uint64_t ColliderSet::Store::voxelOf(const Float3& p) const {
   // p lies in the grid (add() checked): its voxel indices from the grid's corner are >= 0.
-  const float* o = grid_.geom.origin;
-  const auto index = [&](float v, float lo) { return std::uint64_t(std::max(0.f, std::floor((v - lo) / voxel_))); };
+  const float* o = grid.geom.origin;
+  const auto index = [&](float v, float lo) { return std::uint64_t(std::max(0.f, std::floor((v - lo) / voxel))); };
   return index(p.x, o[0]) | index(p.y, o[1]) << 21 | index(p.z, o[2]) << 42;
 }
 
-bool ColliderSet::anyWithin(const Float3& p, float radius) const {
-  const GridGeometry& g = grid_.geom;
+void ColliderSet::Store::insert(const Float3& p) {
+  taken.insert(voxelOf(p));
+  cells[grid.geom.linearIndex(grid.geom.cellOf(p.x, p.y, p.z))].push_back(static_cast<std::uint32_t>(points.size()));
+  points.push_back(Float4{p.x, p.y, p.z, 0.f});
+}
+
+bool ColliderSet::Store::anyWithin(const Float3& p, float radius) const {
+  if (cells.empty()) return false;
+  const GridGeometry& g = grid.geom;
   const Cell c = g.cellOf(p.x, p.y, p.z);
   const int reach[3] = {static_cast<int>(std::ceil(radius / g.cell[0])),
                         static_cast<int>(std::ceil(radius / g.cell[1])),
@@ -41,10 +88,10 @@ bool ColliderSet::anyWithin(const Float3& p, float radius) const {
       for (int x = c.x - reach[0]; x <= c.x + reach[0]; ++x) {
         const std::uint32_t idx = g.linearIndex(Cell{x, y, z});
         if (idx == GridGeometry::kOutside) continue;
-        const auto it = cells_.find(idx);
-        if (it == cells_.end()) continue;
+        const auto it = cells.find(idx);
+        if (it == cells.end()) continue;
         for (std::uint32_t j : it->second) {
-          const Float3 d = xyz(points_[j]) - p;
+          const Float3 d = xyz(points[j]) - p;
           if (dot(d, d) < radius * radius) return true;
         }
       }
@@ -52,8 +99,6 @@ bool ColliderSet::anyWithin(const Float3& p, float radius) const {
   }
   return false;
 }
-
-bool ColliderSet::isFree(const Float3& p, float radius) const { return !anyWithin(p, radius); }
 
 // ---- free fall ---------------------------------------------------------------------------
 

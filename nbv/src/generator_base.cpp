@@ -9,7 +9,7 @@ namespace nbv::detail {
 
 GeneratorBase::GeneratorBase(const SimulationParams& params, const Box& box)
     : params_(params), box_(box), geo_(makeGeometry(params, box)),
-      colliders_(geo_.hash, colliderMinDistance(params)),
+      colliders_(geo_.hash, colliderMinDistance(params), params.cpu_threads),
       column_extremes_(geo_.hash),
       columns_(columnSpans(geo_.hash, column_extremes_, params, box)) {}
 

@@ -52,7 +52,7 @@ class TiledGenerator final : public NbvGenerator {
         params_(params),
         box_(box),
         geo_(makeGeometry(params, box)),
-        colliders_(geo_.hash, colliderMinDistance(params)) {
+        colliders_(geo_.hash, colliderMinDistance(params), params.cpu_threads) {
     for (const TileBox& t : tileLayout(params, box)) tiles_.push_back(Tile{t, {}, false, false, {}, {}, 0, false, 0});
     if (backend == Backend::Cuda) {
       const auto device = queryCudaDevice();

@@ -32,12 +32,9 @@ std::vector<std::size_t> evenSample(std::size_t n, std::size_t keep) {
 
 /// Flat [x, y, z, ...] of the finite points, thinned to at most `keep`.
 json flatCloud(const std::vector<Eigen::Vector3f>& points, std::size_t keep) {
-  std::vector<Eigen::Vector3f> valid;
-  valid.reserve(points.size());
-  std::copy_if(points.begin(), points.end(), std::back_inserter(valid), finite);
   json flat = json::array();
-  for (std::size_t i : evenSample(valid.size(), keep))
-    for (int k = 0; k < 3; ++k) flat.push_back(rounded(valid[i][k]));
+  for (const Eigen::Vector3f& p : evenSampleOf(points, keep))
+    for (int k = 0; k < 3; ++k) flat.push_back(rounded(p[k]));
   return flat;
 }
 
@@ -174,6 +171,20 @@ std::string scriptSafe(const json& payload) {
 
 }  // namespace
 
+std::vector<Eigen::Vector3f> evenSampleOf(const std::vector<Eigen::Vector3f>& points, std::size_t keep) {
+  const std::size_t valid = static_cast<std::size_t>(std::count_if(points.begin(), points.end(), finite));
+  const std::vector<std::size_t> wanted = evenSample(valid, keep);  // ranks among the finite points, ascending
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(wanted.size());
+  std::size_t rank = 0;
+  for (const Eigen::Vector3f& p : points) {
+    if (out.size() == wanted.size()) break;
+    if (!finite(p)) continue;
+    if (rank++ == wanted[out.size()]) out.push_back(p);
+  }
+  return out;
+}
+
 json reportPayload(const ReportData& data, const ReportOptions& options) {
   if (!data.coverage.is_null() && !data.coverage.is_array())
     throw std::invalid_argument("report: coverage must be an array of {planner, points}");
@@ -191,8 +202,8 @@ json reportPayload(const ReportData& data, const ReportOptions& options) {
       {"coverage", data.coverage.is_null() ? json::array() : data.coverage},
       {"bench", benchRuns(data.bench)},
       {"counts",
-       {{"cloud", data.cloud.size()},
-        {"colliders", data.colliders.size()},
+       {{"cloud", data.cloudPoints > 0 ? data.cloudPoints : data.cloud.size()},
+        {"colliders", data.colliderPoints > 0 ? data.colliderPoints : data.colliders.size()},
         {"particles", data.particles.size()},
         {"gain_cells", data.gain.size()},
         {"trajectory", data.trajectory.size()}}},

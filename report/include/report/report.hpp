@@ -26,6 +26,9 @@ struct ReportData {
   std::vector<Eigen::Vector3f> cloud;        ///< the raw point cloud [m]
   std::vector<Eigen::Vector3f> colliders;    ///< the collider cloud the particles hit [m]
   std::vector<Eigen::Vector3f> particles;    ///< a sample of particle positions [m]
+  /// Sizes of cloud and colliders before the caller thinned them (evenSampleOf) for the page;
+  /// 0: the vectors' own. A survey-scale cloud (10^8 points) is not copied whole to be drawn.
+  std::size_t cloudPoints = 0, colliderPoints = 0;
   float gainCellSize = 0.0F;                 ///< edge of a gain cell [m]; 0: 1 m
   std::vector<GainCell> gain;                ///< the information-gain grid (non-zero cells)
   nlohmann::json nbvs = nlohmann::json::array();  ///< nbvs.json's "nbvs" (or the whole file)
@@ -50,6 +53,10 @@ struct ReportOptions {
   std::size_t maxTruthTriangles = 300000;  ///< above this the ground truth is left out
   std::size_t maxTrajectoryStates = 20000; ///< flown states drawn
 };
+
+/// At most `keep` of the finite points, spread evenly over them in order (all of them when
+/// there are no more): what the page draws of a cloud. Reads `points` without copying it.
+std::vector<Eigen::Vector3f> evenSampleOf(const std::vector<Eigen::Vector3f>& points, std::size_t keep);
 
 /// The data the page reads, as embedded in it and as the live view serves it: clouds as
 /// flat [x, y, z, ...] arrays rounded to millimetres, non-finite points dropped, and
