@@ -77,51 +77,77 @@ std::vector<Eigen::Vector3f> FusedCloud::takeNewColliderPoints() {
   return fresh;
 }
 
+namespace {
+
+constexpr std::size_t kChunk = std::size_t(1) << 20;
+
+/// colliderCloud's bucket of a voxel: one of `buckets` (a power of two), by its column of
+/// 2^7 x 2^7 voxels (12.8 m at 0.1 m), hashed.
+std::uint32_t bucketOf(std::uint64_t code, std::uint32_t buckets) {
+  const std::uint64_t column = ((code & ((1u << 21) - 1)) >> 7) | (((code >> 21) & ((1u << 21) - 1)) >> 7) << 14;
+  return std::uint32_t((column * 0x9E3779B97F4A7C15ULL) >> 40) & (buckets - 1);
+}
+
+}  // namespace
+
 std::vector<Eigen::Vector3f> colliderCloud(const std::vector<Eigen::Vector3f>& points, const MapParams& params,
                                            int threads) {
   params.validate();
+  if (points.size() >= (std::size_t(1) << 32))
+    throw std::invalid_argument("colliderCloud: " + std::to_string(points.size()) + " points, at most 2^32 - 1");
   const double voxel = params.collider_voxel;
   const auto codeOf = [&](std::size_t i) { return voxelCode(points[i].cast<double>(), voxel); };
-  // The first point of each voxel in the cloud's order: each chunk's first per voxel (its
-  // voxels in a set of its own), then those whose voxel no earlier chunk holds, both on
-  // every core, gathered in order. The same points whatever the thread count.
-  const std::size_t chunks = parallel::workerCount(threads, points.size(), 1 << 20);
-  std::vector<detail::FlatCodeSet> seen(chunks, detail::FlatCodeSet(0));
-  std::vector<std::vector<std::size_t>> firsts(chunks);
-  std::vector<std::exception_ptr> failed(chunks);
-  parallel::parallelFor(chunks, int(chunks), [&](std::size_t k) {
-    try {
-      const std::size_t begin = points.size() * k / chunks, end = points.size() * (k + 1) / chunks;
-      seen[k] = detail::FlatCodeSet((end - begin) / 2);
-      for (std::size_t i = begin; i < end; ++i)
-        if (points[i].allFinite() && seen[k].insert(codeOf(i))) firsts[k].push_back(i);
-    } catch (...) {
-      failed[k] = std::current_exception();
-    }
-  });
-  for (const std::exception_ptr& e : failed)
-    if (e) std::rethrow_exception(e);
-  std::vector<std::vector<std::uint8_t>> earlier(chunks);  // 1: an earlier chunk holds the voxel
-  for (std::size_t k = 1; k < chunks; ++k) {
-    earlier[k].assign(firsts[k].size(), 0);
-    parallel::parallelForChunks(firsts[k].size(), threads, [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) {
-        const std::uint64_t code = codeOf(firsts[k][i]);
-        for (std::size_t j = 0; j < k && !earlier[k][i]; ++j) earlier[k][i] = seen[j].contains(code);
+  // The first point of each voxel in the cloud's order. A voxel lies in one bucket of columns
+  // of voxels: each bucket's points, in the cloud's order, on a core of their own against a
+  // small set of its voxels (one set over 10^8 points misses the cache at every point), the
+  // first per voxel marked; then the marked points gathered in the cloud's order. Every pass
+  // runs on every core over fixed chunks: the same points whatever the thread count.
+  const std::size_t n = points.size(), chunks = (n + kChunk - 1) / kChunk;
+  std::uint32_t buckets = 1;
+  while (buckets < 65536 && std::size_t(buckets) * 32768 < n) buckets *= 2;
+  const auto eachChunk = [&](auto&& body) {
+    std::vector<std::exception_ptr> failed(chunks);
+    parallel::parallelFor(chunks, threads, [&](std::size_t k) {
+      try {
+        for (std::size_t i = k * kChunk, end = std::min(n, i + kChunk); i < end; ++i)
+          if (points[i].allFinite()) body(k, i);
+      } catch (...) {
+        failed[k] = std::current_exception();
       }
     });
+    for (const std::exception_ptr& e : failed)
+      if (e) std::rethrow_exception(e);
+  };
+  std::vector<std::uint16_t> bucket(n, 0);
+  std::vector<std::uint32_t> count(chunks * buckets, 0);
+  eachChunk([&](std::size_t k, std::size_t i) {
+    bucket[i] = std::uint16_t(bucketOf(codeOf(i), buckets));
+    ++count[k * buckets + bucket[i]];
+  });
+  // Each bucket's points in the cloud's order: chunk k's after chunk k-1's.
+  std::vector<std::size_t> begin(buckets + 1, 0), at(count.size());
+  for (std::size_t b = 0; b < buckets; ++b) {
+    std::size_t next = begin[b];
+    for (std::size_t k = 0; k < chunks; ++k) at[k * buckets + b] = next, next += count[k * buckets + b];
+    begin[b + 1] = next;
   }
-  seen.clear();
-  std::size_t kept = 0;
-  for (std::size_t k = 0; k < chunks; ++k)
-    kept += firsts[k].size() - (k == 0 ? 0 : std::size_t(std::count(earlier[k].begin(), earlier[k].end(), 1)));
-  std::vector<Eigen::Vector3f> out;
-  out.reserve(kept);
-  for (std::size_t k = 0; k < chunks; ++k) {
-    for (std::size_t i = 0; i < firsts[k].size(); ++i)
-      if (k == 0 || !earlier[k][i]) out.push_back(points[firsts[k][i]]);
-    firsts[k] = {};
-  }
+  std::vector<std::uint32_t> order(begin.back());
+  eachChunk([&](std::size_t k, std::size_t i) { order[at[k * buckets + bucket[i]]++] = std::uint32_t(i); });
+  bucket = {};
+  std::vector<std::uint8_t> first(n, 0);
+  parallel::parallelFor(buckets, threads, [&](std::size_t b) {
+    detail::FlatCodeSet seen((begin[b + 1] - begin[b]) / 2);
+    for (std::size_t j = begin[b]; j < begin[b + 1]; ++j)
+      if (seen.insert(codeOf(order[j]))) first[order[j]] = 1;
+  });
+  order = {};
+  std::vector<std::size_t> kept(chunks + 1, 0);
+  eachChunk([&](std::size_t k, std::size_t i) { kept[k + 1] += first[i]; });
+  for (std::size_t k = 0; k < chunks; ++k) kept[k + 1] += kept[k];
+  std::vector<Eigen::Vector3f> out(kept.back());
+  eachChunk([&](std::size_t k, std::size_t i) {
+    if (first[i]) out[kept[k]++] = points[i];
+  });
   return out;
 }
 

@@ -42,7 +42,10 @@ std::vector<Float4> ColliderSet::addInSlabs(const std::vector<Eigen::Vector3f>& 
   const auto refused = [&](const Float3& p, std::size_t s) {
     const auto near = [&](const Store& store) { return store.anyWithin(p, min_distance_); };
     if (kept[s].voxelTaken(p) || kept_.voxelTaken(p) || near(kept[s]) || near(kept_)) return true;
-    return (s > 0 && near(kept[s - 1])) || (s + 1 < slabs && near(kept[s + 1]));
+    // The slabs beside it, where p lies within d of their side.
+    const float lo = x0 + float(s) * width;
+    return (s > 0 && p.x - lo < min_distance_ && near(kept[s - 1])) ||
+           (s + 1 < slabs && lo + width - p.x < min_distance_ && near(kept[s + 1]));
   };
   for (std::size_t parity : {0, 1}) {
     parallel::parallelFor((slabs + 1 - parity) / 2, int(threads_), [&](std::size_t k) {
