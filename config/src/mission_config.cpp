@@ -271,6 +271,12 @@ void bindConfig(ConfigSection& s, nbv::SimulationParams& p) {
            Range::positive())
       .add("stable_checks", p.stable_checks, "stable checks in a row that mean converged", "",
            Range::atLeast(1))
+      .add("fall_steps_factor", p.fall_steps_factor,
+           "> 0: a run's (a tile's) step budget is this many falls of its box's drop, in place of max_time_ms "
+           "(at least min_fall_steps, at most max_steps); 0 = off (nbv plan: 2)", "", Range::nonNegative())
+      .add("min_fall_steps", p.min_fall_steps, "floor of the fall_steps_factor budget", "", Range::atLeast(1))
+      .add("count_open_edges", p.count_open_edges,
+           "floor hits outside the colliders' footprint (where a cloud ends) count for gaps (nbv plan: always false)")
       .add("max_viewpoints", p.max_viewpoints, "NBVs returned after merging", "", Range::atLeast(1))
       .add("candidate_cells", p.candidate_cells, "top gain cells considered before merging", "",
            Range::atLeast(1))

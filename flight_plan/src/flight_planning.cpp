@@ -563,6 +563,11 @@ nlohmann::json cloudFrameJson(const CloudFrame& f) {
 
 PlannedFlight planFlight(const PlanRequest& request) {
   config::MissionConfig config = config::withRunSeed(request.config);
+  // A recorded cloud's NBVs depend on the cloud alone: steps from the box, not the clock; and
+  // where the cloud ends is no gap.
+  nbv::SimulationParams& simulation = config.particle.simulation;
+  if (simulation.fall_steps_factor == 0.f) simulation.fall_steps_factor = nbv::kPlanFallStepsFactor;
+  simulation.count_open_edges = false;
   PlannedFlight out;
   StageClock clock(out);
   requireMemoryForCloud(request.cloud);

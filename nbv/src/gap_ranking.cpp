@@ -102,4 +102,50 @@ bool ConvergenceTracker::update(const std::vector<GapCluster>& gaps, std::uint64
   return stable_ >= params_.stable_checks;
 }
 
+std::vector<std::uint8_t> openColumns(const GridGeometry& grid, const std::vector<Float4>& colliders) {
+  const int nx = grid.dims[0], ny = grid.dims[1];
+  enum : std::uint8_t { kUnseen = 0, kFilled = 1, kOpen = 2 };
+  std::vector<std::uint8_t> state(std::size_t(nx) * ny, kUnseen);
+  for (const Float4& c : colliders) {
+    const Cell cell = grid.cellOf(c.x, c.y, grid.origin[2]);
+    if (cell.x >= 0 && cell.y >= 0 && cell.x < nx && cell.y < ny) state[std::size_t(cell.y) * nx + cell.x] = kFilled;
+  }
+  std::vector<std::size_t> todo;
+  const auto reach = [&](int x, int y) {
+    const std::size_t k = std::size_t(y) * nx + x;
+    if (state[k] == kUnseen) state[k] = kOpen, todo.push_back(k);
+  };
+  for (int x = 0; x < nx; ++x) reach(x, 0), reach(x, ny - 1);
+  for (int y = 0; y < ny; ++y) reach(0, y), reach(nx - 1, y);
+  while (!todo.empty()) {
+    const std::size_t k = todo.back();
+    todo.pop_back();
+    const int x = int(k % nx), y = int(k / nx);
+    if (x > 0) reach(x - 1, y);
+    if (x + 1 < nx) reach(x + 1, y);
+    if (y > 0) reach(x, y - 1);
+    if (y + 1 < ny) reach(x, y + 1);
+  }
+  // The column beside an open one too: a particle rolling off the cloud's edge falls past it.
+  std::vector<std::uint8_t> open(state.size(), 0);
+  for (int y = 0; y < ny; ++y) {
+    for (int x = 0; x < nx; ++x) {
+      bool near = false;
+      for (int dy = -1; dy <= 1 && !near; ++dy)
+        for (int dx = -1; dx <= 1 && !near; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          near = xx >= 0 && yy >= 0 && xx < nx && yy < ny && state[std::size_t(yy) * nx + xx] == kOpen;
+        }
+      open[std::size_t(y) * nx + x] = near;
+    }
+  }
+  return open;
+}
+
+void dropOpenColumns(std::vector<CellGain>& cells, const GridGeometry& grid, const std::vector<std::uint8_t>& open) {
+  const std::uint32_t columns = std::uint32_t(grid.dims[0]) * std::uint32_t(grid.dims[1]);
+  cells.erase(std::remove_if(cells.begin(), cells.end(), [&](const CellGain& c) { return open[c.cell % columns] != 0; }),
+              cells.end());
+}
+
 }  // namespace nbv::detail

@@ -48,4 +48,12 @@ class ConvergenceTracker {
   std::uint32_t stable_ = 0;
 };
 
+/// Per column of `grid` (x, y; x fastest): 1 where it lies outside the colliders'
+/// footprint: reached from the grid's side through columns without a collider (4-neighbours),
+/// or beside such a column. A gap's columns are enclosed by colliders: 0.
+std::vector<std::uint8_t> openColumns(const GridGeometry& grid, const std::vector<Float4>& colliders);
+
+/// `cells` (linear on `grid`) less those in an open column.
+void dropOpenColumns(std::vector<CellGain>& cells, const GridGeometry& grid, const std::vector<std::uint8_t>& open);
+
 }  // namespace nbv::detail

@@ -16,6 +16,7 @@ GeneratorBase::GeneratorBase(const SimulationParams& params, const Box& box)
 void GeneratorBase::addColliders(const std::vector<Eigen::Vector3f>& points) {
   const std::vector<Float4> added = colliders_.add(points);
   if (added.empty()) return;
+  open_columns_.clear();
   if (params_.skip_free_fall) {
     column_extremes_.add(geo_.hash, added);
     columns_ = columnSpans(geo_.hash, column_extremes_, params_, box_);
@@ -47,9 +48,11 @@ SimulatedRound GeneratorBase::simulateRound() {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   };
   resetGain();
+  const std::uint32_t budget = stepBudget();
+  if (!params_.count_open_edges && open_columns_.empty()) open_columns_ = openColumns(geo_.gain, colliders_.points());
   ConvergenceTracker tracker(params_);
   SimulatedRound round;
-  const bool timed = params_.max_time_ms > 0;
+  const bool timed = params_.max_time_ms > 0 && params_.fall_steps_factor == 0.f;
   const auto outOfTime = [&] { return timed && elapsedMs() >= params_.max_time_ms; };
   // `queued` steps are on their way; `steps` were simulated when the gain being ranked was
   // taken. A backend that queues its steps gets the next interval before the host ranks a
@@ -69,7 +72,7 @@ SimulatedRound GeneratorBase::simulateRound() {
     return std::min(left, static_cast<std::uint32_t>(std::clamp(fit, 1.0, double(kStepBatch))));
   };
   const auto queueInterval = [&] {
-    const std::uint32_t n = std::min(params_.check_interval, params_.max_steps - queued);
+    const std::uint32_t n = std::min(params_.check_interval, budget - queued);
     for (std::uint32_t done = 0; done < n && !(done > 0 && outOfTime());) {
       const std::uint32_t k = chunkSteps(n - done);
       const double t0 = elapsedMs();
@@ -83,9 +86,10 @@ SimulatedRound GeneratorBase::simulateRound() {
   while (true) {
     steps = queued;
     snapshotGain();
-    const bool ahead = queuesSteps() && queued < params_.max_steps;
+    const bool ahead = queuesSteps() && queued < budget;
     if (ahead) queueInterval();
     round.cells = readGain();
+    if (!params_.count_open_edges) dropOpenColumns(round.cells, geo_.gain, open_columns_);
     std::uint64_t events = 0;
     for (const CellGain& c : round.cells) events += c.count;
     round.gain_events = events;
@@ -94,11 +98,29 @@ SimulatedRound GeneratorBase::simulateRound() {
       round.converged = true;
       break;
     }
-    if (outOfTime() || steps >= params_.max_steps) break;
+    if (outOfTime() || steps >= budget) break;
     if (!ahead) queueInterval();
   }
   round.steps = steps;
   return round;
+}
+
+std::uint32_t GeneratorBase::stepBudget() const {
+  if (params_.fall_steps_factor == 0.f) return params_.max_steps;
+  const float fall = std::ceil(params_.fall_steps_factor * float(fallSteps(boxDrop(), params_)));
+  return std::clamp(static_cast<std::uint32_t>(fall), std::min(params_.min_fall_steps, params_.max_steps), params_.max_steps);
+}
+
+float GeneratorBase::boxDrop() const {
+  const float height = box_.max.z() - box_.min.z();
+  if (!params_.skip_free_fall) return height;
+  std::vector<float> drops;
+  for (const ColumnSpan& c : columns_)
+    if (std::isfinite(c.bottom)) drops.push_back(c.top - c.bottom);
+  if (drops.empty()) return height;
+  const auto at = drops.begin() + std::ptrdiff_t(0.9 * double(drops.size() - 1));
+  std::nth_element(drops.begin(), at, drops.end());
+  return *at;
 }
 
 std::vector<GainCell> GeneratorBase::gainCells() const {

@@ -42,6 +42,10 @@ class GeneratorBase : public NbvGenerator {
   SimulatedRound simulateRound();
   std::size_t colliderCount() const final { return colliders_.size(); }
   std::vector<GainCell> gainCells() const final;
+  /// The steps a run takes at most: max_steps, or with fall_steps_factor those of the box's drop.
+  std::uint32_t stepBudget() const;
+  /// The drop of fall_steps_factor, m.
+  float boxDrop() const;
   /// G_IG's geometry (a cell's index in CellGain::cell is linear in it).
   const GridGeometry& gainGrid() const { return geo_.gain; }
 
@@ -70,6 +74,7 @@ class GeneratorBase : public NbvGenerator {
   ColliderSet colliders_;
   ColumnExtremes column_extremes_;   ///< of colliders_
   std::vector<ColumnSpan> columns_;  ///< of colliders_, updated before uploadColliders()
+  std::vector<std::uint8_t> open_columns_;  ///< of colliders_ on G_IG (count_open_edges off), made when a run needs it
 };
 
 /// Up to max_count positions of `particles` (P_pos, id in w), strided, in id order.

@@ -35,6 +35,20 @@ float colliderMinDistance(const SimulationParams& p) {
   return 2.f * p.particle_radius - 2.f * maxDisplacement(p);
 }
 
+std::uint32_t fallSteps(float drop, const SimulationParams& p) {
+  // As the step integrates: gravity, then the damping, then the displacement cap.
+  const float dv = p.gravity * p.timestep, damping = std::exp(-p.global_damping * p.timestep);
+  const float cap = maxDisplacement(p);
+  float v = 0.f, fallen = 0.f;
+  std::uint32_t steps = 0;
+  while (fallen < drop && steps < p.max_steps) {
+    v = damping * (v + dv);
+    fallen += std::min(v * p.timestep, cap);
+    ++steps;
+  }
+  return steps;
+}
+
 void validate(const SimulationParams& p, const Box& box) {
   for (int a = 0; a < 3; ++a) {
     if (!box.min.allFinite() || !box.max.allFinite() || !(box.max[a] > box.min[a])) {
@@ -86,6 +100,8 @@ void validate(const SimulationParams& p, const Box& box) {
   requirePositive("gain_cell_horizontal", p.gain_cell_horizontal);
   requirePositive("gain_cell_vertical", p.gain_cell_vertical);
   if (p.max_steps == 0) badField("max_steps", 0, "must be > 0");
+  if (!(p.fall_steps_factor >= 0.f)) badField("fall_steps_factor", p.fall_steps_factor, "must be >= 0");
+  if (p.min_fall_steps == 0) badField("min_fall_steps", 0, "must be > 0");
   requireNonNegative("max_time_ms", p.max_time_ms);
   if (p.check_interval == 0) badField("check_interval", 0, "must be > 0");
   requireNonNegative("convergence_tolerance", p.convergence_tolerance);

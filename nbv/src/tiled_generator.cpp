@@ -72,6 +72,7 @@ class TiledGenerator final : public NbvGenerator {
   }
 
   void addColliders(const std::vector<Eigen::Vector3f>& points) override {
+    open_columns_.clear();
     for (const Float4& c : colliders_.add(points)) {
       const Eigen::Vector3f p(c.x, c.y, c.z);
       for (Tile& t : tiles_) {
@@ -89,6 +90,7 @@ class TiledGenerator final : public NbvGenerator {
     std::vector<std::size_t> due;
     for (std::size_t k = 0; k < tiles_.size(); ++k)
       if (tiles_[k].dirty) due.push_back(k);
+    if (!params_.count_open_edges && open_columns_.empty()) open_columns_ = openColumns(geo_.gain, colliders_.points());
     runTiles(due);
     std::vector<CellGain> candidates;
     for (const Tile& t : tiles_) {
@@ -203,6 +205,7 @@ class TiledGenerator final : public NbvGenerator {
       c.cell = (z * ny + std::uint32_t(y)) * nx + std::uint32_t(x);
       t.owned.push_back(c);
     }
+    if (!params_.count_open_edges) dropOpenColumns(t.owned, geo_.gain, open_columns_);
     std::sort(t.owned.begin(), t.owned.end(), [](const CellGain& a, const CellGain& b) {
       return a.count != b.count ? a.count > b.count : a.cell < b.cell;
     });
@@ -220,6 +223,7 @@ class TiledGenerator final : public NbvGenerator {
   Geometry geo_;         ///< b's own grids: the colliders' hash and the gain grid the tiles' cells are numbered on
   ColliderSet colliders_;  ///< every collider kept, for the view positions
   std::vector<Tile> tiles_;
+  std::vector<std::uint8_t> open_columns_;  ///< b's footprint on its gain grid (count_open_edges off)
   std::string name_;
 };
 

@@ -51,6 +51,7 @@ SimulationParams tileParams(const SimulationParams& p, const TileBox& tile, std:
   t.particle_count = static_cast<std::uint32_t>(std::clamp(count, 1.0, double(1u << 24)));
   t.seed = p.seed + 0x9e3779b97f4a7c15ull * (index + 1);
   t.tile_size = 0.f;
+  t.count_open_edges = true;  // a tile's side is no edge of the cloud: b's footprint decides (TiledGenerator)
   t.cpu_threads = threads;
   return t;
 }

@@ -77,6 +77,22 @@ struct SimulationParams {
   std::uint32_t min_gain_events = 100; ///< floor hits (with a contact) before it may converge
   float convergence_tolerance = 0.1f;  ///< largest change of a normalised gain between checks
   std::uint32_t stable_checks = 2;     ///< consecutive stable checks that mean "converged"
+  /// > 0: each run (in a tiled box, each tile's) gets its step budget from its box instead of
+  /// max_time_ms, the same on any machine: fall_steps_factor times the steps a particle
+  /// poured at rest needs to fall the box's drop (fallSteps: gravity, global damping and the
+  /// displacement cap as a step applies them), at least min_fall_steps, at most max_steps. The
+  /// drop is from where a particle is poured to where it counts, the 90th percentile over
+  /// the columns with colliders near (b's height where skip_free_fall is off): what most of
+  /// the box's particles must fall before any can count at a gap, and a second fall for the
+  /// counts to build. 0 = off (the closed loop's rounds keep max_time_ms; `nbv plan` uses
+  /// kPlanFallStepsFactor where this is 0).
+  float fall_steps_factor = 0.f;
+  std::uint32_t min_fall_steps = 200;  ///< floor of that budget: two convergence checks at the default interval
+  /// false: floor hits in a column outside the colliders' footprint (reached from b's side
+  /// through columns without a collider, and the column beside those) count for no gap: where a
+  /// recorded cloud simply ends, particles pour off its edge (`nbv plan`). true: they count
+  /// (the closed loop: an edge of the map is space not yet seen).
+  bool count_open_edges = true;
   // --- NBV extraction ---------------------------------------------------------------------
   std::uint32_t max_viewpoints = 15;   ///< NBVs returned after merging
   std::uint32_t candidate_cells = 200; ///< top-k gain cells considered before merging
@@ -106,6 +122,12 @@ struct SimulationParams {
 
 /// Throws std::invalid_argument naming the first bad field (or the box) and its value.
 void validate(const SimulationParams& params, const Box& box);
+
+/// The steps a particle at rest needs to fall `drop` metres (see fall_steps_factor).
+std::uint32_t fallSteps(float drop, const SimulationParams& params);
+
+/// The default fall_steps_factor of `nbv plan`: two falls of the drop.
+inline constexpr float kPlanFallStepsFactor = 2.f;
 
 /// d actually used for downsampling (resolves the "auto" 0).
 float colliderMinDistance(const SimulationParams& params);
