@@ -577,6 +577,9 @@ PlannedFlight planFlight(const PlanRequest& request) {
   out.cloud_points = out.cloud.size();
   spdlog::info("plan: {} points of {} in the box {}", out.cloud.size(), request.cloud, describe(out.box));
   clock.done("load");
+  // Before the map and the colliders (minutes at survey scale): the particles' plan fits.
+  nbv::requireFeasibleRun(simulation, nbv::Box{out.box.min().cast<float>(), out.box.max().cast<float>()},
+                          config.particle.backend);
   config.planning.box_min = config.map.box_min = out.box.min();
   config.planning.box_max = config.map.box_max = out.box.max();
 

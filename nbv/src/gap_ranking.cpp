@@ -102,18 +102,34 @@ bool ConvergenceTracker::update(const std::vector<GapCluster>& gaps, std::uint64
   return stable_ >= params_.stable_checks;
 }
 
-std::vector<std::uint8_t> openColumns(const GridGeometry& grid, const std::vector<Float4>& colliders) {
+std::vector<std::uint8_t> openColumns(const GridGeometry& grid, const std::vector<Float4>& colliders,
+                                      const SimulationParams& params) {
   const int nx = grid.dims[0], ny = grid.dims[1];
-  enum : std::uint8_t { kUnseen = 0, kFilled = 1, kOpen = 2 };
-  std::vector<std::uint8_t> state(std::size_t(nx) * ny, kUnseen);
+  const auto index = [&](int x, int y) { return std::size_t(y) * nx + x; };
+  // Within `reach` columns (Chebyshev) of a column whose flag is set.
+  const auto near = [&](const std::vector<std::uint8_t>& flags, int reach) {
+    std::vector<std::uint8_t> out(flags.size(), 0);
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        if (!flags[index(x, y)]) continue;
+        for (int yy = std::max(0, y - reach); yy <= std::min(ny - 1, y + reach); ++yy)
+          for (int xx = std::max(0, x - reach); xx <= std::min(nx - 1, x + reach); ++xx) out[index(xx, yy)] = 1;
+      }
+    return out;
+  };
+  std::vector<std::uint8_t> filled(std::size_t(nx) * ny, 0);
   for (const Float4& c : colliders) {
     const Cell cell = grid.cellOf(c.x, c.y, grid.origin[2]);
-    if (cell.x >= 0 && cell.y >= 0 && cell.x < nx && cell.y < ny) state[std::size_t(cell.y) * nx + cell.x] = kFilled;
+    if (cell.x >= 0 && cell.y >= 0 && cell.x < nx && cell.y < ny) filled[index(cell.x, cell.y)] = 1;
   }
+  // The flood from the sides keeps a column from every collider's, so that the columns a
+  // sparse cloud leaves empty between its colliders do not let it in.
+  const std::vector<std::uint8_t> blocked = near(filled, 1);
+  std::vector<std::uint8_t> reached(filled.size(), 0);
   std::vector<std::size_t> todo;
   const auto reach = [&](int x, int y) {
-    const std::size_t k = std::size_t(y) * nx + x;
-    if (state[k] == kUnseen) state[k] = kOpen, todo.push_back(k);
+    const std::size_t k = index(x, y);
+    if (!blocked[k] && !reached[k]) reached[k] = 1, todo.push_back(k);
   };
   for (int x = 0; x < nx; ++x) reach(x, 0), reach(x, ny - 1);
   for (int y = 0; y < ny; ++y) reach(0, y), reach(nx - 1, y);
@@ -126,20 +142,10 @@ std::vector<std::uint8_t> openColumns(const GridGeometry& grid, const std::vecto
     if (y > 0) reach(x, y - 1);
     if (y + 1 < ny) reach(x, y + 1);
   }
-  // The column beside an open one too: a particle rolling off the cloud's edge falls past it.
-  std::vector<std::uint8_t> open(state.size(), 0);
-  for (int y = 0; y < ny; ++y) {
-    for (int x = 0; x < nx; ++x) {
-      bool near = false;
-      for (int dy = -1; dy <= 1 && !near; ++dy)
-        for (int dx = -1; dx <= 1 && !near; ++dx) {
-          const int xx = x + dx, yy = y + dy;
-          near = xx >= 0 && yy >= 0 && xx < nx && yy < ny && state[std::size_t(yy) * nx + xx] == kOpen;
-        }
-      open[std::size_t(y) * nx + x] = near;
-    }
-  }
-  return open;
+  // And the cloud's rim: a floor hit counts where the particle last touched a collider, up to
+  // r + collider radius inside the cloud's last column.
+  const float contact = params.particle_radius + params.collider_radius;
+  return near(reached, 2 + int(std::ceil(contact / grid.cell[0])));
 }
 
 void dropOpenColumns(std::vector<CellGain>& cells, const GridGeometry& grid, const std::vector<std::uint8_t>& open) {

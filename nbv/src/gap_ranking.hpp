@@ -48,10 +48,13 @@ class ConvergenceTracker {
   std::uint32_t stable_ = 0;
 };
 
-/// Per column of `grid` (x, y; x fastest): 1 where it lies outside the colliders'
-/// footprint: reached from the grid's side through columns without a collider (4-neighbours),
-/// or beside such a column. A gap's columns are enclosed by colliders: 0.
-std::vector<std::uint8_t> openColumns(const GridGeometry& grid, const std::vector<Float4>& colliders);
+/// Per column of `grid` (x, y; x fastest): 1 where it lies outside the colliders' footprint:
+/// reached from the grid's side through columns more than one column from any collider's
+/// (4-neighbours), or near such a column: within the cloud's rim, the columns where a particle
+/// pouring off the edge last touched a collider (a floor hit counts there). A gap's columns
+/// are enclosed by colliders: 0.
+std::vector<std::uint8_t> openColumns(const GridGeometry& grid, const std::vector<Float4>& colliders,
+                                      const SimulationParams& params);
 
 /// `cells` (linear on `grid`) less those in an open column.
 void dropOpenColumns(std::vector<CellGain>& cells, const GridGeometry& grid, const std::vector<std::uint8_t>& open);

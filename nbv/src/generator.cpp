@@ -1,7 +1,11 @@
 // The generator's factory and its memory estimate (Table I).
 #include "nbv/generator.hpp"
 
+#include <algorithm>
+#include <sstream>
 #include <stdexcept>
+
+#include "parallel/parallel_for.hpp"
 
 #include "generator_base.hpp"
 #include "tiled_generator.hpp"
@@ -35,6 +39,45 @@ MemoryEstimate estimateBoxMemory(const SimulationParams& p, const Box& box, std:
 }
 
 }  // namespace detail
+
+double leastParticleSteps(const SimulationParams& p, const Box& box) {
+  const double steps = p.fall_steps_factor > 0.f ? double(std::min(p.min_fall_steps, p.max_steps))
+                       : p.max_time_ms > 0.0   ? 1.0
+                                               : double(p.max_steps);
+  if (!detail::isTiled(p, box)) return double(p.particle_count) * steps;
+  double particles = 0.0;
+  const std::vector<detail::TileBox> tiles = detail::tileLayout(p, box);
+  for (std::size_t k = 0; k < tiles.size(); ++k)
+    particles += detail::tileParams(p, tiles[k], std::uint32_t(k), 1).particle_count;
+  return particles * steps;
+}
+
+void requireFeasibleRun(const SimulationParams& p, const Box& box, Backend backend) {
+  validate(p, box);
+  if (backend == Backend::Cuda || (backend == Backend::Auto && queryCudaDevice())) return;
+  const std::size_t need = estimateMemory(p, box, 0, Backend::Cpu).total(), free = availableHostMemory();
+  if (free > 0 && need > free) {
+    std::ostringstream msg;
+    msg << "particle.simulation: the particle tables over the box need " << need / 1048576 << " MiB but the host has "
+        << free / 1048576 << " MiB available: a smaller box, a smaller tile_size_m, larger hash_cell_size_m or "
+        << "gain cells, or fewer particle_count / cpu_threads";
+    throw std::runtime_error(msg.str());
+  }
+  const double work = leastParticleSteps(p, box);
+  const double limit = p.max_particle_steps_per_thread * parallel::threadCount(int(p.cpu_threads));
+  if (work > limit) {
+    const std::size_t tiles = std::max<std::size_t>(1, detail::tileLayout(p, box).size());
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "particle.simulation: the plan's least particle work is " << work << " particle-steps (" << tiles
+        << " tiles x particle_count " << p.particle_count << " per tile_size_m^2 x "
+        << (p.fall_steps_factor > 0.f ? "min_fall_steps " : "max_steps ") << (p.fall_steps_factor > 0.f ? p.min_fall_steps : p.max_steps)
+        << "), over max_particle_steps_per_thread " << p.max_particle_steps_per_thread << " x "
+        << parallel::threadCount(int(p.cpu_threads)) << " CPU threads = " << limit
+        << ": fewer particle_count, min_fall_steps or max_steps, a smaller box, or the cuda backend";
+    throw std::runtime_error(msg.str());
+  }
+}
 
 std::unique_ptr<NbvGenerator> NbvGenerator::create(Backend backend, const SimulationParams& params,
                                                    const Box& box) {

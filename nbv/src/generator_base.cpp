@@ -49,7 +49,7 @@ SimulatedRound GeneratorBase::simulateRound() {
   };
   resetGain();
   const std::uint32_t budget = stepBudget();
-  if (!params_.count_open_edges && open_columns_.empty()) open_columns_ = openColumns(geo_.gain, colliders_.points());
+  if (!params_.count_open_edges && open_columns_.empty()) open_columns_ = openColumns(geo_.gain, colliders_.points(), params_);
   ConvergenceTracker tracker(params_);
   SimulatedRound round;
   const bool timed = params_.max_time_ms > 0 && params_.fall_steps_factor == 0.f;

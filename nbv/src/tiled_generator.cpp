@@ -90,7 +90,7 @@ class TiledGenerator final : public NbvGenerator {
     std::vector<std::size_t> due;
     for (std::size_t k = 0; k < tiles_.size(); ++k)
       if (tiles_[k].dirty) due.push_back(k);
-    if (!params_.count_open_edges && open_columns_.empty()) open_columns_ = openColumns(geo_.gain, colliders_.points());
+    if (!params_.count_open_edges && open_columns_.empty()) open_columns_ = openColumns(geo_.gain, colliders_.points(), params_);
     runTiles(due);
     std::vector<CellGain> candidates;
     for (const Tile& t : tiles_) {

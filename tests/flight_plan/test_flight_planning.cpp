@@ -472,3 +472,44 @@ TEST(PlanMemory, ACloudLargerThanMemoryAllowsIsRefusedBeforeItIsReadWithTheFigur
   }
   fs::remove_all(dir);
 }
+
+TEST_F(FlightPlanning, TheSameCloudGivesTheSameNbvsOnOneThreadAndOnTwo) {
+  // A plan's steps follow the box, not the clock: the NBVs do not depend on the machine.
+  request_.box.reset();  // derived, with its open edges
+  request_.config.particle.simulation.max_time_ms = 800.0;  // a wall-time budget is not used
+  std::vector<nlohmann::json> nbvs;
+  for (std::uint32_t threads : {1u, 2u}) {
+    request_.config.particle.simulation.cpu_threads = threads;
+    const flight_plan::PlannedFlight f = flight_plan::planFlight(request_);
+    nbvs.push_back(flight_plan::nbvsJson(f.nbvs)["nbvs"]);
+    EXPECT_FALSE(nbvs.back().empty());
+  }
+  EXPECT_EQ(nbvs[0], nbvs[1]);
+}
+
+TEST_F(FlightPlanning, ABoxWhoseGridsDoNotFitIsRefusedBeforeTheMapNamingTheFieldAndFigure) {
+  request_.box = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(20000, 20000, 100));
+  try {
+    flight_plan::planFlight(request_);
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_THAT(e.what(), HasSubstr("hash_cell_size"));
+    EXPECT_THAT(e.what(), HasSubstr("2^30 spatial-hash cells"));
+  }
+}
+
+TEST_F(FlightPlanning, AParticlePlanBeyondTheHostsWorkIsRefusedBeforeTheMapNamingTheFieldAndFigure) {
+  // 2^24 particles a tile over 49 tiles (a 448 m square box): 1.6·10^11 particle-steps at
+  // the least (200 steps), above 2·10^9 a thread.
+  request_.box = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(448, 448, 8));
+  request_.config.particle.simulation.particle_count = 1u << 24;
+  request_.config.particle.simulation.cpu_threads = 2;
+  try {
+    flight_plan::planFlight(request_);
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_THAT(e.what(), HasSubstr("least particle work"));
+    EXPECT_THAT(e.what(), HasSubstr("max_particle_steps_per_thread 2e+09 x 2 CPU threads = 4e+09"));
+    EXPECT_THAT(e.what(), HasSubstr("particle_count 16777216"));
+  }
+}

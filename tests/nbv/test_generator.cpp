@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -563,4 +564,53 @@ TEST(ColliderSet, KeepsExactlyThePointsFartherThanTheMinimumDistanceFromEveryKep
     const nbv::Float4& k = set.points()[i];
     EXPECT_EQ(Eigen::Vector3f(k.x, k.y, k.z), want[i]) << i;
   }
+}
+
+TEST(ColliderSet, ThinsALargeBatchInSlabsTheSameOnAnyNumberOfThreads) {
+  // 2^20 points over 40 x 6 x 2 m (five slabs): kept colliders d apart, every point within d
+  // of one, and the same colliders at 1, 2 and 3 threads.
+  nbv::SimulationParams p;
+  const nbv::Box b = box(40, 6, 2);
+  const nbv::detail::Geometry g = nbv::detail::makeGeometry(p, b);
+  const float d = 0.4f;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  std::vector<Eigen::Vector3f> points;
+  for (std::size_t i = 0; i < nbv::detail::ColliderSet::kSlabbedBatch; ++i)
+    points.emplace_back(40.f * u(rng), 6.f * u(rng), 2.f * u(rng));
+  std::vector<nbv::Float4> first;
+  for (std::uint32_t threads : {1u, 2u, 3u}) {
+    nbv::detail::ColliderSet set(g.hash, d, threads);
+    set.add(points);
+    if (first.empty()) {
+      first = set.points();
+      continue;
+    }
+    ASSERT_EQ(set.size(), first.size()) << threads << " threads";
+    for (std::size_t i = 0; i < first.size(); ++i)
+      ASSERT_TRUE(set.points()[i].x == first[i].x && set.points()[i].y == first[i].y && set.points()[i].z == first[i].z)
+          << threads << " threads, collider " << i;
+  }
+  // Brute force over a grid of d cells.
+  std::map<std::array<int, 3>, std::vector<Eigen::Vector3f>> cells;
+  const auto cellOf = [&](const Eigen::Vector3f& q) {
+    return std::array<int, 3>{int(std::floor(q.x() / d)), int(std::floor(q.y() / d)), int(std::floor(q.z() / d))};
+  };
+  for (const nbv::Float4& k : first) cells[cellOf({k.x, k.y, k.z})].emplace_back(k.x, k.y, k.z);
+  const auto nearest = [&](const Eigen::Vector3f& q, const Eigen::Vector3f* self) {
+    float best = 1e9f;
+    const std::array<int, 3> c = cellOf(q);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == cells.end()) continue;
+          for (const Eigen::Vector3f& k : it->second)
+            if (&k != self) best = std::min(best, (k - q).norm());
+        }
+    return best;
+  };
+  for (const auto& [cell, kept] : cells)
+    for (const Eigen::Vector3f& k : kept) ASSERT_GE(nearest(k, &k), d) << k.transpose();
+  for (std::size_t i = 0; i < points.size(); i += 97) ASSERT_LT(nearest(points[i], nullptr), d) << points[i].transpose();
 }

@@ -180,3 +180,61 @@ TEST(Tiling, FindsNineInTenHolesOfAFiveHundredMetreGroundAndRanksTheWiderHigher)
   // Every ranked gap is a hole: flat ground elsewhere has nothing to fall through.
   EXPECT_EQ(matched.size(), r.viewpoints.size());
 }
+
+TEST(Tiling, TheOpenEdgesOfACloudThatEndsInsideTheBoxAreNoGaps) {
+  // A 96 m ground with holes, in a box 4 m wider on every side (as nbv plan derives one):
+  // particles poured beyond the ground's edge fall past it. Counted, they rank the edge as
+  // gaps; with count_open_edges off every ranked gap is a hole.
+  nbv::SimulationParams p;
+  p.max_viewpoints = 30;
+  p.fall_steps_factor = 2.f;
+  const nbv::Box ground = square(48, -2, 14), box = square(52, -2, 14);
+  const std::vector<RoundHole> truth = {{{-20.f, -20.f}, 2.5f}, {{15.f, -25.f}, 2.0f}, {{25.f, 20.f}, 2.8f},
+                                        {{-18.f, 22.f}, 1.5f}, {{0.f, 0.f}, 2.2f}};
+  const Points cloud = groundWithHoles(ground, nbv::colliderMinDistance(p), truth);
+  const auto gapsOf = [&](bool count_open_edges) {
+    nbv::SimulationParams q = p;
+    q.count_open_edges = count_open_edges;
+    auto g = nbv::NbvGenerator::create(nbv::Backend::Cpu, q, box);
+    g->addColliders(cloud);
+    return g->run(Eigen::Vector3f(-45, -45, 8));
+  };
+  const auto onHole = [&](const nbv::Viewpoint& v) {
+    return std::any_of(truth.begin(), truth.end(),
+                       [&](const RoundHole& h) { return (v.gap.head<2>() - h.centre).norm() <= h.radius + 1.f; });
+  };
+  const auto atEdge = [](const nbv::Viewpoint& v) { return v.gap.head<2>().cwiseAbs().maxCoeff() > 46.f; };
+  const nbv::NbvResult counted = gapsOf(true);
+  EXPECT_TRUE(std::any_of(counted.viewpoints.begin(), counted.viewpoints.end(), atEdge))
+      << "the particles poured off the ground's edge were expected to rank it";
+  const nbv::NbvResult kept_out = gapsOf(false);
+  std::set<std::size_t> found;
+  for (const nbv::Viewpoint& v : kept_out.viewpoints) {
+    EXPECT_FALSE(atEdge(v)) << "gap " << v.rank << " at " << v.gap.transpose() << " lies on the open edge";
+    EXPECT_TRUE(onHole(v)) << "gap " << v.rank << " at " << v.gap.transpose() << " is no hole";
+    for (std::size_t h = 0; h < truth.size(); ++h)
+      if ((v.gap.head<2>() - truth[h].centre).norm() <= truth[h].radius + 1.f) found.insert(h);
+  }
+  EXPECT_EQ(found.size(), truth.size()) << "holes found";
+}
+
+TEST(Tiling, TheStepBudgetFollowsTheBoxsDrop) {
+  // Flat ground at z = 0: particles are poured free_fall_clearance above it and count as far
+  // below, a drop of 4 m; with no convergence possible a run takes the budget whole.
+  nbv::SimulationParams p;
+  p.fall_steps_factor = 2.f;
+  p.min_fall_steps = 20;
+  p.min_gain_events = 1u << 30;
+  const nbv::Box box = square(32, -4, 10);
+  auto g = nbv::NbvGenerator::create(nbv::Backend::Cpu, p, box);
+  g->addColliders(groundWithHoles(box, nbv::colliderMinDistance(p), {{{0.f, 0.f}, 2.f}}));
+  const std::uint32_t fall = nbv::fallSteps(2.f * p.free_fall_clearance, p);
+  // From rest, damped at 1/s: 9.81 (t - 1 + e^-t) = 4 at t = 1.06 s; the displacement cap
+  // (6.25 m/s) slows the last centimetres.
+  EXPECT_NEAR(double(fall) * p.timestep, 1.07, 0.03);
+  EXPECT_EQ(std::uint32_t(g->run(Eigen::Vector3f(0, -30, 6)).steps), 2 * fall);
+  p.min_fall_steps = 3 * fall;  // the floor
+  auto floored = nbv::NbvGenerator::create(nbv::Backend::Cpu, p, box);
+  floored->addColliders(groundWithHoles(box, nbv::colliderMinDistance(p), {{{0.f, 0.f}, 2.f}}));
+  EXPECT_EQ(std::uint32_t(floored->run(Eigen::Vector3f(0, -30, 6)).steps), 3 * fall);
+}

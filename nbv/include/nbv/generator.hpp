@@ -58,6 +58,16 @@ MemoryEstimate estimateMemory(const SimulationParams& params, const Box& box,
 /// CPU tables are checked against up front (and `nbv plan`'s cloud).
 std::size_t availableHostMemory();
 
+/// The least particle-steps a run over `box` takes: tiles x particles a tile x the least steps
+/// of its budget (see SimulationParams::max_particle_steps_per_thread).
+double leastParticleSteps(const SimulationParams& params, const Box& box);
+
+/// What `nbv plan` checks before minutes of work: validate(), then on the CPU backend that
+/// the tables of the runs in flight fit the host's available memory (estimateMemory) and
+/// that leastParticleSteps is within max_particle_steps_per_thread x cpu_threads. Throws
+/// std::runtime_error with the figure and the settings to change.
+void requireFeasibleRun(const SimulationParams& params, const Box& box, Backend backend);
+
 class NbvGenerator {
  public:
   /// Throws std::invalid_argument naming the field on bad params or box, std::runtime_error

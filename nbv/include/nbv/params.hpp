@@ -93,6 +93,12 @@ struct SimulationParams {
   /// recorded cloud simply ends, particles pour off its edge (`nbv plan`). true: they count
   /// (the closed loop: an edge of the map is space not yet seen).
   bool count_open_edges = true;
+  /// `nbv plan` refuses, before it builds the map, a plan whose least particle work exceeds
+  /// this many particle-steps per CPU thread: tiles x particles a tile x the least steps its
+  /// budget allows (min_fall_steps with fall_steps_factor; max_steps without max_time_ms;
+  /// else one step). 2·10^9: some 9 minutes of one core at the 0.27 µs a particle-step took
+  /// on the survey block (docs/benchmarks.md). Not applied to the CUDA backend.
+  double max_particle_steps_per_thread = 2e9;
   // --- NBV extraction ---------------------------------------------------------------------
   std::uint32_t max_viewpoints = 15;   ///< NBVs returned after merging
   std::uint32_t candidate_cells = 200; ///< top-k gain cells considered before merging
