@@ -13,6 +13,7 @@
 #include "mapping/fused_cloud.hpp"
 #include "file_formats/atomic_file.hpp"
 #include "planning/route_json.hpp"
+#include "report/progress.hpp"
 #include "report/report.hpp"
 #include "file_formats/number_text.hpp"
 #include "planning/route_json.hpp"
@@ -421,7 +422,13 @@ std::vector<nbv::Viewpoint> findNbvs(const PlanRequest& request, const config::M
   spdlog::info("plan: {} collider points ({} kept by the particles' simulation)", out.colliders.size(),
                generator->colliderCount());
   clock.done("colliders");
+  report::ProgressBar bar("plan: particles", 0.0, stderr, report::ProgressBar::modeFor(stderr, true));
+  generator->setTileProgress([&](std::size_t done, std::size_t total) {
+    bar.setTotal(double(total));
+    bar.update(double(done), "tiles");
+  });
   out.nbvs = generator->run(out.start.cast<float>());
+  bar.finish("tiles");
   clock.done("particles");
   out.gain_cells = generator->gainCells();
   out.gain_cell_size = config.particle.simulation.gain_cell_horizontal;

@@ -34,7 +34,7 @@ json snapshotJson(const MissionSnapshot& s) {
           {"replans_asked", r.replans_asked},
           {"rounds_planned_ahead", r.rounds_planned_ahead}, {"rounds_discarded", r.rounds_discarded},
           {"collisions", r.collisions}, {"time_s", r.time_s}, {"compute_ms", r.compute_ms},
-          {"upkeep_ms", r.upkeep_ms}, {"round_ms", r.round_ms}, {"rounds_by_goal", r.rounds_by_goal}, {"coverage", coverage}, {"trajectory", trajectory},
+          {"upkeep_ms", r.upkeep_ms}, {"round_ms", r.round_ms}, {"round_t", r.round_t}, {"round_map_nodes", r.round_map_nodes}, {"rounds_by_goal", r.rounds_by_goal}, {"coverage", coverage}, {"trajectory", trajectory},
           {"sorties", r.sorties},
           {"covered", s.covered}, {"empty_rounds", s.empty_rounds}};
 }
@@ -56,6 +56,9 @@ MissionSnapshot snapshotFromJson(const json& j) {
   r.compute_ms = j.at("compute_ms").get<std::map<std::string, double>>();
   r.upkeep_ms = j.at("upkeep_ms").get<std::map<std::string, double>>();
   r.round_ms = j.at("round_ms").get<std::vector<double>>();
+  // Checkpoints written before the trace have none.
+  r.round_t = j.value("round_t", std::vector<double>{});
+  r.round_map_nodes = j.value("round_map_nodes", std::vector<std::size_t>{});
   r.rounds_by_goal = j.at("rounds_by_goal").get<std::map<std::string, int>>();
   for (const json& c : j.at("coverage")) {
     r.coverage.add({c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>(), c.at(3).get<double>()});

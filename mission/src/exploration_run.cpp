@@ -218,6 +218,8 @@ Round ExplorationRun::planRound(const VehicleState& from, const char* when) {
   }
   ++result_.rounds;
   result_.round_ms.push_back(round.ms);
+  result_.round_t.push_back(round.started_t);
+  result_.round_map_nodes.push_back(map_.tree().size());
   ++result_.rounds_by_goal[round.plan.empty() ? "none" : round.plan.goal];
   for (const auto& [stage, stage_ms] : round.plan.compute_ms) result_.compute_ms[stage] += stage_ms;
   spdlog::info("[{:7.1f} s] round {}{}: {}{} ({:.0f} ms)", flight_.t(), result_.rounds, when,

@@ -102,6 +102,7 @@ nlohmann::json summaryJson(const MissionResult& r) {
           {"compute_ms", r.compute_ms},
           {"upkeep_ms", r.upkeep_ms},
           {"round_ms", {{"mean", mean_round}, {"max", max_round}}},
+          {"rounds_trace", {{"t_s", r.round_t}, {"map_nodes", r.round_map_nodes}, {"round_ms", r.round_ms}}},
           {"memory", {{"map_bytes", r.memory.map_bytes}, {"map_leaves", r.memory.map_leaves},
                       {"cloud_points", r.memory.cloud_points}, {"peak_rss_bytes", r.memory.peak_rss_bytes}}},
           {"mission_time_s", r.time_s},

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <exception>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -134,6 +135,7 @@ class TiledGenerator final : public NbvGenerator {
   }
 
   std::string backendName() const override { return name_; }
+  void setTileProgress(TileProgress progress) override { progress_ = std::move(progress); }
   std::size_t colliderCount() const override { return colliders_.size(); }
   std::size_t deviceBytes() const override {
     return estimateTiledMemory(params_, box_, colliders_.size(), backend_).total();
@@ -178,9 +180,15 @@ class TiledGenerator final : public NbvGenerator {
     const std::uint32_t workers = backend_ == Backend::Cuda ? 1u : cpuWorkers(params_, due.size());
     const int threads = std::max(1, parallel::threadCount(int(params_.cpu_threads)) / int(workers));
     std::vector<std::exception_ptr> failed(due.size());
+    std::mutex reporting;
+    std::size_t done = 0;
     parallel::parallelFor(due.size(), int(workers), [&](std::size_t i) {
       try {
         runTile(due[i], threads);
+        if (progress_) {
+          const std::lock_guard<std::mutex> lock(reporting);
+          progress_(++done, due.size());
+        }
       } catch (...) {
         failed[i] = std::current_exception();
       }
@@ -223,6 +231,7 @@ class TiledGenerator final : public NbvGenerator {
   Geometry geo_;         ///< b's own grids: the colliders' hash and the gain grid the tiles' cells are numbered on
   ColliderSet colliders_;  ///< every collider kept, for the view positions
   std::vector<Tile> tiles_;
+  TileProgress progress_;
   std::vector<std::uint8_t> open_columns_;  ///< b's footprint on its gain grid (count_open_edges off)
   std::string name_;
 };

@@ -416,7 +416,7 @@ std::vector<Case> cases() {
       {"TablesExceedHostMemory",
        {kPlan, "--cloud", "{data}/ground_one_hole.xyz", "--config", "{dir}/big.yaml", "--backend", "cpu", "--bbox",
         "0,0,0,512,512,512", "--start", "1,5,4", "--out", "{out}"},
-       {"nbv cpu: the simulation tables need", "(particles 1792, spatial hash 16384, gain grid 16384)",
+       {"particle.simulation: the particle tables over the box need", "(particles 1792, spatial hash 16384, gain grid 16384)",
         "MiB available"},
        {{"big.yaml", "particle:\n  simulation:\n    particle_count: 16777216\n    gain_cell_vertical_m: 0.5\n"
                     "    tile_size_m: 0\n"}},  // one box: in tiles each table is a tile's

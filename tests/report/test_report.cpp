@@ -282,6 +282,31 @@ TEST(ProgressBar, SilentWhenNotATerminal) {
   std::fclose(file);
 }
 
+TEST(ProgressBar, InALogWritesALineAsEachTenthIsPassed) {
+  std::FILE* file = std::tmpfile();
+  ASSERT_NE(file, nullptr);
+  {
+    report::ProgressBar bar("plan: particles", 64.0, file, report::ProgressBar::Mode::Log);
+    EXPECT_TRUE(bar.enabled());
+    for (int i = 1; i <= 60; ++i) bar.update(i, "tiles");
+    bar.finish("tiles");  // 100 % not yet written: finish writes it
+  }
+  std::rewind(file);
+  char buffer[4096] = {};
+  const std::size_t n = std::fread(buffer, 1, sizeof buffer - 1, file);
+  std::fclose(file);
+  std::vector<std::string> lines;
+  std::istringstream in(std::string(buffer, n));
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  // 1/64 is in the first tenth, then 7/64 (10.9 %) ... 58/64 (90.6 %), then the finish.
+  ASSERT_EQ(lines.size(), 11u) << std::string(buffer, n);
+  EXPECT_EQ(lines.front().rfind("plan: particles [", 0), 0u) << lines.front();
+  EXPECT_NE(lines[1].find(" 11% 7.0/64.0  ETA "), std::string::npos) << lines[1];
+  EXPECT_NE(lines[9].find(" 91% 58.0/64.0  ETA "), std::string::npos) << lines[9];
+  EXPECT_NE(lines.back().find("100% 64.0/64.0  tiles"), std::string::npos) << lines.back();
+  EXPECT_EQ(std::string(buffer, n).find('\r'), std::string::npos) << "a log line is never redrawn";
+}
+
 TEST(ProgressBar, DrawsAndEndsTheLineWhenEnabled) {
   std::FILE* file = std::tmpfile();
   ASSERT_NE(file, nullptr);

@@ -71,6 +71,10 @@ struct MissionResult {
   /// beside the planner, not in a round.
   std::map<std::string, double> upkeep_ms;
   std::vector<double> round_ms;  ///< wall time of each round
+  /// At each round's start: its mission time, s, and the map's OcTree nodes (O(1) to read): the
+  /// round time against map size (summary.json's "rounds_trace").
+  std::vector<double> round_t;
+  std::vector<std::size_t> round_map_nodes;
   /// What the map holds at the end: the OcTree's bytes and leaves, the fused cloud's points;
   /// and the process's peak resident memory (world, ground truth, map, planner together).
   struct Memory {

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -91,6 +92,10 @@ class NbvGenerator {
   /// lanes_per_particle as resolved; 1 on the CPU and the GPU's sort path).
   virtual std::uint32_t lanesPerParticle() const { return 1; }
   virtual std::size_t colliderCount() const = 0;
+  /// Called as each tile of a run ends (done of total, from the worker that ran it, one call
+  /// at a time): `nbv plan`'s progress. A box of one simulation has no tiles and never calls it.
+  using TileProgress = std::function<void(std::size_t done, std::size_t total)>;
+  virtual void setTileProgress(TileProgress progress) { (void)progress; }
   virtual std::size_t deviceBytes() const = 0;
 
   /// G_IG's cells with gain > 0 of the last round.
