@@ -322,8 +322,9 @@ TEST(ProgressBar, DrawsAndEndsTheLineWhenEnabled) {
   const std::size_t n = std::fread(buffer, 1, sizeof buffer - 1, file);
   std::fclose(file);
   const std::string out(buffer, n);
-  EXPECT_NE(out.find("\rbench [############............]  50% 5.0/10.0  half"), std::string::npos) << out;
-  EXPECT_NE(out.find("60% 6.0/10.0  done\033[K\n"), std::string::npos) << out;
+  // The time left follows the amounts (0 s here: the steps take no time).
+  EXPECT_NE(out.find("\rbench [############............]  50% 5.0/10.0  ETA 0 s  half"), std::string::npos) << out;
+  EXPECT_NE(out.find("60% 6.0/10.0  ETA 0 s  done\033[K\n"), std::string::npos) << out;
   EXPECT_EQ(out.find("70%"), std::string::npos);
 }
 
