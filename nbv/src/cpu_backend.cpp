@@ -159,19 +159,21 @@ class CpuGenerator final : public GeneratorBase {
 
 }  // namespace
 
+void requireTablesFit(const MemoryEstimate& need, const char* what, const char* advice) {
+  const std::size_t free = availableHostMemory();
+  if (free == 0 || need.total() <= free) return;
+  std::ostringstream msg;
+  msg << what << " need " << need.total() / 1048576 << " MiB (particles " << need.particles / 1048576
+      << ", spatial hash " << need.hash_tables / 1048576 << ", gain grid " << need.gain_grid / 1048576
+      << ") but the host has " << free / 1048576 << " MiB available: " << advice;
+  throw std::runtime_error(msg.str());
+}
+
 std::unique_ptr<GeneratorBase> makeCpuGenerator(const SimulationParams& params, const Box& box) {
   // The tables are allocated up front: refuse, with the numbers, what the host cannot hold,
   // rather than be killed for memory (or swap for minutes) midway.
-  const MemoryEstimate need = estimateBoxMemory(params, box, 0, Backend::Cpu);
-  const std::size_t free = availableHostMemory();
-  if (free > 0 && need.total() > free) {
-    std::ostringstream msg;
-    msg << "nbv cpu: the simulation tables need " << need.total() / 1048576 << " MiB (particles "
-        << need.particles / 1048576 << ", spatial hash " << need.hash_tables / 1048576 << ", gain grid "
-        << need.gain_grid / 1048576 << ") but the host has " << free / 1048576
-        << " MiB available: use a smaller box, larger hash_cell_size / gain cells, or fewer particles";
-    throw std::runtime_error(msg.str());
-  }
+  requireTablesFit(estimateBoxMemory(params, box, 0, Backend::Cpu), "nbv cpu: the simulation tables",
+                   "use a smaller box, larger hash_cell_size / gain cells, or fewer particles");
   return std::make_unique<CpuGenerator>(params, box);
 }
 

@@ -55,17 +55,9 @@ double leastParticleSteps(const SimulationParams& p, const Box& box) {
 void requireFeasibleRun(const SimulationParams& p, const Box& box, Backend backend) {
   validate(p, box);
   if (backend == Backend::Cuda || (backend == Backend::Auto && queryCudaDevice())) return;
-  const MemoryEstimate need = estimateMemory(p, box, 0, Backend::Cpu);
-  const std::size_t free = availableHostMemory();
-  if (free > 0 && need.total() > free) {
-    std::ostringstream msg;
-    msg << "particle.simulation: the particle tables over the box need " << need.total() / 1048576 << " MiB (particles "
-        << need.particles / 1048576 << ", spatial hash " << need.hash_tables / 1048576 << ", gain grid "
-        << need.gain_grid / 1048576 << ") but the host has " << free / 1048576
-        << " MiB available: a smaller box, a smaller tile_size_m, larger hash_cell_size_m or gain cells, or fewer "
-        << "particle_count / cpu_threads";
-    throw std::runtime_error(msg.str());
-  }
+  detail::requireTablesFit(estimateMemory(p, box, 0, Backend::Cpu), "particle.simulation: the particle tables over the box",
+                           "a smaller box, a smaller tile_size_m, larger hash_cell_size_m or gain cells, or fewer "
+                           "particle_count / cpu_threads");
   const double work = leastParticleSteps(p, box);
   const double limit = p.max_particle_steps_per_thread * parallel::threadCount(int(p.cpu_threads));
   if (work > limit) {

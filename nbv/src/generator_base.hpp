@@ -83,6 +83,10 @@ std::vector<Eigen::Vector3f> sampleById(std::vector<Float4> particles, std::size
 /// Table I's bytes for one simulation over `box` (no tiles).
 MemoryEstimate estimateBoxMemory(const SimulationParams& params, const Box& box, std::size_t colliders, Backend backend);
 
+/// Throws std::runtime_error "WHAT need N MiB (particles, spatial hash, gain grid) but the
+/// host has M MiB available: ADVICE" when the tables exceed the host's available memory.
+void requireTablesFit(const MemoryEstimate& need, const char* what, const char* advice);
+
 std::unique_ptr<GeneratorBase> makeCpuGenerator(const SimulationParams& params, const Box& box);
 #ifdef NBV_HAVE_CUDA
 std::unique_ptr<GeneratorBase> makeCudaGenerator(const SimulationParams& params, const Box& box);

@@ -541,16 +541,22 @@ TEST(Backends, CpuAndGpuTopTenOverlapAtLeast80Percent) {
 
 }  // namespace
 
-TEST(ColliderSet, KeepsExactlyThePointsFartherThanTheMinimumDistanceFromEveryKeptOne) {
-  // Dense points over 6 x 6 x 2 m, kept against a brute-force greedy thinning in the same order.
-  nbv::SimulationParams p;
-  const nbv::Box b = box(6, 6, 2);
-  const nbv::detail::Geometry g = nbv::detail::makeGeometry(p, b);
-  const float d = 0.4f;
-  std::mt19937 rng(11);
+namespace {
+/// `n` points drawn uniformly over [0, size) from `seed`.
+std::vector<Eigen::Vector3f> uniformPoints(std::size_t n, const Eigen::Vector3f& size, unsigned seed) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0.f, 1.f);
   std::vector<Eigen::Vector3f> points;
-  for (int i = 0; i < 40000; ++i) points.emplace_back(6.f * u(rng), 6.f * u(rng), 2.f * u(rng));
+  for (std::size_t i = 0; i < n; ++i) points.emplace_back(size.x() * u(rng), size.y() * u(rng), size.z() * u(rng));
+  return points;
+}
+}  // namespace
+
+TEST(ColliderSet, KeepsExactlyThePointsFartherThanTheMinimumDistanceFromEveryKeptOne) {
+  // Dense points over 6 x 6 x 2 m, kept against a brute-force greedy thinning in the same order.
+  const nbv::detail::Geometry g = nbv::detail::makeGeometry(nbv::SimulationParams{}, box(6, 6, 2));
+  const float d = 0.4f;
+  const std::vector<Eigen::Vector3f> points = uniformPoints(40000, {6, 6, 2}, 11);
   std::vector<Eigen::Vector3f> want;
   for (const Eigen::Vector3f& q : points) {
     const bool near = std::any_of(want.begin(), want.end(), [&](const Eigen::Vector3f& k) { return (k - q).norm() < d; });
@@ -569,15 +575,9 @@ TEST(ColliderSet, KeepsExactlyThePointsFartherThanTheMinimumDistanceFromEveryKep
 TEST(ColliderSet, ThinsALargeBatchInSlabsTheSameOnAnyNumberOfThreads) {
   // 2^20 points over 40 x 6 x 2 m (five slabs): kept colliders d apart, every point within d
   // of one, and the same colliders at 1, 2 and 3 threads.
-  nbv::SimulationParams p;
-  const nbv::Box b = box(40, 6, 2);
-  const nbv::detail::Geometry g = nbv::detail::makeGeometry(p, b);
+  const nbv::detail::Geometry g = nbv::detail::makeGeometry(nbv::SimulationParams{}, box(40, 6, 2));
   const float d = 0.4f;
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> u(0.f, 1.f);
-  std::vector<Eigen::Vector3f> points;
-  for (std::size_t i = 0; i < nbv::detail::ColliderSet::kSlabbedBatch; ++i)
-    points.emplace_back(40.f * u(rng), 6.f * u(rng), 2.f * u(rng));
+  const std::vector<Eigen::Vector3f> points = uniformPoints(nbv::detail::ColliderSet::kSlabbedBatch, {40, 6, 2}, 5);
   std::vector<nbv::Float4> first;
   for (std::uint32_t threads : {1u, 2u, 3u}) {
     nbv::detail::ColliderSet set(g.hash, d, threads);
