@@ -13,6 +13,7 @@
 #include "mapping/fused_cloud.hpp"
 #include "file_formats/atomic_file.hpp"
 #include "planning/route_json.hpp"
+#include "report/progress.hpp"
 #include "report/report.hpp"
 #include "file_formats/number_text.hpp"
 #include "planning/route_json.hpp"
@@ -421,7 +422,13 @@ std::vector<nbv::Viewpoint> findNbvs(const PlanRequest& request, const config::M
   spdlog::info("plan: {} collider points ({} kept by the particles' simulation)", out.colliders.size(),
                generator->colliderCount());
   clock.done("colliders");
+  report::ProgressBar bar("plan: particles", 0.0, stderr, report::ProgressBar::modeFor(stderr, true));
+  generator->setTileProgress([&](std::size_t done, std::size_t total) {
+    bar.setTotal(double(total));
+    bar.update(double(done), "tiles");
+  });
   out.nbvs = generator->run(out.start.cast<float>());
+  bar.finish("tiles");
   clock.done("particles");
   out.gain_cells = generator->gainCells();
   out.gain_cell_size = config.particle.simulation.gain_cell_horizontal;
@@ -563,6 +570,11 @@ nlohmann::json cloudFrameJson(const CloudFrame& f) {
 
 PlannedFlight planFlight(const PlanRequest& request) {
   config::MissionConfig config = config::withRunSeed(request.config);
+  // A recorded cloud's NBVs depend on the cloud alone: steps from the box, not the clock; and
+  // where the cloud ends is no gap.
+  nbv::SimulationParams& simulation = config.particle.simulation;
+  if (simulation.fall_steps_factor == 0.f) simulation.fall_steps_factor = nbv::kPlanFallStepsFactor;
+  simulation.count_open_edges = false;
   PlannedFlight out;
   StageClock clock(out);
   requireMemoryForCloud(request.cloud);
@@ -572,6 +584,9 @@ PlannedFlight planFlight(const PlanRequest& request) {
   out.cloud_points = out.cloud.size();
   spdlog::info("plan: {} points of {} in the box {}", out.cloud.size(), request.cloud, describe(out.box));
   clock.done("load");
+  // Before the map and the colliders (minutes at survey scale): the particles' plan fits.
+  nbv::requireFeasibleRun(simulation, nbv::Box{out.box.min().cast<float>(), out.box.max().cast<float>()},
+                          config.particle.backend);
   config.planning.box_min = config.map.box_min = out.box.min();
   config.planning.box_max = config.map.box_max = out.box.max();
 
@@ -756,8 +771,11 @@ void writePlanOutputs(const std::filesystem::path& dir, const PlannedFlight& fli
   report::ReportData report;
   report.title = "plan · " + std::filesystem::path(request.cloud).filename().string();
   report.run = summary;
-  report.cloud = flight.cloud;
-  report.colliders = flight.colliders;
+  const report::ReportOptions page;
+  report.cloud = report::evenSampleOf(flight.cloud, page.maxCloudPoints);
+  report.colliders = report::evenSampleOf(flight.colliders, page.maxColliders);
+  report.cloudPoints = flight.cloud.size();
+  report.colliderPoints = flight.colliders.size();
   report.gainCellSize = flight.gain_cell_size;
   for (const nbv::GainCell& g : flight.gain_cells) report.gain.push_back({g.centre, static_cast<float>(g.count)});
   report.nbvs = nbvs["nbvs"];

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <exception>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -52,7 +53,7 @@ class TiledGenerator final : public NbvGenerator {
         params_(params),
         box_(box),
         geo_(makeGeometry(params, box)),
-        colliders_(geo_.hash, colliderMinDistance(params)) {
+        colliders_(geo_.hash, colliderMinDistance(params), params.cpu_threads) {
     for (const TileBox& t : tileLayout(params, box)) tiles_.push_back(Tile{t, {}, false, false, {}, {}, 0, false, 0});
     if (backend == Backend::Cuda) {
       const auto device = queryCudaDevice();
@@ -72,6 +73,7 @@ class TiledGenerator final : public NbvGenerator {
   }
 
   void addColliders(const std::vector<Eigen::Vector3f>& points) override {
+    open_columns_.clear();
     for (const Float4& c : colliders_.add(points)) {
       const Eigen::Vector3f p(c.x, c.y, c.z);
       for (Tile& t : tiles_) {
@@ -89,6 +91,7 @@ class TiledGenerator final : public NbvGenerator {
     std::vector<std::size_t> due;
     for (std::size_t k = 0; k < tiles_.size(); ++k)
       if (tiles_[k].dirty) due.push_back(k);
+    if (!params_.count_open_edges && open_columns_.empty()) open_columns_ = openColumns(geo_.gain, colliders_.points(), params_);
     runTiles(due);
     std::vector<CellGain> candidates;
     for (const Tile& t : tiles_) {
@@ -132,6 +135,7 @@ class TiledGenerator final : public NbvGenerator {
   }
 
   std::string backendName() const override { return name_; }
+  void setTileProgress(TileProgress progress) override { progress_ = std::move(progress); }
   std::size_t colliderCount() const override { return colliders_.size(); }
   std::size_t deviceBytes() const override {
     return estimateTiledMemory(params_, box_, colliders_.size(), backend_).total();
@@ -176,9 +180,15 @@ class TiledGenerator final : public NbvGenerator {
     const std::uint32_t workers = backend_ == Backend::Cuda ? 1u : cpuWorkers(params_, due.size());
     const int threads = std::max(1, parallel::threadCount(int(params_.cpu_threads)) / int(workers));
     std::vector<std::exception_ptr> failed(due.size());
+    std::mutex reporting;
+    std::size_t done = 0;
     parallel::parallelFor(due.size(), int(workers), [&](std::size_t i) {
       try {
         runTile(due[i], threads);
+        if (progress_) {
+          const std::lock_guard<std::mutex> lock(reporting);
+          progress_(++done, due.size());
+        }
       } catch (...) {
         failed[i] = std::current_exception();
       }
@@ -203,6 +213,7 @@ class TiledGenerator final : public NbvGenerator {
       c.cell = (z * ny + std::uint32_t(y)) * nx + std::uint32_t(x);
       t.owned.push_back(c);
     }
+    if (!params_.count_open_edges) dropOpenColumns(t.owned, geo_.gain, open_columns_);
     std::sort(t.owned.begin(), t.owned.end(), [](const CellGain& a, const CellGain& b) {
       return a.count != b.count ? a.count > b.count : a.cell < b.cell;
     });
@@ -220,6 +231,8 @@ class TiledGenerator final : public NbvGenerator {
   Geometry geo_;         ///< b's own grids: the colliders' hash and the gain grid the tiles' cells are numbered on
   ColliderSet colliders_;  ///< every collider kept, for the view positions
   std::vector<Tile> tiles_;
+  TileProgress progress_;
+  std::vector<std::uint8_t> open_columns_;  ///< b's footprint on its gain grid (count_open_edges off)
   std::string name_;
 };
 

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -58,6 +59,16 @@ MemoryEstimate estimateMemory(const SimulationParams& params, const Box& box,
 /// CPU tables are checked against up front (and `nbv plan`'s cloud).
 std::size_t availableHostMemory();
 
+/// The least particle-steps a run over `box` takes: tiles x particles a tile x the least steps
+/// of its budget (see SimulationParams::max_particle_steps_per_thread).
+double leastParticleSteps(const SimulationParams& params, const Box& box);
+
+/// What `nbv plan` checks before minutes of work: validate(), then on the CPU backend that
+/// the tables of the runs in flight fit the host's available memory (estimateMemory) and
+/// that leastParticleSteps is within max_particle_steps_per_thread x cpu_threads. Throws
+/// std::runtime_error with the figure and the settings to change.
+void requireFeasibleRun(const SimulationParams& params, const Box& box, Backend backend);
+
 class NbvGenerator {
  public:
   /// Throws std::invalid_argument naming the field on bad params or box, std::runtime_error
@@ -81,6 +92,10 @@ class NbvGenerator {
   /// lanes_per_particle as resolved; 1 on the CPU and the GPU's sort path).
   virtual std::uint32_t lanesPerParticle() const { return 1; }
   virtual std::size_t colliderCount() const = 0;
+  /// Called as each tile of a run ends (done of total, from the worker that ran it, one call
+  /// at a time): `nbv plan`'s progress. A box of one simulation has no tiles and never calls it.
+  using TileProgress = std::function<void(std::size_t done, std::size_t total)>;
+  virtual void setTileProgress(TileProgress progress) { (void)progress; }
   virtual std::size_t deviceBytes() const = 0;
 
   /// G_IG's cells with gain > 0 of the last round.
