@@ -140,6 +140,9 @@ bool Flight::fly(const planning::Route& planned, const char* phase, bool revalid
   const planning::FlightLimits& lim = config_.planning.limits;
   planning::Route route = flyingOnInto(planned);
   if (route.waypoints.size() < 2) return true;
+  // Joined, the route's waypoints up to this one are the last route's: the rest was planned a
+  // moment ago from there.
+  const std::size_t junction = route.waypoints.size() - planned.waypoints.size();
   phase_ = phase;
   const double t_start = pose_.t;
   double t0 = t_start;  // where `route`'s times count from
@@ -169,8 +172,11 @@ bool Flight::fly(const planning::Route& planned, const char* phase, bool revalid
         std::size_t next = 1;
         while (next < stop && t0 + route.waypoints[next].t <= ts) ++next;
         // The first waypoint ahead it can stop at: at rest there anyway, or braking in time.
+        // Not the junction or before: that would drop the route just planned from there on a
+        // newer map and stop where the join was to fly on (outdoors, where a route is one
+        // straight leg, every joined route was cut so: 3x the rounds, a 1.4x longer path).
         std::optional<planning::Route> cut_route;
-        for (std::size_t at = next; lim.fly_through && at < stop && !cut_route; ++at)
+        for (std::size_t at = std::max(next, junction + 1); lim.fly_through && at < stop && !cut_route; ++at)
           cut_route = planning::continueRoute(route, ts - t0, at, nullptr, lim);
         if (lim.fly_through ? cut_route.has_value() : next < stop) {
           cut = true;

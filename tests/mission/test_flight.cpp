@@ -123,6 +123,29 @@ TEST(Flight, TheTurnBackRuleStopsTheRouteAtTheCheckWhereItFires) {
   EXPECT_LT(rig.flight.pose().position.y(), 9.0 - 1.0);
 }
 
+// A replan asked on a joined route does not cut it at the junction: the route past it was
+// planned from there a moment ago, and stopping there is what the join was to spare.
+TEST(Flight, AJoinedRouteIsNotCutAtItsJunctionForAReplan) {
+  Rig rig;
+  ASSERT_TRUE(rig.config.planning.limits.fly_through);
+  ASSERT_TRUE(rig.flight.fly(rig.lineTo(Vector3d(-9, -9, 8)), "take-off", false));
+  rig.flight.collision().setFreeBubble(rig.flight.pose().position, 40.0);
+  const Vector3d junction(-9, 0, 8), end(-9, 9, 8);
+  mission::Flight::RoundAhead ahead;
+  ahead.lead_s = 1.0;
+  ahead.start = [&](const mission::VehicleState& at) { return at.t - 1.0; };  // ready at once
+  ASSERT_TRUE(rig.flight.fly(rig.lineTo(junction), "flying", /*revalidate=*/true, &ahead));
+  ASSERT_TRUE(rig.flight.moving());
+  rig.flight.setReplanDue([](const mission::VehicleState&, double) { return true; });
+  sim_world::Pose from_junction = rig.flight.pose();
+  from_junction.position = junction;
+  ASSERT_TRUE(rig.flight.fly(mission::straightRoute(from_junction, end, rig.config.planning.limits), "flying"));
+  EXPECT_EQ(rig.result.route_joins, 1);
+  EXPECT_EQ(rig.result.replans_asked, 0);
+  EXPECT_LT((rig.flight.pose().position - end).norm(), 1e-6);
+  EXPECT_TRUE(rig.result.collisions.empty());
+}
+
 TEST(Flight, HoverScansInPlaceForItsTime) {
   Rig rig;
   ASSERT_TRUE(rig.flight.fly(rig.lineTo(Vector3d(-9, -9, 8)), "take-off", false));

@@ -79,7 +79,8 @@ class Flight {
   /// the old end a corner of the joined route, re-timed from the vehicle's position and speed
   /// (planning::continueRoute). Anything else the vehicle is asked first flies it to the end,
   /// where it stops, as it would have. A replan asked mid-route ends the route at the first
-  /// waypoint ahead that the vehicle can still stop at.
+  /// waypoint ahead that the vehicle can still stop at, past the junction of a joined route
+  /// (the route beyond it was planned a moment ago; none past it: the route is flown on).
   bool fly(const planning::Route& route, const char* phase, bool revalidate = true,
            const RoundAhead* ahead = nullptr);
 
