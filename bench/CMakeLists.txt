@@ -19,3 +19,4 @@ target_link_libraries(bench_laz PRIVATE nbv::file_formats nbv::mapping spdlog::s
 
 # The synthetic survey block of issue 34 (1.03e8 points) for `nbv plan`'s survey-scale figures.
 add_executable(make_survey_block make_survey_block.cpp)
+target_link_libraries(make_survey_block PRIVATE CLI11::CLI11)

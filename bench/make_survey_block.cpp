@@ -4,6 +4,8 @@
 // points per m^2, as a binary .pcd; the holes' centres and radii go to a JSON file beside it.
 //   make_survey_block OUT.pcd [side_m=512] [per_m2=390] [holes=40] [buildings=30] [seed=1]
 // 512 m at 390 per m^2 is 1.03e8 points.
+#include <CLI/CLI.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -61,24 +63,36 @@ class PcdWriter {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: %s OUT.pcd [side_m=512] [per_m2=390] [holes=40] [buildings=30] [seed=1]\n", argv[0]);
-    return 2;
-  }
-  const std::string path = argv[1];
-  const double side = argc > 2 ? std::atof(argv[2]) : 512.0;
-  const double per_m2 = argc > 3 ? std::atof(argv[3]) : 390.0;
-  const int hole_count = argc > 4 ? std::atoi(argv[4]) : 40;
-  const int building_count = argc > 5 ? std::atoi(argv[5]) : 30;
-  std::mt19937 rng(argc > 6 ? unsigned(std::atoi(argv[6])) : 1u);
+  CLI::App app{"the synthetic survey block of issue 34, a binary .pcd and OUT.pcd.holes.json"};
+  std::string path;
+  double side = 512.0, per_m2 = 390.0;
+  int hole_count = 40, building_count = 30;
+  unsigned seed = 1;
+  app.add_option("out", path, "the .pcd to write")->required();
+  // The buildings stand 30 m in from the edge and are up to 30 m wide.
+  app.add_option("side_m", side, "edge of the square ground, m")->check(CLI::Range(100.0, 1.0e5));
+  app.add_option("per_m2", per_m2, "points per m^2")->check(CLI::PositiveNumber);
+  app.add_option("holes", hole_count, "round holes of 1-3 m radius")->check(CLI::NonNegativeNumber);
+  app.add_option("buildings", building_count, "box buildings 5-25 m high")->check(CLI::NonNegativeNumber);
+  app.add_option("seed", seed, "random seed");
+  CLI11_PARSE(app, argc, argv);
+  std::mt19937 rng(seed);
   const auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
   std::normal_distribution<double> noise(0.0, 0.01);
   const double half = side / 2, step = 1.0 / std::sqrt(per_m2);
 
   // Buildings first, then holes 20 m or more from each other and 8 m from every building and
   // from the box's edge (home lies in the minimum corner).
+  // Rejection sampling, bounded: too many for the side is said, not looped on.
+  constexpr int kTries = 100000;
+  const auto giveUp = [&](const char* what, std::size_t placed, int wanted) {
+    std::fprintf(stderr, "make_survey_block: cannot place %d %s apart on a %.0f m side (placed %zu); ask for fewer or a larger side_m\n",
+                 wanted, what, side, placed);
+    std::exit(2);
+  };
   std::vector<Building> buildings;
-  while (int(buildings.size()) < building_count) {
+  for (int tries = 0; int(buildings.size()) < building_count; ++tries) {
+    if (tries == kTries) giveUp("buildings", buildings.size(), building_count);
     const double w = uniform(10, 30), d = uniform(10, 30), x = uniform(-half + 30, half - 30 - w), y = uniform(-half + 30, half - 30 - d);
     const Building b{x, y, x + w, y + d, uniform(5, 25)};
     bool apart = true;
@@ -91,7 +105,8 @@ int main(int argc, char** argv) {
     return false;
   };
   std::vector<Hole> holes;
-  while (int(holes.size()) < hole_count) {
+  for (int tries = 0; int(holes.size()) < hole_count; ++tries) {
+    if (tries == kTries) giveUp("holes", holes.size(), hole_count);
     const Hole h{uniform(-half + 20, half - 20), uniform(-half + 20, half - 20), uniform(1.0, 3.0)};
     bool apart = !inBuilding(h.x, h.y, 8.0 + h.r);
     for (const Hole& o : holes) apart = apart && std::hypot(h.x - o.x, h.y - o.y) > 20.0;
