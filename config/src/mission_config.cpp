@@ -67,7 +67,8 @@ void bindConfig(ConfigSection& s, planning::FlightLimits& l) {
       .add("yaw_rate_radps", l.yaw_rate, "maximum yaw rate", "rad/s", Range::positive())
       .add("fly_through", l.fly_through,
            "fly through a route's corners at the speed each allows, and on into the next route where it is "
-           "planned in time; false: stop at every waypoint (the rest-to-rest model)")
+           "planned in time; false: stop at every waypoint (the rest-to-rest model; the default, as outdoors fuel "
+           "flies slower through: docs/benchmarks.md; bench/explore_fuel.yaml turns it on)")
       .add("corner_deviation_m", l.corner_deviation_m,
            "a corner is flown as the arc within this distance of its vertex at amax (its speed limit); keep it "
            "within the safety margin",

@@ -118,7 +118,7 @@ TEST_F(ConfigFile, ValuesOverrideOnlyTheirKeys) {
   EXPECT_EQ(c.vehicle.size, Eigen::Vector3d(1.5, 2.0, 0.5));
   EXPECT_EQ(c.planning.limits.vmax, 3.5);
   EXPECT_EQ(c.planning.limits.amax, config::MissionConfig{}.planning.limits.amax);  // untouched
-  EXPECT_TRUE(c.planning.limits.fly_through);  // the default
+  EXPECT_FALSE(c.planning.limits.fly_through);  // the default (bench/explore_fuel.yaml turns it on)
   EXPECT_EQ(c.mission.coverage_target, 0.95);
 }
 

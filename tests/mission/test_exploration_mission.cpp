@@ -393,7 +393,7 @@ double peakSpeed(const mission::MissionResult& r) {
 TEST(FlyThrough, RoutesPlannedAheadAreJoinedInFlight) {
   config::MissionConfig c = smallConfig();
   c.loop.plan_ahead_factor = 1.5;
-  ASSERT_TRUE(c.planning.limits.fly_through);
+  c.planning.limits.fly_through = true;
   const mission::MissionResult joined = mission::ExplorationMission(c, smallWorld(), "particle").run();
   expectSafeAndHome(joined);
   EXPECT_GT(joined.route_joins, 0) << joined.rounds;

@@ -126,8 +126,9 @@ TEST(Flight, TheTurnBackRuleStopsTheRouteAtTheCheckWhereItFires) {
 // A replan asked on a joined route does not cut it at the junction: the route past it was
 // planned from there a moment ago, and stopping there is what the join was to spare.
 TEST(Flight, AJoinedRouteIsNotCutAtItsJunctionForAReplan) {
-  Rig rig;
-  ASSERT_TRUE(rig.config.planning.limits.fly_through);
+  config::MissionConfig c = mission_test::lightConfig();
+  c.planning.limits.fly_through = true;
+  Rig rig(c);
   ASSERT_TRUE(rig.flight.fly(rig.lineTo(Vector3d(-9, -9, 8)), "take-off", false));
   rig.flight.collision().setFreeBubble(rig.flight.pose().position, 40.0);
   const Vector3d junction(-9, 0, 8), end(-9, 9, 8);

@@ -202,7 +202,9 @@ TEST(FlyThrough, AReversalAndATurnInPlaceStop) {
   appendTurnInPlace(views, M_PI, lim);
   appendLeg(views, {{5, 0, 1}, {10, 0, 1}}, 0.0, 2, lim);
   for (const Waypoint& w : views.waypoints) {
-    if (w.position.x() == 5.0) EXPECT_EQ(w.speed, 0.0);
+    if (w.position.x() == 5.0) {
+      EXPECT_EQ(w.speed, 0.0);
+    }
   }
   EXPECT_NEAR(views.flight_time_s, 2 * segmentFlightTime(5.0, lim) + M_PI / lim.yaw_rate, 1e-9);
   // Two legs straight on without a turn between: the NBV between them is flown through.
