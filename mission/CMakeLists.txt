@@ -21,5 +21,5 @@ add_library(nbv_mission
 add_library(nbv::mission ALIAS nbv_mission)
 target_include_directories(nbv_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nbv_mission PUBLIC nbv::config nbv::report nbv::core nbv::mapping nbv::planning nbv::sim_world
-                                  PRIVATE nbv::file_formats nlohmann_json::nlohmann_json spdlog::spdlog)
+                                  PRIVATE nbv::kinematics nbv::file_formats nlohmann_json::nlohmann_json spdlog::spdlog)
 nbv_target_warnings(nbv_mission)

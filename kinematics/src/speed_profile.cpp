@@ -26,6 +26,12 @@ double restToRestPeak(double length, double duration, double a) {
 
 }  // namespace
 
+double restToRestTime(double length, const AxisLimits& lim) {
+  length = std::abs(length);
+  if (length * lim.amax <= lim.vmax * lim.vmax) return 2.0 * std::sqrt(length / lim.amax);
+  return length / lim.vmax + lim.vmax / lim.amax;
+}
+
 SpeedProfile::SpeedProfile(double length, double v0, double v1, double vc, double amax)
     : length_(length), v0_(v0), v1_(v1), vc_(vc), amax_(amax) {
   t0_ = std::abs(vc - v0) / amax;

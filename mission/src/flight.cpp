@@ -3,11 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include <array>
-#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <vector>
 
+#include "kinematics/speed_profile.hpp"
 #include "planning/path_planner.hpp"
 #include "planning/route_planner.hpp"
 #include "planning/route_validator.hpp"
@@ -38,8 +38,9 @@ VehicleState endState(const planning::Route& route, std::size_t stop, double t_s
   if (!lim.fly_through || stop == 0) return state;  // it stops there
   const Eigen::Vector3d arrival = end.position - route.waypoints[stop - 1].position;
   if (!arrival.isZero() && end.sweep == 0.0) {
-    const double reach = std::sqrt(std::pow(route.waypoints[stop - 1].speed, 2) + 2.0 * lim.amax * arrival.norm());
-    state.velocity = arrival.normalized() * std::min(lim.vmax, reach);
+    const double reach = kinematics::SpeedProfile::fastestReachable(arrival.norm(), route.waypoints[stop - 1].speed,
+                                                                     {lim.vmax, lim.amax});
+    state.velocity = arrival.normalized() * reach;
   }
   return state;
 }

@@ -67,11 +67,7 @@ std::vector<double> flyThroughTimes(const Path& path, const FlightLimits& lim) {
 
 }  // namespace
 
-double segmentFlightTime(double length, const FlightLimits& lim) {
-  length = std::abs(length);
-  if (length * lim.amax <= lim.vmax * lim.vmax) return 2.0 * std::sqrt(length / lim.amax);
-  return length / lim.vmax + lim.vmax / lim.amax;
-}
+double segmentFlightTime(double length, const FlightLimits& lim) { return kinematics::restToRestTime(length, axis(lim)); }
 
 double segmentDistanceAt(double length, double tau, const FlightLimits& lim) {
   return kinematics::SpeedProfile::fastest(std::abs(length), 0.0, 0.0, axis(lim)).at(tau).distance;

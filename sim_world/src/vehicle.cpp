@@ -33,8 +33,7 @@ Vehicle::Vehicle(VehicleParams params) : params_(params) {
 }
 
 double Vehicle::legTime(double distance, double yaw_change) const {
-  const double v = params_.vmax, a = params_.amax;
-  const double move = distance > v * v / a ? distance / v + v / a : 2.0 * std::sqrt(distance / a);
+  const double move = kinematics::restToRestTime(distance, {params_.vmax, params_.amax});
   return std::max(move, std::abs(yaw_change) / params_.yaw_rate);
 }
 

@@ -14,6 +14,10 @@ struct ProfileState {
   double speed = 0.0;     ///< m/s
 };
 
+/// Seconds to fly `length` m from rest to rest at the limits: a trapezoid (accelerate at amax,
+/// cruise at vmax, brake at amax), a triangle when the segment is too short to reach vmax.
+double restToRestTime(double length, const AxisLimits& limits);
+
 /// The motion along one straight segment of `length` m from speed v0 to speed v1: a change
 /// at amax from v0 to a cruise speed vc, vc held, then a change at amax from vc to v1 (a
 /// trapezoid when vc is above both ends, a triangle when there is no cruise, a dip when vc is
